@@ -1,0 +1,560 @@
+//! Build-time generation from the variable table: `modelDescription.xml`, its GUID, and the Rust
+//! struct that holds the values with its value-reference dispatch. Used by the FMUs' build
+//! scripts (which write only into OUT_DIR) and by xtask.
+
+use crate::description::*;
+use crate::state::fnv1a128;
+use quick_xml::Writer;
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
+use std::fmt::Write as _;
+
+/// What the generator found wrong with a table.
+#[derive(Debug)]
+pub struct TableError(pub String);
+
+impl core::fmt::Display for TableError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for TableError {}
+
+fn fail<T>(message: String) -> Result<T, TableError> {
+    Err(TableError(message))
+}
+
+/// Checks the table for what the standard and the generated Rust require.
+pub fn check(md: &ModelDescription) -> Result<(), TableError> {
+    let mut seen_vr = std::collections::HashSet::new();
+    let mut seen_name = std::collections::HashSet::new();
+    for v in md.variables {
+        if !seen_vr.insert(v.value_reference) {
+            return fail(format!(
+                "value reference {} is used twice",
+                v.value_reference
+            ));
+        }
+        if !seen_name.insert(v.name) {
+            return fail(format!("variable name {} is used twice", v.name));
+        }
+        let ident_ok = v
+            .name
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_ascii_alphabetic())
+            && v.name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if !ident_ok {
+            return fail(format!(
+                "variable name {:?} is not a plain identifier",
+                v.name
+            ));
+        }
+        if let Some(unit) = v.unit {
+            let Some(u) = md.units.iter().find(|u| u.name == unit) else {
+                return fail(format!("{}: unit {unit} is not in the unit table", v.name));
+            };
+            if let Some(du) = v.display_unit
+                && !u.display_units.iter().any(|d| d.name == du)
+            {
+                return fail(format!(
+                    "{}: display unit {du} is not defined for {unit}",
+                    v.name
+                ));
+            }
+        } else if v.display_unit.is_some() {
+            return fail(format!("{}: a display unit needs a unit", v.name));
+        }
+        if let BaseType::Enumeration(t) = v.base_type {
+            let Some(e) = md.enumeration(t) else {
+                return fail(format!("{}: enumeration type {t} is not defined", v.name));
+            };
+            if let Some(Value::Integer(s)) = v.start
+                && !e.contains(s)
+            {
+                return fail(format!("{}: start {s} is not an item of {t}", v.name));
+            }
+        }
+        if v.is_calculated() == v.start.is_some() {
+            return fail(format!(
+                "{}: a calculated variable has no start value, every other one has",
+                v.name
+            ));
+        }
+        if let (Some(Value::Real(s)), Some(min)) = (v.start, v.min)
+            && s < min
+        {
+            return fail(format!("{}: start {s} is below min {min}", v.name));
+        }
+        if let (Some(Value::Real(s)), Some(max)) = (v.start, v.max)
+            && s > max
+        {
+            return fail(format!("{}: start {s} is above max {max}", v.name));
+        }
+    }
+    Ok(())
+}
+
+/// Shortest text that reads back as the same f64.
+fn real_text(x: f64) -> String {
+    let plain = format!("{x}");
+    let sci = format!("{x:e}");
+    if sci.len() < plain.len() { sci } else { plain }
+}
+
+fn causality_text(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+    }
+}
+
+fn variability_text(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn initial_text(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    }
+}
+
+type XmlResult = Result<(), TableError>;
+
+fn xml_err(e: impl std::fmt::Display) -> TableError {
+    TableError(format!("writing XML: {e}"))
+}
+
+struct Xml {
+    writer: Writer<Vec<u8>>,
+}
+
+impl Xml {
+    fn start(&mut self, name: &str, attrs: &[(&str, String)], empty: bool) -> XmlResult {
+        let mut element = BytesStart::new(name);
+        for (k, v) in attrs {
+            element.push_attribute((*k, v.as_str()));
+        }
+        let event = if empty {
+            Event::Empty(element)
+        } else {
+            Event::Start(element)
+        };
+        self.writer.write_event(event).map_err(xml_err)
+    }
+    fn end(&mut self, name: &str) -> XmlResult {
+        self.writer
+            .write_event(Event::End(BytesEnd::new(name)))
+            .map_err(xml_err)
+    }
+}
+
+fn attrs<'a>(pairs: &[(&'a str, Option<String>)]) -> Vec<(&'a str, String)> {
+    pairs
+        .iter()
+        .filter_map(|(k, v)| v.as_ref().map(|v| (*k, v.clone())))
+        .collect()
+}
+
+fn some(s: impl Into<String>) -> Option<String> {
+    Some(s.into())
+}
+
+/// The GUID: the FNV-1a 128 hash of the description rendered with an empty GUID, formatted as
+/// a UUID. It changes whenever anything in modelDescription.xml changes, and never otherwise.
+pub fn guid(md: &ModelDescription) -> Result<String, TableError> {
+    let h = fnv1a128(render(md, "")?.as_bytes());
+    let hex = format!("{h:032x}");
+    Ok(format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &hex[0..8],
+        &hex[8..12],
+        &hex[12..16],
+        &hex[16..20],
+        &hex[20..32]
+    ))
+}
+
+/// The complete modelDescription.xml with its GUID.
+pub fn model_description_xml(md: &ModelDescription) -> Result<String, TableError> {
+    check(md)?;
+    render(md, &guid(md)?)
+}
+
+fn render(md: &ModelDescription, guid: &str) -> Result<String, TableError> {
+    let mut x = Xml {
+        writer: Writer::new_with_indent(Vec::new(), b' ', 2),
+    };
+    x.writer
+        .write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
+        .map_err(xml_err)?;
+    x.start(
+        "fmiModelDescription",
+        &attrs(&[
+            ("fmiVersion", some("2.0")),
+            ("modelName", some(md.model_name)),
+            ("guid", some(guid)),
+            ("description", some(md.description)),
+            ("author", some(md.author)),
+            ("version", some(md.version)),
+            ("generationTool", some("tsmcspo-fmu fmi2 layer")),
+            ("variableNamingConvention", some("flat")),
+            ("numberOfEventIndicators", some("0")),
+        ]),
+        false,
+    )?;
+    x.start(
+        "CoSimulation",
+        &attrs(&[
+            ("modelIdentifier", some(md.model_identifier)),
+            ("needsExecutionTool", some("false")),
+            ("canHandleVariableCommunicationStepSize", some("true")),
+            ("canInterpolateInputs", some("false")),
+            ("maxOutputDerivativeOrder", some("0")),
+            ("canRunAsynchronuously", some("false")),
+            ("canBeInstantiatedOnlyOncePerProcess", some("false")),
+            ("canNotUseMemoryManagementFunctions", some("true")),
+            ("canGetAndSetFMUstate", some("true")),
+            ("canSerializeFMUstate", some("true")),
+            ("providesDirectionalDerivative", some("false")),
+        ]),
+        true,
+    )?;
+
+    x.start("UnitDefinitions", &[], false)?;
+    for u in md.units {
+        x.start("Unit", &attrs(&[("name", some(u.name))]), false)?;
+        let b = &u.base_unit;
+        let exp = |e: i32| (e != 0).then(|| e.to_string());
+        x.start(
+            "BaseUnit",
+            &attrs(&[
+                ("kg", exp(b.kg)),
+                ("m", exp(b.m)),
+                ("s", exp(b.s)),
+                ("A", exp(b.a)),
+                ("K", exp(b.k)),
+                ("mol", exp(b.mol)),
+                ("cd", exp(b.cd)),
+                ("rad", exp(b.rad)),
+                ("factor", (b.factor != 1.0).then(|| real_text(b.factor))),
+                ("offset", (b.offset != 0.0).then(|| real_text(b.offset))),
+            ]),
+            true,
+        )?;
+        for d in u.display_units {
+            x.start(
+                "DisplayUnit",
+                &attrs(&[
+                    ("name", some(d.name)),
+                    ("factor", some(real_text(d.factor))),
+                    ("offset", (d.offset != 0.0).then(|| real_text(d.offset))),
+                ]),
+                true,
+            )?;
+        }
+        x.end("Unit")?;
+    }
+    x.end("UnitDefinitions")?;
+
+    if !md.enumerations.is_empty() {
+        x.start("TypeDefinitions", &[], false)?;
+        for e in md.enumerations {
+            x.start("SimpleType", &attrs(&[("name", some(e.name))]), false)?;
+            x.start("Enumeration", &[], false)?;
+            for item in e.items {
+                x.start(
+                    "Item",
+                    &attrs(&[
+                        ("name", some(item.name)),
+                        ("value", some(item.value.to_string())),
+                        ("description", some(item.description)),
+                    ]),
+                    true,
+                )?;
+            }
+            x.end("Enumeration")?;
+            x.end("SimpleType")?;
+        }
+        x.end("TypeDefinitions")?;
+    }
+
+    x.start("LogCategories", &[], false)?;
+    for (name, description) in LOG_CATEGORIES {
+        x.start(
+            "Category",
+            &attrs(&[("name", some(*name)), ("description", some(*description))]),
+            true,
+        )?;
+    }
+    x.end("LogCategories")?;
+
+    let de = &md.default_experiment;
+    x.start(
+        "DefaultExperiment",
+        &attrs(&[
+            ("startTime", some(real_text(de.start_time))),
+            ("stopTime", some(real_text(de.stop_time))),
+            ("stepSize", some(real_text(de.step_size))),
+        ]),
+        true,
+    )?;
+
+    x.start("ModelVariables", &[], false)?;
+    for (i, v) in md.variables.iter().enumerate() {
+        // ModelStructure refers to variables by this 1-based index.
+        x.writer
+            .write_event(Event::Comment(BytesText::new(&format!(
+                " index {} ",
+                i + 1
+            ))))
+            .map_err(xml_err)?;
+        x.start(
+            "ScalarVariable",
+            &attrs(&[
+                ("name", some(v.name)),
+                ("valueReference", some(v.value_reference.to_string())),
+                ("description", some(v.description)),
+                ("causality", some(causality_text(v.causality))),
+                ("variability", some(variability_text(v.variability))),
+                ("initial", v.initial.map(|i| initial_text(i).to_string())),
+            ]),
+            false,
+        )?;
+        let start_text = v.start.map(|s| match s {
+            Value::Real(r) => real_text(r),
+            Value::Integer(i) => i.to_string(),
+            Value::Boolean(b) => b.to_string(),
+        });
+        match v.base_type {
+            BaseType::Real => x.start(
+                "Real",
+                &attrs(&[
+                    ("unit", v.unit.map(String::from)),
+                    ("displayUnit", v.display_unit.map(String::from)),
+                    ("min", v.min.map(real_text)),
+                    ("max", v.max.map(real_text)),
+                    ("start", start_text),
+                ]),
+                true,
+            )?,
+            BaseType::Integer => x.start(
+                "Integer",
+                &attrs(&[
+                    ("min", v.min.map(|m| (m as i64).to_string())),
+                    ("max", v.max.map(|m| (m as i64).to_string())),
+                    ("start", start_text),
+                ]),
+                true,
+            )?,
+            BaseType::Boolean => x.start("Boolean", &attrs(&[("start", start_text)]), true)?,
+            BaseType::Enumeration(t) => x.start(
+                "Enumeration",
+                &attrs(&[("declaredType", some(t)), ("start", start_text)]),
+                true,
+            )?,
+        }
+        x.end("ScalarVariable")?;
+    }
+    x.end("ModelVariables")?;
+
+    x.start("ModelStructure", &[], false)?;
+    let index_of = |pred: &dyn Fn(&Variable) -> bool| -> Vec<usize> {
+        md.variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| pred(v))
+            .map(|(i, _)| i + 1)
+            .collect()
+    };
+    let outputs =
+        index_of(&|v| v.causality == Causality::Output && v.variability != Variability::Constant);
+    if !outputs.is_empty() {
+        x.start("Outputs", &[], false)?;
+        for i in &outputs {
+            x.start("Unknown", &attrs(&[("index", some(i.to_string()))]), true)?;
+        }
+        x.end("Outputs")?;
+    }
+    // CS: outputs with initial approx or calculated, and calculated parameters.
+    let initial_unknowns = index_of(&|v| {
+        (v.causality == Causality::Output
+            && v.variability != Variability::Constant
+            && matches!(
+                v.effective_initial(),
+                Some(Initial::Approx | Initial::Calculated)
+            ))
+            || v.causality == Causality::CalculatedParameter
+    });
+    if !initial_unknowns.is_empty() {
+        x.start("InitialUnknowns", &[], false)?;
+        for i in &initial_unknowns {
+            x.start("Unknown", &attrs(&[("index", some(i.to_string()))]), true)?;
+        }
+        x.end("InitialUnknowns")?;
+    }
+    x.end("ModelStructure")?;
+    x.end("fmiModelDescription")?;
+
+    let mut text = String::from_utf8(x.writer.into_inner()).map_err(xml_err)?;
+    text.push('\n');
+    Ok(text)
+}
+
+fn rust_type(t: BaseType) -> &'static str {
+    match t {
+        BaseType::Real => "f64",
+        BaseType::Integer | BaseType::Enumeration(_) => "i32",
+        BaseType::Boolean => "bool",
+    }
+}
+
+fn rust_literal(v: Option<Value>, t: BaseType) -> String {
+    match (v, t) {
+        (Some(Value::Real(r)), _) => format!("{r:?}"),
+        (Some(Value::Integer(i)), _) => format!("{i}"),
+        (Some(Value::Boolean(b)), _) => format!("{b}"),
+        (None, BaseType::Real) => "0.0".into(),
+        (None, BaseType::Boolean) => "false".into(),
+        (None, _) => "0".into(),
+    }
+}
+
+/// The Rust source of `struct Values` (one field per variable, at its start value in
+/// `Default`), its `VariableValues` impl and a `vr` module with one constant per variable.
+pub fn rust_values(md: &ModelDescription) -> Result<String, TableError> {
+    check(md)?;
+    let mut s = String::new();
+    let w = &mut s;
+    let _ = writeln!(
+        w,
+        "// Generated by fmi2::codegen from the variable table. Do not edit.\n"
+    );
+    let _ = writeln!(
+        w,
+        "/// The value of every variable of `{}`, one field per variable.",
+        md.model_identifier
+    );
+    let _ = writeln!(
+        w,
+        "#[allow(non_snake_case)]\n#[derive(Clone, Debug, PartialEq)]\npub struct Values {{"
+    );
+    for v in md.variables {
+        let unit = v.unit.map(|u| format!(" [{u}]")).unwrap_or_default();
+        let _ = writeln!(
+            w,
+            "    /// {}{unit}\n    pub {}: {},",
+            v.description,
+            v.name,
+            rust_type(v.base_type)
+        );
+    }
+    let _ = writeln!(
+        w,
+        "}}\n\nimpl Default for Values {{\n    fn default() -> Self {{\n        Values {{"
+    );
+    for v in md.variables {
+        let _ = writeln!(
+            w,
+            "            {}: {},",
+            v.name,
+            rust_literal(v.start, v.base_type)
+        );
+    }
+    let _ = writeln!(w, "        }}\n    }}\n}}\n");
+    let _ = writeln!(
+        w,
+        "/// Value references, one constant per variable.\n#[allow(dead_code)]\npub mod vr {{"
+    );
+    for v in md.variables {
+        let _ = writeln!(
+            w,
+            "    pub const {}: u32 = {};",
+            v.name.to_uppercase(),
+            v.value_reference
+        );
+    }
+    let _ = writeln!(w, "}}\n\nimpl fmi2::VariableValues for Values {{");
+    let _ = writeln!(
+        w,
+        "    fn index_of(vr: u32) -> Option<usize> {{\n        match vr {{"
+    );
+    for (i, v) in md.variables.iter().enumerate() {
+        let _ = writeln!(w, "            {} => Some({i}),", v.value_reference);
+    }
+    let _ = writeln!(w, "            _ => None,\n        }}\n    }}");
+    for (kind, ty, pred) in [
+        (
+            "real",
+            "f64",
+            (|t: BaseType| t == BaseType::Real) as fn(BaseType) -> bool,
+        ),
+        ("integer", "i32", |t: BaseType| {
+            matches!(t, BaseType::Integer | BaseType::Enumeration(_))
+        }),
+        ("boolean", "bool", |t: BaseType| t == BaseType::Boolean),
+    ] {
+        let vars: Vec<&Variable> = md.variables.iter().filter(|v| pred(v.base_type)).collect();
+        let _ = writeln!(
+            w,
+            "    fn {kind}(&self, vr: u32) -> Option<{ty}> {{\n        match vr {{"
+        );
+        for v in &vars {
+            let _ = writeln!(
+                w,
+                "            {} => Some(self.{}),",
+                v.value_reference, v.name
+            );
+        }
+        let _ = writeln!(w, "            _ => None,\n        }}\n    }}");
+        let _ = writeln!(
+            w,
+            "    fn {kind}_mut(&mut self, vr: u32) -> Option<&mut {ty}> {{\n        match vr {{"
+        );
+        for v in &vars {
+            let _ = writeln!(
+                w,
+                "            {} => Some(&mut self.{}),",
+                v.value_reference, v.name
+            );
+        }
+        let _ = writeln!(w, "            _ => None,\n        }}\n    }}");
+    }
+    let _ = writeln!(w, "}}");
+    Ok(s)
+}
+
+/// Everything a build script needs: writes `modelDescription.xml` and `values.rs` (with
+/// `GUID` and `MODEL_DESCRIPTION_XML`) into `out_dir`.
+pub fn generate(
+    md: &ModelDescription,
+    out_dir: &std::path::Path,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let xml = model_description_xml(md)?;
+    let guid = guid(md)?;
+    let mut rust = rust_values(md)?;
+    let _ = writeln!(
+        rust,
+        "\n/// Hash of the generated modelDescription.xml.\npub const GUID: &str = {guid:?};"
+    );
+    let _ = writeln!(
+        rust,
+        "/// The generated modelDescription.xml, as packed into the .fmu.\npub const MODEL_DESCRIPTION_XML: &str = include_str!(concat!(env!(\"OUT_DIR\"), \"/modelDescription.xml\"));"
+    );
+    std::fs::write(out_dir.join("modelDescription.xml"), xml)?;
+    std::fs::write(out_dir.join("values.rs"), rust)?;
+    Ok(())
+}

@@ -1,0 +1,356 @@
+//! The variable table: the one source of truth of an FMU's interface.
+//!
+//! Each FMU writes one `ModelDescription` constant. The build script turns it into
+//! `modelDescription.xml`, the GUID and the Rust struct that holds the values
+//! (see `codegen`); at run time the FMI layer uses the same table to check every
+//! get and set against causality, variability, type and range.
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+/// The FMI base type of a variable; enumerations name their `EnumerationType`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BaseType {
+    Real,
+    Integer,
+    Boolean,
+    Enumeration(&'static str),
+}
+
+/// A start value (or a value in general) of one of the FMI 2.0 base types.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+/// One model variable. Build it with the `const fn` constructors and modifiers below.
+#[derive(Clone, Copy, Debug)]
+pub struct Variable {
+    pub name: &'static str,
+    pub value_reference: u32,
+    pub description: &'static str,
+    pub base_type: BaseType,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// `None`: no `initial` attribute (the standard's default for the combination).
+    pub initial: Option<Initial>,
+    /// `None` for calculated variables, which carry no start value.
+    pub start: Option<Value>,
+    pub unit: Option<&'static str>,
+    pub display_unit: Option<&'static str>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+}
+
+impl Variable {
+    const fn new(
+        name: &'static str,
+        value_reference: u32,
+        base_type: BaseType,
+        start: Value,
+        description: &'static str,
+    ) -> Self {
+        Variable {
+            name,
+            value_reference,
+            description,
+            base_type,
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: None,
+            start: Some(start),
+            unit: None,
+            display_unit: None,
+            min: None,
+            max: None,
+        }
+    }
+
+    pub const fn real(name: &'static str, vr: u32, start: f64, description: &'static str) -> Self {
+        Self::new(name, vr, BaseType::Real, Value::Real(start), description)
+    }
+
+    pub const fn integer(
+        name: &'static str,
+        vr: u32,
+        start: i32,
+        description: &'static str,
+    ) -> Self {
+        Self::new(
+            name,
+            vr,
+            BaseType::Integer,
+            Value::Integer(start),
+            description,
+        )
+    }
+
+    pub const fn boolean(
+        name: &'static str,
+        vr: u32,
+        start: bool,
+        description: &'static str,
+    ) -> Self {
+        Self::new(
+            name,
+            vr,
+            BaseType::Boolean,
+            Value::Boolean(start),
+            description,
+        )
+    }
+
+    /// An enumeration of type `type_name` (one of the description's `enumerations`).
+    pub const fn enumeration(
+        name: &'static str,
+        vr: u32,
+        type_name: &'static str,
+        start: i32,
+        description: &'static str,
+    ) -> Self {
+        Self::new(
+            name,
+            vr,
+            BaseType::Enumeration(type_name),
+            Value::Integer(start),
+            description,
+        )
+    }
+
+    /// A continuous input; its start value is the value used until the master sets it.
+    pub const fn input(mut self) -> Self {
+        self.causality = Causality::Input;
+        self.variability = match self.base_type {
+            BaseType::Real => Variability::Continuous,
+            _ => Variability::Discrete,
+        };
+        self
+    }
+
+    /// An output computed by the model: no start value, `initial="calculated"`.
+    pub const fn output(mut self) -> Self {
+        self.causality = Causality::Output;
+        self.variability = match self.base_type {
+            BaseType::Real => Variability::Continuous,
+            _ => Variability::Discrete,
+        };
+        self.initial = Some(Initial::Calculated);
+        self.start = None;
+        self
+    }
+
+    /// A parameter fixed after initialization.
+    pub const fn parameter(mut self) -> Self {
+        self.causality = Causality::Parameter;
+        self.variability = Variability::Fixed;
+        self.initial = Some(Initial::Exact);
+        self
+    }
+
+    /// A parameter that the master may change between communication steps.
+    pub const fn tunable(mut self) -> Self {
+        self.causality = Causality::Parameter;
+        self.variability = Variability::Tunable;
+        self.initial = Some(Initial::Exact);
+        self
+    }
+
+    /// A parameter computed from others; readable from initialization mode on.
+    pub const fn calculated_parameter(mut self) -> Self {
+        self.causality = Causality::CalculatedParameter;
+        self.variability = Variability::Fixed;
+        self.initial = Some(Initial::Calculated);
+        self.start = None;
+        self
+    }
+
+    /// A constant (e.g. a design value the code derives and exposes for inspection).
+    pub const fn constant(mut self) -> Self {
+        self.causality = Causality::Output;
+        self.variability = Variability::Constant;
+        self.initial = Some(Initial::Exact);
+        self
+    }
+
+    /// Discrete-time (for instance a sampled output held between sample instants).
+    pub const fn discrete(mut self) -> Self {
+        self.variability = Variability::Discrete;
+        self
+    }
+
+    pub const fn unit(mut self, unit: &'static str) -> Self {
+        self.unit = Some(unit);
+        self
+    }
+
+    pub const fn display_unit(mut self, display_unit: &'static str) -> Self {
+        self.display_unit = Some(display_unit);
+        self
+    }
+
+    pub const fn min(mut self, min: f64) -> Self {
+        self.min = Some(min);
+        self
+    }
+
+    pub const fn max(mut self, max: f64) -> Self {
+        self.max = Some(max);
+        self
+    }
+
+    /// The `initial` attribute, or the standard's default for this causality and variability.
+    pub const fn effective_initial(&self) -> Option<Initial> {
+        match self.initial {
+            Some(initial) => Some(initial),
+            None => match self.causality {
+                Causality::Input => None,
+                _ => Some(Initial::Calculated),
+            },
+        }
+    }
+
+    /// True where the model computes the value (outputs and calculated parameters).
+    pub const fn is_calculated(&self) -> bool {
+        matches!(self.effective_initial(), Some(Initial::Calculated))
+    }
+}
+
+/// A unit in terms of the SI base units: value_in_SI = factor * value + offset.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BaseUnit {
+    pub kg: i32,
+    pub m: i32,
+    pub s: i32,
+    pub a: i32,
+    pub k: i32,
+    pub mol: i32,
+    pub cd: i32,
+    pub rad: i32,
+    pub factor: f64,
+    pub offset: f64,
+}
+
+impl BaseUnit {
+    /// The unit "1" with factor 1: start from it and set the exponents that apply.
+    pub const ONE: BaseUnit = BaseUnit {
+        kg: 0,
+        m: 0,
+        s: 0,
+        a: 0,
+        k: 0,
+        mol: 0,
+        cd: 0,
+        rad: 0,
+        factor: 1.0,
+        offset: 0.0,
+    };
+}
+
+/// A display unit: value_in_display_unit = factor * value + offset.
+#[derive(Clone, Copy, Debug)]
+pub struct DisplayUnit {
+    pub name: &'static str,
+    pub factor: f64,
+    pub offset: f64,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct Unit {
+    pub name: &'static str,
+    pub base_unit: BaseUnit,
+    pub display_units: &'static [DisplayUnit],
+}
+
+/// degrees per radian, for `displayUnit="deg"`.
+pub const DEG: DisplayUnit = DisplayUnit {
+    name: "deg",
+    factor: 180.0 / core::f64::consts::PI,
+    offset: 0.0,
+};
+
+#[derive(Clone, Copy, Debug)]
+pub struct EnumerationItem {
+    pub name: &'static str,
+    pub value: i32,
+    pub description: &'static str,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct EnumerationType {
+    pub name: &'static str,
+    pub items: &'static [EnumerationItem],
+}
+
+impl EnumerationType {
+    pub fn contains(&self, value: i32) -> bool {
+        self.items.iter().any(|item| item.value == value)
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+}
+
+/// Everything `modelDescription.xml` says about one FMU, in one constant.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelDescription {
+    pub model_name: &'static str,
+    pub model_identifier: &'static str,
+    pub description: &'static str,
+    pub version: &'static str,
+    pub author: &'static str,
+    pub units: &'static [Unit],
+    pub enumerations: &'static [EnumerationType],
+    pub default_experiment: DefaultExperiment,
+    pub variables: &'static [Variable],
+}
+
+impl ModelDescription {
+    pub fn enumeration(&self, name: &str) -> Option<&EnumerationType> {
+        self.enumerations.iter().find(|e| e.name == name)
+    }
+
+    pub fn variable(&self, name: &str) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+}
+
+/// The log categories every FMU of this layer declares, in this order.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logEvents",
+        "Sample instants, mode changes and other events",
+    ),
+    ("logStatusWarning", "Messages with status fmi2Warning"),
+    ("logStatusDiscard", "Messages with status fmi2Discard"),
+    ("logStatusError", "Messages with status fmi2Error"),
+    ("logStatusFatal", "Messages with status fmi2Fatal"),
+    ("logAll", "All messages"),
+];

@@ -1,0 +1,351 @@
+//! `export_fmi2!(Model)`: the 34 C entry points of the FMI 2.0 Co-Simulation API for one model.
+//! Invoke it once, in the FMU's crate root. The bodies live in `instance`; these are thin,
+//! un-prefixed `extern "C"` shims, so the cdylib exports exactly the standard's symbols.
+
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($model:ty) => {
+        mod fmi2_exports {
+            use super::*;
+            use core::ffi::c_char;
+            use $crate::ffi::*;
+            use $crate::instance as i;
+
+            type M = $model;
+
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+                i::get_types_platform()
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetVersion() -> *const c_char {
+                i::get_version()
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: Fmi2Component,
+                on: Fmi2Boolean,
+                n: usize,
+                categories: *const Fmi2String,
+            ) -> Fmi2Status {
+                unsafe { i::set_debug_logging::<M>(c, on, n, categories) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: Fmi2String,
+                fmu_type: Fmi2Type,
+                guid: Fmi2String,
+                resources: Fmi2String,
+                functions: *const Fmi2CallbackFunctions,
+                visible: Fmi2Boolean,
+                logging_on: Fmi2Boolean,
+            ) -> Fmi2Component {
+                unsafe {
+                    i::instantiate::<M>(
+                        name, fmu_type, guid, resources, functions, visible, logging_on,
+                    )
+                }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
+                unsafe { i::free_instance::<M>(c) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: Fmi2Component,
+                tol_defined: Fmi2Boolean,
+                tol: f64,
+                start: f64,
+                stop_defined: Fmi2Boolean,
+                stop: f64,
+            ) -> Fmi2Status {
+                unsafe { i::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
+                unsafe { i::enter_initialization_mode::<M>(c) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
+                unsafe { i::exit_initialization_mode::<M>(c) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
+                unsafe { i::terminate::<M>(c) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
+                unsafe { i::reset::<M>(c) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                nvr: usize,
+                value: *mut f64,
+            ) -> Fmi2Status {
+                unsafe { i::get_real::<M>(c, vr, nvr, value) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                nvr: usize,
+                value: *mut Fmi2Integer,
+            ) -> Fmi2Status {
+                unsafe { i::get_integer::<M>(c, vr, nvr, value) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                nvr: usize,
+                value: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
+                unsafe { i::get_boolean::<M>(c, vr, nvr, value) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetString(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                nvr: usize,
+                value: *mut Fmi2String,
+            ) -> Fmi2Status {
+                unsafe { i::get_string::<M>(c, vr, nvr, value) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                nvr: usize,
+                value: *const f64,
+            ) -> Fmi2Status {
+                unsafe { i::set_real::<M>(c, vr, nvr, value) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                nvr: usize,
+                value: *const Fmi2Integer,
+            ) -> Fmi2Status {
+                unsafe { i::set_integer::<M>(c, vr, nvr, value) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                nvr: usize,
+                value: *const Fmi2Boolean,
+            ) -> Fmi2Status {
+                unsafe { i::set_boolean::<M>(c, vr, nvr, value) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetString(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                nvr: usize,
+                value: *const Fmi2String,
+            ) -> Fmi2Status {
+                unsafe { i::set_string::<M>(c, vr, nvr, value) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: Fmi2Component,
+                state: *mut Fmi2FmuState,
+            ) -> Fmi2Status {
+                unsafe { i::get_fmu_state::<M>(c, state) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetFMUstate(
+                c: Fmi2Component,
+                state: Fmi2FmuState,
+            ) -> Fmi2Status {
+                unsafe { i::set_fmu_state::<M>(c, state) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: Fmi2Component,
+                state: *mut Fmi2FmuState,
+            ) -> Fmi2Status {
+                unsafe { i::free_fmu_state::<M>(c, state) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: Fmi2Component,
+                state: Fmi2FmuState,
+                size: *mut usize,
+            ) -> Fmi2Status {
+                unsafe { i::serialized_fmu_state_size::<M>(c, state, size) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: Fmi2Component,
+                state: Fmi2FmuState,
+                buffer: *mut Fmi2Byte,
+                size: usize,
+            ) -> Fmi2Status {
+                unsafe { i::serialize_fmu_state::<M>(c, state, buffer, size) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: Fmi2Component,
+                buffer: *const Fmi2Byte,
+                size: usize,
+                state: *mut Fmi2FmuState,
+            ) -> Fmi2Status {
+                unsafe { i::de_serialize_fmu_state::<M>(c, buffer, size, state) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: Fmi2Component,
+                _unknown: *const Fmi2ValueReference,
+                _n_unknown: usize,
+                _known: *const Fmi2ValueReference,
+                _n_known: usize,
+                _dv_known: *const f64,
+                _dv_unknown: *mut f64,
+            ) -> Fmi2Status {
+                unsafe { i::get_directional_derivative::<M>(c) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                _nvr: usize,
+                _order: *const Fmi2Integer,
+                _value: *const f64,
+            ) -> Fmi2Status {
+                unsafe { i::set_real_input_derivatives::<M>(c) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                _nvr: usize,
+                _order: *const Fmi2Integer,
+                _value: *mut f64,
+            ) -> Fmi2Status {
+                unsafe { i::get_real_output_derivatives::<M>(c) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: Fmi2Component,
+                t: f64,
+                h: f64,
+                no_set_prior: Fmi2Boolean,
+            ) -> Fmi2Status {
+                unsafe { i::do_step::<M>(c, t, h, no_set_prior) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
+                unsafe { i::cancel_step::<M>(c) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: Fmi2Component,
+                kind: Fmi2StatusKind,
+                _value: *mut Fmi2Status,
+            ) -> Fmi2Status {
+                unsafe { i::get_status_unavailable::<M>(c, kind, "fmi2GetStatus") }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: Fmi2Component,
+                kind: Fmi2StatusKind,
+                value: *mut f64,
+            ) -> Fmi2Status {
+                unsafe { i::get_real_status::<M>(c, kind, value) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: Fmi2Component,
+                kind: Fmi2StatusKind,
+                _value: *mut Fmi2Integer,
+            ) -> Fmi2Status {
+                unsafe { i::get_status_unavailable::<M>(c, kind, "fmi2GetIntegerStatus") }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: Fmi2Component,
+                kind: Fmi2StatusKind,
+                value: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
+                unsafe { i::get_boolean_status::<M>(c, kind, value) }
+            }
+            /// # Safety
+            /// As the FMI 2.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: Fmi2Component,
+                kind: Fmi2StatusKind,
+                _value: *mut Fmi2String,
+            ) -> Fmi2Status {
+                unsafe { i::get_status_unavailable::<M>(c, kind, "fmi2GetStringStatus") }
+            }
+        }
+        pub use fmi2_exports::*;
+    };
+}

@@ -1,0 +1,26 @@
+//! The FMI 2.0 Co-Simulation layer, written once for every FMU of this project.
+//!
+//! An FMU is a small, pure Rust [`Model`] plus one variable table ([`ModelDescription`]). This
+//! crate turns it into the complete FMI 2.0 CS C API:
+//! - [`description`]: the table types, the single source of truth of the interface;
+//! - [`codegen`] (feature `codegen`, build time only): `modelDescription.xml`, the GUID and the
+//!   Rust value struct, all generated from the table;
+//! - [`model`]: the trait a model implements, with no FFI in sight;
+//! - `instance`: the state machine, the get/set rules, logging, FMU state and reset;
+//! - [`export_fmi2!`]: the `extern "C"` entry points of one FMU, each catching panics.
+
+#[cfg(feature = "codegen")]
+pub mod codegen;
+pub mod description;
+pub mod ffi;
+pub mod instance;
+pub mod model;
+pub mod resource;
+pub mod state;
+pub mod units;
+
+mod export;
+
+pub use description::ModelDescription;
+pub use model::{ErrorKind, Log, Model, ModelError, NoLog, VariableValues, require};
+pub use state::{StateError, StateReader, StateWriter};

@@ -1,0 +1,123 @@
+//! What an FMU's model provides to the FMI layer. A model is plain Rust: no pointers, no C types,
+//! testable without FFI. The layer owns the state machine, the checks and the logging.
+
+use crate::description::ModelDescription;
+use crate::state::{StateError, StateReader, StateWriter};
+
+/// The values of all variables of one FMU, one field per variable. The build script generates
+/// the struct and this impl from the variable table (`codegen::rust_values`).
+pub trait VariableValues: Clone + Send + 'static {
+    /// Position of the variable with this value reference in the table, if any.
+    fn index_of(vr: u32) -> Option<usize>;
+    fn real(&self, vr: u32) -> Option<f64>;
+    fn real_mut(&mut self, vr: u32) -> Option<&mut f64>;
+    fn integer(&self, vr: u32) -> Option<i32>;
+    fn integer_mut(&mut self, vr: u32) -> Option<&mut i32>;
+    fn boolean(&self, vr: u32) -> Option<bool>;
+    fn boolean_mut(&mut self, vr: u32) -> Option<&mut bool>;
+}
+
+/// Why a model call failed. The layer logs the message with the status and moves the instance to
+/// the state the standard prescribes. Building one allocates: only on the failure path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelError {
+    pub kind: ErrorKind,
+    pub message: String,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// fmi2Discard: this step (or value) was refused; the instance stays usable.
+    Discard,
+    /// fmi2Error: the instance cannot go on without fmi2Reset or fmi2SetFMUstate.
+    Error,
+}
+
+impl ModelError {
+    pub fn discard(message: impl Into<String>) -> Self {
+        ModelError {
+            kind: ErrorKind::Discard,
+            message: message.into(),
+        }
+    }
+
+    pub fn error(message: impl Into<String>) -> Self {
+        ModelError {
+            kind: ErrorKind::Error,
+            message: message.into(),
+        }
+    }
+}
+
+/// A message channel from the model to the master's logger, honouring fmi2SetDebugLogging.
+pub trait Log {
+    /// Whether `logEvents` messages reach the master; check before formatting one.
+    fn events_enabled(&self) -> bool;
+    fn event(&mut self, message: &str);
+    fn warning(&mut self, message: &str);
+}
+
+/// A `Log` that drops everything: for tests of pure models and for benchmarks.
+pub struct NoLog;
+
+impl Log for NoLog {
+    fn events_enabled(&self) -> bool {
+        false
+    }
+    fn event(&mut self, _message: &str) {}
+    fn warning(&mut self, _message: &str) {}
+}
+
+/// One FMU's model. `new()` gives every variable its start value; the layer calls the hooks in
+/// the order the FMI 2.0 state machine allows.
+pub trait Model: Clone + Send + 'static {
+    type Values: VariableValues;
+
+    /// The variable table and everything else that goes into modelDescription.xml.
+    const DESCRIPTION: &'static ModelDescription;
+    /// The hash of the generated modelDescription.xml (see `codegen::guid`).
+    const GUID: &'static str;
+
+    /// A model at its start values: the state right after fmi2Instantiate and fmi2Reset.
+    fn new() -> Self;
+
+    fn values(&self) -> &Self::Values;
+    fn values_mut(&mut self) -> &mut Self::Values;
+
+    /// Checks every parameter against its allowed range. The message names the parameter, its
+    /// value and the range. Called at fmi2ExitInitializationMode and after every set of a
+    /// tunable parameter during stepping (the old value is restored if this fails).
+    fn check_parameters(&self) -> Result<(), ModelError>;
+
+    /// Called while in initialization mode before a get, after values were set, so that
+    /// outputs and calculated parameters are consistent with the inputs and parameters.
+    fn update_initial_values(&mut self) {}
+
+    /// fmi2ExitInitializationMode, after `check_parameters` passed: start time is `start_time`.
+    fn exit_initialization(&mut self, start_time: f64, log: &mut dyn Log)
+    -> Result<(), ModelError>;
+
+    /// fmi2DoStep over [t, t + h). Must not allocate on the success path.
+    fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError>;
+
+    /// The model's internal state beyond `values()` (observer states, integrator states, ...),
+    /// written for fmi2SerializeFMUstate. `read_state` reads exactly what this wrote.
+    fn write_state(&self, writer: &mut StateWriter);
+    fn read_state(&mut self, reader: &mut StateReader) -> Result<(), StateError>;
+}
+
+/// Formats a parameter range violation the same way everywhere.
+pub fn out_of_range(name: &str, value: f64, range: &str) -> ModelError {
+    ModelError::error(format!(
+        "parameter {name} = {value} is out of range: it must be {range}"
+    ))
+}
+
+/// Shorthand for `check_parameters`: `require(name, value, ok, "> 0")`.
+pub fn require(name: &str, value: f64, ok: bool, range: &str) -> Result<(), ModelError> {
+    if ok && !value.is_nan() {
+        Ok(())
+    } else {
+        Err(out_of_range(name, value, range))
+    }
+}

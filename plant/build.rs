@@ -1,0 +1,11 @@
+//! Generates modelDescription.xml, the GUID and the value struct of the plant FMU from its
+//! variable table (src/variables.rs), into OUT_DIR only.
+
+#[path = "src/variables.rs"]
+mod variables;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    println!("cargo::rerun-if-changed=src/variables.rs");
+    let out_dir = std::path::PathBuf::from(std::env::var("OUT_DIR")?);
+    fmi2::codegen::generate(&variables::DESCRIPTION, &out_dir)
+}
