@@ -477,15 +477,10 @@ pub fn rust_values(md: &ModelDescription) -> Result<String, TableError> {
     let _ = writeln!(w, "        }}\n    }}\n}}\n");
     let _ = writeln!(
         w,
-        "/// Value references, one constant per variable.\n#[allow(dead_code)]\npub mod vr {{"
+        "/// Value references, one constant per variable.\n#[allow(dead_code, non_upper_case_globals)]\npub mod vr {{"
     );
     for v in md.variables {
-        let _ = writeln!(
-            w,
-            "    pub const {}: u32 = {};",
-            v.name.to_uppercase(),
-            v.value_reference
-        );
+        let _ = writeln!(w, "    pub const {}: u32 = {};", v.name, v.value_reference);
     }
     let _ = writeln!(w, "}}\n\nimpl fmi2::VariableValues for Values {{");
     let _ = writeln!(

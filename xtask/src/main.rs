@@ -1,1 +1,33 @@
-fn main() {}
+//! `cargo xtask <task>`: the project's developer tasks.
+//!
+//! - `fmu`      builds both FMUs in release mode and packs `target/fmu/*.fmu`
+//! - `test`     sets up what the tests need (Python venv with fmpy, libclang) and runs them all
+//! - `demo`     the paper's closed loop end to end (issue 5)
+//! - `identify` fits J1 and D1 of eq. 32 to a plant FMU (issue 5)
+
+mod pack;
+mod setup;
+
+use std::process::ExitCode;
+
+type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
+
+fn usage() -> &'static str {
+    "usage: cargo xtask <fmu | test | demo | identify --plant PATH.fmu>"
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("fmu") => pack::build_and_pack().map(|_| ()),
+        Some("test") => setup::run_all_tests(),
+        _ => Err(usage().into()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

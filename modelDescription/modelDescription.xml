@@ -1,0 +1,252 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="tsmcspo" guid="{7fb17abc-34b6-3336-130d-3958a33e4e21}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="tsmcspo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+      <DisplayUnit name="deg/s2" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="V">
+      <BaseUnit kg="1" m="2" s="-3" A="-1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="V.s2/rad">
+      <BaseUnit kg="1" m="2" s="-1" A="-1" rad="-1"/>
+    </Unit>
+    <Unit name="V.s/rad">
+      <BaseUnit kg="1" m="2" s="-2" A="-1" rad="-1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Controller">
+      <Enumeration>
+        <Item name="SMC" value="1" description="sliding mode control, full state feedback (Section 4 (a))"/>
+        <Item name="SMCSPO" value="2" description="SMC with the sliding perturbation observer"/>
+        <Item name="TSMC" value="3" description="terminal sliding mode control, full state feedback (Section 4 (c))"/>
+        <Item name="TSMCSPO" value="4" description="terminal SMC with the sliding perturbation observer (eq. 34)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Reference">
+      <Enumeration>
+        <Item name="inputs" value="0" description="use the inputs theta_ref, omega_ref, alpha_ref"/>
+        <Item name="figure6" value="1" description="the built-in trajectory of the paper&apos;s Figure 6"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Switching">
+      <Enumeration>
+        <Item name="sign" value="1" description="sign(ŝ), as in the paper&apos;s simulation (eq. 21, 34)"/>
+        <Item name="sat" value="2" description="sat(ŝ/eps_c), as in the paper&apos;s experiment (Section 5)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Sample instants, mode changes and other events"/>
+    <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages with status fmi2Discard"/>
+    <Category name="logStatusError" description="Messages with status fmi2Error"/>
+    <Category name="logStatusFatal" description="Messages with status fmi2Fatal"/>
+    <Category name="logAll" description="All messages"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="40" stepSize="2e-3"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="theta" valueReference="0" description="measured link angle θ1 (encoder)" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="0"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="omega" valueReference="1" description="measured link velocity (SMC and TSMC only)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="theta_ref" valueReference="2" description="desired angle θ1d" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="0"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="omega_ref" valueReference="3" description="desired velocity" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="alpha_ref" valueReference="4" description="desired acceleration" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="u" valueReference="10" description="servo-valve command, limited to ±u_max" causality="output" variability="discrete" initial="calculated">
+      <Real unit="V"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="theta_d" valueReference="11" description="reference angle used at the last sample" causality="output" variability="discrete" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="omega_d" valueReference="12" description="reference velocity used at the last sample" causality="output" variability="discrete" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="alpha_d" valueReference="13" description="reference acceleration used at the last sample" causality="output" variability="discrete" initial="calculated">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="theta_hat" valueReference="14" description="SPO estimate x̂1" causality="output" variability="discrete" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="omega_hat" valueReference="15" description="SPO estimate x̂2" causality="output" variability="discrete" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="psi_hat" valueReference="16" description="SPO perturbation estimate Ψ̂ (eq. A2)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="s_hat" valueReference="17" description="sliding variable of the active law (ŝ for SMCSPO/TSMCSPO, s for SMC/TSMC)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="e" valueReference="18" description="measured tracking error θ − θd at the last sample" causality="output" variability="discrete" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="u_bar" valueReference="19" description="normalized SPO input ū = (u − D1·x̂2)/(J1·α3) applied over the sample period (eq. 34)" causality="output" variability="discrete" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="controller" valueReference="100" description="control law" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Controller" start="4"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="reference" valueReference="101" description="reference source" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Reference" start="0"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="Ts" valueReference="102" description="controller sample period (Remark 3)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="2e-3"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="J1" valueReference="103" description="identified inertia of eq. 32" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="V.s2/rad" start="3.47"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="D1" valueReference="104" description="identified damping of eq. 32" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="V.s/rad" start="45.35"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="lambda_d" valueReference="105" description="SPO design pole λd (eq. 15, Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="10"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="u_max" valueReference="106" description="command limit (the paper&apos;s simulation needs about 30 V at most)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="V" start="1e3"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="beta" valueReference="107" description="β of the terminal surface s = ė + β|e|^r sign(e) (eq. 19, Table 1) [rad^(1-r)/s]" causality="parameter" variability="tunable" initial="exact">
+      <Real start="10"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="eta" valueReference="108" description="η1 of the terminal reaching term η|ŝ|^r sign(ŝ) of TSMCSPO (eq. 21, 34, Table 1)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="10"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="r" valueReference="109" description="fractional power r of TSMC and TSMCSPO, 0 &lt; r &lt; 1 (Table 1)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.7"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="delta" valueReference="110" description="Δ of the singularity rule (eq. 22): |e| &lt; Δ counts as e = 0 (Table 1)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad" start="0.01"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="eps_c" valueReference="111" description="εc, boundary layer of sat(s/εc) in SMC, SMCSPO and TSMCSPO with switching = sat (Table 1; 0.2 in the experiment)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad/s" start="1"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="eps_0" valueReference="112" description="ε0, boundary layer of the SPO&apos;s sat(x̃1/ε0) (eq. 6)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="1"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="gamma" valueReference="113" description="Γ, assumed bound of the perturbation |Ψ| (Assumption 1); TSMCSPO switching gain Γ·R_max·k1/ε0" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad/s2" start="1"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="K1" valueReference="114" description="K1, reaching gain of SMC and SMCSPO (Section 4)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad/s2" start="10"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="c" valueReference="115" description="c, slope of the linear surface s = ė + c·e of SMC and SMCSPO (Section 4)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" start="10"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="eta2" valueReference="116" description="η2, switching gain of TSMC (Section 4 (c))" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad/s2" start="0.6"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="eta3" valueReference="117" description="η3, terminal reaching gain of TSMC (Section 4 (c))" causality="parameter" variability="tunable" initial="exact">
+      <Real start="10"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="switching" valueReference="118" description="switching function of TSMCSPO: 1 sign(ŝ) (simulation), 2 sat(ŝ/eps_c) (experiment)" causality="parameter" variability="tunable" initial="exact">
+      <Enumeration declaredType="Switching" start="1"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="theta_d0" valueReference="119" description="offset added to the built-in Figure 6 reference (reference = 1), e.g. the plant&apos;s start angle" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="k1" valueReference="130" description="SPO gain k1 = 3·λd·ε0 (eq. 15: k1/ε0 = 3λd)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="k2" valueReference="131" description="SPO gain k2 = 3·λd²·ε0 (eq. 15: k2/ε0 = 3λd²)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="alpha3" valueReference="132" description="SPO gain α3 = √(λd/3) (eq. 15) [s^-1/2]" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="R_max" valueReference="133" description="R_max = max over ω of |x̃2/Ψ| (eq. 18), 0.11877 s for λd = 10" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,454 @@
+//! Every FMI 2.0 CS function called in every state this layer can reach, through the C ABI of
+//! the packed controller FMU; each returned status is checked against the standard's table
+//! (FMI 2.0.4, section 4.2.4, encoded here independently of the layer's own masks).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use common::Raw;
+use fmi::fmi2::binding::{self, fmi2Component, fmi2FMUstate};
+use std::ptr::{null, null_mut};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum S {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    Terminated,
+    Error,
+}
+use S::*;
+
+const ALL: [S; 5] = [
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    Terminated,
+    Error,
+];
+const OK: u32 = binding::fmi2Status_fmi2OK as u32;
+const DISCARD: u32 = binding::fmi2Status_fmi2Discard as u32;
+const ERROR: u32 = binding::fmi2Status_fmi2Error as u32;
+
+/// Brings a fresh instance into state `s`.
+fn enter(raw: &Raw, s: S) -> fmi2Component {
+    let c = raw.instantiate();
+    let l = &raw.lib;
+    unsafe {
+        match s {
+            Instantiated => {}
+            InitializationMode => {
+                assert_eq!(l.fmi2EnterInitializationMode(c) as u32, OK);
+            }
+            StepComplete | Terminated => {
+                assert_eq!(l.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) as u32, OK);
+                assert_eq!(l.fmi2EnterInitializationMode(c) as u32, OK);
+                assert_eq!(l.fmi2ExitInitializationMode(c) as u32, OK);
+                if s == Terminated {
+                    assert_eq!(l.fmi2Terminate(c) as u32, OK);
+                }
+            }
+            Error => {
+                // An illegal call moves the instance to the error state.
+                assert_eq!(l.fmi2DoStep(c, 0.0, 0.002, 1) as u32, ERROR);
+            }
+        }
+    }
+    raw.captured.take();
+    c
+}
+
+/// One FMI function, with the states in which the standard allows it and the status it gives
+/// there (some capabilities are off, so "allowed" can still mean fmi2Error or fmi2Discard).
+struct Cell {
+    name: &'static str,
+    allowed: &'static [S],
+    status_when_allowed: u32,
+    call: fn(&Raw, fmi2Component) -> u32,
+}
+
+fn cells() -> Vec<Cell> {
+    let get_states: &'static [S] = &[InitializationMode, StepComplete, Terminated, Error];
+    let set_states: &'static [S] = &[Instantiated, InitializationMode, StepComplete];
+    let status_states: &'static [S] = &[StepComplete, Terminated];
+    vec![
+        Cell {
+            name: "fmi2SetDebugLogging",
+            allowed: &ALL,
+            status_when_allowed: OK,
+            call: |r, c| unsafe { r.lib.fmi2SetDebugLogging(c, 1, 0, null()) as u32 },
+        },
+        Cell {
+            name: "fmi2SetupExperiment",
+            allowed: &[Instantiated],
+            status_when_allowed: OK,
+            call: |r, c| unsafe { r.lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) as u32 },
+        },
+        Cell {
+            name: "fmi2EnterInitializationMode",
+            allowed: &[Instantiated],
+            status_when_allowed: OK,
+            call: |r, c| unsafe { r.lib.fmi2EnterInitializationMode(c) as u32 },
+        },
+        Cell {
+            name: "fmi2ExitInitializationMode",
+            allowed: &[InitializationMode],
+            status_when_allowed: OK,
+            call: |r, c| unsafe { r.lib.fmi2ExitInitializationMode(c) as u32 },
+        },
+        Cell {
+            name: "fmi2Terminate",
+            allowed: &[StepComplete],
+            status_when_allowed: OK,
+            call: |r, c| unsafe { r.lib.fmi2Terminate(c) as u32 },
+        },
+        Cell {
+            name: "fmi2Reset",
+            allowed: &ALL,
+            status_when_allowed: OK,
+            call: |r, c| unsafe { r.lib.fmi2Reset(c) as u32 },
+        },
+        Cell {
+            name: "fmi2GetReal",
+            allowed: get_states,
+            status_when_allowed: OK,
+            call: |r, c| {
+                let vr = [r.vr("Ts")];
+                let mut v = [0.0];
+                unsafe { r.lib.fmi2GetReal(c, vr.as_ptr(), 1, v.as_mut_ptr()) as u32 }
+            },
+        },
+        Cell {
+            name: "fmi2GetInteger",
+            allowed: get_states,
+            status_when_allowed: OK,
+            call: |r, c| {
+                let vr = [r.vr("controller")];
+                let mut v = [0];
+                unsafe { r.lib.fmi2GetInteger(c, vr.as_ptr(), 1, v.as_mut_ptr()) as u32 }
+            },
+        },
+        Cell {
+            name: "fmi2GetBoolean",
+            allowed: get_states,
+            status_when_allowed: OK,
+            call: |r, c| unsafe { r.lib.fmi2GetBoolean(c, null(), 0, null_mut()) as u32 },
+        },
+        Cell {
+            name: "fmi2GetString",
+            allowed: get_states,
+            status_when_allowed: OK,
+            call: |r, c| unsafe { r.lib.fmi2GetString(c, null(), 0, null_mut()) as u32 },
+        },
+        Cell {
+            name: "fmi2SetReal",
+            allowed: set_states,
+            status_when_allowed: OK,
+            call: |r, c| {
+                let vr = [r.vr("theta")];
+                let v = [0.1];
+                unsafe { r.lib.fmi2SetReal(c, vr.as_ptr(), 1, v.as_ptr()) as u32 }
+            },
+        },
+        Cell {
+            name: "fmi2SetInteger",
+            allowed: set_states,
+            status_when_allowed: OK,
+            call: |r, c| unsafe { r.lib.fmi2SetInteger(c, null(), 0, null()) as u32 },
+        },
+        Cell {
+            name: "fmi2SetBoolean",
+            allowed: set_states,
+            status_when_allowed: OK,
+            call: |r, c| unsafe { r.lib.fmi2SetBoolean(c, null(), 0, null()) as u32 },
+        },
+        Cell {
+            name: "fmi2SetString",
+            allowed: set_states,
+            status_when_allowed: OK,
+            call: |r, c| unsafe { r.lib.fmi2SetString(c, null(), 0, null()) as u32 },
+        },
+        Cell {
+            name: "fmi2GetFMUstate",
+            allowed: &ALL,
+            status_when_allowed: OK,
+            call: |r, c| unsafe {
+                let mut s: fmi2FMUstate = null_mut();
+                let status = r.lib.fmi2GetFMUstate(c, &mut s) as u32;
+                if !s.is_null() {
+                    r.lib.fmi2FreeFMUstate(c, &mut s);
+                }
+                status
+            },
+        },
+        Cell {
+            name: "fmi2SetFMUstate",
+            allowed: &ALL,
+            status_when_allowed: OK,
+            call: |r, c| unsafe {
+                // A state taken from a second instance of the same FMU, in StepComplete.
+                let other = enter(r, StepComplete);
+                let mut s: fmi2FMUstate = null_mut();
+                assert_eq!(r.lib.fmi2GetFMUstate(other, &mut s) as u32, OK);
+                let status = r.lib.fmi2SetFMUstate(c, s) as u32;
+                r.lib.fmi2FreeFMUstate(other, &mut s);
+                r.lib.fmi2FreeInstance(other);
+                status
+            },
+        },
+        Cell {
+            name: "fmi2FreeFMUstate",
+            allowed: &ALL,
+            status_when_allowed: OK,
+            call: |r, c| unsafe {
+                let mut s: fmi2FMUstate = null_mut();
+                r.lib.fmi2FreeFMUstate(c, &mut s) as u32
+            },
+        },
+        Cell {
+            name: "fmi2SerializedFMUstateSize",
+            allowed: &ALL,
+            status_when_allowed: OK,
+            call: |r, c| unsafe {
+                let other = enter(r, StepComplete);
+                let mut s: fmi2FMUstate = null_mut();
+                r.lib.fmi2GetFMUstate(other, &mut s);
+                let mut size = 0usize;
+                let status = r.lib.fmi2SerializedFMUstateSize(c, s, &mut size) as u32;
+                r.lib.fmi2FreeFMUstate(other, &mut s);
+                r.lib.fmi2FreeInstance(other);
+                status
+            },
+        },
+        Cell {
+            name: "fmi2SerializeFMUstate",
+            allowed: &ALL,
+            status_when_allowed: OK,
+            call: |r, c| unsafe {
+                let other = enter(r, StepComplete);
+                let mut s: fmi2FMUstate = null_mut();
+                r.lib.fmi2GetFMUstate(other, &mut s);
+                let mut size = 0usize;
+                r.lib.fmi2SerializedFMUstateSize(other, s, &mut size);
+                let mut buffer = vec![0 as binding::fmi2Byte; size];
+                let status = r.lib.fmi2SerializeFMUstate(c, s, buffer.as_mut_ptr(), size) as u32;
+                r.lib.fmi2FreeFMUstate(other, &mut s);
+                r.lib.fmi2FreeInstance(other);
+                status
+            },
+        },
+        Cell {
+            name: "fmi2DeSerializeFMUstate",
+            allowed: &ALL,
+            status_when_allowed: OK,
+            call: |r, c| unsafe {
+                let other = enter(r, StepComplete);
+                let mut s: fmi2FMUstate = null_mut();
+                r.lib.fmi2GetFMUstate(other, &mut s);
+                let mut size = 0usize;
+                r.lib.fmi2SerializedFMUstateSize(other, s, &mut size);
+                let mut buffer = vec![0 as binding::fmi2Byte; size];
+                r.lib
+                    .fmi2SerializeFMUstate(other, s, buffer.as_mut_ptr(), size);
+                let mut restored: fmi2FMUstate = null_mut();
+                let status = r
+                    .lib
+                    .fmi2DeSerializeFMUstate(c, buffer.as_ptr(), size, &mut restored)
+                    as u32;
+                if !restored.is_null() {
+                    r.lib.fmi2FreeFMUstate(c, &mut restored);
+                }
+                r.lib.fmi2FreeFMUstate(other, &mut s);
+                r.lib.fmi2FreeInstance(other);
+                status
+            },
+        },
+        // Capabilities that are off: an error in every state, with a message saying why.
+        Cell {
+            name: "fmi2GetDirectionalDerivative",
+            allowed: get_states,
+            status_when_allowed: ERROR,
+            call: |r, c| unsafe {
+                r.lib
+                    .fmi2GetDirectionalDerivative(c, null(), 0, null(), 0, null(), null_mut())
+                    as u32
+            },
+        },
+        Cell {
+            name: "fmi2SetRealInputDerivatives",
+            allowed: set_states,
+            status_when_allowed: ERROR,
+            call: |r, c| unsafe {
+                r.lib
+                    .fmi2SetRealInputDerivatives(c, null(), 0, null(), null())
+                    as u32
+            },
+        },
+        Cell {
+            name: "fmi2GetRealOutputDerivatives",
+            allowed: &[StepComplete, Terminated, Error],
+            status_when_allowed: ERROR,
+            call: |r, c| unsafe {
+                r.lib
+                    .fmi2GetRealOutputDerivatives(c, null(), 0, null(), null_mut())
+                    as u32
+            },
+        },
+        Cell {
+            name: "fmi2DoStep",
+            allowed: &[StepComplete],
+            status_when_allowed: OK,
+            call: |r, c| unsafe { r.lib.fmi2DoStep(c, 0.0, 0.002, 1) as u32 },
+        },
+        Cell {
+            name: "fmi2CancelStep",
+            allowed: &[],
+            status_when_allowed: OK,
+            call: |r, c| unsafe { r.lib.fmi2CancelStep(c) as u32 },
+        },
+        // Status inquiries: only what a synchronous slave knows is available.
+        Cell {
+            name: "fmi2GetStatus",
+            allowed: status_states,
+            status_when_allowed: DISCARD,
+            call: |r, c| unsafe {
+                let mut v = 0;
+                r.lib
+                    .fmi2GetStatus(c, binding::fmi2StatusKind_fmi2DoStepStatus, &mut v)
+                    as u32
+            },
+        },
+        Cell {
+            name: "fmi2GetRealStatus",
+            allowed: status_states,
+            status_when_allowed: OK,
+            call: |r, c| unsafe {
+                let mut v = 0.0;
+                r.lib
+                    .fmi2GetRealStatus(c, binding::fmi2StatusKind_fmi2LastSuccessfulTime, &mut v)
+                    as u32
+            },
+        },
+        Cell {
+            name: "fmi2GetIntegerStatus",
+            allowed: status_states,
+            status_when_allowed: DISCARD,
+            call: |r, c| unsafe {
+                let mut v = 0;
+                r.lib
+                    .fmi2GetIntegerStatus(c, binding::fmi2StatusKind_fmi2DoStepStatus, &mut v)
+                    as u32
+            },
+        },
+        Cell {
+            name: "fmi2GetBooleanStatus",
+            allowed: status_states,
+            status_when_allowed: OK,
+            call: |r, c| unsafe {
+                let mut v = 0;
+                r.lib
+                    .fmi2GetBooleanStatus(c, binding::fmi2StatusKind_fmi2Terminated, &mut v)
+                    as u32
+            },
+        },
+        Cell {
+            name: "fmi2GetStringStatus",
+            allowed: status_states,
+            status_when_allowed: DISCARD,
+            call: |r, c| unsafe {
+                let mut v = null();
+                r.lib
+                    .fmi2GetStringStatus(c, binding::fmi2StatusKind_fmi2PendingStatus, &mut v)
+                    as u32
+            },
+        },
+    ]
+}
+
+#[test]
+fn every_function_in_every_state_returns_what_the_standard_says() {
+    let raw = Raw::load("tsmcspo");
+    let mut failures = Vec::new();
+    let mut count = 0;
+    for cell in cells() {
+        for state in ALL {
+            let c = enter(&raw, state);
+            let status = (cell.call)(&raw, c);
+            let allowed = cell.allowed.contains(&state);
+            let expected = if allowed {
+                cell.status_when_allowed
+            } else {
+                ERROR
+            };
+            count += 1;
+            if status != expected {
+                failures.push(format!(
+                    "{} in {state:?}: got {status}, expected {expected}",
+                    cell.name
+                ));
+            }
+            let log = raw.captured.take();
+            if !allowed {
+                let said = log
+                    .iter()
+                    .any(|(_, _, m)| m.contains(&format!("{}: illegal call sequence", cell.name)));
+                if !said {
+                    failures.push(format!(
+                        "{} in {state:?}: no 'illegal call sequence' message: {log:?}",
+                        cell.name
+                    ));
+                }
+            }
+            if status == ERROR {
+                // fmi2Error leaves the instance in the error state: setters are refused there,
+                // getters still answer.
+                unsafe {
+                    let vr = [raw.vr("theta")];
+                    let v = [0.0];
+                    let set = raw.lib.fmi2SetReal(c, vr.as_ptr(), 1, v.as_ptr()) as u32;
+                    let mut out = [0.0];
+                    let get = raw.lib.fmi2GetReal(c, vr.as_ptr(), 1, out.as_mut_ptr()) as u32;
+                    if set != ERROR || get != OK {
+                        failures.push(format!(
+                            "{} in {state:?}: after fmi2Error set gave {set}, get gave {get}",
+                            cell.name
+                        ));
+                    }
+                }
+            }
+            unsafe { raw.lib.fmi2FreeInstance(c) };
+        }
+    }
+    assert_eq!(count, 30 * 5);
+    assert!(
+        failures.is_empty(),
+        "{} of {count} cells disagree with the standard:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn null_component_and_null_arrays_are_errors_not_crashes() {
+    let raw = Raw::load("tsmcspo");
+    unsafe {
+        assert_eq!(raw.lib.fmi2DoStep(null_mut(), 0.0, 0.002, 1) as u32, ERROR);
+        assert_eq!(
+            raw.lib.fmi2GetReal(null_mut(), null(), 0, null_mut()) as u32,
+            ERROR
+        );
+        raw.lib.fmi2FreeInstance(null_mut());
+        let c = enter(&raw, StepComplete);
+        assert_eq!(raw.lib.fmi2GetReal(c, null(), 1, null_mut()) as u32, ERROR);
+        assert!(raw.captured.contains("vr[] or value[] is NULL"));
+        raw.lib.fmi2FreeInstance(c);
+        let c = enter(&raw, StepComplete);
+        assert_eq!(
+            raw.lib.fmi2SetReal(c, null(), 0, null()) as u32,
+            OK,
+            "nvr = 0 is valid"
+        );
+        assert_eq!(raw.lib.fmi2GetFMUstate(c, null_mut()) as u32, ERROR);
+        raw.lib.fmi2FreeInstance(c);
+    }
+}
