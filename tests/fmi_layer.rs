@@ -1,0 +1,448 @@
+//! The FMI layer's contract through the C ABI of the packed controller FMU: instantiation
+//! checks, logging, get/set rules, non-finite values, FMU-state (de)serialization, reset.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use common::Raw;
+use fmi::fmi2::binding::{self, fmi2Component, fmi2FMUstate};
+use fmi::traits::FmiImport;
+use std::ffi::CString;
+use std::ptr::{null, null_mut};
+
+const OK: u32 = binding::fmi2Status_fmi2OK as u32;
+const WARNING: u32 = binding::fmi2Status_fmi2Warning as u32;
+const DISCARD: u32 = binding::fmi2Status_fmi2Discard as u32;
+const ERROR: u32 = binding::fmi2Status_fmi2Error as u32;
+
+fn initialized(raw: &Raw) -> fmi2Component {
+    let c = raw.instantiate();
+    unsafe {
+        assert_eq!(
+            raw.lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) as u32,
+            OK
+        );
+        assert_eq!(raw.lib.fmi2EnterInitializationMode(c) as u32, OK);
+        assert_eq!(raw.lib.fmi2ExitInitializationMode(c) as u32, OK);
+    }
+    c
+}
+
+fn get_real(raw: &Raw, c: fmi2Component, name: &str) -> f64 {
+    let vr = [raw.vr(name)];
+    let mut v = [f64::NAN];
+    let status = unsafe { raw.lib.fmi2GetReal(c, vr.as_ptr(), 1, v.as_mut_ptr()) } as u32;
+    assert_eq!(status, OK, "get {name}: {:?}", raw.captured.take());
+    v[0]
+}
+
+fn set_real(raw: &Raw, c: fmi2Component, name: &str, value: f64) -> u32 {
+    let vr = [raw.vr(name)];
+    let v = [value];
+    unsafe { raw.lib.fmi2SetReal(c, vr.as_ptr(), 1, v.as_ptr()) as u32 }
+}
+
+fn instantiate_with(
+    raw: &Raw,
+    name: &std::ffi::CStr,
+    fmu_type: i32,
+    guid: &std::ffi::CStr,
+    resources: *const i8,
+) -> fmi2Component {
+    unsafe {
+        raw.lib.fmi2Instantiate(
+            name.as_ptr(),
+            fmu_type as _,
+            guid.as_ptr(),
+            resources,
+            &*raw.callbacks,
+            0,
+            0,
+        )
+    }
+}
+
+#[test]
+fn instantiate_refuses_a_foreign_guid_and_names_both() {
+    let raw = Raw::load("tsmcspo");
+    let wrong = c"{00000000-0000-0000-0000-000000000000}";
+    let c = instantiate_with(
+        &raw,
+        c"x",
+        binding::fmi2Type_fmi2CoSimulation as i32,
+        wrong,
+        raw.resources.as_ptr(),
+    );
+    assert!(c.is_null());
+    let log = raw.captured.take();
+    let own = raw.guid.to_str().unwrap();
+    assert!(
+        log.iter().any(|(s, _, m)| *s as u32 == ERROR
+            && m.contains(own)
+            && m.contains("{00000000-0000-0000-0000-000000000000}")),
+        "{log:?}"
+    );
+}
+
+#[test]
+fn instantiate_refuses_model_exchange_null_callbacks_and_empty_names() {
+    let raw = Raw::load("tsmcspo");
+    let c = instantiate_with(
+        &raw,
+        c"x",
+        binding::fmi2Type_fmi2ModelExchange as i32,
+        &raw.guid,
+        raw.resources.as_ptr(),
+    );
+    assert!(c.is_null());
+    assert!(raw.captured.contains("fmuType 0 is not supported"));
+    let c = instantiate_with(
+        &raw,
+        c"",
+        binding::fmi2Type_fmi2CoSimulation as i32,
+        &raw.guid,
+        raw.resources.as_ptr(),
+    );
+    assert!(c.is_null());
+    assert!(raw.captured.contains("instanceName is missing or empty"));
+    let c = unsafe {
+        raw.lib.fmi2Instantiate(
+            c"x".as_ptr(),
+            binding::fmi2Type_fmi2CoSimulation,
+            raw.guid.as_ptr(),
+            null(),
+            null(),
+            0,
+            0,
+        )
+    };
+    assert!(c.is_null());
+}
+
+#[test]
+fn resource_uris_of_every_usual_form_are_accepted() {
+    let raw = Raw::load("tsmcspo");
+    for uri in [
+        "file:///tmp/some%20dir/resources/",
+        "file:/tmp/r",
+        "file:///tmp/r",
+        "file://localhost/tmp/r",
+    ] {
+        let uri = CString::new(uri).unwrap();
+        let c = instantiate_with(
+            &raw,
+            c"x",
+            binding::fmi2Type_fmi2CoSimulation as i32,
+            &raw.guid,
+            uri.as_ptr(),
+        );
+        assert!(!c.is_null());
+        assert!(
+            raw.captured.take().iter().all(|(s, _, _)| *s as u32 == OK),
+            "{uri:?}"
+        );
+        unsafe { raw.lib.fmi2FreeInstance(c) };
+    }
+    // A null location is fine (the FMU needs no resources); a foreign scheme gets a warning.
+    let c = instantiate_with(
+        &raw,
+        c"x",
+        binding::fmi2Type_fmi2CoSimulation as i32,
+        &raw.guid,
+        null(),
+    );
+    assert!(!c.is_null());
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+    let c = instantiate_with(
+        &raw,
+        c"x",
+        binding::fmi2Type_fmi2CoSimulation as i32,
+        &raw.guid,
+        c"http://example.org/r".as_ptr(),
+    );
+    assert!(!c.is_null());
+    assert!(
+        raw.captured
+            .take()
+            .iter()
+            .any(|(s, _, m)| *s as u32 == WARNING && m.contains("not a file URI"))
+    );
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+}
+
+#[test]
+fn logger_gets_categories_escaped_percent_and_its_environment_back() {
+    let raw = Raw::load("tsmcspo");
+    let c = raw.instantiate();
+    let cats = [c"logEvents".as_ptr(), c"100%s%d".as_ptr()];
+    let status = unsafe { raw.lib.fmi2SetDebugLogging(c, 1, 2, cats.as_ptr()) } as u32;
+    assert_eq!(status, WARNING, "an unknown category is a warning");
+    let log = raw.captured.take();
+    // capture_logger undoes the %% escaping as printf would: the user's text comes back intact,
+    // and the logger was called with our componentEnvironment (else it would have seen nothing).
+    assert!(
+        log.iter()
+            .any(|(_, cat, m)| cat == "logStatusWarning" && m.contains("\"100%s%d\"")),
+        "{log:?}"
+    );
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+
+    // A null componentEnvironment is handed back as null: no crash, the message just goes nowhere.
+    let mut callbacks = *raw.callbacks;
+    callbacks.componentEnvironment = null_mut();
+    let c = unsafe {
+        raw.lib.fmi2Instantiate(
+            c"x".as_ptr(),
+            binding::fmi2Type_fmi2CoSimulation,
+            raw.guid.as_ptr(),
+            null(),
+            &callbacks,
+            0,
+            1,
+        )
+    };
+    assert!(!c.is_null());
+    unsafe {
+        assert_eq!(raw.lib.fmi2DoStep(c, 0.0, 0.002, 1) as u32, ERROR);
+        raw.lib.fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn set_rules_follow_causality_variability_and_state() {
+    let raw = Raw::load("tsmcspo");
+    // An output cannot be set, in any state.
+    let c = raw.instantiate();
+    assert_eq!(set_real(&raw, c, "u", 1.0), ERROR);
+    assert!(raw.captured.contains("cannot set u"));
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+
+    // A fixed parameter is settable before, not after initialization.
+    let c = raw.instantiate();
+    assert_eq!(set_real(&raw, c, "lambda_d", 20.0), OK);
+    unsafe {
+        assert_eq!(raw.lib.fmi2EnterInitializationMode(c) as u32, OK);
+        assert_eq!(raw.lib.fmi2ExitInitializationMode(c) as u32, OK);
+    }
+    assert_eq!(get_real(&raw, c, "lambda_d"), 20.0);
+    assert_eq!(set_real(&raw, c, "lambda_d", 10.0), ERROR);
+    assert!(raw.captured.contains("cannot set lambda_d"));
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+
+    // Inputs and tunable parameters are settable while stepping.
+    let c = initialized(&raw);
+    assert_eq!(set_real(&raw, c, "theta", 0.25), OK);
+    assert_eq!(get_real(&raw, c, "theta"), 0.25);
+    assert_eq!(set_real(&raw, c, "J1", 4.0), OK);
+    assert_eq!(get_real(&raw, c, "J1"), 4.0);
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+
+    // Unknown value references and wrong types are named.
+    let c = raw.instantiate();
+    let vr = [987_654];
+    let v = [1.0];
+    assert_eq!(
+        unsafe { raw.lib.fmi2SetReal(c, vr.as_ptr(), 1, v.as_ptr()) } as u32,
+        ERROR
+    );
+    assert!(raw.captured.contains("unknown value reference 987654"));
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+    let c = raw.instantiate();
+    let vr = [raw.vr("theta")];
+    let v = [1];
+    assert_eq!(
+        unsafe { raw.lib.fmi2SetInteger(c, vr.as_ptr(), 1, v.as_ptr()) } as u32,
+        ERROR
+    );
+    assert!(raw.captured.contains("is not a Integer variable"));
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+}
+
+#[test]
+fn enumerations_outside_their_items_are_refused() {
+    let raw = Raw::load("tsmcspo");
+    let c = raw.instantiate();
+    let vr = [raw.vr("controller")];
+    for bad in [0, 5, -1] {
+        let v = [bad];
+        assert_eq!(
+            unsafe { raw.lib.fmi2SetInteger(c, vr.as_ptr(), 1, v.as_ptr()) } as u32,
+            ERROR
+        );
+        assert!(
+            raw.captured
+                .contains(&format!("controller = {bad} is not an item"))
+        );
+        unsafe { raw.lib.fmi2Reset(c) };
+    }
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+}
+
+#[test]
+fn non_finite_inputs_are_discarded_and_the_last_finite_value_kept() {
+    let raw = Raw::load("tsmcspo");
+    let c = initialized(&raw);
+    assert_eq!(set_real(&raw, c, "theta", 0.1), OK);
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        assert_eq!(set_real(&raw, c, "theta", bad), DISCARD);
+        let log = raw.captured.take();
+        assert!(
+            log.iter()
+                .any(|(s, _, m)| *s as u32 == DISCARD && m.contains("theta")),
+            "{log:?}"
+        );
+        assert_eq!(get_real(&raw, c, "theta"), 0.1);
+        // The instance goes on.
+        assert_eq!(unsafe { raw.lib.fmi2DoStep(c, 0.0, 0.002, 1) } as u32, OK);
+        assert!(get_real(&raw, c, "u").is_finite());
+    }
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+}
+
+fn serialize(raw: &Raw, c: fmi2Component) -> Vec<i8> {
+    unsafe {
+        let mut s: fmi2FMUstate = null_mut();
+        assert_eq!(raw.lib.fmi2GetFMUstate(c, &mut s) as u32, OK);
+        let mut size = 0;
+        assert_eq!(
+            raw.lib.fmi2SerializedFMUstateSize(c, s, &mut size) as u32,
+            OK
+        );
+        let mut buffer = vec![0i8; size];
+        assert_eq!(
+            raw.lib
+                .fmi2SerializeFMUstate(c, s, buffer.as_mut_ptr() as _, size) as u32,
+            OK
+        );
+        raw.lib.fmi2FreeFMUstate(c, &mut s);
+        buffer
+    }
+}
+
+fn deserialize(raw: &Raw, c: fmi2Component, bytes: &[i8]) -> (u32, fmi2FMUstate) {
+    let mut s: fmi2FMUstate = null_mut();
+    let status = unsafe {
+        raw.lib
+            .fmi2DeSerializeFMUstate(c, bytes.as_ptr() as _, bytes.len(), &mut s)
+    } as u32;
+    (status, s)
+}
+
+#[test]
+fn serialized_state_round_trips_and_continues_bit_for_bit() {
+    let raw = Raw::load("tsmcspo");
+    let c = initialized(&raw);
+    for k in 0..50 {
+        set_real(&raw, c, "theta", 1e-3 * k as f64);
+        unsafe { raw.lib.fmi2DoStep(c, 0.002 * k as f64, 0.002, 1) };
+    }
+    let bytes = serialize(&raw, c);
+    let run = |c: fmi2Component| -> Vec<u64> {
+        (50..100)
+            .map(|k| {
+                set_real(&raw, c, "theta", 1e-3 * k as f64);
+                unsafe { raw.lib.fmi2DoStep(c, 0.002 * k as f64, 0.002, 1) };
+                get_real(&raw, c, "u").to_bits()
+            })
+            .collect()
+    };
+    let first = run(c);
+    // Restore into a fresh instance from the bytes alone.
+    let other = raw.instantiate();
+    let (status, mut s) = deserialize(&raw, other, &bytes);
+    assert_eq!(status, OK);
+    assert_eq!(unsafe { raw.lib.fmi2SetFMUstate(other, s) } as u32, OK);
+    let second = run(other);
+    assert_eq!(first, second);
+    unsafe {
+        raw.lib.fmi2FreeFMUstate(other, &mut s);
+        raw.lib.fmi2FreeInstance(other);
+        raw.lib.fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn truncated_corrupted_and_foreign_states_are_refused() {
+    let raw = Raw::load("tsmcspo");
+    let plant = Raw::load("hydraulic_servo");
+    let c = initialized(&raw);
+    let bytes = serialize(&raw, c);
+    for n in [0, 1, 8, 20, bytes.len() / 2, bytes.len() - 1] {
+        let (status, s) = deserialize(&raw, c, &bytes[..n]);
+        assert_eq!(status, ERROR, "truncated to {n}");
+        assert!(s.is_null());
+        unsafe { raw.lib.fmi2Reset(c) };
+    }
+    let mut corrupted = bytes.clone();
+    let middle = corrupted.len() / 2;
+    corrupted[middle] ^= 0x10;
+    let (status, _) = deserialize(&raw, c, &corrupted);
+    assert_eq!(status, ERROR);
+    assert!(raw.captured.contains("checksum"));
+    unsafe { raw.lib.fmi2Reset(c) };
+
+    let p = initialized(&plant);
+    let foreign = serialize(&plant, p);
+    let (status, _) = deserialize(&raw, c, &foreign);
+    assert_eq!(status, ERROR);
+    assert!(raw.captured.contains("another FMU"));
+    unsafe {
+        raw.lib.fmi2Reset(c);
+        // A state pointer of another FMU is not used either.
+        let mut ps: fmi2FMUstate = null_mut();
+        assert_eq!(plant.lib.fmi2GetFMUstate(p, &mut ps) as u32, OK);
+        assert_eq!(raw.lib.fmi2SetFMUstate(c, ps) as u32, ERROR);
+        plant.lib.fmi2FreeFMUstate(p, &mut ps);
+        plant.lib.fmi2FreeInstance(p);
+        raw.lib.fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn reset_brings_every_variable_back_to_its_start_value() {
+    let raw = Raw::load("tsmcspo");
+    let c = raw.instantiate();
+    set_real(&raw, c, "J1", 5.0);
+    set_real(&raw, c, "theta_ref", 0.3);
+    unsafe {
+        raw.lib.fmi2EnterInitializationMode(c);
+        raw.lib.fmi2ExitInitializationMode(c);
+        raw.lib.fmi2DoStep(c, 0.0, 0.01, 1);
+        assert_eq!(raw.lib.fmi2Reset(c) as u32, OK);
+        raw.lib.fmi2EnterInitializationMode(c);
+    }
+    let md = raw.import.model_description();
+    for v in &md.model_variables.variables {
+        if let Some(start) = real_start(v) {
+            assert_eq!(get_real(&raw, c, &v.name), start, "{} after reset", v.name);
+        }
+    }
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+}
+
+fn real_start(v: &fmi::schema::fmi2::ScalarVariable) -> Option<f64> {
+    match &v.elem {
+        fmi::schema::fmi2::ScalarVariableElement::Real(r) => r.start,
+        _ => None,
+    }
+}
+
+#[test]
+fn bad_do_step_arguments_are_errors() {
+    let raw = Raw::load("tsmcspo");
+    for (t, h) in [
+        (0.0, 0.0),
+        (0.0, -0.002),
+        (f64::NAN, 0.002),
+        (0.0, f64::INFINITY),
+    ] {
+        let c = initialized(&raw);
+        assert_eq!(
+            unsafe { raw.lib.fmi2DoStep(c, t, h, 1) } as u32,
+            ERROR,
+            "t={t} h={h}"
+        );
+        assert!(raw.captured.contains("communicationStepSize"));
+        unsafe { raw.lib.fmi2FreeInstance(c) };
+    }
+}
