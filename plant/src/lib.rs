@@ -1,1 +1,317 @@
-//! placeholder
+//! The plant FMU `hydraulic_servo`: the paper's hydraulic servo (Wang et al. 2019, Section 3.1).
+//!
+//! - `variables`: the variable table (interface, parameters, units);
+//! - `params`: parameters as the equations use them, and their checks;
+//! - `valve`: the critically lapped 4/3 servo valve (flow terms of eq. 28);
+//! - `nonlinear`: model 2, cylinder + link (eq. 25-28);
+//! - `reduced`: model 1, the identified 2nd-order model (eq. 32, 35);
+//! - `integrator`: the DOPRI5 embedded pair with step control;
+//! - this file: the glue to the FMI layer (`fmi2::Model`).
+
+pub mod integrator;
+pub mod nonlinear;
+pub mod params;
+pub mod reduced;
+pub mod valve;
+pub mod variables;
+
+// The generated dispatch has an empty `match` for a base type without variables (Boolean).
+#[allow(clippy::match_single_binding)]
+mod generated {
+    include!(concat!(env!("OUT_DIR"), "/values.rs"));
+}
+pub use generated::{GUID, MODEL_DESCRIPTION_XML, Values, vr};
+
+use fmi2::{Log, Model, ModelError, StateError, StateReader, StateWriter};
+use integrator::{Failure, Stats, StepControl, Tolerance};
+use nonlinear::Inputs;
+use params::Params;
+
+/// Model 1 (`model` = 1) and model 2 (`model` = 2, default).
+pub const MODEL_REDUCED: i32 = 1;
+pub const MODEL_NONLINEAR: i32 = 2;
+
+#[derive(Clone)]
+pub struct HydraulicServo {
+    values: Values,
+    params: Params,
+    /// State of model 2: [x_p, v_p, P1, P2, x_v].
+    y: [f64; nonlinear::N],
+    /// State of model 1: [θ, θ̇].
+    yr: [f64; reduced::N],
+    ctl: StepControl,
+    stats: Stats,
+}
+
+/// `theta` quantized to the encoder resolution (round half up); 0 turns quantization off.
+pub fn quantize(theta: f64, resolution: f64) -> f64 {
+    if resolution > 0.0 {
+        resolution * (theta / resolution + 0.5).floor()
+    } else {
+        theta
+    }
+}
+
+impl HydraulicServo {
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The state of model 2, [x_p, v_p, P1, P2, x_v].
+    pub fn state(&self) -> &[f64; nonlinear::N] {
+        &self.y
+    }
+
+    /// The state of model 1, [θ, θ̇].
+    pub fn reduced_state(&self) -> &[f64; reduced::N] {
+        &self.yr
+    }
+
+    /// Integrator counters since initialization.
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    fn inputs(&self) -> Inputs {
+        Inputs {
+            u: self.values.u,
+            f_ext: self.values.F_ext,
+        }
+    }
+
+    /// Parameters, calculated parameters and the initial state from the current values.
+    fn initialize(&mut self) {
+        let p = Params::from_values(&self.values);
+        self.params = p;
+        let inp = self.inputs();
+        let theta0 = self.values.theta_start;
+        self.y = nonlinear::initial_state(&p, theta0, &inp);
+        self.yr = [theta0, 0.0];
+        self.ctl = StepControl::default();
+        self.stats = Stats::default();
+        let v = &mut self.values;
+        v.A1 = p.a1;
+        v.A2 = p.a2;
+        v.kv = p.kv;
+        v.m_eq = p.m_eq;
+        v.omega_h = p.omega_h(p.x_of_theta(theta0));
+        v.p_start = self.y[nonlinear::P1];
+        self.update_outputs();
+    }
+
+    fn update_outputs(&mut self) {
+        let p = &self.params;
+        let v = &mut self.values;
+        if v.model == MODEL_REDUCED {
+            let theta = self.yr[reduced::THETA];
+            let omega = self.yr[reduced::OMEGA];
+            v.theta = theta;
+            v.omega = omega;
+            v.x_p = p.x_of_theta(theta);
+            v.v_p = p.r * omega;
+            v.p1 = v.p_start;
+            v.p2 = v.p_start;
+            v.x_v = v.u;
+            v.F_hyd = 0.0;
+            v.F_stop = 0.0;
+        } else {
+            let y = &self.y;
+            v.x_p = y[nonlinear::X];
+            v.v_p = y[nonlinear::V];
+            v.theta = p.theta_of_x(y[nonlinear::X]);
+            v.omega = y[nonlinear::V] / p.r;
+            v.p1 = y[nonlinear::P1];
+            v.p2 = y[nonlinear::P2];
+            v.x_v = valve::saturate(y[nonlinear::XV], p.u_sat);
+            v.F_hyd = p.a1 * y[nonlinear::P1] - p.a2 * y[nonlinear::P2];
+            v.F_stop = nonlinear::stop_force(p, y[nonlinear::X], y[nonlinear::V]);
+        }
+        v.theta_meas = quantize(v.theta, v.encoder_resolution);
+        v.n_steps = i32::try_from(self.stats.accepted).unwrap_or(i32::MAX);
+        v.n_rejected = i32::try_from(self.stats.rejected).unwrap_or(i32::MAX);
+    }
+
+    fn step_nonlinear(&mut self, t: f64, h: f64) -> Result<(), Failure> {
+        let p = self.params;
+        let inp = self.inputs();
+        if p.tau_v <= 0.0 {
+            self.y[nonlinear::XV] = valve::saturate(inp.u, p.u_sat);
+        }
+        let mut atol = nonlinear::SCALE;
+        for a in &mut atol {
+            *a *= p.rtol;
+        }
+        let tol = Tolerance {
+            rtol: p.rtol,
+            atol,
+            h_max: p.h_max,
+        };
+        let mut y = self.y;
+        let mut ctl = self.ctl;
+        let mut stats = self.stats;
+        integrator::integrate(
+            |y, dy| nonlinear::rhs(&p, &inp, y, dy),
+            |y| nonlinear::project(&p, y),
+            &mut y,
+            t,
+            t + h,
+            &tol,
+            &mut ctl,
+            &mut stats,
+        )?;
+        self.y = y;
+        self.ctl = ctl;
+        self.stats = stats;
+        Ok(())
+    }
+
+    fn step_reduced(&mut self, t: f64, h: f64) -> Result<(), Failure> {
+        let p = self.params;
+        let inp = self.inputs();
+        let mut atol = reduced::SCALE;
+        for a in &mut atol {
+            *a *= p.rtol;
+        }
+        let tol = Tolerance {
+            rtol: p.rtol,
+            atol,
+            h_max: p.h_max.max(h),
+        };
+        let mut y = self.yr;
+        let mut ctl = self.ctl;
+        let mut stats = self.stats;
+        integrator::integrate(
+            |y, dy| reduced::rhs(&p, &inp, y, dy),
+            |_| {},
+            &mut y,
+            t,
+            t + h,
+            &tol,
+            &mut ctl,
+            &mut stats,
+        )?;
+        self.yr = y;
+        self.ctl = ctl;
+        self.stats = stats;
+        Ok(())
+    }
+}
+
+fn failure_message(f: Failure, t: f64, h: f64) -> String {
+    match f {
+        Failure::StepTooSmall { t: tf, h: hs } => format!(
+            "integration over [{t}, {}] failed at t = {tf}: step size {hs} s below the minimum",
+            t + h
+        ),
+        Failure::TooManySteps { t: tf } => format!(
+            "integration over [{t}, {}] failed at t = {tf}: more than {} internal steps",
+            t + h,
+            integrator::MAX_STEPS
+        ),
+        Failure::NonFinite { t: tf } => format!(
+            "integration over [{t}, {}] failed at t = {tf}: the right-hand side is not finite",
+            t + h
+        ),
+    }
+}
+
+impl Model for HydraulicServo {
+    type Values = Values;
+    const DESCRIPTION: &'static fmi2::ModelDescription = &variables::DESCRIPTION;
+    const GUID: &'static str = GUID;
+
+    fn new() -> Self {
+        let values = Values::default();
+        let params = Params::from_values(&values);
+        let mut m = HydraulicServo {
+            values,
+            params,
+            y: [0.0; nonlinear::N],
+            yr: [0.0; reduced::N],
+            ctl: StepControl::default(),
+            stats: Stats::default(),
+        };
+        m.initialize();
+        m
+    }
+
+    fn values(&self) -> &Values {
+        &self.values
+    }
+
+    fn values_mut(&mut self) -> &mut Values {
+        &mut self.values
+    }
+
+    fn check_parameters(&self) -> Result<(), ModelError> {
+        params::check(&self.values)
+    }
+
+    fn update_initial_values(&mut self) {
+        self.initialize();
+    }
+
+    fn exit_initialization(
+        &mut self,
+        _start_time: f64,
+        log: &mut dyn Log,
+    ) -> Result<(), ModelError> {
+        self.initialize();
+        if log.events_enabled() {
+            log.event(&format!(
+                "model {} initialized at theta = {} rad, p1 = p2 = {} Pa, omega_h = {} rad/s",
+                self.values.model, self.values.theta, self.values.p_start, self.values.omega_h
+            ));
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        if !(self.values.u.is_finite() && self.values.F_ext.is_finite()) {
+            return Err(ModelError::discard(format!(
+                "inputs u = {} and F_ext = {} must be finite",
+                self.values.u, self.values.F_ext
+            )));
+        }
+        let result = if self.values.model == MODEL_REDUCED {
+            self.step_reduced(t, h)
+        } else {
+            self.step_nonlinear(t, h)
+        };
+        match result {
+            Ok(()) => {
+                self.update_outputs();
+                Ok(())
+            }
+            Err(f) => Err(ModelError::discard(failure_message(f, t, h))),
+        }
+    }
+
+    fn write_state(&self, w: &mut StateWriter) {
+        w.f64s(&self.y);
+        w.f64s(&self.yr);
+        w.f64(self.ctl.h);
+        w.f64(self.ctl.err_old);
+        w.u32(self.stats.accepted);
+        w.u32(self.stats.rejected);
+        w.u32(self.stats.evaluations);
+    }
+
+    fn read_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
+        for x in &mut self.y {
+            *x = r.f64()?;
+        }
+        for x in &mut self.yr {
+            *x = r.f64()?;
+        }
+        self.ctl.h = r.f64()?;
+        self.ctl.err_old = r.f64()?;
+        self.stats.accepted = r.u32()?;
+        self.stats.rejected = r.u32()?;
+        self.stats.evaluations = r.u32()?;
+        self.params = Params::from_values(&self.values);
+        Ok(())
+    }
+}
+
+fmi2::export_fmi2!(HydraulicServo);

@@ -1,0 +1,219 @@
+//! The model's parameters in the form the right-hand sides use (derived quantities computed once),
+//! and the parameter checks of fmi2ExitInitializationMode.
+
+use crate::Values;
+use fmi2::{ModelError, require};
+
+/// Plain copy of everything the right-hand sides read, with A1, A2, kv, m_eq precomputed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    // geometry
+    pub a1: f64,
+    pub a2: f64,
+    pub stroke: f64,
+    pub v01: f64,
+    pub v02: f64,
+    pub r: f64,
+    pub x_p0: f64,
+    // hydraulics
+    pub ps: f64,
+    pub pt: f64,
+    pub beta_e: f64,
+    pub ct: f64,
+    // valve
+    pub kv: f64,
+    pub u_sat: f64,
+    pub tau_v: f64,
+    pub dp_reg2: f64,
+    // mechanics
+    pub b: f64,
+    pub m_eq: f64,
+    /// m_load·g·r_load / R: gravity force at the piston at θ = 0 (times cos θ).
+    pub f_grav0: f64,
+    // end stops
+    pub k_stop: f64,
+    pub d_stop: f64,
+    pub delta_stop: f64,
+    // cavitation
+    pub p_vap: f64,
+    pub p_cav: f64,
+    // reduced model
+    pub j1: f64,
+    pub d1: f64,
+    pub h: f64,
+    pub f_gain: f64,
+    // integrator
+    pub rtol: f64,
+    pub h_max: f64,
+}
+
+impl Params {
+    pub fn from_values(v: &Values) -> Self {
+        let quarter_pi = core::f64::consts::FRAC_PI_4;
+        let a1 = quarter_pi * v.d_bore * v.d_bore;
+        let a2 = quarter_pi * (v.d_bore * v.d_bore - v.d_rod * v.d_rod);
+        Params {
+            a1,
+            a2,
+            stroke: v.stroke,
+            v01: v.V01,
+            v02: v.V02,
+            r: v.R,
+            x_p0: v.x_p0,
+            ps: v.Ps,
+            pt: v.Pt,
+            beta_e: v.beta_e,
+            ct: v.Ct,
+            kv: v.Q_nom / (v.u_nom * v.dp_nom.sqrt()),
+            u_sat: v.u_sat,
+            tau_v: v.tau_v,
+            dp_reg2: v.dp_reg * v.dp_reg,
+            b: v.b,
+            m_eq: v.m_piston + v.J_link / (v.R * v.R),
+            f_grav0: v.m_load * v.g * v.r_load / v.R,
+            k_stop: v.k_stop,
+            d_stop: v.d_stop,
+            delta_stop: v.delta_stop,
+            p_vap: v.p_vap,
+            p_cav: v.p_cav,
+            j1: v.J1,
+            d1: v.D1,
+            h: v.h,
+            f_gain: v.F_gain,
+            rtol: v.rtol,
+            h_max: v.h_max,
+        }
+    }
+
+    /// Piston position of a link angle (eq. 25).
+    pub fn x_of_theta(&self, theta: f64) -> f64 {
+        self.x_p0 + self.r * theta
+    }
+
+    /// Link angle of a piston position (eq. 25).
+    pub fn theta_of_x(&self, x: f64) -> f64 {
+        (x - self.x_p0) / self.r
+    }
+
+    /// ω_h = √(βe·(A1²/V1 + A2²/V2)/m_eq) at piston position x.
+    pub fn omega_h(&self, x: f64) -> f64 {
+        let v1 = self.v01 + self.a1 * x;
+        let v2 = self.v02 + self.a2 * (self.stroke - x);
+        (self.beta_e * (self.a1 * self.a1 / v1 + self.a2 * self.a2 / v2) / self.m_eq).sqrt()
+    }
+}
+
+fn positive(name: &str, value: f64) -> Result<(), ModelError> {
+    require(
+        name,
+        value,
+        value > 0.0 && value.is_finite(),
+        "finite and > 0",
+    )
+}
+
+fn non_negative(name: &str, value: f64) -> Result<(), ModelError> {
+    require(
+        name,
+        value,
+        value >= 0.0 && value.is_finite(),
+        "finite and >= 0",
+    )
+}
+
+fn finite(name: &str, value: f64) -> Result<(), ModelError> {
+    require(name, value, value.is_finite(), "finite")
+}
+
+/// Every parameter against its allowed range; the message names parameter, value and range.
+pub fn check(v: &Values) -> Result<(), ModelError> {
+    if v.model != 1 && v.model != 2 {
+        return Err(fmi2::model::out_of_range(
+            "model",
+            f64::from(v.model),
+            "1 (reduced) or 2 (nonlinear)",
+        ));
+    }
+    finite("theta_start", v.theta_start)?;
+    non_negative("encoder_resolution", v.encoder_resolution)?;
+    // geometry: areas come from the diameters, so these are the "non-positive area" checks.
+    positive("d_bore", v.d_bore)?;
+    positive("d_rod", v.d_rod)?;
+    require(
+        "d_rod",
+        v.d_rod,
+        v.d_rod < v.d_bore,
+        &format!("< d_bore = {}", v.d_bore),
+    )?;
+    positive("stroke", v.stroke)?;
+    positive("V01", v.V01)?;
+    positive("V02", v.V02)?;
+    positive("R", v.R)?;
+    require(
+        "x_p0",
+        v.x_p0,
+        v.x_p0 >= 0.0 && v.x_p0 <= v.stroke,
+        &format!("within the stroke [0, {}]", v.stroke),
+    )?;
+    let x_start = v.x_p0 + v.R * v.theta_start;
+    require(
+        "theta_start",
+        v.theta_start,
+        x_start >= 0.0 && x_start <= v.stroke,
+        &format!(
+            "within [{}, {}] so that x_p0 + R·theta_start lies in the stroke",
+            -v.x_p0 / v.R,
+            (v.stroke - v.x_p0) / v.R
+        ),
+    )?;
+    // hydraulics
+    finite("Pt", v.Pt)?;
+    require(
+        "Ps",
+        v.Ps,
+        v.Ps > v.Pt && v.Ps.is_finite(),
+        &format!("finite and > Pt = {}", v.Pt),
+    )?;
+    positive("beta_e", v.beta_e)?;
+    non_negative("Ct", v.Ct)?;
+    // valve
+    positive("Q_nom", v.Q_nom)?;
+    positive("dp_nom", v.dp_nom)?;
+    positive("u_nom", v.u_nom)?;
+    positive("u_sat", v.u_sat)?;
+    non_negative("tau_v", v.tau_v)?;
+    positive("dp_reg", v.dp_reg)?;
+    // mechanics
+    non_negative("b", v.b)?;
+    positive("m_piston", v.m_piston)?;
+    positive("J_link", v.J_link)?;
+    non_negative("m_load", v.m_load)?;
+    non_negative("r_load", v.r_load)?;
+    finite("g", v.g)?;
+    // end stops
+    positive("k_stop", v.k_stop)?;
+    non_negative("d_stop", v.d_stop)?;
+    positive("delta_stop", v.delta_stop)?;
+    // cavitation
+    require(
+        "p_vap",
+        v.p_vap,
+        v.p_vap.is_finite() && v.p_vap + v.p_cav < v.Pt,
+        &format!("finite and p_vap + p_cav < Pt = {}", v.Pt),
+    )?;
+    positive("p_cav", v.p_cav)?;
+    // reduced model
+    positive("J1", v.J1)?;
+    non_negative("D1", v.D1)?;
+    finite("h", v.h)?;
+    positive("F_gain", v.F_gain)?;
+    // integrator
+    require(
+        "rtol",
+        v.rtol,
+        v.rtol >= 1e-13 && v.rtol <= 1e-2,
+        "in [1e-13, 1e-2]",
+    )?;
+    positive("h_max", v.h_max)?;
+    Ok(())
+}
