@@ -1,6 +1,6 @@
 //! Robustness: ±10 V bang-bang at 50 Hz, end stops at full speed, F_ext steps of ±50 kN, βe from
 //! 2e8 to 2e9 Pa. No non-finite value, no failed step, pressures never below the vapour bound.
-#![allow(clippy::unwrap_used)]
+#![allow(clippy::unwrap_used, clippy::panic)]
 
 mod common;
 use common::*;
