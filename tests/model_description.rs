@@ -21,21 +21,7 @@ fn reviewed_model_description_is_current() {
 #[test]
 fn guid_is_the_hash_of_the_description_and_appears_in_it() {
     assert!(tsmcspo::MODEL_DESCRIPTION_XML.contains(&format!("guid=\"{}\"", tsmcspo::GUID)));
-    let regenerated = fmi2_guid_of(tsmcspo::MODEL_DESCRIPTION_XML);
+    let blank = tsmcspo::MODEL_DESCRIPTION_XML.replace(&format!("guid=\"{}\"", tsmcspo::GUID), "guid=\"\"");
+    let regenerated = fmi2::hash::guid_of(&blank);
     assert_eq!(regenerated, tsmcspo::GUID);
-}
-
-/// Recomputes the GUID the way the generator defines it: FNV-1a 128 of the XML with an empty GUID.
-fn fmi2_guid_of(xml: &str) -> String {
-    let blank = xml.replace(&format!("guid=\"{}\"", tsmcspo::GUID), "guid=\"\"");
-    let h = fmi2::state::fnv1a128(blank.as_bytes());
-    let hex = format!("{h:032x}");
-    format!(
-        "{{{}-{}-{}-{}-{}}}",
-        &hex[0..8],
-        &hex[8..12],
-        &hex[12..16],
-        &hex[16..20],
-        &hex[20..32]
-    )
 }

@@ -58,6 +58,34 @@ fn enter(raw: &Raw, s: S) -> fmi2Component {
     c
 }
 
+/// Calls `f` with an FMU state of a second instance of the same FMU (taken in StepComplete)
+/// and its serialization, then frees both.
+fn with_state_of_another_instance(
+    r: &Raw,
+    f: impl FnOnce(fmi2FMUstate, &[binding::fmi2Byte]) -> u32,
+) -> u32 {
+    let other = enter(r, StepComplete);
+    unsafe {
+        let mut s: fmi2FMUstate = null_mut();
+        assert_eq!(r.lib.fmi2GetFMUstate(other, &mut s) as u32, OK);
+        let mut size = 0usize;
+        assert_eq!(
+            r.lib.fmi2SerializedFMUstateSize(other, s, &mut size) as u32,
+            OK
+        );
+        let mut bytes = vec![0 as binding::fmi2Byte; size];
+        assert_eq!(
+            r.lib
+                .fmi2SerializeFMUstate(other, s, bytes.as_mut_ptr(), size) as u32,
+            OK
+        );
+        let status = f(s, &bytes);
+        r.lib.fmi2FreeFMUstate(other, &mut s);
+        r.lib.fmi2FreeInstance(other);
+        status
+    }
+}
+
 /// One FMI function, with the states in which the standard allows it and the status it gives
 /// there (some capabilities are off, so "allowed" can still mean fmi2Error or fmi2Discard).
 struct Cell {
@@ -185,15 +213,10 @@ fn cells() -> Vec<Cell> {
             name: "fmi2SetFMUstate",
             allowed: &ALL,
             status_when_allowed: OK,
-            call: |r, c| unsafe {
-                // A state taken from a second instance of the same FMU, in StepComplete.
-                let other = enter(r, StepComplete);
-                let mut s: fmi2FMUstate = null_mut();
-                assert_eq!(r.lib.fmi2GetFMUstate(other, &mut s) as u32, OK);
-                let status = r.lib.fmi2SetFMUstate(c, s) as u32;
-                r.lib.fmi2FreeFMUstate(other, &mut s);
-                r.lib.fmi2FreeInstance(other);
-                status
+            call: |r, c| {
+                with_state_of_another_instance(r, |s, _| unsafe {
+                    r.lib.fmi2SetFMUstate(c, s) as u32
+                })
             },
         },
         Cell {
@@ -209,58 +232,42 @@ fn cells() -> Vec<Cell> {
             name: "fmi2SerializedFMUstateSize",
             allowed: &ALL,
             status_when_allowed: OK,
-            call: |r, c| unsafe {
-                let other = enter(r, StepComplete);
-                let mut s: fmi2FMUstate = null_mut();
-                r.lib.fmi2GetFMUstate(other, &mut s);
-                let mut size = 0usize;
-                let status = r.lib.fmi2SerializedFMUstateSize(c, s, &mut size) as u32;
-                r.lib.fmi2FreeFMUstate(other, &mut s);
-                r.lib.fmi2FreeInstance(other);
-                status
+            call: |r, c| {
+                with_state_of_another_instance(r, |s, _| unsafe {
+                    let mut size = 0usize;
+                    r.lib.fmi2SerializedFMUstateSize(c, s, &mut size) as u32
+                })
             },
         },
         Cell {
             name: "fmi2SerializeFMUstate",
             allowed: &ALL,
             status_when_allowed: OK,
-            call: |r, c| unsafe {
-                let other = enter(r, StepComplete);
-                let mut s: fmi2FMUstate = null_mut();
-                r.lib.fmi2GetFMUstate(other, &mut s);
-                let mut size = 0usize;
-                r.lib.fmi2SerializedFMUstateSize(other, s, &mut size);
-                let mut buffer = vec![0 as binding::fmi2Byte; size];
-                let status = r.lib.fmi2SerializeFMUstate(c, s, buffer.as_mut_ptr(), size) as u32;
-                r.lib.fmi2FreeFMUstate(other, &mut s);
-                r.lib.fmi2FreeInstance(other);
-                status
+            call: |r, c| {
+                with_state_of_another_instance(r, |s, bytes| unsafe {
+                    let mut buffer = vec![0 as binding::fmi2Byte; bytes.len()];
+                    r.lib
+                        .fmi2SerializeFMUstate(c, s, buffer.as_mut_ptr(), buffer.len())
+                        as u32
+                })
             },
         },
         Cell {
             name: "fmi2DeSerializeFMUstate",
             allowed: &ALL,
             status_when_allowed: OK,
-            call: |r, c| unsafe {
-                let other = enter(r, StepComplete);
-                let mut s: fmi2FMUstate = null_mut();
-                r.lib.fmi2GetFMUstate(other, &mut s);
-                let mut size = 0usize;
-                r.lib.fmi2SerializedFMUstateSize(other, s, &mut size);
-                let mut buffer = vec![0 as binding::fmi2Byte; size];
-                r.lib
-                    .fmi2SerializeFMUstate(other, s, buffer.as_mut_ptr(), size);
-                let mut restored: fmi2FMUstate = null_mut();
-                let status = r
-                    .lib
-                    .fmi2DeSerializeFMUstate(c, buffer.as_ptr(), size, &mut restored)
-                    as u32;
-                if !restored.is_null() {
-                    r.lib.fmi2FreeFMUstate(c, &mut restored);
-                }
-                r.lib.fmi2FreeFMUstate(other, &mut s);
-                r.lib.fmi2FreeInstance(other);
-                status
+            call: |r, c| {
+                with_state_of_another_instance(r, |_, bytes| unsafe {
+                    let mut restored: fmi2FMUstate = null_mut();
+                    let status =
+                        r.lib
+                            .fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), &mut restored)
+                            as u32;
+                    if !restored.is_null() {
+                        r.lib.fmi2FreeFMUstate(c, &mut restored);
+                    }
+                    status
+                })
             },
         },
         // Capabilities that are off: an error in every state, with a message saying why.

@@ -3,7 +3,7 @@
 //! scripts (which write only into OUT_DIR) and by xtask.
 
 use crate::description::*;
-use crate::state::fnv1a128;
+use crate::hash::guid_of;
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
 use std::fmt::Write as _;
@@ -176,16 +176,7 @@ fn some(s: impl Into<String>) -> Option<String> {
 /// The GUID: the FNV-1a 128 hash of the description rendered with an empty GUID, formatted as
 /// a UUID. It changes whenever anything in modelDescription.xml changes, and never otherwise.
 pub fn guid(md: &ModelDescription) -> Result<String, TableError> {
-    let h = fnv1a128(render(md, "")?.as_bytes());
-    let hex = format!("{h:032x}");
-    Ok(format!(
-        "{{{}-{}-{}-{}-{}}}",
-        &hex[0..8],
-        &hex[8..12],
-        &hex[12..16],
-        &hex[16..20],
-        &hex[20..32]
-    ))
+    Ok(guid_of(&render(md, "")?))
 }
 
 /// The complete modelDescription.xml with its GUID.

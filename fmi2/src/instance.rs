@@ -8,9 +8,10 @@
 
 use crate::description::{BaseType, Causality, LOG_CATEGORIES, Value, Variability, Variable};
 use crate::ffi::*;
+use crate::hash::fnv1a64;
 use crate::model::{ErrorKind, Log, Model, ModelError, VariableValues};
 use crate::resource::file_uri_to_path;
-use crate::state::{FORMAT_VERSION, MAGIC, StateError, StateReader, StateWriter, fnv1a64};
+use crate::state::{FORMAT_VERSION, MAGIC, StateError, StateReader, StateWriter};
 use core::ffi::{CStr, c_char};
 use std::ffi::CString;
 use std::panic::{AssertUnwindSafe, catch_unwind};

@@ -13,6 +13,7 @@
 pub mod codegen;
 pub mod description;
 pub mod ffi;
+pub mod hash;
 pub mod instance;
 pub mod model;
 pub mod resource;
