@@ -822,7 +822,6 @@ pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
 unsafe fn get_values<M: Model, T: Copy>(
     c: Fmi2Component,
     function: &'static str,
-    type_name: &'static str,
     vr: *const Fmi2ValueReference,
     nvr: usize,
     value: *mut T,
@@ -830,6 +829,8 @@ unsafe fn get_values<M: Model, T: Copy>(
 ) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, function, mask::GET, |inst| {
+            // "fmi2GetReal" -> "Real", "fmi2SetBoolean" -> "Boolean"
+            let type_name = &function["fmi2Get".len()..];
             if nvr > 0 && (vr.is_null() || value.is_null()) {
                 return inst.fail(function, Fmi2Status::Error, "vr[] or value[] is NULL");
             }
@@ -864,7 +865,7 @@ pub unsafe fn get_real<M: Model>(
     nvr: usize,
     value: *mut f64,
 ) -> Fmi2Status {
-    unsafe { get_values::<M, f64>(c, "fmi2GetReal", "Real", vr, nvr, value, |v, r| v.real(r)) }
+    unsafe { get_values::<M, f64>(c, "fmi2GetReal", vr, nvr, value, |v, r| v.real(r)) }
 }
 
 /// # Safety
@@ -876,9 +877,7 @@ pub unsafe fn get_integer<M: Model>(
     value: *mut Fmi2Integer,
 ) -> Fmi2Status {
     unsafe {
-        get_values::<M, Fmi2Integer>(c, "fmi2GetInteger", "Integer", vr, nvr, value, |v, r| {
-            v.integer(r)
-        })
+        get_values::<M, Fmi2Integer>(c, "fmi2GetInteger", vr, nvr, value, |v, r| v.integer(r))
     }
 }
 
@@ -891,7 +890,7 @@ pub unsafe fn get_boolean<M: Model>(
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
     unsafe {
-        get_values::<M, Fmi2Boolean>(c, "fmi2GetBoolean", "Boolean", vr, nvr, value, |v, r| {
+        get_values::<M, Fmi2Boolean>(c, "fmi2GetBoolean", vr, nvr, value, |v, r| {
             v.boolean(r).map(|b| if b { FMI2_TRUE } else { FMI2_FALSE })
         })
     }
@@ -950,7 +949,6 @@ unsafe fn no_strings<M: Model>(
 unsafe fn set_values<M: Model, T: Copy>(
     c: Fmi2Component,
     function: &'static str,
-    type_name: &'static str,
     vr: *const Fmi2ValueReference,
     nvr: usize,
     value: *const T,
@@ -959,6 +957,8 @@ unsafe fn set_values<M: Model, T: Copy>(
 ) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, function, mask::SET, |inst| {
+            // "fmi2GetReal" -> "Real", "fmi2SetBoolean" -> "Boolean"
+            let type_name = &function["fmi2Get".len()..];
             if nvr > 0 && (vr.is_null() || value.is_null()) {
                 return inst.fail(function, Fmi2Status::Error, "vr[] or value[] is NULL");
             }
@@ -1009,7 +1009,6 @@ pub unsafe fn set_real<M: Model>(
         set_values::<M, f64>(
             c,
             "fmi2SetReal",
-            "Real",
             vr,
             nvr,
             value,
@@ -1038,7 +1037,6 @@ pub unsafe fn set_integer<M: Model>(
         set_values::<M, Fmi2Integer>(
             c,
             "fmi2SetInteger",
-            "Integer",
             vr,
             nvr,
             value,
@@ -1067,7 +1065,6 @@ pub unsafe fn set_boolean<M: Model>(
         set_values::<M, Fmi2Boolean>(
             c,
             "fmi2SetBoolean",
-            "Boolean",
             vr,
             nvr,
             value,
