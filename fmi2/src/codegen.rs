@@ -544,3 +544,114 @@ pub fn generate(
     std::fs::write(out_dir.join("values.rs"), rust)?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::units;
+
+    const VARIABLES: &[Variable] = &[
+        Variable::real("x", 0, 1.0, "an input")
+            .input()
+            .unit("rad")
+            .display_unit("deg"),
+        Variable::real("y", 1, 0.0, "an output")
+            .output()
+            .unit("rad"),
+        Variable::real("k", 2, 2.0, "a gain").tunable().min(0.0),
+        Variable::real("k2", 3, 0.0, "derived").calculated_parameter(),
+        Variable::enumeration("mode", 4, "Mode", 1, "a mode").parameter(),
+    ];
+
+    const fn table(variables: &'static [Variable]) -> ModelDescription {
+        ModelDescription {
+            model_name: "t",
+            model_identifier: "t",
+            description: "test",
+            version: "1",
+            author: "a",
+            units: &[units::RAD],
+            enumerations: &[EnumerationType {
+                name: "Mode",
+                items: &[EnumerationItem {
+                    name: "one",
+                    value: 1,
+                    description: "1",
+                }],
+            }],
+            default_experiment: DefaultExperiment {
+                start_time: 0.0,
+                stop_time: 1.0,
+                step_size: 0.002,
+            },
+            variables,
+        }
+    }
+
+    #[test]
+    fn xml_lists_outputs_and_initial_unknowns_by_index() {
+        let xml = model_description_xml(&table(VARIABLES)).unwrap();
+        let outputs = xml
+            .split("<Outputs>")
+            .nth(1)
+            .unwrap()
+            .split("</Outputs>")
+            .next()
+            .unwrap();
+        assert_eq!(outputs.matches("<Unknown").count(), 1);
+        assert!(outputs.contains("index=\"2\""));
+        let initial = xml
+            .split("<InitialUnknowns>")
+            .nth(1)
+            .unwrap()
+            .split("</InitialUnknowns>")
+            .next()
+            .unwrap();
+        assert!(initial.contains("index=\"2\"") && initial.contains("index=\"4\""));
+        assert!(xml.contains("displayUnit=\"deg\"") && xml.contains("declaredType=\"Mode\""));
+        assert!(xml.contains("canHandleVariableCommunicationStepSize=\"true\""));
+    }
+
+    #[test]
+    fn guid_follows_the_description_and_nothing_else() {
+        const OTHER: &[Variable] = &[Variable::real("x", 0, 1.5, "an input").input().unit("rad")];
+        let a = guid(&table(VARIABLES)).unwrap();
+        assert_eq!(a, guid(&table(VARIABLES)).unwrap());
+        assert_ne!(a, guid(&table(OTHER)).unwrap());
+        assert_eq!(a.len(), 38);
+    }
+
+    #[test]
+    fn bad_tables_are_refused_with_the_reason() {
+        const TWICE: &[Variable] = &[
+            Variable::real("a", 0, 0.0, "").input(),
+            Variable::real("b", 0, 0.0, "").input(),
+        ];
+        const NO_UNIT: &[Variable] = &[Variable::real("a", 0, 0.0, "").input().unit("furlong")];
+        const BAD_START: &[Variable] = &[Variable::enumeration("m", 0, "Mode", 7, "").parameter()];
+        const BELOW_MIN: &[Variable] = &[Variable::real("a", 0, -1.0, "").parameter().min(0.0)];
+        for (variables, reason) in [
+            (TWICE, "used twice"),
+            (NO_UNIT, "not in the unit table"),
+            (BAD_START, "not an item"),
+            (BELOW_MIN, "below min"),
+        ] {
+            let err = check(&table(variables)).unwrap_err();
+            assert!(err.0.contains(reason), "{err}");
+        }
+    }
+
+    #[test]
+    fn generated_rust_dispatches_every_value_reference() {
+        let rust = rust_values(&table(VARIABLES)).unwrap();
+        for (vr, name) in [(0, "x"), (1, "y"), (2, "k"), (3, "k2")] {
+            assert!(
+                rust.contains(&format!("{vr} => Some(self.{name}),")),
+                "{name}"
+            );
+        }
+        assert!(rust.contains("4 => Some(&mut self.mode),"));
+        assert!(rust.contains("x: 1.0,") && rust.contains("k: 2.0,"));
+    }
+}

@@ -3,7 +3,7 @@
 //! - libclang (the `fmi` crate's bindgen needs it to build the Rust integration tests): found,
 //!   or installed with apt-get when running as root, or named in a clear error;
 //! - a Python venv in `.venv` with fmpy, pytest, numpy and scipy (`fmu-test/requirements.txt`);
-//! - then `cargo xtask fmu`, `cargo test`, `cargo clippy --all-targets -- -D warnings` and
+//! - then `cargo xtask fmu`, `cargo test --all-features`, `cargo clippy --all-targets --all-features -- -D warnings` and
 //!   `pytest fmu-test`.
 
 use crate::Result;
@@ -117,7 +117,7 @@ pub fn run_all_tests() -> Result {
     ensure_libclang()?;
     let python = ensure_venv()?;
     build_and_pack()?;
-    run(cargo().args(["test", "--workspace"]))?;
+    run(cargo().args(["test", "--workspace", "--all-features"]))?;
     run(cargo().args([
         "clippy",
         "--workspace",
