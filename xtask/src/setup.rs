@@ -122,6 +122,7 @@ pub fn run_all_tests() -> Result {
         "clippy",
         "--workspace",
         "--all-targets",
+        "--all-features",
         "--",
         "-D",
         "warnings",
