@@ -494,30 +494,33 @@ pub fn rust_values(md: &ModelDescription) -> Result<String, TableError> {
         ("boolean", "bool", |t: BaseType| t == BaseType::Boolean),
     ] {
         let vars: Vec<&Variable> = md.variables.iter().filter(|v| pred(v.base_type)).collect();
+        // One match per accessor; a type without variables answers None without a match.
+        let arms = |mutable: bool| -> String {
+            if vars.is_empty() {
+                return "        let _ = vr;\n        None\n".to_string();
+            }
+            let mut m = String::from("        match vr {\n");
+            for v in &vars {
+                let borrow = if mutable { "&mut " } else { "" };
+                let _ = writeln!(
+                    m,
+                    "            {} => Some({borrow}self.{}),",
+                    v.value_reference, v.name
+                );
+            }
+            m.push_str("            _ => None,\n        }\n");
+            m
+        };
         let _ = writeln!(
             w,
-            "    fn {kind}(&self, vr: u32) -> Option<{ty}> {{\n        match vr {{"
+            "    fn {kind}(&self, vr: u32) -> Option<{ty}> {{\n{}    }}",
+            arms(false)
         );
-        for v in &vars {
-            let _ = writeln!(
-                w,
-                "            {} => Some(self.{}),",
-                v.value_reference, v.name
-            );
-        }
-        let _ = writeln!(w, "            _ => None,\n        }}\n    }}");
         let _ = writeln!(
             w,
-            "    fn {kind}_mut(&mut self, vr: u32) -> Option<&mut {ty}> {{\n        match vr {{"
+            "    fn {kind}_mut(&mut self, vr: u32) -> Option<&mut {ty}> {{\n{}    }}",
+            arms(true)
         );
-        for v in &vars {
-            let _ = writeln!(
-                w,
-                "            {} => Some(&mut self.{}),",
-                v.value_reference, v.name
-            );
-        }
-        let _ = writeln!(w, "            _ => None,\n        }}\n    }}");
     }
     let _ = writeln!(w, "}}");
     Ok(s)
