@@ -36,7 +36,7 @@ pub const S_MIN: f64 = 1e-3;
 /// a vacuum); g is C¹ at s = 1. `project` then keeps P ≥ p_vap.
 #[inline(always)]
 pub fn bulk_fraction(p: &Params, pressure: f64) -> f64 {
-    let s = ((pressure - p.p_vap) / p.p_cav).clamp(S_MIN, 1.0);
+    let s = ((pressure - p.p_vap) * p.inv_p_cav).clamp(S_MIN, 1.0);
     s * (2.0 - s)
 }
 
@@ -86,7 +86,7 @@ pub fn rhs(p: &Params, inp: &Inputs, y: &[f64; N], dy: &mut [f64; N]) {
     let q_leak = p.ct * (p1 - p2);
     let f = p.a1 * p1 - p.a2 * p2 - p.b * v - gravity_force(p, x) - inp.f_ext + stop_force(p, x, v);
     dy[X] = v; // eq. 27
-    dy[V] = f / p.m_eq; // eq. 27
+    dy[V] = f * p.inv_m_eq; // eq. 27
     dy[P1] = p.beta_e * bulk_fraction(p, p1) / v1 * (q1 - p.a1 * v - q_leak); // eq. 28
     dy[P2] = p.beta_e * bulk_fraction(p, p2) / v2 * (q2 + p.a2 * v + q_leak); // eq. 28 (fixed)
     dy[XV] = if p.tau_v > 0.0 {

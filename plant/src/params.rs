@@ -14,6 +14,7 @@ pub struct Params {
     pub v01: f64,
     pub v02: f64,
     pub r: f64,
+    pub inv_r: f64,
     pub x_p0: f64,
     // hydraulics
     pub ps: f64,
@@ -28,6 +29,7 @@ pub struct Params {
     // mechanics
     pub b: f64,
     pub m_eq: f64,
+    pub inv_m_eq: f64,
     /// m_load·g·r_load / R: gravity force at the piston at θ = 0 (times cos θ).
     pub f_grav0: f64,
     // end stops
@@ -37,6 +39,7 @@ pub struct Params {
     // cavitation
     pub p_vap: f64,
     pub p_cav: f64,
+    pub inv_p_cav: f64,
     // reduced model
     pub j1: f64,
     pub d1: f64,
@@ -52,6 +55,7 @@ impl Params {
         let quarter_pi = core::f64::consts::FRAC_PI_4;
         let a1 = quarter_pi * v.d_bore * v.d_bore;
         let a2 = quarter_pi * (v.d_bore * v.d_bore - v.d_rod * v.d_rod);
+        let m_eq = v.m_piston + v.J_link / (v.R * v.R);
         Params {
             a1,
             a2,
@@ -59,6 +63,7 @@ impl Params {
             v01: v.V01,
             v02: v.V02,
             r: v.R,
+            inv_r: 1.0 / v.R,
             x_p0: v.x_p0,
             ps: v.Ps,
             pt: v.Pt,
@@ -69,13 +74,15 @@ impl Params {
             tau_v: v.tau_v,
             dp_reg2: v.dp_reg * v.dp_reg,
             b: v.b,
-            m_eq: v.m_piston + v.J_link / (v.R * v.R),
+            m_eq,
+            inv_m_eq: 1.0 / m_eq,
             f_grav0: v.m_load * v.g * v.r_load / v.R,
             k_stop: v.k_stop,
             d_stop: v.d_stop,
             delta_stop: v.delta_stop,
             p_vap: v.p_vap,
             p_cav: v.p_cav,
+            inv_p_cav: 1.0 / v.p_cav,
             j1: v.J1,
             d1: v.D1,
             h: v.h,
@@ -92,7 +99,7 @@ impl Params {
 
     /// Link angle of a piston position (eq. 25).
     pub fn theta_of_x(&self, x: f64) -> f64 {
-        (x - self.x_p0) / self.r
+        (x - self.x_p0) * self.inv_r
     }
 
     /// ω_h = √(βe·(A1²/V1 + A2²/V2)/m_eq) at piston position x.
