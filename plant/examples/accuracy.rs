@@ -8,6 +8,7 @@ mod common;
 use common::*;
 
 fn main() {
+    min_pressures();
     let substeps: usize = std::env::args()
         .nth(1)
         .map(|s| s.parse().unwrap())
@@ -60,5 +61,24 @@ fn main() {
                 s[n].x
             );
         }
+    }
+}
+
+/// Lowest chamber pressure in each scenario (does it reach the cavitation band?).
+#[allow(dead_code)]
+pub fn min_pressures() {
+    let cases: [(&str, Input); 3] = [
+        ("sine 2 V 2 Hz", sine_2v_2hz),
+        ("step 1 V", step_1v),
+        ("ramp 1 V/s", ramp_1v_per_s),
+    ];
+    for (name, input) in cases {
+        let mut m = plant(|_| {});
+        let s = run(&mut m, input, 2500);
+        let p = s
+            .iter()
+            .map(|x| x.p1.min(x.p2))
+            .fold(f64::INFINITY, f64::min);
+        println!("{name}: lowest chamber pressure {p:.4e} Pa");
     }
 }
