@@ -1,5 +1,23 @@
-//! The controller FMU `tsmcspo` (skeleton: the laws come with issue 3).
+//! The controller FMU `tsmcspo`: the paper's TSMCSPO (Wang et al. 2019, Section 2.3 and eq. 34)
+//! and its comparison laws SMC, SMCSPO and TSMC (Section 4), with the sliding perturbation
+//! observer (Section 2.2), as a sampled-data controller.
+//!
+//! The source is a picture of the design:
+//! - [`spo`]: the observer (eq. 4-6, 13-16), its pole placement (eq. 15) and R_max (eq. 18);
+//! - [`laws`]: SMC, SMCSPO, TSMC, TSMCSPO and the singularity rule (eq. 19-22, 34);
+//! - [`reference`]: the built-in Figure 6 trajectory;
+//! - [`sampler`]: the sample instants k·Ts from the start time;
+//! - this file: the FMI model gluing them together.
+//!
+//! At each sample instant t_k the controller samples its inputs, brings the observer from
+//! t_(k−1) to t_k (ū held, measurement interpolated between the two samples), evaluates the law
+//! at t_k, limits u to ±u_max, and holds the result until t_(k+1). After fmi2DoStep(t, h) the
+//! outputs are those of the last sample instant in [t, t + h).
 
+pub mod laws;
+pub mod reference;
+pub mod sampler;
+pub mod spo;
 pub mod variables;
 
 mod generated {
@@ -7,11 +25,225 @@ mod generated {
 }
 pub use generated::{GUID, MODEL_DESCRIPTION_XML, Values, vr};
 
-use fmi2::{Log, Model, ModelError, StateError, StateReader, StateWriter};
+use fmi2::{Log, Model, ModelError, StateError, StateReader, StateWriter, require};
+use laws::{Desired, Gains, Switching};
+use reference::Figure6;
+use sampler::Sampler;
+use spo::{Spo, SpoGains};
+
+/// The HTML fragment that describes this FMU (laws, equations, errata), for the FMU's
+/// documentation/index.html.
+pub const DOCUMENTATION_HTML: &str = include_str!("documentation.html");
+
+/// The `controller` enumeration.
+pub const SMC: i32 = 1;
+pub const SMCSPO: i32 = 2;
+pub const TSMC: i32 = 3;
+pub const TSMCSPO: i32 = 4;
+
+/// The controller's state beyond the variable values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Internal {
+    sampler: Sampler,
+    spo: Spo,
+    /// the measured angle at the last sample instant
+    theta_prev: f64,
+    /// ū held since the last sample instant
+    u_bar_prev: f64,
+}
+
+impl Internal {
+    fn new(t0: f64, ts: f64) -> Self {
+        Internal {
+            sampler: Sampler::new(t0, ts),
+            spo: Spo::default(),
+            theta_prev: 0.0,
+            u_bar_prev: 0.0,
+        }
+    }
+}
+
+/// What one sample instant computes: the held outputs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Outputs {
+    u: f64,
+    desired: Desired,
+    theta_hat: f64,
+    omega_hat: f64,
+    psi_hat: f64,
+    s_hat: f64,
+    e: f64,
+    u_bar: f64,
+}
+
+impl Outputs {
+    fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        [
+            ("u", self.u),
+            ("theta_d", self.desired.theta),
+            ("omega_d", self.desired.omega),
+            ("alpha_d", self.desired.alpha),
+            ("theta_hat", self.theta_hat),
+            ("omega_hat", self.omega_hat),
+            ("psi_hat", self.psi_hat),
+            ("s_hat", self.s_hat),
+            ("e", self.e),
+            ("u_bar", self.u_bar),
+        ]
+        .into_iter()
+        .find(|(_, x)| !x.is_finite())
+    }
+}
 
 #[derive(Clone)]
 pub struct Controller {
     values: Values,
+    state: Internal,
+    figure6: Figure6,
+}
+
+impl Controller {
+    fn spo_gains(&self) -> SpoGains {
+        let v = &self.values;
+        SpoGains {
+            k1: v.k1,
+            k2: v.k2,
+            alpha3: v.alpha3,
+            eps0: v.eps_0,
+        }
+    }
+
+    fn gains(&self) -> Gains {
+        let v = &self.values;
+        Gains {
+            j1: v.J1,
+            d1: v.D1,
+            beta: v.beta,
+            eta: v.eta,
+            r: v.r,
+            delta: v.delta,
+            eps_c: v.eps_c,
+            // eq. 21: Γ·R_max·(k1/ε0)
+            switching_gain: v.gamma * v.R_max * (v.k1 / v.eps_0),
+            switching: if v.switching == 2 {
+                Switching::Sat
+            } else {
+                Switching::Sign
+            },
+            k1_smc: v.K1,
+            c: v.c,
+            eta2: v.eta2,
+            eta3: v.eta3,
+        }
+    }
+
+    /// The calculated parameters: eq. 15 and eq. 18.
+    fn update_derived(&mut self) {
+        let v = &mut self.values;
+        let g = SpoGains::from_pole(v.lambda_d, v.eps_0);
+        v.k1 = g.k1;
+        v.k2 = g.k2;
+        v.alpha3 = g.alpha3;
+        v.R_max = spo::r_max(v.lambda_d);
+    }
+
+    /// The reference at t_k: the inputs, or Figure 6 plus theta_d0.
+    fn desired(&self, tk: f64) -> Desired {
+        let v = &self.values;
+        if v.reference == 1 {
+            let (theta, omega, alpha) = self.figure6.at(tk);
+            Desired {
+                theta: theta + v.theta_d0,
+                omega,
+                alpha,
+            }
+        } else {
+            Desired {
+                theta: v.theta_ref,
+                omega: v.omega_ref,
+                alpha: v.alpha_ref,
+            }
+        }
+    }
+
+    /// One sample instant t_k: advances `st` (observer) and returns the outputs to hold.
+    fn run_sample(&self, st: &mut Internal, tk: f64) -> Outputs {
+        let v = &self.values;
+        let theta = v.theta;
+        let g = self.spo_gains();
+        if st.sampler.next == 0 {
+            st.spo = Spo::start(theta);
+        } else {
+            st.spo
+                .advance(st.theta_prev, theta, st.u_bar_prev, st.sampler.ts, &g);
+        }
+        let est = st.spo.estimate(theta, &g);
+        let desired = self.desired(tk);
+        let gains = self.gains();
+        let cmd = match v.controller {
+            SMC => laws::smc(&gains, theta, v.omega, &desired),
+            SMCSPO => laws::smcspo(&gains, &est, &desired),
+            TSMC => laws::tsmc(&gains, theta, v.omega, &desired),
+            _ => laws::tsmcspo(&gains, &est, &desired),
+        };
+        let u = cmd.u.clamp(-v.u_max, v.u_max);
+        // The SPO's input is what the plant really gets, the limit included (eq. 34 inverted).
+        let u_bar = (u - v.D1 * est.x2) / (v.J1 * g.alpha3);
+        st.theta_prev = theta;
+        st.u_bar_prev = u_bar;
+        Outputs {
+            u,
+            desired,
+            theta_hat: est.x1,
+            omega_hat: est.x2,
+            psi_hat: est.psi,
+            s_hat: cmd.s,
+            e: theta - desired.theta,
+            u_bar,
+        }
+    }
+
+    fn hold(&mut self, o: &Outputs) {
+        let v = &mut self.values;
+        v.u = o.u;
+        v.theta_d = o.desired.theta;
+        v.omega_d = o.desired.omega;
+        v.alpha_d = o.desired.alpha;
+        v.theta_hat = o.theta_hat;
+        v.omega_hat = o.omega_hat;
+        v.psi_hat = o.psi_hat;
+        v.s_hat = o.s_hat;
+        v.e = o.e;
+        v.u_bar = o.u_bar;
+    }
+
+    /// The outputs the first sample at `t0` would give with the current inputs, without
+    /// advancing anything: what the outputs show before the first fmi2DoStep.
+    fn preview(&mut self, t0: f64) {
+        let mut st = Internal::new(t0, self.values.Ts);
+        let o = self.run_sample(&mut st, t0);
+        if o.first_non_finite().is_none() {
+            self.hold(&o);
+        }
+    }
+
+    fn check_inputs(&self) -> Result<(), ModelError> {
+        let v = &self.values;
+        for (name, x) in [
+            ("theta", v.theta),
+            ("omega", v.omega),
+            ("theta_ref", v.theta_ref),
+            ("omega_ref", v.omega_ref),
+            ("alpha_ref", v.alpha_ref),
+        ] {
+            if !x.is_finite() {
+                return Err(ModelError::discard(format!(
+                    "input {name} = {x} is not a finite number: the step is refused and the outputs keep their last values"
+                )));
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Model for Controller {
@@ -20,29 +252,147 @@ impl Model for Controller {
     const GUID: &'static str = GUID;
 
     fn new() -> Self {
-        Controller {
+        let mut c = Controller {
             values: Values::default(),
-        }
+            state: Internal::new(0.0, 0.002),
+            figure6: Figure6::new(),
+        };
+        c.state = Internal::new(0.0, c.values.Ts);
+        c.update_derived();
+        c
     }
+
     fn values(&self) -> &Values {
         &self.values
     }
+
     fn values_mut(&mut self) -> &mut Values {
         &mut self.values
     }
+
     fn check_parameters(&self) -> Result<(), ModelError> {
-        fmi2::require("Ts", self.values.Ts, self.values.Ts > 0.0, "> 0")
+        let v = &self.values;
+        let pos = |name: &str, x: f64| require(name, x, x > 0.0 && x.is_finite(), "> 0");
+        let nonneg = |name: &str, x: f64| require(name, x, x >= 0.0 && x.is_finite(), ">= 0");
+        pos("Ts", v.Ts)?;
+        pos("J1", v.J1)?;
+        nonneg("D1", v.D1)?;
+        pos("lambda_d", v.lambda_d)?;
+        pos("u_max", v.u_max)?;
+        require("r", v.r, v.r > 0.0 && v.r < 1.0, "0 < r < 1")?;
+        pos("delta", v.delta)?;
+        pos("eps_c", v.eps_c)?;
+        pos("eps_0", v.eps_0)?;
+        pos("beta", v.beta)?;
+        pos("c", v.c)?;
+        nonneg("eta", v.eta)?;
+        nonneg("gamma", v.gamma)?;
+        nonneg("K1", v.K1)?;
+        nonneg("eta2", v.eta2)?;
+        nonneg("eta3", v.eta3)?;
+        require("theta_d0", v.theta_d0, v.theta_d0.is_finite(), "finite")?;
+        let lt = v.lambda_d * v.Ts;
+        require(
+            "lambda_d",
+            v.lambda_d,
+            lt <= 1.0,
+            &format!(
+                "<= 1/Ts = {} (the sampled observer needs lambda_d·Ts <= 1; eq. 17 advises <= 1/15)",
+                1.0 / v.Ts
+            ),
+        )?;
+        require(
+            "controller",
+            f64::from(v.controller),
+            (SMC..=TSMCSPO).contains(&v.controller),
+            "1 (SMC), 2 (SMCSPO), 3 (TSMC) or 4 (TSMCSPO)",
+        )?;
+        require(
+            "reference",
+            f64::from(v.reference),
+            (0..=1).contains(&v.reference),
+            "0 (inputs) or 1 (figure6)",
+        )?;
+        require(
+            "switching",
+            f64::from(v.switching),
+            (1..=2).contains(&v.switching),
+            "1 (sign) or 2 (sat)",
+        )
     }
-    fn exit_initialization(&mut self, _t: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+
+    fn update_initial_values(&mut self) {
+        self.update_derived();
+        if self.check_parameters().is_ok() {
+            self.preview(0.0);
+        }
+    }
+
+    fn exit_initialization(
+        &mut self,
+        start_time: f64,
+        _log: &mut dyn Log,
+    ) -> Result<(), ModelError> {
+        self.update_derived();
+        self.state = Internal::new(start_time, self.values.Ts);
+        self.preview(start_time);
         Ok(())
     }
-    fn do_step(&mut self, _t: f64, _h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+
+    fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        self.check_inputs()?;
+        let mut st = self.state;
+        let mut last = None;
+        while let Some(tk) = st.sampler.due(t + h) {
+            let o = self.run_sample(&mut st, tk);
+            if let Some((name, x)) = o.first_non_finite() {
+                return Err(ModelError::discard(format!(
+                    "at the sample instant t = {tk} the output {name} = {x} is not finite: the step is refused and the outputs keep their last values"
+                )));
+            }
+            st.sampler.done();
+            last = Some(o);
+        }
+        self.state = st;
+        if let Some(o) = last {
+            self.hold(&o);
+        }
         Ok(())
     }
-    fn write_state(&self, _w: &mut StateWriter) {}
-    fn read_state(&mut self, _r: &mut StateReader) -> Result<(), StateError> {
+
+    fn write_state(&self, w: &mut StateWriter) {
+        let s = &self.state;
+        w.f64(s.sampler.t0);
+        w.f64(s.sampler.ts);
+        w.u64(s.sampler.next);
+        w.f64s(&s.spo.x);
+        w.f64(s.theta_prev);
+        w.f64(s.u_bar_prev);
+    }
+
+    fn read_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
+        let t0 = r.f64()?;
+        let ts = r.f64()?;
+        let next = r.u64()?;
+        let mut x = [0.0; 3];
+        r.f64s(&mut x)?;
+        let theta_prev = r.f64()?;
+        let u_bar_prev = r.f64()?;
+        if !(ts > 0.0 && t0.is_finite()) {
+            return Err(StateError::InvalidValue("the controller's sampler"));
+        }
+        self.state = Internal {
+            sampler: Sampler { t0, ts, next },
+            spo: Spo { x },
+            theta_prev,
+            u_bar_prev,
+        };
         Ok(())
     }
 }
 
 fmi2::export_fmi2!(Controller);
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+mod tests;

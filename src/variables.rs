@@ -46,6 +46,22 @@ pub const REFERENCE: EnumerationType = EnumerationType {
     ],
 };
 
+pub const SWITCHING: EnumerationType = EnumerationType {
+    name: "Switching",
+    items: &[
+        EnumerationItem {
+            name: "sign",
+            value: 1,
+            description: "sign(ŝ), as in the paper's simulation (eq. 21, 34)",
+        },
+        EnumerationItem {
+            name: "sat",
+            value: 2,
+            description: "sat(ŝ/eps_c), as in the paper's experiment (Section 5)",
+        },
+    ],
+};
+
 pub const DESCRIPTION: ModelDescription = ModelDescription {
     model_name: "tsmcspo",
     model_identifier: "tsmcspo",
@@ -62,7 +78,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
         units::V_S2_PER_RAD,
         units::V_S_PER_RAD,
     ],
-    enumerations: &[CONTROLLER, REFERENCE],
+    enumerations: &[CONTROLLER, REFERENCE, SWITCHING],
     default_experiment: DefaultExperiment {
         start_time: 0.0,
         stop_time: 40.0,
@@ -136,10 +152,33 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             .output()
             .discrete()
             .unit("rad/s2"),
-        Variable::real("s_hat", 17, 0.0, "sliding variable")
-            .output()
-            .discrete()
-            .unit("rad/s"),
+        Variable::real(
+            "s_hat",
+            17,
+            0.0,
+            "sliding variable of the active law (ŝ for SMCSPO/TSMCSPO, s for SMC/TSMC)",
+        )
+        .output()
+        .discrete()
+        .unit("rad/s"),
+        Variable::real(
+            "e",
+            18,
+            0.0,
+            "measured tracking error θ − θd at the last sample",
+        )
+        .output()
+        .discrete()
+        .unit("rad")
+        .display_unit("deg"),
+        Variable::real(
+            "u_bar",
+            19,
+            0.0,
+            "normalized SPO input ū = (u − D1·x̂2)/(J1·α3) applied over the sample period (eq. 34)",
+        )
+        .output()
+        .discrete(),
         Variable::enumeration("controller", 100, "Controller", 4, "control law").parameter(),
         Variable::enumeration("reference", 101, "Reference", 0, "reference source").parameter(),
         Variable::real("Ts", 102, 0.002, "controller sample period (Remark 3)")
@@ -159,8 +198,142 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
         )
         .parameter()
         .unit("1/s"),
-        Variable::real("u_max", 106, 1000.0, "command limit")
-            .tunable()
-            .unit("V"),
+        Variable::real(
+            "u_max",
+            106,
+            1000.0,
+            "command limit (the paper's simulation needs about 30 V at most)",
+        )
+        .tunable()
+        .unit("V"),
+        // --- gains of the laws (Table 1, Section 4), tunable online ---
+        Variable::real(
+            "beta",
+            107,
+            10.0,
+            "β of the terminal surface s = ė + β|e|^r sign(e) (eq. 19, Table 1) [rad^(1-r)/s]",
+        )
+        .tunable(),
+        Variable::real(
+            "eta",
+            108,
+            10.0,
+            "η1 of the terminal reaching term η|ŝ|^r sign(ŝ) of TSMCSPO (eq. 21, 34, Table 1)",
+        )
+        .tunable(),
+        Variable::real(
+            "r",
+            109,
+            0.7,
+            "fractional power r of TSMC and TSMCSPO, 0 < r < 1 (Table 1)",
+        )
+        .tunable(),
+        Variable::real(
+            "delta",
+            110,
+            0.01,
+            "Δ of the singularity rule (eq. 22): |e| < Δ counts as e = 0 (Table 1)",
+        )
+        .tunable()
+        .unit("rad"),
+        Variable::real(
+            "eps_c",
+            111,
+            1.0,
+            "εc, boundary layer of sat(s/εc) in SMC, SMCSPO and TSMCSPO with switching = sat (Table 1; 0.2 in the experiment)",
+        )
+        .tunable()
+        .unit("rad/s"),
+        Variable::real(
+            "eps_0",
+            112,
+            1.0,
+            "ε0, boundary layer of the SPO's sat(x̃1/ε0) (eq. 6)",
+        )
+        .parameter()
+        .unit("rad"),
+        Variable::real(
+            "gamma",
+            113,
+            1.0,
+            "Γ, assumed bound of the perturbation |Ψ| (Assumption 1); TSMCSPO switching gain Γ·R_max·k1/ε0",
+        )
+        .tunable()
+        .unit("rad/s2"),
+        Variable::real(
+            "K1",
+            114,
+            10.0,
+            "K1, reaching gain of SMC and SMCSPO (Section 4)",
+        )
+        .tunable()
+        .unit("rad/s2"),
+        Variable::real(
+            "c",
+            115,
+            10.0,
+            "c, slope of the linear surface s = ė + c·e of SMC and SMCSPO (Section 4)",
+        )
+        .tunable()
+        .unit("1/s"),
+        Variable::real(
+            "eta2",
+            116,
+            0.6,
+            "η2, switching gain of TSMC (Section 4 (c))",
+        )
+        .tunable()
+        .unit("rad/s2"),
+        Variable::real(
+            "eta3",
+            117,
+            10.0,
+            "η3, terminal reaching gain of TSMC (Section 4 (c))",
+        )
+        .tunable(),
+        Variable::enumeration(
+            "switching",
+            118,
+            "Switching",
+            1,
+            "switching function of TSMCSPO: 1 sign(ŝ) (simulation), 2 sat(ŝ/eps_c) (experiment)",
+        )
+        .tunable(),
+        Variable::real(
+            "theta_d0",
+            119,
+            0.0,
+            "offset added to the built-in Figure 6 reference (reference = 1), e.g. the plant's start angle",
+        )
+        .parameter()
+        .unit("rad")
+        .display_unit("deg"),
+        // --- SPO design values derived from lambda_d and eps_0 (eq. 15, 18) ---
+        Variable::real(
+            "k1",
+            130,
+            0.0,
+            "SPO gain k1 = 3·λd·ε0 (eq. 15: k1/ε0 = 3λd)",
+        )
+        .calculated_parameter()
+        .unit("rad/s"),
+        Variable::real(
+            "k2",
+            131,
+            0.0,
+            "SPO gain k2 = 3·λd²·ε0 (eq. 15: k2/ε0 = 3λd²)",
+        )
+        .calculated_parameter()
+        .unit("rad/s2"),
+        Variable::real("alpha3", 132, 0.0, "SPO gain α3 = √(λd/3) (eq. 15) [s^-1/2]")
+            .calculated_parameter(),
+        Variable::real(
+            "R_max",
+            133,
+            0.0,
+            "R_max = max over ω of |x̃2/Ψ| (eq. 18), 0.11877 s for λd = 10",
+        )
+        .calculated_parameter()
+        .unit("s"),
     ],
 };

@@ -1,0 +1,351 @@
+//! The sliding perturbation observer (SPO), Section 2.2 of the paper, as re-derived in
+//! `docs/errata.md`:
+//!
+//! - observer model (eq. 4, missing in the paper): x1' = x2, x2' = α3·ū + Ψ;
+//! - new state (eq. 5): x3 = α3·x2 − Ψ/α3;
+//! - observer (eq. 6, corrected: Ψ̂ is algebraic, eq. A2):
+//!   x̂1' = x̂2 − k1·sat(x̃1)
+//!   x̂2' = α3·ū − k2·sat(x̃1) + Ψ̂
+//!   x̂3' = α3²·(ū + α3·x̂2 − x̂3)
+//!   Ψ̂  = α3·(α3·x̂2 − x̂3)
+//!   with x̃1 = x̂1 − x1 and sat(x̃1) = clamp(x̃1/ε0, −1, 1);
+//! - pole placement (eq. 14, 15): all three poles at −λd, k1/ε0 = 3λd, k2/ε0 = 3λd², α3 = √(λd/3),
+//!   so that Ψ̂/Ψ = λd³/(p + λd)³ (eq. 16);
+//! - R_max (eq. 18) in closed form.
+//!
+//! Sampled data: the observer is integrated from one sample instant to the next with ū held
+//! (it is held in the plant too) and the measurement interpolated linearly between the two
+//! samples, by one classical Runge-Kutta step (see `Spo::advance`).
+
+/// The design values of the SPO, all derived from λd and ε0 (eq. 15).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpoGains {
+    /// k1 = 3·λd·ε0 (eq. 15: k1/ε0 = 3λd).
+    pub k1: f64,
+    /// k2 = 3·λd²·ε0 (eq. 15: k2/ε0 = 3λd²).
+    pub k2: f64,
+    /// α3 = √(λd/3) (eq. 15).
+    pub alpha3: f64,
+    /// ε0, the observer's boundary layer (eq. 6).
+    pub eps0: f64,
+}
+
+impl SpoGains {
+    /// Pole placement of eq. 15: the characteristic polynomial of eq. 14,
+    /// λ³ + (k1/ε0)λ² + (k2/ε0)λ + α3²(k2/ε0), equals (λ + λd)³.
+    pub fn from_pole(lambda_d: f64, eps0: f64) -> Self {
+        SpoGains {
+            k1: 3.0 * lambda_d * eps0,
+            k2: 3.0 * lambda_d * lambda_d * eps0,
+            alpha3: (lambda_d / 3.0).sqrt(),
+            eps0,
+        }
+    }
+
+    /// k1/ε0, the observer's break frequency in its sliding phase (Remark 2).
+    pub fn k1_over_eps0(&self) -> f64 {
+        self.k1 / self.eps0
+    }
+}
+
+/// The observer's saturation (eq. 6): x̃1/ε0 inside the boundary layer, sign(x̃1) outside.
+#[inline]
+pub fn sat(x: f64, boundary: f64) -> f64 {
+    (x / boundary).clamp(-1.0, 1.0)
+}
+
+/// Slope of `sat(x, boundary)` in x: 1/boundary inside the layer, 0 outside.
+#[inline]
+fn sat_slope(x: f64, boundary: f64) -> f64 {
+    if x.abs() < boundary {
+        1.0 / boundary
+    } else {
+        0.0
+    }
+}
+
+/// R_max of eq. 18: the peak over ω of |p(p + 3λd)/(p³ + 3λd p² + 3λd² p + 3λd²α3²)| at p = jω,
+/// the gain from Ψ to x̃2 (eq. 12). With α3² = λd/3 the denominator is (p + λd)³ and, with
+/// y = (ω/λd)², |·|²·λd² = y(y + 9)/(y + 1)³, whose maximum is at y² + 16y − 9 = 0,
+/// y* = √73 − 8. So R_max = √(y*(y* + 9)/(y* + 1)³)/λd = 1.18766/λd (0.11877 s for λd = 10).
+pub fn r_max(lambda_d: f64) -> f64 {
+    let y = 73f64.sqrt() - 8.0;
+    (y * (y + 9.0) / ((y + 1.0) * (y + 1.0) * (y + 1.0))).sqrt() / lambda_d
+}
+
+/// |x̃2/Ψ|(jω) of eq. 12/18 for any k1/ε0, k2/ε0, α3 (used to check `r_max` by a sweep).
+pub fn x2_error_gain(omega: f64, g: &SpoGains) -> f64 {
+    let a = g.k1 / g.eps0;
+    let b = g.k2 / g.eps0;
+    // numerator p(p + a) at p = jω: −ω² + j·aω
+    let (nr, ni) = (-omega * omega, a * omega);
+    // denominator p³ + a p² + b p + α3² b: (α3²b − aω²) + j(bω − ω³)
+    let (dr, di) = (
+        g.alpha3 * g.alpha3 * b - a * omega * omega,
+        b * omega - omega * omega * omega,
+    );
+    ((nr * nr + ni * ni) / (dr * dr + di * di)).sqrt()
+}
+
+/// The observer's state x̂ = (x̂1, x̂2, x̂3).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Spo {
+    pub x: [f64; 3],
+}
+
+/// What the laws need from the observer at a sample instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimate {
+    /// x̂1
+    pub x1: f64,
+    /// x̂2
+    pub x2: f64,
+    /// x̃1 = x̂1 − x1 (measured)
+    pub x1_tilde: f64,
+    /// Ψ̂ = α3(α3·x̂2 − x̂3) (eq. A2)
+    pub psi: f64,
+    /// x̂1' = x̂2 − k1·sat(x̃1): the estimated velocity the laws differentiate (eq. 21's ê̇).
+    pub x1_dot: f64,
+    /// The known part of x̂1'' beyond α3·ū + Ψ̂, with its sign reversed:
+    /// k2·sat(x̃1) − k1·sat'(x̃1)·k1·sat(x̃1), which inside the boundary layer is
+    /// [k2/ε0 − (k1/ε0)²]·x̃1, the x̃1 term of eq. 20/21. (The remaining part of x̂1'' is
+    /// −k1·sat'(x̃1)·x̃2 = −(k1/ε0)·x̃2, unknown: it is what R_max bounds.)
+    pub compensation: f64,
+}
+
+impl Spo {
+    /// Starts the observer at the measured angle, at rest, with Ψ̂ = 0.
+    pub fn start(theta: f64) -> Self {
+        Spo {
+            x: [theta, 0.0, 0.0],
+        }
+    }
+
+    /// Ψ̂ = α3(α3·x̂2 − x̂3) (eq. 6, A2).
+    #[inline]
+    pub fn psi_hat(&self, g: &SpoGains) -> f64 {
+        g.alpha3 * (g.alpha3 * self.x[1] - self.x[2])
+    }
+
+    /// The observer's right-hand side (eq. 6) for measurement `theta` and input `u_bar`.
+    #[inline]
+    fn derivative(x: &[f64; 3], theta: f64, u_bar: f64, g: &SpoGains) -> [f64; 3] {
+        let s = sat(x[0] - theta, g.eps0);
+        let a = g.alpha3;
+        let psi = a * (a * x[1] - x[2]);
+        [
+            x[1] - g.k1 * s,
+            a * u_bar - g.k2 * s + psi,
+            a * a * (u_bar + a * x[1] - x[2]),
+        ]
+    }
+
+    /// Integrates the observer over one sample period `ts`, from the instant where the
+    /// measurement was `theta0` to the next one where it is `theta1`, with `u_bar` held.
+    ///
+    /// One classical RK4 step, the measurement linearly interpolated between the samples
+    /// (θ0 at the start, the mean in the middle stages, θ1 at the end). Why: the observer is
+    /// linear inside its boundary layer with a triple pole at −λd; for λd = 10, Ts = 2 ms one
+    /// RK4 step agrees with the exact solution (1000 substeps) to about 1e-8 of the state per
+    /// step, and Ψ̂/Ψ matches eq. 16 to 0.003 % in gain at 10 rad/s (tests). Unlike a
+    /// precomputed matrix exponential it stays right outside the boundary layer, where sat(·)
+    /// makes the observer nonlinear. The interpolated measurement avoids the half
+    /// sample of phase lag that a held θ0 would add (0.6° of Ψ̂ phase at 10 rad/s, Ts = 2 ms).
+    pub fn advance(&mut self, theta0: f64, theta1: f64, u_bar: f64, ts: f64, g: &SpoGains) {
+        let x = self.x;
+        let theta_mid = 0.5 * (theta0 + theta1);
+        let k1 = Self::derivative(&x, theta0, u_bar, g);
+        let xa = add(&x, &k1, 0.5 * ts);
+        let k2 = Self::derivative(&xa, theta_mid, u_bar, g);
+        let xb = add(&x, &k2, 0.5 * ts);
+        let k3 = Self::derivative(&xb, theta_mid, u_bar, g);
+        let xc = add(&x, &k3, ts);
+        let k4 = Self::derivative(&xc, theta1, u_bar, g);
+        for i in 0..3 {
+            self.x[i] = x[i] + ts / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+
+    /// The observer's view at a sample instant with measurement `theta`.
+    pub fn estimate(&self, theta: f64, g: &SpoGains) -> Estimate {
+        let x1_tilde = self.x[0] - theta;
+        let s = sat(x1_tilde, g.eps0);
+        Estimate {
+            x1: self.x[0],
+            x2: self.x[1],
+            x1_tilde,
+            psi: self.psi_hat(g),
+            x1_dot: self.x[1] - g.k1 * s,
+            compensation: g.k2 * s - g.k1 * sat_slope(x1_tilde, g.eps0) * g.k1 * s,
+        }
+    }
+}
+
+#[inline]
+fn add(x: &[f64; 3], k: &[f64; 3], h: f64) -> [f64; 3] {
+    [x[0] + h * k[0], x[1] + h * k[1], x[2] + h * k[2]]
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gains_of_eq_15() {
+        let g = SpoGains::from_pole(10.0, 1.0);
+        assert_eq!(g.k1, 30.0);
+        assert_eq!(g.k2, 300.0);
+        assert!((g.alpha3 - 1.825_741_858_350_553_7).abs() < 1e-15);
+        // eq. 14 equals (λ + λd)³: compare coefficients.
+        let (a, b, c) = (
+            g.k1 / g.eps0,
+            g.k2 / g.eps0,
+            g.alpha3 * g.alpha3 * g.k2 / g.eps0,
+        );
+        assert!((a - 30.0).abs() < 1e-12 && (b - 300.0).abs() < 1e-12);
+        assert!((c - 1000.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn r_max_of_eq_18() {
+        assert!((r_max(10.0) - 0.11877).abs() < 5e-6, "{}", r_max(10.0));
+        // The closed form against a fine frequency sweep of eq. 18, for several λd and ε0.
+        for (lambda_d, eps0) in [(10.0, 1.0), (20.0, 0.5), (3.0, 2.0)] {
+            let g = SpoGains::from_pole(lambda_d, eps0);
+            let mut peak: f64 = 0.0;
+            let mut w = 1e-3 * lambda_d;
+            while w < 1e3 * lambda_d {
+                peak = peak.max(x2_error_gain(w, &g));
+                w *= 1.0 + 1e-5;
+            }
+            let r = r_max(lambda_d);
+            assert!((peak - r).abs() < 1e-8 * r, "{lambda_d}: {peak} vs {r}");
+        }
+    }
+
+    #[test]
+    fn sat_of_eq_6() {
+        assert_eq!(sat(0.5, 1.0), 0.5);
+        assert_eq!(sat(2.0, 1.0), 1.0);
+        assert_eq!(sat(-3.0, 1.0), -1.0);
+        assert_eq!(sat(0.1, 0.2), 0.5);
+    }
+
+    /// Ψ̂/Ψ against eq. 16: a plant that is exactly the observer's model, x1' = x2,
+    /// x2' = α3·ū + Ψ with ū = 0 and Ψ = sin ωt (solved analytically: x1 = −sin(ωt)/ω² with
+    /// x2(0) = −1/ω), sampled every 2 ms; after the transients, Ψ̂ is fitted by least squares
+    /// to a·sin ωt + b·cos ωt + c and compared with λd³/(jω + λd)³.
+    fn psi_response(lambda_d: f64, omega: f64) -> (f64, f64) {
+        let g = SpoGains::from_pole(lambda_d, 1.0);
+        let ts: f64 = 0.002;
+        let x1 = |t: f64| -(omega * t).sin() / (omega * omega);
+        let mut spo = Spo::start(x1(0.0));
+        let settle: f64 = 3.0;
+        let periods = (2.0 * omega * 10.0 / (2.0 * core::f64::consts::PI))
+            .ceil()
+            .max(2.0);
+        let span = periods * 2.0 * core::f64::consts::PI / omega;
+        let n_settle = (settle / ts).round() as u64;
+        let n_total = n_settle + (span / ts).round() as u64;
+        // normal equations for [sin, cos, 1]
+        let mut m = [[0.0f64; 3]; 3];
+        let mut rhs = [0.0f64; 3];
+        for k in 0..n_total {
+            let t = k as f64 * ts;
+            if k > 0 {
+                spo.advance(x1(t - ts), x1(t), 0.0, ts, &g);
+            }
+            if k >= n_settle {
+                let phi = [(omega * t).sin(), (omega * t).cos(), 1.0];
+                let y = spo.psi_hat(&g);
+                for (i, row) in m.iter_mut().enumerate() {
+                    rhs[i] += phi[i] * y;
+                    for (mij, pj) in row.iter_mut().zip(phi) {
+                        *mij += phi[i] * pj;
+                    }
+                }
+            }
+        }
+        let [a, b, _] = solve3(m, rhs);
+        ((a * a + b * b).sqrt(), b.atan2(a))
+    }
+
+    #[allow(clippy::needless_range_loop)]
+    fn solve3(mut m: [[f64; 3]; 3], mut r: [f64; 3]) -> [f64; 3] {
+        for i in 0..3 {
+            let p = m[i][i];
+            for j in 0..3 {
+                m[i][j] /= p;
+            }
+            r[i] /= p;
+            for k in 0..3 {
+                if k != i {
+                    let f = m[k][i];
+                    for j in 0..3 {
+                        m[k][j] -= f * m[i][j];
+                    }
+                    r[k] -= f * r[i];
+                }
+            }
+        }
+        r
+    }
+
+    #[test]
+    fn psi_hat_matches_eq_16() {
+        for lambda_d in [10.0, 20.0] {
+            for omega in [0.3, 1.0, 3.0, 10.0] {
+                let (gain, phase) = psi_response(lambda_d, omega);
+                let x: f64 = omega / lambda_d;
+                let want_gain = (1.0 / (1.0 + x * x)).powf(1.5);
+                let want_phase = -3.0 * x.atan();
+                let gain_err = (gain / want_gain - 1.0).abs();
+                let phase_err = (phase - want_phase).to_degrees().abs();
+                println!(
+                    "λd = {lambda_d}, ω = {omega}: gain {gain:.6} (eq. 16: {want_gain:.6}, error {:.4} %), \
+                     phase {:.4}° (eq. 16: {:.4}°, error {phase_err:.4}°)",
+                    gain_err * 100.0,
+                    phase.to_degrees(),
+                    want_phase.to_degrees()
+                );
+                assert!(gain_err < 0.01, "gain error {gain_err}");
+                assert!(phase_err < 1.0, "phase error {phase_err}°");
+            }
+        }
+    }
+
+    #[test]
+    fn advance_matches_exact_linear_solution() {
+        // Inside the boundary layer with a constant measurement and ū, the observer is linear;
+        // compare one RK4 step with many small ones.
+        let g = SpoGains::from_pole(10.0, 1.0);
+        let mut a = Spo {
+            x: [0.1, -0.2, 0.3],
+        };
+        let mut b = a;
+        a.advance(0.05, 0.07, 0.4, 0.002, &g);
+        for i in 0..1000 {
+            let th0 = 0.05 + 0.02 * i as f64 / 1000.0;
+            let th1 = 0.05 + 0.02 * (i + 1) as f64 / 1000.0;
+            b.advance(th0, th1, 0.4, 0.002 / 1000.0, &g);
+        }
+        for i in 0..3 {
+            assert!((a.x[i] - b.x[i]).abs() < 2e-8, "{:?} vs {:?}", a.x, b.x);
+        }
+    }
+
+    #[test]
+    fn compensation_inside_and_outside_the_layer() {
+        let g = SpoGains::from_pole(10.0, 1.0);
+        let spo = Spo { x: [0.3, 0.5, 0.1] };
+        let e = spo.estimate(0.1, &g);
+        // inside: [k2/ε0 − (k1/ε0)²]·x̃1 = (300 − 900)·0.2
+        assert!((e.compensation - (-120.0)).abs() < 1e-12);
+        assert!((e.x1_dot - (0.5 - 30.0 * 0.2)).abs() < 1e-12);
+        let e = spo.estimate(-1.7, &g);
+        // outside: sat = 1, its slope 0: k2·1
+        assert!((e.compensation - 300.0).abs() < 1e-12);
+        assert!((e.psi - g.alpha3 * (g.alpha3 * 0.5 - 0.1)).abs() < 1e-15);
+    }
+}
