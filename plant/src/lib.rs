@@ -15,8 +15,6 @@ pub mod reduced;
 pub mod valve;
 pub mod variables;
 
-// The generated dispatch has an empty `match` for a base type without variables (Boolean).
-#[allow(clippy::match_single_binding)]
 mod generated {
     include!(concat!(env!("OUT_DIR"), "/values.rs"));
 }
