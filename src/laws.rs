@@ -29,6 +29,8 @@ pub struct Gains {
     pub r: f64,
     /// Δ of the singularity rule (eq. 22).
     pub delta: f64,
+    /// r·Δ^(r−1), the cap of the singularity rule (`terminal_cap`), precomputed.
+    pub cap: f64,
     /// εc of sat(s/εc).
     pub eps_c: f64,
     /// Γ·R_max·(k1/ε0), the switching gain of TSMCSPO (eq. 21).
@@ -82,16 +84,21 @@ pub fn sig_pow(x: f64, r: f64) -> f64 {
     if a == 0.0 { 0.0 } else { a.powf(r) * sign(x) }
 }
 
+/// r·Δ^(r−1): the largest gain r·|e|^(r−1) the singularity rule of eq. 22 lets through.
+pub fn terminal_cap(r: f64, delta: f64) -> f64 {
+    r * delta.powf(r - 1.0)
+}
+
 /// The terminal term and its time derivative with the singularity rule of eq. 22:
 /// returns (|e|^r·sign(e), d/dt(|e|^r·sign(e))), where the derivative is r·|e|^(r−1)·ė for
 /// |e| ≥ Δ and r·Δ^(r−1)·ė for |e| < Δ. (The paper's exact test e = 0 never fires in floating
 /// point; |e| < Δ counts as e = 0, which caps the gain r·|e|^(r−1) at r·Δ^(r−1).) With ė = 0 the
-/// derivative is 0, the third case of eq. 22.
+/// derivative is 0, the third case of eq. 22. `cap` = `terminal_cap(r, delta)`.
 #[inline]
-pub fn terminal(e: f64, e_dot: f64, r: f64, delta: f64) -> (f64, f64) {
+pub fn terminal(e: f64, e_dot: f64, r: f64, delta: f64, cap: f64) -> (f64, f64) {
     let a = e.abs();
     if a < delta {
-        (sig_pow(e, r), r * delta.powf(r - 1.0) * e_dot)
+        (sig_pow(e, r), cap * e_dot)
     } else {
         let p = a.powf(r - 1.0); // |e|^(r−1)
         (p * e, r * p * e_dot) // |e|^r·sign(e) = |e|^(r−1)·e
@@ -114,7 +121,7 @@ pub fn smc(g: &Gains, theta: f64, omega: f64, d: &Desired) -> Command {
 pub fn tsmc(g: &Gains, theta: f64, omega: f64, d: &Desired) -> Command {
     let e = theta - d.theta;
     let e_dot = omega - d.omega;
-    let (term, term_dot) = terminal(e, e_dot, g.r, g.delta);
+    let (term, term_dot) = terminal(e, e_dot, g.r, g.delta, g.cap);
     let s = e_dot + g.beta * term;
     let u =
         -g.eta2 * g.j1 * sign(s) - g.eta3 * g.j1 * sig_pow(s, g.r) + g.d1 * omega + g.j1 * d.alpha
@@ -145,7 +152,7 @@ pub fn smcspo(g: &Gains, est: &Estimate, d: &Desired) -> Command {
 pub fn tsmcspo(g: &Gains, est: &Estimate, d: &Desired) -> Command {
     let e = est.x1 - d.theta;
     let e_dot = est.x1_dot - d.omega;
-    let (term, term_dot) = terminal(e, e_dot, g.r, g.delta);
+    let (term, term_dot) = terminal(e, e_dot, g.r, g.delta, g.cap);
     let s = e_dot + g.beta * term;
     let sw = match g.switching {
         Switching::Sign => sign(s),
@@ -174,6 +181,7 @@ mod tests {
             eta: 10.0,
             r: 0.7,
             delta: 0.01,
+            cap: terminal_cap(0.7, 0.01),
             eps_c: 1.0,
             switching_gain: r_max(10.0) * 30.0,
             switching: Switching::Sign,
@@ -188,30 +196,33 @@ mod tests {
         assert!((a - b).abs() <= tol * (1.0 + b.abs()), "{a} vs {b}");
     }
 
+    const CAP: f64 = 2.786_750_193_874_480_5; // 0.7·0.01^(−0.3)
+
     #[test]
     fn singularity_rule_of_eq_22() {
+        assert!((terminal_cap(0.7, 0.01) - CAP).abs() < 1e-14);
         // |e| ≥ Δ: r·|e|^(r−1)·ė
-        let (t, td) = terminal(0.04, 2.0, 0.7, 0.01);
+        let (t, td) = terminal(0.04, 2.0, 0.7, 0.01, CAP);
         close(t, 0.04f64.powf(0.7), 1e-15);
         close(td, 0.7 * 0.04f64.powf(-0.3) * 2.0, 1e-15);
         // |e| < Δ (and e = 0 exactly): gain capped at r·Δ^(r−1)
         let cap = 0.7 * 0.01f64.powf(-0.3); // 2.7867...
         close(cap, 2.786_8, 1e-4);
         for e in [0.0, 1e-12, -1e-5, 0.009_999] {
-            let (t, td) = terminal(e, 2.0, 0.7, 0.01);
+            let (t, td) = terminal(e, 2.0, 0.7, 0.01, CAP);
             close(td, cap * 2.0, 1e-15);
             close(t, sign(e) * e.abs().powf(0.7), 1e-15);
         }
         // ė = 0, e = 0: 0
-        assert_eq!(terminal(0.0, 0.0, 0.7, 0.01), (0.0, 0.0));
+        assert_eq!(terminal(0.0, 0.0, 0.7, 0.01, CAP), (0.0, 0.0));
         // negative e beyond Δ: odd in e
-        let (t, td) = terminal(-0.04, 2.0, 0.7, 0.01);
+        let (t, td) = terminal(-0.04, 2.0, 0.7, 0.01, CAP);
         close(t, -(0.04f64.powf(0.7)), 1e-15);
         close(td, 0.7 * 0.04f64.powf(-0.3) * 2.0, 1e-15);
         // the gain never exceeds the cap
         let mut e = 1e-9;
         while e < 1.0 {
-            let (_, td) = terminal(e, 1.0, 0.7, 0.01);
+            let (_, td) = terminal(e, 1.0, 0.7, 0.01, CAP);
             assert!(td <= cap * (1.0 + 1e-15));
             e *= 1.1;
         }

@@ -29,7 +29,7 @@ use fmi2::{Log, Model, ModelError, StateError, StateReader, StateWriter, require
 use laws::{Desired, Gains, Switching};
 use reference::Figure6;
 use sampler::Sampler;
-use spo::{Spo, SpoGains};
+use spo::{Discrete, Spo, SpoGains};
 
 /// The HTML fragment that describes this FMU (laws, equations, errata), for the FMU's
 /// documentation/index.html.
@@ -78,6 +78,31 @@ struct Outputs {
 
 impl Outputs {
     fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        // fast path: x·0 is 0 for every finite x and NaN otherwise
+        let probe = (self.u
+            + self.desired.theta
+            + self.desired.omega
+            + self.desired.alpha
+            + self.theta_hat
+            + self.omega_hat
+            + self.psi_hat
+            + self.s_hat
+            + self.e
+            + self.u_bar)
+            * 0.0;
+        if probe == 0.0
+            && [
+                self.u,
+                self.theta_hat,
+                self.omega_hat,
+                self.psi_hat,
+                self.u_bar,
+            ]
+            .iter()
+            .all(|x| x.abs() < f64::MAX)
+        {
+            return None;
+        }
         [
             ("u", self.u),
             ("theta_d", self.desired.theta),
@@ -95,11 +120,21 @@ impl Outputs {
     }
 }
 
+/// The gains of one step, gathered once per fmi2DoStep.
+struct Context {
+    spo: SpoGains,
+    gains: Gains,
+}
+
 #[derive(Clone)]
 pub struct Controller {
     values: Values,
     state: Internal,
     figure6: Figure6,
+    /// the observer's exact discretization for λd, ε0, Ts (fixed after initialization)
+    discrete: Discrete,
+    /// r·Δ^(r−1) for the (r, Δ) whose bits are stored with it (r and Δ are tunable)
+    cap: (u64, u64, f64),
 }
 
 impl Controller {
@@ -124,6 +159,7 @@ impl Controller {
             delta: v.delta,
             eps_c: v.eps_c,
             // eq. 21: Γ·R_max·(k1/ε0)
+            cap: self.cap_for(v.r, v.delta),
             switching_gain: v.gamma * v.R_max * (v.k1 / v.eps_0),
             switching: if v.switching == 2 {
                 Switching::Sat
@@ -137,7 +173,30 @@ impl Controller {
         }
     }
 
-    /// The calculated parameters: eq. 15 and eq. 18.
+    fn cap_for(&self, r: f64, delta: f64) -> f64 {
+        let (rb, db, cap) = self.cap;
+        if rb == r.to_bits() && db == delta.to_bits() {
+            cap
+        } else {
+            laws::terminal_cap(r, delta)
+        }
+    }
+
+    fn refresh_cap(&mut self) {
+        let (r, delta) = (self.values.r, self.values.delta);
+        if self.cap.0 != r.to_bits() || self.cap.1 != delta.to_bits() {
+            self.cap = (r.to_bits(), delta.to_bits(), laws::terminal_cap(r, delta));
+        }
+    }
+
+    fn context(&self) -> Context {
+        Context {
+            spo: self.spo_gains(),
+            gains: self.gains(),
+        }
+    }
+
+    /// The calculated parameters (eq. 15 and eq. 18) and the observer's discretization.
     fn update_derived(&mut self) {
         let v = &mut self.values;
         let g = SpoGains::from_pole(v.lambda_d, v.eps_0);
@@ -145,6 +204,8 @@ impl Controller {
         v.k2 = g.k2;
         v.alpha3 = g.alpha3;
         v.R_max = spo::r_max(v.lambda_d);
+        self.discrete = Discrete::new(&g, v.Ts);
+        self.refresh_cap();
     }
 
     /// The reference at t_k: the inputs, or Figure 6 plus theta_d0.
@@ -167,24 +228,30 @@ impl Controller {
     }
 
     /// One sample instant t_k: advances `st` (observer) and returns the outputs to hold.
-    fn run_sample(&self, st: &mut Internal, tk: f64) -> Outputs {
+    fn run_sample(&self, st: &mut Internal, tk: f64, ctx: &Context) -> Outputs {
         let v = &self.values;
         let theta = v.theta;
-        let g = self.spo_gains();
+        let g = &ctx.spo;
         if st.sampler.next == 0 {
             st.spo = Spo::start(theta);
         } else {
-            st.spo
-                .advance(st.theta_prev, theta, st.u_bar_prev, st.sampler.ts, &g);
+            st.spo.advance_with(
+                &self.discrete,
+                st.theta_prev,
+                theta,
+                st.u_bar_prev,
+                st.sampler.ts,
+                g,
+            );
         }
-        let est = st.spo.estimate(theta, &g);
+        let est = st.spo.estimate(theta, g);
         let desired = self.desired(tk);
-        let gains = self.gains();
+        let gains = &ctx.gains;
         let cmd = match v.controller {
-            SMC => laws::smc(&gains, theta, v.omega, &desired),
-            SMCSPO => laws::smcspo(&gains, &est, &desired),
-            TSMC => laws::tsmc(&gains, theta, v.omega, &desired),
-            _ => laws::tsmcspo(&gains, &est, &desired),
+            SMC => laws::smc(gains, theta, v.omega, &desired),
+            SMCSPO => laws::smcspo(gains, &est, &desired),
+            TSMC => laws::tsmc(gains, theta, v.omega, &desired),
+            _ => laws::tsmcspo(gains, &est, &desired),
         };
         let u = cmd.u.clamp(-v.u_max, v.u_max);
         // The SPO's input is what the plant really gets, the limit included (eq. 34 inverted).
@@ -221,7 +288,7 @@ impl Controller {
     /// advancing anything: what the outputs show before the first fmi2DoStep.
     fn preview(&mut self, t0: f64) {
         let mut st = Internal::new(t0, self.values.Ts);
-        let o = self.run_sample(&mut st, t0);
+        let o = self.run_sample(&mut st, t0, &self.context());
         if o.first_non_finite().is_none() {
             self.hold(&o);
         }
@@ -252,12 +319,17 @@ impl Model for Controller {
     const GUID: &'static str = GUID;
 
     fn new() -> Self {
+        let values = Values::default();
         let mut c = Controller {
-            values: Values::default(),
-            state: Internal::new(0.0, 0.002),
+            state: Internal::new(0.0, values.Ts),
             figure6: Figure6::new(),
+            discrete: Discrete::new(
+                &SpoGains::from_pole(values.lambda_d, values.eps_0),
+                values.Ts,
+            ),
+            cap: (0, 0, 0.0),
+            values,
         };
-        c.state = Internal::new(0.0, c.values.Ts);
         c.update_derived();
         c
     }
@@ -341,10 +413,12 @@ impl Model for Controller {
 
     fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
         self.check_inputs()?;
+        self.refresh_cap();
+        let ctx = self.context();
         let mut st = self.state;
         let mut last = None;
         while let Some(tk) = st.sampler.due(t + h) {
-            let o = self.run_sample(&mut st, tk);
+            let o = self.run_sample(&mut st, tk, &ctx);
             if let Some((name, x)) = o.first_non_finite() {
                 return Err(ModelError::discard(format!(
                     "at the sample instant t = {tk} the output {name} = {x} is not finite: the step is refused and the outputs keep their last values"
@@ -387,6 +461,7 @@ impl Model for Controller {
             theta_prev,
             u_bar_prev,
         };
+        self.update_derived();
         Ok(())
     }
 }

@@ -166,6 +166,29 @@ impl Spo {
         }
     }
 
+    /// Integrates the observer over one sample period like `advance`, exactly when it stays
+    /// inside its boundary layer (|x̃1| < ε0 at both ends: the linear observer of eq. 10/13),
+    /// by `advance`'s RK4 step otherwise (sat(·) active: the observer is nonlinear).
+    #[inline]
+    pub fn advance_with(
+        &mut self,
+        d: &Discrete,
+        theta0: f64,
+        theta1: f64,
+        u_bar: f64,
+        ts: f64,
+        g: &SpoGains,
+    ) {
+        if (self.x[0] - theta0).abs() < g.eps0 {
+            let x = d.apply(&self.x, theta0, theta1, u_bar);
+            if (x[0] - theta1).abs() < g.eps0 {
+                self.x = x;
+                return;
+            }
+        }
+        self.advance(theta0, theta1, u_bar, ts, g);
+    }
+
     /// The observer's view at a sample instant with measurement `theta`.
     pub fn estimate(&self, theta: f64, g: &SpoGains) -> Estimate {
         let x1_tilde = self.x[0] - theta;
@@ -178,6 +201,133 @@ impl Spo {
             x1_dot: self.x[1] - g.k1 * s,
             compensation: g.k2 * s - g.k1 * sat_slope(x1_tilde, g.eps0) * g.k1 * s,
         }
+    }
+}
+
+/// The exact discretization of the observer inside its boundary layer over one sample period,
+/// for ū held and the measurement linear between the samples (first-order hold):
+/// x̂(t_k+1) = Φ·x̂(t_k) + g_u·ū + g0·θ_k + g1·θ_k+1.
+///
+/// Inside the layer (|x̃1| < ε0) eq. 6 is linear, x̂' = A·x̂ + b_u·ū + b_θ·θ, with
+/// A = [[−k1/ε0, 1, 0], [−k2/ε0, α3², −α3], [0, α3³, −α3²]] (the matrix of eq. 13),
+/// b_u = (0, α3, α3²), b_θ = (k1/ε0, k2/ε0, 0). Φ and the g's come from the exponential of the
+/// augmented matrix of (x̂, ū, θ, θ') over Ts, computed once (the design is fixed after
+/// initialization) by scaling and squaring of its Taylor series.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Discrete {
+    pub phi: [[f64; 3]; 3],
+    pub gu: [f64; 3],
+    pub g0: [f64; 3],
+    pub g1: [f64; 3],
+}
+
+type M6 = [[f64; 6]; 6];
+
+fn mul6(a: &M6, b: &M6) -> M6 {
+    let mut c = [[0.0; 6]; 6];
+    for (ci, ai) in c.iter_mut().zip(a) {
+        for (k, aik) in ai.iter().enumerate() {
+            for (cij, bkj) in ci.iter_mut().zip(&b[k]) {
+                *cij += aik * bkj;
+            }
+        }
+    }
+    c
+}
+
+/// e^M by scaling and squaring with an 18-term Taylor series (‖M‖/2^s ≤ 1/2: error far below
+/// 1e-16). Non-finite input gives a non-finite result, never a hang.
+fn expm6(m: &M6) -> M6 {
+    let norm = m
+        .iter()
+        .map(|row| row.iter().map(|x| x.abs()).sum::<f64>())
+        .fold(0.0f64, f64::max);
+    let mut s = 0u32;
+    while norm.is_finite() && norm / f64::from(1u32 << s.min(30)) > 0.5 && s < 30 {
+        s += 1;
+    }
+    let scale = 1.0 / f64::from(1u32 << s);
+    let mut a = *m;
+    for row in a.iter_mut() {
+        for x in row.iter_mut() {
+            *x *= scale;
+        }
+    }
+    let mut result = [[0.0; 6]; 6];
+    let mut term = [[0.0; 6]; 6];
+    for i in 0..6 {
+        result[i][i] = 1.0;
+        term[i][i] = 1.0;
+    }
+    for n in 1..=18 {
+        term = mul6(&term, &a);
+        let f = 1.0 / f64::from(n);
+        for row in term.iter_mut() {
+            for x in row.iter_mut() {
+                *x *= f;
+            }
+        }
+        for (r, t) in result.iter_mut().zip(&term) {
+            for (x, y) in r.iter_mut().zip(t) {
+                *x += y;
+            }
+        }
+    }
+    for _ in 0..s {
+        result = mul6(&result, &result);
+    }
+    result
+}
+
+impl Discrete {
+    pub fn new(g: &SpoGains, ts: f64) -> Self {
+        let a = g.k1 / g.eps0;
+        let b = g.k2 / g.eps0;
+        let al = g.alpha3;
+        // z = (x̂1, x̂2, x̂3, ū, θ, θ'), z' = M·z
+        let m: M6 = [
+            [-a, 1.0, 0.0, 0.0, a, 0.0],
+            [-b, al * al, -al, al, b, 0.0],
+            [0.0, al * al * al, -al * al, al * al, 0.0, 0.0],
+            [0.0; 6],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+            [0.0; 6],
+        ];
+        let mut mt = m;
+        for row in mt.iter_mut() {
+            for x in row.iter_mut() {
+                *x *= ts;
+            }
+        }
+        let e = expm6(&mt);
+        let mut d = Discrete {
+            phi: [[0.0; 3]; 3],
+            gu: [0.0; 3],
+            g0: [0.0; 3],
+            g1: [0.0; 3],
+        };
+        for i in 0..3 {
+            d.phi[i] = [e[i][0], e[i][1], e[i][2]];
+            d.gu[i] = e[i][3];
+            // θ(0) = θ_k, θ' = (θ_k+1 − θ_k)/Ts
+            d.g0[i] = e[i][4] - e[i][5] / ts;
+            d.g1[i] = e[i][5] / ts;
+        }
+        d
+    }
+
+    #[inline]
+    fn apply(&self, x: &[f64; 3], theta0: f64, theta1: f64, u_bar: f64) -> [f64; 3] {
+        let p = &self.phi;
+        let row = |i: usize| {
+            p[i][0] * x[0]
+                + p[i][1] * x[1]
+                + p[i][2] * x[2]
+                + self.gu[i] * u_bar
+                + self.g0[i] * theta0
+                + self.g1[i] * theta1
+        };
+        [row(0), row(1), row(2)]
     }
 }
 
@@ -241,6 +391,7 @@ mod tests {
         let ts: f64 = 0.002;
         let x1 = |t: f64| -(omega * t).sin() / (omega * omega);
         let mut spo = Spo::start(x1(0.0));
+        let d = Discrete::new(&g, ts);
         let settle: f64 = 3.0;
         let periods = (2.0 * omega * 10.0 / (2.0 * core::f64::consts::PI))
             .ceil()
@@ -254,7 +405,7 @@ mod tests {
         for k in 0..n_total {
             let t = k as f64 * ts;
             if k > 0 {
-                spo.advance(x1(t - ts), x1(t), 0.0, ts, &g);
+                spo.advance_with(&d, x1(t - ts), x1(t), 0.0, ts, &g);
             }
             if k >= n_settle {
                 let phi = [(omega * t).sin(), (omega * t).cos(), 1.0];
@@ -333,6 +484,44 @@ mod tests {
         for i in 0..3 {
             assert!((a.x[i] - b.x[i]).abs() < 2e-8, "{:?} vs {:?}", a.x, b.x);
         }
+    }
+
+    #[test]
+    fn exact_discretization_matches_fine_integration() {
+        for (lambda_d, eps0) in [(10.0, 1.0), (20.0, 0.3), (100.0, 1.0)] {
+            let g = SpoGains::from_pole(lambda_d, eps0);
+            let d = Discrete::new(&g, 0.002);
+            let x0 = [0.1, -0.2, 0.3];
+            let mut a = Spo { x: x0 };
+            a.advance_with(&d, 0.099, 0.1005, 0.4, 0.002, &g);
+            assert_ne!(a.x, x0);
+            let mut b = Spo { x: x0 };
+            let n = 20_000;
+            for i in 0..n {
+                let th0 = 0.099 + 0.0015 * i as f64 / n as f64;
+                let th1 = 0.099 + 0.0015 * (i + 1) as f64 / n as f64;
+                b.advance(th0, th1, 0.4, 0.002 / n as f64, &g);
+            }
+            for i in 0..3 {
+                assert!(
+                    (a.x[i] - b.x[i]).abs() < 1e-12,
+                    "{lambda_d}: {:?} vs {:?}",
+                    a.x,
+                    b.x
+                );
+            }
+        }
+        // outside the boundary layer it falls back to RK4
+        let g = SpoGains::from_pole(10.0, 0.01);
+        let d = Discrete::new(&g, 0.002);
+        let mut a = Spo { x: [0.5, 0.0, 0.0] };
+        let mut b = a;
+        a.advance_with(&d, 0.0, 0.0, 0.0, 0.002, &g);
+        b.advance(0.0, 0.0, 0.0, 0.002, &g);
+        assert_eq!(a, b);
+        // non-finite design values do not hang
+        let bad = Discrete::new(&SpoGains::from_pole(f64::INFINITY, 1.0), 0.002);
+        assert!(!bad.phi[0][0].is_finite());
     }
 
     #[test]
