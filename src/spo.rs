@@ -300,20 +300,13 @@ impl Discrete {
             }
         }
         let e = expm6(&mt);
-        let mut d = Discrete {
-            phi: [[0.0; 3]; 3],
-            gu: [0.0; 3],
-            g0: [0.0; 3],
-            g1: [0.0; 3],
-        };
-        for i in 0..3 {
-            d.phi[i] = [e[i][0], e[i][1], e[i][2]];
-            d.gu[i] = e[i][3];
-            // θ(0) = θ_k, θ' = (θ_k+1 − θ_k)/Ts
-            d.g0[i] = e[i][4] - e[i][5] / ts;
-            d.g1[i] = e[i][5] / ts;
+        // θ(0) = θ_k, θ' = (θ_k+1 − θ_k)/Ts
+        Discrete {
+            phi: [0, 1, 2].map(|i| [e[i][0], e[i][1], e[i][2]]),
+            gu: [0, 1, 2].map(|i| e[i][3]),
+            g0: [0, 1, 2].map(|i| e[i][4] - e[i][5] / ts),
+            g1: [0, 1, 2].map(|i| e[i][5] / ts),
         }
-        d
     }
 
     #[inline]
