@@ -5,21 +5,25 @@
 //! - `demo`     the paper's closed loop end to end (issue 5)
 //! - `identify` fits J1 and D1 of eq. 32 to a plant FMU (issue 5)
 
+mod demo;
 mod pack;
 mod setup;
+mod ssp;
 
 use std::process::ExitCode;
 
 type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
 
 fn usage() -> &'static str {
-    "usage: cargo xtask <fmu | test | demo | identify --plant PATH.fmu>"
+    "usage: cargo xtask <fmu | test | demo | identify --plant PATH.fmu>\n  fmu also writes target/fmu/hydraulic_servo_tsmcspo.ssp"
 }
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
-        Some("fmu") => pack::build_and_pack().map(|_| ()),
+        Some("fmu") => pack::build_and_pack().and_then(|fmus| ssp::write_ssp(&fmus)),
+        Some("demo") => demo::demo(&args[1..]),
+        Some("identify") => demo::identify(&args[1..]),
         Some("test") => setup::run_all_tests(),
         _ => Err(usage().into()),
     };

@@ -64,7 +64,7 @@ fn is_root() -> bool {
         .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
 }
 
-fn ensure_libclang() -> Result {
+pub fn ensure_libclang() -> Result {
     if libclang_present() {
         return Ok(());
     }
@@ -94,7 +94,7 @@ pub fn ensure_venv() -> Result<PathBuf> {
     let requirements = workspace_root().join("fmu-test").join("requirements.txt");
     let ready = python.exists()
         && Command::new(&python)
-            .args(["-c", "import fmpy, pytest, numpy, scipy"])
+            .args(["-c", "import fmpy, pytest, numpy, scipy, matplotlib"])
             .status()
             .is_ok_and(|s| s.success());
     if ready {
@@ -116,7 +116,7 @@ pub fn ensure_venv() -> Result<PathBuf> {
 pub fn run_all_tests() -> Result {
     ensure_libclang()?;
     let python = ensure_venv()?;
-    build_and_pack()?;
+    crate::ssp::write_ssp(&build_and_pack()?)?;
     run(cargo().args(["test", "--workspace", "--all-features"]))?;
     run(cargo().args([
         "clippy",

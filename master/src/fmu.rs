@@ -1,0 +1,214 @@
+//! A thin layer over the `fmi` crate: one packed FMU, its variables by name, and Co-Simulation
+//! slaves of it. Everything goes through the FMI 2.0 C API of the `.fmu` archive.
+
+use crate::Result;
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::traits::FmiImport;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// A packed FMU, unzipped once; any number of slaves can be instantiated from it.
+pub struct Fmu {
+    import: Fmi2Import,
+    path: PathBuf,
+    vrs: HashMap<String, u32>,
+}
+
+impl Fmu {
+    pub fn load(path: &Path) -> Result<Fmu> {
+        let import = fmi::import::from_path::<Fmi2Import>(path)
+            .map_err(|e| format!("cannot import {}: {e}", path.display()))?;
+        let vrs = import
+            .model_description()
+            .model_variables
+            .variables
+            .iter()
+            .map(|v| (v.name.clone(), v.value_reference))
+            .collect();
+        Ok(Fmu {
+            import,
+            path: path.to_path_buf(),
+            vrs,
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    pub fn has(&self, name: &str) -> bool {
+        self.vrs.contains_key(name)
+    }
+
+    pub fn vr(&self, name: &str) -> Result<u32> {
+        self.vrs.get(name).copied().ok_or_else(|| {
+            format!(
+                "{} has no variable named `{name}`",
+                self.path
+                    .file_name()
+                    .map(|f| f.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            )
+            .into()
+        })
+    }
+
+    /// A new Co-Simulation slave, in the state *instantiated*.
+    pub fn instantiate(&self, name: &str) -> Result<Slave> {
+        let inst = self
+            .import
+            .instantiate_cs(name, false, false)
+            .map_err(|e| format!("fmi2Instantiate of {} failed: {e}", self.path.display()))?;
+        Ok(Slave {
+            inst,
+            name: name.to_string(),
+            vrs: self.vrs.clone(),
+        })
+    }
+}
+
+/// A value for a parameter: Real, or Integer/Enumeration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Int(i32),
+}
+
+/// One instance of an FMU.
+pub struct Slave {
+    inst: InstanceCS,
+    name: String,
+    vrs: HashMap<String, u32>,
+}
+
+fn status<T, E: std::fmt::Display>(
+    what: &str,
+    name: &str,
+    r: std::result::Result<T, E>,
+) -> Result<T> {
+    r.map_err(|e| format!("{what} of `{name}` returned {e}").into())
+}
+
+impl Slave {
+    pub fn vr(&self, var: &str) -> Result<u32> {
+        self.vrs
+            .get(var)
+            .copied()
+            .ok_or_else(|| format!("`{}` has no variable named `{var}`", self.name).into())
+    }
+
+    pub fn set(&mut self, var: &str, value: Value) -> Result {
+        let vr = self.vr(var)?;
+        match value {
+            Value::Real(v) => self.set_reals(&[vr], &[v]),
+            Value::Int(v) => status(
+                &format!("fmi2SetInteger({var})"),
+                &self.name,
+                Common::set_integer(&mut self.inst, &[vr], &[v]),
+            )
+            .map(|_| ()),
+        }
+    }
+
+    pub fn set_real(&mut self, var: &str, v: f64) -> Result {
+        self.set(var, Value::Real(v))
+    }
+
+    pub fn get_real(&mut self, var: &str) -> Result<f64> {
+        let vr = self.vr(var)?;
+        let mut v = [0.0];
+        self.get_reals(&[vr], &mut v)?;
+        Ok(v[0])
+    }
+
+    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result {
+        status(
+            "fmi2SetReal",
+            &self.name,
+            Common::set_real(&mut self.inst, vrs, values),
+        )
+        .map(|_| ())
+    }
+
+    pub fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result {
+        if vrs.len() != values.len() {
+            return Err("get_reals: value references and values differ in length".into());
+        }
+        status(
+            "fmi2GetReal",
+            &self.name,
+            Common::get_real(&mut self.inst, vrs, values),
+        )
+        .map(|_| ())
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: f64) -> Result {
+        status(
+            "fmi2SetupExperiment",
+            &self.name,
+            Common::setup_experiment(&mut self.inst, None, start, Some(stop)),
+        )
+        .map(|_| ())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Result {
+        status(
+            "fmi2EnterInitializationMode",
+            &self.name,
+            Common::enter_initialization_mode(&mut self.inst),
+        )
+        .map(|_| ())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Result {
+        status(
+            "fmi2ExitInitializationMode",
+            &self.name,
+            Common::exit_initialization_mode(&mut self.inst),
+        )
+        .map(|_| ())
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result {
+        status(
+            &format!("fmi2DoStep(t = {t}, h = {h})"),
+            &self.name,
+            CoSimulation::do_step(&self.inst, t, h, true),
+        )
+        .map(|_| ())
+    }
+
+    pub fn terminate(&mut self) -> Result {
+        status(
+            "fmi2Terminate",
+            &self.name,
+            Common::terminate(&mut self.inst),
+        )
+        .map(|_| ())
+    }
+}
+
+/// Forwards the FMUs' log messages (which the `fmi` crate hands to the `log` facade) to stderr.
+struct StderrLogger;
+
+impl log::Log for StderrLogger {
+    fn enabled(&self, metadata: &log::Metadata) -> bool {
+        metadata.level() <= log::Level::Warn
+    }
+    fn log(&self, record: &log::Record) {
+        if self.enabled(record.metadata()) {
+            eprintln!("fmu: {}", record.args());
+        }
+    }
+    fn flush(&self) {}
+}
+
+static LOGGER: StderrLogger = StderrLogger;
+
+/// Installs the stderr logger once (later calls are no-ops).
+pub fn init_logging() {
+    if log::set_logger(&LOGGER).is_ok() {
+        log::set_max_level(log::LevelFilter::Warn);
+    }
+}

@@ -1,0 +1,435 @@
+//! Identification of J1 and D1 of eq. 32 (J1·θ̈ = u − D1·θ̇ − Ψ) from any plant FMU with the
+//! interface's input `u` and output `theta`.
+//!
+//! **Experiment.** The plant alone, stepped at h = 2 ms; u = PRBS + Kp·(θ0 − θ): a pseudo-random
+//! binary sequence of ±`amplitude` volts with random hold times of 1 to 25 steps (a flat
+//! spectrum from about 0.1 Hz up to the Nyquist frequency) plus a weak proportional feedback that
+//! only keeps the link near its start angle θ0 (its pole, Kp/D1, lies below 1 rad/s). The
+//! regression uses the u actually applied, so the feedback biases nothing on noise-free data.
+//!
+//! **Model.** With v_k = (θ_{k+1} − θ_k)/h the mean velocity over step k and u held over the
+//! step (zero-order hold), eq. 32 is exactly
+//!
+//! ```text
+//! v_k = a·v_{k−1} + β0·u_k + β1·u_{k−1} + γ·(θ_k − θ0) + c,   a = exp(−h·D1/J1),
+//! D1 = (1 − a)/(β0 + β1),   J1 = −D1·h / ln a
+//! ```
+//!
+//! (γ absorbs a load that grows with the angle, such as the reduced plant's h·θ or gravity's
+//! change with the angle; c a constant load such as an unbalanced weight). Fit A solves it by
+//! least squares; fit A± splits β0, β1 by the sign of u and gives D1 extending (u > 0) and
+//! retracting (u < 0), which differ for a single-rod cylinder.
+//!
+//! **When J1 cannot be identified.** On a valve-controlled cylinder J1/D1 is a fraction of a
+//! millisecond (≈ 0.3 ms for the nonlinear plant FMU): a = exp(−h·D1/J1) ≈ 1e-3 is below its own
+//! standard error, and what is left of J1 in 2 ms samples is the hydraulic mode's ringing, not
+//! a first-order lag. Then (a not positive, not three standard errors away from 0, or
+//! J1/D1 < h/2) `identify` fits fit B, a third-order velocity model
+//!
+//! ```text
+//! v_k = a1·v_{k−1} + a2·v_{k−2} + b0·u_k + b1·u_{k−1} + b2·u_{k−2} + γ·(θ_k − θ0) + c
+//! ```
+//!
+//! whose pole pair is the hydraulic mode (ω_h, ζ_h at 51 Hz is below the 250 Hz Nyquist
+//! frequency), and takes the hydraulic-mode equivalent J1 = 2·ζ_h·D1/ω_h: the second-order model
+//! J1·p² + D1·p with the same low-frequency phase lag as D1·p·(p²/ω_h² + 2ζ_h·p/ω_h + 1). The
+//! report says which J1 was used. The SPO treats what the model misses as perturbation, so J1
+//! is not critical: a factor of 2 in J1 changes the loop little, D1 matters more.
+
+use crate::Result;
+use crate::fmu::{Fmu, Value};
+use crate::linalg::{LeastSquares, least_squares};
+
+/// The excitation experiment's settings.
+#[derive(Clone, Debug)]
+pub struct Excitation {
+    pub h: f64,
+    pub duration: f64,
+    /// PRBS amplitude [V].
+    pub amplitude: f64,
+    /// Proportional centering feedback [V/rad].
+    pub kp: f64,
+    pub seed: u64,
+}
+
+impl Default for Excitation {
+    fn default() -> Self {
+        Excitation {
+            h: 0.002,
+            duration: 20.0,
+            amplitude: 1.0,
+            kp: 2.0,
+            seed: 0x5eed_1234_abcd_0001,
+        }
+    }
+}
+
+/// How J1 was obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum J1Source {
+    /// From the first-order velocity lag of fit A.
+    VelocityLag,
+    /// The hydraulic-mode equivalent 2·ζ_h·D1/ω_h of fit B.
+    HydraulicMode,
+    /// Neither fit gave one: J1 = D1·h/10 (a lag well below one sample), flagged.
+    Floor,
+}
+
+/// The identified model and the quality of the fit.
+#[derive(Clone, Debug)]
+pub struct Identified {
+    pub j1: f64,
+    pub d1: f64,
+    pub d1_extending: f64,
+    pub d1_retracting: f64,
+    /// Load stiffness γ expressed in V/rad (the reduced plant's h) and constant load [V].
+    pub stiffness: f64,
+    pub offset: f64,
+    pub j1_source: J1Source,
+    /// J1/D1 from fit A (may be meaningless when not identifiable), with its relative
+    /// standard error.
+    pub j1_fit_a: f64,
+    pub a: f64,
+    pub a_std_err: f64,
+    /// Hydraulic mode of fit B, when it has one.
+    pub omega_h: Option<f64>,
+    pub zeta_h: Option<f64>,
+    /// R² of fit A (one-step velocity prediction) and the free-run fit (NRMSE %) of fit A's and
+    /// fit B's velocity simulation with the recorded u and θ.
+    pub r2: f64,
+    pub sim_fit_a: f64,
+    pub sim_fit_b: f64,
+    pub samples: usize,
+}
+
+impl Identified {
+    pub fn report(&self) -> String {
+        let mut s = String::new();
+        s.push_str(&format!(
+            "J1 = {:.6} V.s2/rad ({}), D1 = {:.4} V.s/rad\n",
+            self.j1,
+            match self.j1_source {
+                J1Source::VelocityLag => "from the velocity lag, fit A",
+                J1Source::HydraulicMode => "hydraulic-mode equivalent 2*zeta_h*D1/omega_h, fit B",
+                J1Source::Floor => "NOT identifiable: floor D1*h/10",
+            },
+            self.d1
+        ));
+        s.push_str(&format!(
+            "D1 extending (u > 0) = {:.4}, retracting (u < 0) = {:.4} V.s/rad\n",
+            self.d1_extending, self.d1_retracting
+        ));
+        s.push_str(&format!(
+            "load: stiffness {:.4} V/rad, offset {:.4} V\n",
+            self.stiffness, self.offset
+        ));
+        s.push_str(&format!(
+            "fit A: a = exp(-h*D1/J1) = {:.5} +- {:.5} (J1 from it: {:.6}); R2 = {:.6}; velocity simulation fit {:.2} %\n",
+            self.a, self.a_std_err, self.j1_fit_a, self.r2, self.sim_fit_a
+        ));
+        match (self.omega_h, self.zeta_h) {
+            (Some(w), Some(z)) => s.push_str(&format!(
+                "fit B: hydraulic mode omega_h = {:.1} rad/s ({:.1} Hz), zeta_h = {:.4}; velocity simulation fit {:.2} %\n",
+                w,
+                w / (2.0 * std::f64::consts::PI),
+                z,
+                self.sim_fit_b
+            )),
+            _ => s.push_str(&format!(
+                "fit B: no oscillatory pole pair; velocity simulation fit {:.2} %\n",
+                self.sim_fit_b
+            )),
+        }
+        s.push_str(&format!("{} samples at 2 ms\n", self.samples));
+        s
+    }
+}
+
+/// Deterministic 64-bit generator (SplitMix64) for the PRBS.
+pub struct SplitMix(pub u64);
+
+impl SplitMix {
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The recorded experiment: u_k held over [t_k, t_k+1), θ_k at t_k (one more θ than u).
+pub struct Record {
+    pub h: f64,
+    pub u: Vec<f64>,
+    pub theta: Vec<f64>,
+}
+
+/// Runs the excitation on the plant FMU (its parameters `params` set first).
+pub fn excite(plant: &Fmu, params: &[(String, Value)], ex: &Excitation) -> Result<Record> {
+    let mut p = plant.instantiate("identify")?;
+    for (name, v) in params {
+        p.set(name, *v)?;
+    }
+    p.setup_experiment(0.0, ex.duration)?;
+    p.enter_initialization_mode()?;
+    p.exit_initialization_mode()?;
+    let vr_theta = plant.vr("theta")?;
+    let vr_u = plant.vr("u")?;
+    let n = (ex.duration / ex.h).round() as usize;
+    let mut rng = SplitMix(ex.seed);
+    let mut theta = Vec::with_capacity(n + 1);
+    let mut u = Vec::with_capacity(n);
+    let mut y = [0.0];
+    p.get_reals(&[vr_theta], &mut y)?;
+    let theta0 = y[0];
+    let mut level = ex.amplitude;
+    let mut hold = 0usize;
+    for k in 0..n {
+        let t = k as f64 * ex.h;
+        p.get_reals(&[vr_theta], &mut y)?;
+        theta.push(y[0]);
+        if hold == 0 {
+            level = if rng.next_u64() & 1 == 0 {
+                ex.amplitude
+            } else {
+                -ex.amplitude
+            };
+            hold = 1 + (rng.next_u64() % 25) as usize;
+        }
+        hold -= 1;
+        let uk = level + ex.kp * (theta0 - y[0]);
+        u.push(uk);
+        p.set_reals(&[vr_u], &[uk])?;
+        p.do_step(t, ex.h)?;
+    }
+    p.get_reals(&[vr_theta], &mut y)?;
+    theta.push(y[0]);
+    p.terminate()?;
+    Ok(Record { h: ex.h, u, theta })
+}
+
+fn nrmse_fit(y: &[f64], yhat: &[f64]) -> f64 {
+    let n = y.len().min(yhat.len());
+    if n == 0 {
+        return 0.0;
+    }
+    let mean = y.iter().take(n).sum::<f64>() / n as f64;
+    let num: f64 = y.iter().zip(yhat).map(|(a, b)| (a - b).powi(2)).sum();
+    let den: f64 = y.iter().take(n).map(|a| (a - mean).powi(2)).sum();
+    if den <= 0.0 {
+        return 0.0;
+    }
+    100.0 * (1.0 - (num / den).sqrt())
+}
+
+/// Fits J1 and D1 to a recorded experiment.
+pub fn fit(rec: &Record) -> Result<Identified> {
+    let h = rec.h;
+    let n = rec.u.len();
+    if rec.theta.len() != n + 1 || n < 100 {
+        return Err("identification needs at least 100 samples".into());
+    }
+    let theta0 = rec.theta[0];
+    let v: Vec<f64> = (0..n)
+        .map(|k| (rec.theta[k + 1] - rec.theta[k]) / h)
+        .collect();
+    let pos = |x: f64| x.max(0.0);
+    let neg = |x: f64| x.min(0.0);
+    let skip = 2;
+
+    // Fit A: v_k = a v_{k-1} + b0 u_k + b1 u_{k-1} + g (θ_k − θ0) + c.
+    let mut rows_a = Vec::new();
+    let mut rows_split = Vec::new();
+    let mut rows_b = Vec::new();
+    let mut target = Vec::new();
+    for k in skip..n {
+        let dth = rec.theta[k] - theta0;
+        rows_a.push(vec![v[k - 1], rec.u[k], rec.u[k - 1], dth, 1.0]);
+        rows_split.push(vec![
+            v[k - 1],
+            pos(rec.u[k]),
+            neg(rec.u[k]),
+            pos(rec.u[k - 1]),
+            neg(rec.u[k - 1]),
+            dth,
+            1.0,
+        ]);
+        rows_b.push(vec![
+            v[k - 1],
+            v[k - 2],
+            rec.u[k],
+            rec.u[k - 1],
+            rec.u[k - 2],
+            dth,
+            1.0,
+        ]);
+        target.push(v[k]);
+    }
+    let fa: LeastSquares = least_squares(&rows_a, &target)?;
+    let (a, b0, b1, g, c) = (fa.x[0], fa.x[1], fa.x[2], fa.x[3], fa.x[4]);
+    let bsum = b0 + b1;
+    if bsum.abs() < 1e-300 {
+        return Err("identification: the plant does not respond to u".into());
+    }
+    let d1 = (1.0 - a) / bsum;
+    let stiffness = -g / bsum;
+    let offset = -c / bsum;
+    let fs = least_squares(&rows_split, &target)?;
+    let d1_extending = (1.0 - fs.x[0]) / (fs.x[1] + fs.x[3]);
+    let d1_retracting = (1.0 - fs.x[0]) / (fs.x[2] + fs.x[4]);
+
+    let j1_fit_a = if a > 0.0 && a < 1.0 {
+        -d1 * h / a.ln()
+    } else {
+        f64::NAN
+    };
+    let a_ok = a > 0.0 && a < 1.0 && a > 3.0 * fa.std_err[0] && j1_fit_a / d1 >= 0.5 * h;
+
+    // Free-run velocity simulations (the recorded θ enters only through the load term).
+    let mut va = vec![0.0; n];
+    let mut vb = vec![0.0; n];
+    va[0] = v[0];
+    va[1] = v[1];
+    vb[0] = v[0];
+    vb[1] = v[1];
+    let fb = least_squares(&rows_b, &target)?;
+    for k in skip..n {
+        let dth = rec.theta[k] - theta0;
+        va[k] = a * va[k - 1] + b0 * rec.u[k] + b1 * rec.u[k - 1] + g * dth + c;
+        let x = &fb.x;
+        vb[k] = x[0] * vb[k - 1]
+            + x[1] * vb[k - 2]
+            + x[2] * rec.u[k]
+            + x[3] * rec.u[k - 1]
+            + x[4] * rec.u[k - 2]
+            + x[5] * dth
+            + x[6];
+    }
+    let sim_fit_a = nrmse_fit(&v[skip..], &va[skip..]);
+    let sim_fit_b = nrmse_fit(&v[skip..], &vb[skip..]);
+
+    // Fit B's poles: z² − a1 z − a2 = 0.
+    let (a1, a2) = (fb.x[0], fb.x[1]);
+    let disc = a1 * a1 + 4.0 * a2;
+    let (mut omega_h, mut zeta_h, mut j1_mode) = (None, None, None);
+    if disc < 0.0 {
+        let r = (-a2).sqrt();
+        let phi = (-disc).sqrt().atan2(a1);
+        if r > 0.0 && r < 1.0 {
+            // s = ln(r e^{iφ})/h
+            let sr = r.ln() / h;
+            let si = phi / h;
+            let w = (sr * sr + si * si).sqrt();
+            let z = -sr / w;
+            omega_h = Some(w);
+            zeta_h = Some(z);
+            j1_mode = Some(2.0 * z * d1 / w);
+        }
+    } else {
+        // Two real poles: J1 = D1·(τ1 + τ2) for those in (0, 1).
+        let z1 = 0.5 * (a1 + disc.sqrt());
+        let z2 = 0.5 * (a1 - disc.sqrt());
+        let tau = |z: f64| {
+            if z > 0.0 && z < 1.0 { -h / z.ln() } else { 0.0 }
+        };
+        let sum = tau(z1) + tau(z2);
+        if sum > 0.0 {
+            j1_mode = Some(d1 * sum);
+        }
+    }
+
+    let (j1, j1_source) = if a_ok {
+        (j1_fit_a, J1Source::VelocityLag)
+    } else if let Some(j) = j1_mode.filter(|j| *j > 0.0 && j.is_finite()) {
+        (j, J1Source::HydraulicMode)
+    } else {
+        (d1 * h / 10.0, J1Source::Floor)
+    };
+    if !(d1.is_finite() && d1 > 0.0) {
+        return Err(format!("identification gave a non-physical D1 = {d1}").into());
+    }
+    Ok(Identified {
+        j1,
+        d1,
+        d1_extending,
+        d1_retracting,
+        stiffness,
+        offset,
+        j1_source,
+        j1_fit_a,
+        a,
+        a_std_err: fa.std_err[0],
+        omega_h,
+        zeta_h,
+        r2: fa.r2,
+        sim_fit_a,
+        sim_fit_b,
+        samples: n,
+    })
+}
+
+/// Excites the plant FMU and fits J1, D1.
+pub fn identify(plant: &Fmu, params: &[(String, Value)], ex: &Excitation) -> Result<Identified> {
+    fit(&excite(plant, params, ex)?)
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    /// A ZOH-exact simulation of J·θ̈ = u − D·θ̇ − kθ, substepped.
+    fn simulate(j: f64, d: f64, k: f64) -> Record {
+        let h = 0.002;
+        let n = 10000;
+        let mut rng = SplitMix(7);
+        let (mut th, mut om) = (0.0, 0.0);
+        let mut theta = vec![0.0];
+        let mut u = Vec::new();
+        let mut level = 1.0;
+        let mut hold = 0;
+        for _ in 0..n {
+            if hold == 0 {
+                level = if rng.next_u64() & 1 == 0 { 1.0 } else { -1.0 };
+                hold = 1 + (rng.next_u64() % 25) as usize;
+            }
+            hold -= 1;
+            let uk = level - 2.0 * th;
+            u.push(uk);
+            let m = 200;
+            let dt = h / m as f64;
+            for _ in 0..m {
+                // RK4
+                let f = |th: f64, om: f64| (om, (uk - d * om - k * th) / j);
+                let (k1a, k1b) = f(th, om);
+                let (k2a, k2b) = f(th + 0.5 * dt * k1a, om + 0.5 * dt * k1b);
+                let (k3a, k3b) = f(th + 0.5 * dt * k2a, om + 0.5 * dt * k2b);
+                let (k4a, k4b) = f(th + dt * k3a, om + dt * k3b);
+                th += dt / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a);
+                om += dt / 6.0 * (k1b + 2.0 * k2b + 2.0 * k3b + k4b);
+            }
+            theta.push(th);
+        }
+        Record { h, u, theta }
+    }
+
+    #[test]
+    fn recovers_the_reduced_plant() {
+        let id = fit(&simulate(3.47, 45.35, 0.0)).unwrap();
+        assert_eq!(id.j1_source, J1Source::VelocityLag);
+        assert!((id.d1 / 45.35 - 1.0).abs() < 1e-4, "{}", id.report());
+        assert!((id.j1 / 3.47 - 1.0).abs() < 1e-3, "{}", id.report());
+    }
+
+    #[test]
+    fn flags_an_unidentifiable_lag() {
+        let id = fit(&simulate(8.0 * 0.0003, 8.0, 0.0)).unwrap();
+        assert!((id.d1 / 8.0 - 1.0).abs() < 1e-3, "{}", id.report());
+        assert_ne!(id.j1_source, J1Source::VelocityLag, "{}", id.report());
+    }
+}

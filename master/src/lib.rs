@@ -1,0 +1,48 @@
+//! The native FMI 2.0 master of the TSMCSPO closed loop (issue 5).
+//!
+//! It loads the packed controller FMU `tsmcspo.fmu` and plant FMU `hydraulic_servo.fmu`
+//! through the FMI 2.0 C API (the `fmi` crate), couples them every 2 ms as INTERFACE.md says
+//! ([`coupling`]), computes the paper's Table 2 ([`metrics`]), identifies J1 and D1 of eq. 32
+//! from any plant FMU ([`ident`]) and measures the observer's Figure 2 ([`bode`]). Nothing here
+//! links the Rust models: the FMUs are the only way in.
+
+pub mod bode;
+pub mod coupling;
+pub mod fmu;
+pub mod ident;
+pub mod linalg;
+pub mod metrics;
+pub mod scenarios;
+
+pub type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error + Send + Sync>>;
+
+pub use coupling::{LoopConfig, Trace, run_loop};
+pub use fmu::{Fmu, Slave, Value};
+pub use metrics::{Metrics, metrics};
+
+use std::path::{Path, PathBuf};
+
+/// The workspace root (master/ sits directly below it).
+pub fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."))
+}
+
+/// `$CARGO_TARGET_DIR`, else `<workspace>/target`, as `cargo xtask fmu` uses it.
+pub fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace_root().join("target"))
+}
+
+/// Where `cargo xtask fmu` packs the FMUs.
+pub fn fmu_dir() -> PathBuf {
+    target_dir().join("fmu")
+}
+
+/// Where the demo writes its CSVs and plots.
+pub fn demo_dir() -> PathBuf {
+    target_dir().join("demo")
+}

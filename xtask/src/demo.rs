@@ -1,0 +1,51 @@
+//! `cargo xtask demo` and `cargo xtask identify --plant PATH.fmu`: make sure libclang (for the
+//! `fmi` crate's bindgen) and the venv with matplotlib (for the plots) are there, build and pack
+//! both FMUs, then run the native master `closed-loop` (master/), which loads the `.fmu` files
+//! through the FMI C API. xtask itself does not depend on `fmi`: it is what installs libclang.
+
+use crate::Result;
+use crate::pack::{build_and_pack, workspace_root};
+use crate::setup::{ensure_libclang, ensure_venv};
+use std::process::Command;
+
+fn run_master(args: &[String], python: Option<&std::path::Path>) -> Result {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut command = Command::new(cargo);
+    command
+        .current_dir(workspace_root())
+        .args(["run", "--quiet", "--release", "-p", "closed-loop", "--"])
+        .args(args);
+    if let Some(p) = python {
+        command.env("TSMCSPO_PYTHON", p);
+    }
+    let status = command.status()?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("closed-loop {} failed with {status}", args.join(" ")).into())
+    }
+}
+
+/// `cargo xtask demo [ARGS]`: Section 4's Table 2, Section 5's analogue, Figure 2, plots.
+pub fn demo(args: &[String]) -> Result {
+    ensure_libclang()?;
+    let python = ensure_venv()?;
+    crate::ssp::write_ssp(&build_and_pack()?)?;
+    let mut all = vec!["demo".to_string()];
+    all.extend(args.iter().cloned());
+    run_master(&all, Some(&python))
+}
+
+/// `cargo xtask identify --plant PATH.fmu [ARGS]`: J1 and D1 of eq. 32 for any plant FMU.
+pub fn identify(args: &[String]) -> Result {
+    if !args.iter().any(|a| a == "--plant") {
+        return Err(
+            "usage: cargo xtask identify --plant PATH.fmu [--model N] [--param NAME=VALUE]".into(),
+        );
+    }
+    ensure_libclang()?;
+    build_and_pack()?;
+    let mut all = vec!["identify".to_string()];
+    all.extend(args.iter().cloned());
+    run_master(&all, None)
+}
