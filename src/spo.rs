@@ -15,7 +15,8 @@
 //!
 //! Sampled data: the observer is integrated from one sample instant to the next with ū held
 //! (it is held in the plant too) and the measurement interpolated linearly between the two
-//! samples, by one classical Runge-Kutta step (see `Spo::advance`).
+//! samples: exactly inside the boundary layer, where it is linear (`Discrete`), by one classical
+//! Runge-Kutta step outside it (`Spo::advance`); see `Spo::advance_with`.
 
 /// The design values of the SPO, all derived from λd and ε0 (eq. 15).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -202,7 +202,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "u_max",
             106,
             1000.0,
-            "command limit (the paper's simulation needs about 30 V at most)",
+            "command limit; the default never binds: the paper's simulation needs at most 29 V (TSMCSPO)",
         )
         .tunable()
         .unit("V"),
