@@ -2,8 +2,8 @@
 //! interface's input `u` and output `theta`.
 //!
 //! **Experiment.** The plant alone, stepped at h = 2 ms; u = PRBS + Kp·(θ0 − θ): a pseudo-random
-//! binary sequence of ±`amplitude` volts with random hold times of 1 to 25 steps (a flat
-//! spectrum from about 0.1 Hz up to the Nyquist frequency) plus a weak proportional feedback that
+//! binary sequence of ±`amplitude` volts with random hold times of 1 to 100 steps (a flat
+//! spectrum from about 0.05 Hz up to the Nyquist frequency) plus a weak proportional feedback that
 //! only keeps the link near its start angle θ0 (its pole, Kp/D1, lies below 1 rad/s). The
 //! regression uses the u actually applied, so the feedback biases nothing on noise-free data.
 //!
@@ -21,20 +21,28 @@
 //! retracting (u < 0), which differ for a single-rod cylinder.
 //!
 //! **When J1 cannot be identified.** On a valve-controlled cylinder J1/D1 is a fraction of a
-//! millisecond (≈ 0.3 ms for the nonlinear plant FMU): a = exp(−h·D1/J1) ≈ 1e-3 is below its own
-//! standard error, and what is left of J1 in 2 ms samples is the hydraulic mode's ringing, not
-//! a first-order lag. Then (a not positive, not three standard errors away from 0, or
-//! J1/D1 < h/2) `identify` fits fit B, a third-order velocity model
+//! millisecond (≈ 0.3 ms for the nonlinear plant FMU): a = exp(−h·D1/J1) ≈ 1e-3, and what the
+//! 2 ms samples show of the fast dynamics is the lightly damped hydraulic mode (≈ 400 rad/s),
+//! which a second-order model cannot fit (fit A's R² falls well below 1 and its a is that
+//! ringing, not a lag). Fit A is used only when it explains the data (R² ≥ 0.999) and its lag
+//! is resolvable (a three standard errors above 0, J1/D1 ≥ h/2). Otherwise `identify` uses
+//! fit L, a low-frequency fit: u, v and θ pass through the same low-pass filter F (two first-
+//! order stages at ω_f = 20 rad/s, far below the hydraulic mode), which leaves the linear
+//! relation v = G(z)·u intact and removes the ringing; at low frequency
+//! G ≈ (1/D1)·(1 − T_eq·p), so
 //!
 //! ```text
-//! v_k = a1·v_{k−1} + a2·v_{k−2} + b0·u_k + b1·u_{k−1} + b2·u_{k−2} + γ·(θ_k − θ0) + c
+//! F v = (1/D1)·F u − (T_eq/D1)·d/dt(F u) + γ·F(θ − θ0) + c,   J1 = D1·T_eq
 //! ```
 //!
-//! whose pole pair is the hydraulic mode (ω_h, ζ_h at 51 Hz is below the 250 Hz Nyquist
-//! frequency), and takes the hydraulic-mode equivalent J1 = 2·ζ_h·D1/ω_h: the second-order model
-//! J1·p² + D1·p with the same low-frequency phase lag as D1·p·(p²/ω_h² + 2ζ_h·p/ω_h + 1). The
-//! report says which J1 was used. The SPO treats what the model misses as perturbation, so J1
-//! is not critical: a factor of 2 in J1 changes the loop little, D1 matters more.
+//! T_eq is the velocity response's total low-frequency lag: for eq. 32 it is J1/D1, for the
+//! cylinder the hydraulic mode's 2·ζ_h/ω_h (plus any valve lag). J1 = D1·T_eq is thus the
+//! hydraulic-mode equivalent: the second-order model with the same low-frequency phase. Fit B, a
+//! third-order velocity model v_k = a1·v_{k−1} + a2·v_{k−2} + b0·u_k + b1·u_{k−1} + b2·u_{k−2}
+//! + γ·(θ_k − θ0) + c, is reported beside it: its pole pair is the hydraulic mode (ω_h, ζ_h), which
+//! lies below the 250 Hz Nyquist frequency, and 2·ζ_h·D1/ω_h cross-checks fit L's J1. The report
+//! says which J1 was used. The SPO treats what the model misses as perturbation, so J1 is not
+//! critical: D1 matters more.
 
 use crate::Result;
 use crate::fmu::{Fmu, Value};
@@ -49,6 +57,8 @@ pub struct Excitation {
     pub amplitude: f64,
     /// Proportional centering feedback [V/rad].
     pub kp: f64,
+    /// PRBS hold times are 1..=max_hold steps.
+    pub max_hold: usize,
     pub seed: u64,
 }
 
@@ -59,6 +69,7 @@ impl Default for Excitation {
             duration: 20.0,
             amplitude: 1.0,
             kp: 2.0,
+            max_hold: 100,
             seed: 0x5eed_1234_abcd_0001,
         }
     }
@@ -69,8 +80,8 @@ impl Default for Excitation {
 pub enum J1Source {
     /// From the first-order velocity lag of fit A.
     VelocityLag,
-    /// The hydraulic-mode equivalent 2·ζ_h·D1/ω_h of fit B.
-    HydraulicMode,
+    /// The low-frequency equivalent D1·T_eq of fit L (the hydraulic-mode equivalent).
+    LowFrequency,
     /// Neither fit gave one: J1 = D1·h/10 (a lag well below one sample), flagged.
     Floor,
 }
@@ -94,6 +105,14 @@ pub struct Identified {
     /// Hydraulic mode of fit B, when it has one.
     pub omega_h: Option<f64>,
     pub zeta_h: Option<f64>,
+    /// 2·ζ_h·D1/ω_h of fit B, when it has a pole pair.
+    pub j1_mode: Option<f64>,
+    /// Fit L: D1, T_eq and R².
+    pub d1_fit_l: f64,
+    pub t_eq: f64,
+    pub r2_fit_l: f64,
+    /// Which fit gave D1 (and the direction split).
+    pub d1_from: &'static str,
     /// R² of fit A (one-step velocity prediction) and the free-run fit (NRMSE %) of fit A's and
     /// fit B's velocity simulation with the recorded u and θ.
     pub r2: f64,
@@ -110,14 +129,15 @@ impl Identified {
             self.j1,
             match self.j1_source {
                 J1Source::VelocityLag => "from the velocity lag, fit A",
-                J1Source::HydraulicMode => "hydraulic-mode equivalent 2*zeta_h*D1/omega_h, fit B",
+                J1Source::LowFrequency =>
+                    "low-frequency (hydraulic-mode) equivalent D1*T_eq, fit L",
                 J1Source::Floor => "NOT identifiable: floor D1*h/10",
             },
             self.d1
         ));
         s.push_str(&format!(
-            "D1 extending (u > 0) = {:.4}, retracting (u < 0) = {:.4} V.s/rad\n",
-            self.d1_extending, self.d1_retracting
+            "D1 extending (u > 0) = {:.4}, retracting (u < 0) = {:.4} V.s/rad (D1 from {})\n",
+            self.d1_extending, self.d1_retracting, self.d1_from
         ));
         s.push_str(&format!(
             "load: stiffness {:.4} V/rad, offset {:.4} V\n",
@@ -127,12 +147,20 @@ impl Identified {
             "fit A: a = exp(-h*D1/J1) = {:.5} +- {:.5} (J1 from it: {:.6}); R2 = {:.6}; velocity simulation fit {:.2} %\n",
             self.a, self.a_std_err, self.j1_fit_a, self.r2, self.sim_fit_a
         ));
+        s.push_str(&format!(
+            "fit L (low-pass 20 rad/s): D1 = {:.4}, T_eq = {:.3e} s (J1 = D1*T_eq = {:.4e}); R2 = {:.6}\n",
+            self.d1_fit_l,
+            self.t_eq,
+            self.d1_fit_l * self.t_eq,
+            self.r2_fit_l
+        ));
         match (self.omega_h, self.zeta_h) {
             (Some(w), Some(z)) => s.push_str(&format!(
-                "fit B: hydraulic mode omega_h = {:.1} rad/s ({:.1} Hz), zeta_h = {:.4}; velocity simulation fit {:.2} %\n",
+                "fit B: hydraulic mode omega_h = {:.1} rad/s ({:.1} Hz), zeta_h = {:.4}, 2*zeta_h*D1/omega_h = {:.4e}; velocity simulation fit {:.2} %\n",
                 w,
                 w / (2.0 * std::f64::consts::PI),
                 z,
+                self.j1_mode.unwrap_or(f64::NAN),
                 self.sim_fit_b
             )),
             _ => s.push_str(&format!(
@@ -199,7 +227,7 @@ pub fn excite(plant: &Fmu, params: &[(String, Value)], ex: &Excitation) -> Resul
             } else {
                 -ex.amplitude
             };
-            hold = 1 + (rng.next_u64() % 25) as usize;
+            hold = 1 + (rng.next_u64() % ex.max_hold as u64) as usize;
         }
         hold -= 1;
         let uk = level + ex.kp * (theta0 - y[0]);
@@ -343,10 +371,58 @@ pub fn fit(rec: &Record) -> Result<Identified> {
         }
     }
 
-    let (j1, j1_source) = if a_ok {
+    // Fit L: the same low-pass filter on every signal; the first second (filter start) is left out.
+    let wf = 20.0;
+    let alpha = 1.0 - (-wf * h).exp();
+    let lowpass = |x: &[f64]| -> Vec<f64> {
+        let mut y1 = x.first().copied().unwrap_or(0.0);
+        let mut y2 = y1;
+        x.iter()
+            .map(|&xi| {
+                y1 += alpha * (xi - y1);
+                y2 += alpha * (y1 - y2);
+                y2
+            })
+            .collect()
+    };
+    let dth: Vec<f64> = rec.theta[..n].iter().map(|x| x - theta0).collect();
+    let uf = lowpass(&rec.u);
+    let upf = lowpass(&rec.u.iter().map(|&x| pos(x)).collect::<Vec<_>>());
+    let unf = lowpass(&rec.u.iter().map(|&x| neg(x)).collect::<Vec<_>>());
+    let vf = lowpass(&v);
+    let thf = lowpass(&dth);
+    let start = ((1.0 / h) as usize).min(n / 2).max(1);
+    let mut rows_l = Vec::new();
+    let mut rows_ls = Vec::new();
+    let mut target_l = Vec::new();
+    for k in start..n {
+        let du = (uf[k] - uf[k - 1]) / h;
+        rows_l.push(vec![uf[k], du, thf[k], 1.0]);
+        rows_ls.push(vec![upf[k], unf[k], du, thf[k], 1.0]);
+        target_l.push(vf[k]);
+    }
+    let fl = least_squares(&rows_l, &target_l)?;
+    let d1_fit_l = 1.0 / fl.x[0];
+    let t_eq = -fl.x[1] / fl.x[0];
+    let fls = least_squares(&rows_ls, &target_l)?;
+
+    let use_a = a_ok && fa.r2 >= 0.999;
+    let (d1, d1_extending, d1_retracting, stiffness, offset, d1_from) = if use_a {
+        (d1, d1_extending, d1_retracting, stiffness, offset, "fit A")
+    } else {
+        (
+            d1_fit_l,
+            1.0 / fls.x[0],
+            1.0 / fls.x[1],
+            -fl.x[2] / fl.x[0],
+            -fl.x[3] / fl.x[0],
+            "fit L",
+        )
+    };
+    let (j1, j1_source) = if use_a {
         (j1_fit_a, J1Source::VelocityLag)
-    } else if let Some(j) = j1_mode.filter(|j| *j > 0.0 && j.is_finite()) {
-        (j, J1Source::HydraulicMode)
+    } else if t_eq > 0.0 && t_eq.is_finite() {
+        (d1 * t_eq, J1Source::LowFrequency)
     } else {
         (d1 * h / 10.0, J1Source::Floor)
     };
@@ -366,6 +442,11 @@ pub fn fit(rec: &Record) -> Result<Identified> {
         a_std_err: fa.std_err[0],
         omega_h,
         zeta_h,
+        j1_mode,
+        d1_fit_l,
+        t_eq,
+        r2_fit_l: fl.r2,
+        d1_from,
         r2: fa.r2,
         sim_fit_a,
         sim_fit_b,

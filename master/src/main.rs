@@ -279,7 +279,7 @@ fn identify_cmd(a: &Args) -> Result {
         ..Excitation::default()
     };
     println!(
-        "identify {path}: PRBS +-{} V with random holds of 1-25 steps, centering feedback {} V/rad, {} s at 2 ms",
+        "identify {path}: PRBS +-{} V with random holds of 1-100 steps, centering feedback {} V/rad, {} s at 2 ms",
         ex.amplitude, ex.kp, ex.duration
     );
     let id = ident::identify(&plant, &params, &ex)?;

@@ -57,8 +57,11 @@ pub fn section5(
     Ok(cfg)
 }
 
-/// A parameter's value as the FMU starts it (read from a fresh instance).
+/// A parameter's value as the FMU starts it (read from a fresh instance in initialization mode,
+/// where FMI 2.0 allows fmi2GetReal).
 pub fn start_value(fmu: &Fmu, name: &str) -> Result<f64> {
     let mut s = fmu.instantiate("start_value")?;
+    s.setup_experiment(0.0, 1.0)?;
+    s.enter_initialization_mode()?;
     s.get_real(name)
 }
