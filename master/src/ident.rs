@@ -36,13 +36,14 @@
 //! ```
 //!
 //! T_eq is the velocity response's total low-frequency lag: for eq. 32 it is J1/D1, for the
-//! cylinder the hydraulic mode's 2·ζ_h/ω_h (plus any valve lag). J1 = D1·T_eq is thus the
-//! hydraulic-mode equivalent: the second-order model with the same low-frequency phase. Fit B, a
-//! third-order velocity model v_k = a1·v_{k−1} + a2·v_{k−2} + b0·u_k + b1·u_{k−1} + b2·u_{k−2}
-//! + γ·(θ_k − θ0) + c, is reported beside it: its pole pair is the hydraulic mode (ω_h, ζ_h), which
-//! lies below the 250 Hz Nyquist frequency, and 2·ζ_h·D1/ω_h cross-checks fit L's J1. The report
-//! says which J1 was used. The SPO treats what the model misses as perturbation, so J1 is not
-//! critical: D1 matters more.
+//! cylinder the hydraulic mode's 2·ζ_h/ω_h plus any valve lag and the lag of the pressures'
+//! swing between the load-holding levels of the two directions. J1 = D1·T_eq is thus the
+//! hydraulic-mode equivalent in the wide sense: the second-order model with the same
+//! low-frequency phase. Fit B, a third-order velocity model (v_k on v_{k−1}, v_{k−2}, u_k,
+//! u_{k−1}, u_{k−2}, θ_k − θ0 and 1), is reported beside it: its pole pair is the hydraulic mode
+//! (ω_h, ζ_h), which lies below the 250 Hz Nyquist frequency, and 2·ζ_h·D1/ω_h is the narrow
+//! hydraulic-mode equivalent. The report says which J1 was used. The SPO treats what the model
+//! misses as perturbation, so J1 is not critical: D1 matters more.
 
 use crate::Result;
 use crate::fmu::{Fmu, Value};
