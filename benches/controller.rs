@@ -48,7 +48,7 @@ fn law(controller: i32, switching: i32) -> f64 {
         c.values_mut().reference = std::env::var("REF")
             .map(|s| s.parse().unwrap())
             .unwrap_or(1);
-        c.update_initial_values();
+        c.update_initial_values(0.0);
         c.check_parameters().unwrap();
         c.exit_initialization(0.0, &mut NoLog).unwrap();
         let mut x = [0.0f64; 2];

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="tsmcspo" guid="{7fb17abc-34b6-3336-130d-3958a33e4e21}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="tsmcspo" guid="{64a4f78a-8e02-1dab-b52f-30f3202037ee}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="tsmcspo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -147,7 +147,7 @@
       <Real unit="1/s" start="10"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="u_max" valueReference="106" description="command limit (the paper&apos;s simulation needs about 30 V at most)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="u_max" valueReference="106" description="command limit; the default never binds: the paper&apos;s simulation needs at most 29 V (TSMCSPO)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="V" start="1e3"/>
     </ScalarVariable>
     <!-- index 23 -->

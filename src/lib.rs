@@ -120,7 +120,9 @@ impl Outputs {
     }
 }
 
-/// The gains of one step, gathered once per fmi2DoStep.
+/// The gains the laws use, derived from the parameters once at initialization and again
+/// whenever a tunable parameter changes (not in every step).
+#[derive(Clone, Copy)]
 struct Context {
     spo: SpoGains,
     gains: Gains,
@@ -133,13 +135,12 @@ pub struct Controller {
     figure6: Figure6,
     /// the observer's exact discretization for λd, ε0, Ts (fixed after initialization)
     discrete: Discrete,
-    /// r·Δ^(r−1) for the (r, Δ) whose bits are stored with it (r and Δ are tunable)
-    cap: (u64, u64, f64),
+    /// gains derived from the parameters, see `update_derived`
+    ctx: Context,
 }
 
 impl Controller {
-    fn spo_gains(&self) -> SpoGains {
-        let v = &self.values;
+    fn spo_gains(v: &Values) -> SpoGains {
         SpoGains {
             k1: v.k1,
             k2: v.k2,
@@ -148,8 +149,7 @@ impl Controller {
         }
     }
 
-    fn gains(&self) -> Gains {
-        let v = &self.values;
+    fn gains(v: &Values) -> Gains {
         Gains {
             j1: v.J1,
             d1: v.D1,
@@ -159,7 +159,7 @@ impl Controller {
             delta: v.delta,
             eps_c: v.eps_c,
             // eq. 21: Γ·R_max·(k1/ε0)
-            cap: self.cap_for(v.r, v.delta),
+            cap: laws::terminal_cap(v.r, v.delta),
             switching_gain: v.gamma * v.R_max * (v.k1 / v.eps_0),
             switching: if v.switching == 2 {
                 Switching::Sat
@@ -173,26 +173,10 @@ impl Controller {
         }
     }
 
-    fn cap_for(&self, r: f64, delta: f64) -> f64 {
-        let (rb, db, cap) = self.cap;
-        if rb == r.to_bits() && db == delta.to_bits() {
-            cap
-        } else {
-            laws::terminal_cap(r, delta)
-        }
-    }
-
-    fn refresh_cap(&mut self) {
-        let (r, delta) = (self.values.r, self.values.delta);
-        if self.cap.0 != r.to_bits() || self.cap.1 != delta.to_bits() {
-            self.cap = (r.to_bits(), delta.to_bits(), laws::terminal_cap(r, delta));
-        }
-    }
-
-    fn context(&self) -> Context {
+    fn context(v: &Values) -> Context {
         Context {
-            spo: self.spo_gains(),
-            gains: self.gains(),
+            spo: Self::spo_gains(v),
+            gains: Self::gains(v),
         }
     }
 
@@ -205,7 +189,7 @@ impl Controller {
         v.alpha3 = g.alpha3;
         v.R_max = spo::r_max(v.lambda_d);
         self.discrete = Discrete::new(&g, v.Ts);
-        self.refresh_cap();
+        self.ctx = Self::context(&self.values);
     }
 
     /// The reference at t_k: the inputs, or Figure 6 plus theta_d0.
@@ -288,7 +272,7 @@ impl Controller {
     /// advancing anything: what the outputs show before the first fmi2DoStep.
     fn preview(&mut self, t0: f64) {
         let mut st = Internal::new(t0, self.values.Ts);
-        let o = self.run_sample(&mut st, t0, &self.context());
+        let o = self.run_sample(&mut st, t0, &self.ctx);
         if o.first_non_finite().is_none() {
             self.hold(&o);
         }
@@ -327,7 +311,7 @@ impl Model for Controller {
                 &SpoGains::from_pole(values.lambda_d, values.eps_0),
                 values.Ts,
             ),
-            cap: (0, 0, 0.0),
+            ctx: Self::context(&values),
             values,
         };
         c.update_derived();
@@ -393,11 +377,15 @@ impl Model for Controller {
         )
     }
 
-    fn update_initial_values(&mut self) {
+    fn update_initial_values(&mut self, start_time: f64) {
         self.update_derived();
         if self.check_parameters().is_ok() {
-            self.preview(0.0);
+            self.preview(start_time);
         }
+    }
+
+    fn parameters_changed(&mut self) {
+        self.update_derived();
     }
 
     fn exit_initialization(
@@ -413,8 +401,7 @@ impl Model for Controller {
 
     fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
         self.check_inputs()?;
-        self.refresh_cap();
-        let ctx = self.context();
+        let ctx = self.ctx;
         let mut st = self.state;
         let mut last = None;
         while let Some(tk) = st.sampler.due(t + h) {

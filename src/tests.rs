@@ -12,7 +12,7 @@ fn deg(x: f64) -> f64 {
 fn ready(set: impl FnOnce(&mut Values)) -> Controller {
     let mut c = Controller::new();
     set(c.values_mut());
-    c.update_initial_values();
+    c.update_initial_values(0.0);
     c.check_parameters().unwrap();
     c.exit_initialization(0.0, &mut NoLog).unwrap();
     c
@@ -99,7 +99,7 @@ fn outputs_before_the_first_step_preview_sample_zero() {
     let mut c = Controller::new();
     c.values_mut().reference = 1;
     c.values_mut().theta = 0.01;
-    c.update_initial_values();
+    c.update_initial_values(0.0);
     assert_eq!(c.values().theta_hat, 0.01);
     assert_eq!(c.values().theta_d, 0.0);
     assert!((c.values().omega_d - c.figure6.v).abs() < 1e-15);

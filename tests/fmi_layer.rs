@@ -10,20 +10,17 @@ use fmi::traits::FmiImport;
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
-const OK: u32 = binding::fmi2Status_fmi2OK as u32;
-const WARNING: u32 = binding::fmi2Status_fmi2Warning as u32;
-const DISCARD: u32 = binding::fmi2Status_fmi2Discard as u32;
-const ERROR: u32 = binding::fmi2Status_fmi2Error as u32;
+const OK: u32 = binding::fmi2Status_fmi2OK;
+const WARNING: u32 = binding::fmi2Status_fmi2Warning;
+const DISCARD: u32 = binding::fmi2Status_fmi2Discard;
+const ERROR: u32 = binding::fmi2Status_fmi2Error;
 
 fn initialized(raw: &Raw) -> fmi2Component {
     let c = raw.instantiate();
     unsafe {
-        assert_eq!(
-            raw.lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) as u32,
-            OK
-        );
-        assert_eq!(raw.lib.fmi2EnterInitializationMode(c) as u32, OK);
-        assert_eq!(raw.lib.fmi2ExitInitializationMode(c) as u32, OK);
+        assert_eq!(raw.lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(raw.lib.fmi2EnterInitializationMode(c), OK);
+        assert_eq!(raw.lib.fmi2ExitInitializationMode(c), OK);
     }
     c
 }
@@ -31,7 +28,7 @@ fn initialized(raw: &Raw) -> fmi2Component {
 fn get_real(raw: &Raw, c: fmi2Component, name: &str) -> f64 {
     let vr = [raw.vr(name)];
     let mut v = [f64::NAN];
-    let status = unsafe { raw.lib.fmi2GetReal(c, vr.as_ptr(), 1, v.as_mut_ptr()) } as u32;
+    let status = unsafe { raw.lib.fmi2GetReal(c, vr.as_ptr(), 1, v.as_mut_ptr()) };
     assert_eq!(status, OK, "get {name}: {:?}", raw.captured.take());
     v[0]
 }
@@ -39,7 +36,7 @@ fn get_real(raw: &Raw, c: fmi2Component, name: &str) -> f64 {
 fn set_real(raw: &Raw, c: fmi2Component, name: &str, value: f64) -> u32 {
     let vr = [raw.vr(name)];
     let v = [value];
-    unsafe { raw.lib.fmi2SetReal(c, vr.as_ptr(), 1, v.as_ptr()) as u32 }
+    unsafe { raw.lib.fmi2SetReal(c, vr.as_ptr(), 1, v.as_ptr()) }
 }
 
 fn instantiate_with(
@@ -175,7 +172,7 @@ fn logger_gets_categories_escaped_percent_and_its_environment_back() {
     let raw = Raw::load("tsmcspo");
     let c = raw.instantiate();
     let cats = [c"logEvents".as_ptr(), c"100%s%d".as_ptr()];
-    let status = unsafe { raw.lib.fmi2SetDebugLogging(c, 1, 2, cats.as_ptr()) } as u32;
+    let status = unsafe { raw.lib.fmi2SetDebugLogging(c, 1, 2, cats.as_ptr()) };
     assert_eq!(status, WARNING, "an unknown category is a warning");
     let log = raw.captured.take();
     // capture_logger undoes the %% escaping as printf would: the user's text comes back intact,
@@ -203,7 +200,7 @@ fn logger_gets_categories_escaped_percent_and_its_environment_back() {
     };
     assert!(!c.is_null());
     unsafe {
-        assert_eq!(raw.lib.fmi2DoStep(c, 0.0, 0.002, 1) as u32, ERROR);
+        assert_eq!(raw.lib.fmi2DoStep(c, 0.0, 0.002, 1), ERROR);
         raw.lib.fmi2FreeInstance(c);
     }
 }
@@ -221,8 +218,8 @@ fn set_rules_follow_causality_variability_and_state() {
     let c = raw.instantiate();
     assert_eq!(set_real(&raw, c, "lambda_d", 20.0), OK);
     unsafe {
-        assert_eq!(raw.lib.fmi2EnterInitializationMode(c) as u32, OK);
-        assert_eq!(raw.lib.fmi2ExitInitializationMode(c) as u32, OK);
+        assert_eq!(raw.lib.fmi2EnterInitializationMode(c), OK);
+        assert_eq!(raw.lib.fmi2ExitInitializationMode(c), OK);
     }
     assert_eq!(get_real(&raw, c, "lambda_d"), 20.0);
     assert_eq!(set_real(&raw, c, "lambda_d", 10.0), ERROR);
@@ -242,7 +239,7 @@ fn set_rules_follow_causality_variability_and_state() {
     let vr = [987_654];
     let v = [1.0];
     assert_eq!(
-        unsafe { raw.lib.fmi2SetReal(c, vr.as_ptr(), 1, v.as_ptr()) } as u32,
+        unsafe { raw.lib.fmi2SetReal(c, vr.as_ptr(), 1, v.as_ptr()) },
         ERROR
     );
     assert!(raw.captured.contains("unknown value reference 987654"));
@@ -251,7 +248,7 @@ fn set_rules_follow_causality_variability_and_state() {
     let vr = [raw.vr("theta")];
     let v = [1];
     assert_eq!(
-        unsafe { raw.lib.fmi2SetInteger(c, vr.as_ptr(), 1, v.as_ptr()) } as u32,
+        unsafe { raw.lib.fmi2SetInteger(c, vr.as_ptr(), 1, v.as_ptr()) },
         ERROR
     );
     assert!(raw.captured.contains("is not a Integer variable"));
@@ -266,7 +263,7 @@ fn enumerations_outside_their_items_are_refused() {
     for bad in [0, 5, -1] {
         let v = [bad];
         assert_eq!(
-            unsafe { raw.lib.fmi2SetInteger(c, vr.as_ptr(), 1, v.as_ptr()) } as u32,
+            unsafe { raw.lib.fmi2SetInteger(c, vr.as_ptr(), 1, v.as_ptr()) },
             ERROR
         );
         assert!(
@@ -293,7 +290,7 @@ fn non_finite_inputs_are_discarded_and_the_last_finite_value_kept() {
         );
         assert_eq!(get_real(&raw, c, "theta"), 0.1);
         // The instance goes on.
-        assert_eq!(unsafe { raw.lib.fmi2DoStep(c, 0.0, 0.002, 1) } as u32, OK);
+        assert_eq!(unsafe { raw.lib.fmi2DoStep(c, 0.0, 0.002, 1) }, OK);
         assert!(get_real(&raw, c, "u").is_finite());
     }
     unsafe { raw.lib.fmi2FreeInstance(c) };
@@ -302,16 +299,13 @@ fn non_finite_inputs_are_discarded_and_the_last_finite_value_kept() {
 fn serialize(raw: &Raw, c: fmi2Component) -> Vec<i8> {
     unsafe {
         let mut s: fmi2FMUstate = null_mut();
-        assert_eq!(raw.lib.fmi2GetFMUstate(c, &mut s) as u32, OK);
+        assert_eq!(raw.lib.fmi2GetFMUstate(c, &mut s), OK);
         let mut size = 0;
-        assert_eq!(
-            raw.lib.fmi2SerializedFMUstateSize(c, s, &mut size) as u32,
-            OK
-        );
+        assert_eq!(raw.lib.fmi2SerializedFMUstateSize(c, s, &mut size), OK);
         let mut buffer = vec![0i8; size];
         assert_eq!(
             raw.lib
-                .fmi2SerializeFMUstate(c, s, buffer.as_mut_ptr() as _, size) as u32,
+                .fmi2SerializeFMUstate(c, s, buffer.as_mut_ptr() as _, size),
             OK
         );
         raw.lib.fmi2FreeFMUstate(c, &mut s);
@@ -324,7 +318,7 @@ fn deserialize(raw: &Raw, c: fmi2Component, bytes: &[i8]) -> (u32, fmi2FMUstate)
     let status = unsafe {
         raw.lib
             .fmi2DeSerializeFMUstate(c, bytes.as_ptr() as _, bytes.len(), &mut s)
-    } as u32;
+    };
     (status, s)
 }
 
@@ -351,7 +345,7 @@ fn serialized_state_round_trips_and_continues_bit_for_bit() {
     let other = raw.instantiate();
     let (status, mut s) = deserialize(&raw, other, &bytes);
     assert_eq!(status, OK);
-    assert_eq!(unsafe { raw.lib.fmi2SetFMUstate(other, s) } as u32, OK);
+    assert_eq!(unsafe { raw.lib.fmi2SetFMUstate(other, s) }, OK);
     let second = run(other);
     assert_eq!(first, second);
     unsafe {
@@ -390,8 +384,8 @@ fn truncated_corrupted_and_foreign_states_are_refused() {
         raw.lib.fmi2Reset(c);
         // A state pointer of another FMU is not used either.
         let mut ps: fmi2FMUstate = null_mut();
-        assert_eq!(plant.lib.fmi2GetFMUstate(p, &mut ps) as u32, OK);
-        assert_eq!(raw.lib.fmi2SetFMUstate(c, ps) as u32, ERROR);
+        assert_eq!(plant.lib.fmi2GetFMUstate(p, &mut ps), OK);
+        assert_eq!(raw.lib.fmi2SetFMUstate(c, ps), ERROR);
         plant.lib.fmi2FreeFMUstate(p, &mut ps);
         plant.lib.fmi2FreeInstance(p);
         raw.lib.fmi2FreeInstance(c);
@@ -408,7 +402,7 @@ fn reset_brings_every_variable_back_to_its_start_value() {
         raw.lib.fmi2EnterInitializationMode(c);
         raw.lib.fmi2ExitInitializationMode(c);
         raw.lib.fmi2DoStep(c, 0.0, 0.01, 1);
-        assert_eq!(raw.lib.fmi2Reset(c) as u32, OK);
+        assert_eq!(raw.lib.fmi2Reset(c), OK);
         raw.lib.fmi2EnterInitializationMode(c);
     }
     let md = raw.import.model_description();
@@ -438,11 +432,44 @@ fn bad_do_step_arguments_are_errors() {
     ] {
         let c = initialized(&raw);
         assert_eq!(
-            unsafe { raw.lib.fmi2DoStep(c, t, h, 1) } as u32,
+            unsafe { raw.lib.fmi2DoStep(c, t, h, 1) },
             ERROR,
             "t={t} h={h}"
         );
         assert!(raw.captured.contains("communicationStepSize"));
         unsafe { raw.lib.fmi2FreeInstance(c) };
     }
+}
+
+#[test]
+fn a_tunable_gain_set_while_stepping_takes_effect_at_the_next_sample() {
+    let raw = Raw::load("tsmcspo");
+    let run = |gain: Option<f64>| -> Vec<u64> {
+        let c = initialized(&raw);
+        let out = (0..40)
+            .map(|k| {
+                if k == 20
+                    && let Some(g) = gain
+                {
+                    assert_eq!(set_real(&raw, c, "J1", g), OK);
+                }
+                set_real(&raw, c, "theta", 1e-4 * k as f64);
+                set_real(&raw, c, "theta_ref", 2e-4 * k as f64);
+                unsafe { raw.lib.fmi2DoStep(c, 0.002 * k as f64, 0.002, 1) };
+                get_real(&raw, c, "u").to_bits()
+            })
+            .collect();
+        unsafe { raw.lib.fmi2FreeInstance(c) };
+        out
+    };
+    let same = run(None);
+    let changed = run(Some(6.94));
+    assert_eq!(same[..20], changed[..20]);
+    assert!(same[20..].iter().zip(&changed[20..]).all(|(a, b)| a != b));
+    // A tunable value outside its range is refused and the old one kept.
+    let c = initialized(&raw);
+    assert_eq!(set_real(&raw, c, "J1", -1.0), ERROR);
+    assert!(raw.captured.contains("J1 = -1"));
+    assert_eq!(get_real(&raw, c, "J1"), 3.47);
+    unsafe { raw.lib.fmi2FreeInstance(c) };
 }

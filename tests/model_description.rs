@@ -21,7 +21,8 @@ fn reviewed_model_description_is_current() {
 #[test]
 fn guid_is_the_hash_of_the_description_and_appears_in_it() {
     assert!(tsmcspo::MODEL_DESCRIPTION_XML.contains(&format!("guid=\"{}\"", tsmcspo::GUID)));
-    let blank = tsmcspo::MODEL_DESCRIPTION_XML.replace(&format!("guid=\"{}\"", tsmcspo::GUID), "guid=\"\"");
+    let blank =
+        tsmcspo::MODEL_DESCRIPTION_XML.replace(&format!("guid=\"{}\"", tsmcspo::GUID), "guid=\"\"");
     let regenerated = fmi2::hash::guid_of(&blank);
     assert_eq!(regenerated, tsmcspo::GUID);
 }

@@ -26,9 +26,9 @@ const ALL: [S; 5] = [
     Terminated,
     Error,
 ];
-const OK: u32 = binding::fmi2Status_fmi2OK as u32;
-const DISCARD: u32 = binding::fmi2Status_fmi2Discard as u32;
-const ERROR: u32 = binding::fmi2Status_fmi2Error as u32;
+const OK: u32 = binding::fmi2Status_fmi2OK;
+const DISCARD: u32 = binding::fmi2Status_fmi2Discard;
+const ERROR: u32 = binding::fmi2Status_fmi2Error;
 
 /// Brings a fresh instance into state `s`.
 fn enter(raw: &Raw, s: S) -> fmi2Component {
@@ -38,19 +38,19 @@ fn enter(raw: &Raw, s: S) -> fmi2Component {
         match s {
             Instantiated => {}
             InitializationMode => {
-                assert_eq!(l.fmi2EnterInitializationMode(c) as u32, OK);
+                assert_eq!(l.fmi2EnterInitializationMode(c), OK);
             }
             StepComplete | Terminated => {
-                assert_eq!(l.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) as u32, OK);
-                assert_eq!(l.fmi2EnterInitializationMode(c) as u32, OK);
-                assert_eq!(l.fmi2ExitInitializationMode(c) as u32, OK);
+                assert_eq!(l.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+                assert_eq!(l.fmi2EnterInitializationMode(c), OK);
+                assert_eq!(l.fmi2ExitInitializationMode(c), OK);
                 if s == Terminated {
-                    assert_eq!(l.fmi2Terminate(c) as u32, OK);
+                    assert_eq!(l.fmi2Terminate(c), OK);
                 }
             }
             Error => {
                 // An illegal call moves the instance to the error state.
-                assert_eq!(l.fmi2DoStep(c, 0.0, 0.002, 1) as u32, ERROR);
+                assert_eq!(l.fmi2DoStep(c, 0.0, 0.002, 1), ERROR);
             }
         }
     }
@@ -67,16 +67,13 @@ fn with_state_of_another_instance(
     let other = enter(r, StepComplete);
     unsafe {
         let mut s: fmi2FMUstate = null_mut();
-        assert_eq!(r.lib.fmi2GetFMUstate(other, &mut s) as u32, OK);
+        assert_eq!(r.lib.fmi2GetFMUstate(other, &mut s), OK);
         let mut size = 0usize;
-        assert_eq!(
-            r.lib.fmi2SerializedFMUstateSize(other, s, &mut size) as u32,
-            OK
-        );
+        assert_eq!(r.lib.fmi2SerializedFMUstateSize(other, s, &mut size), OK);
         let mut bytes = vec![0 as binding::fmi2Byte; size];
         assert_eq!(
             r.lib
-                .fmi2SerializeFMUstate(other, s, bytes.as_mut_ptr(), size) as u32,
+                .fmi2SerializeFMUstate(other, s, bytes.as_mut_ptr(), size),
             OK
         );
         let status = f(s, &bytes);
@@ -104,37 +101,37 @@ fn cells() -> Vec<Cell> {
             name: "fmi2SetDebugLogging",
             allowed: &ALL,
             status_when_allowed: OK,
-            call: |r, c| unsafe { r.lib.fmi2SetDebugLogging(c, 1, 0, null()) as u32 },
+            call: |r, c| unsafe { r.lib.fmi2SetDebugLogging(c, 1, 0, null()) },
         },
         Cell {
             name: "fmi2SetupExperiment",
             allowed: &[Instantiated],
             status_when_allowed: OK,
-            call: |r, c| unsafe { r.lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) as u32 },
+            call: |r, c| unsafe { r.lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) },
         },
         Cell {
             name: "fmi2EnterInitializationMode",
             allowed: &[Instantiated],
             status_when_allowed: OK,
-            call: |r, c| unsafe { r.lib.fmi2EnterInitializationMode(c) as u32 },
+            call: |r, c| unsafe { r.lib.fmi2EnterInitializationMode(c) },
         },
         Cell {
             name: "fmi2ExitInitializationMode",
             allowed: &[InitializationMode],
             status_when_allowed: OK,
-            call: |r, c| unsafe { r.lib.fmi2ExitInitializationMode(c) as u32 },
+            call: |r, c| unsafe { r.lib.fmi2ExitInitializationMode(c) },
         },
         Cell {
             name: "fmi2Terminate",
             allowed: &[StepComplete],
             status_when_allowed: OK,
-            call: |r, c| unsafe { r.lib.fmi2Terminate(c) as u32 },
+            call: |r, c| unsafe { r.lib.fmi2Terminate(c) },
         },
         Cell {
             name: "fmi2Reset",
             allowed: &ALL,
             status_when_allowed: OK,
-            call: |r, c| unsafe { r.lib.fmi2Reset(c) as u32 },
+            call: |r, c| unsafe { r.lib.fmi2Reset(c) },
         },
         Cell {
             name: "fmi2GetReal",
@@ -143,7 +140,7 @@ fn cells() -> Vec<Cell> {
             call: |r, c| {
                 let vr = [r.vr("Ts")];
                 let mut v = [0.0];
-                unsafe { r.lib.fmi2GetReal(c, vr.as_ptr(), 1, v.as_mut_ptr()) as u32 }
+                unsafe { r.lib.fmi2GetReal(c, vr.as_ptr(), 1, v.as_mut_ptr()) }
             },
         },
         Cell {
@@ -153,20 +150,20 @@ fn cells() -> Vec<Cell> {
             call: |r, c| {
                 let vr = [r.vr("controller")];
                 let mut v = [0];
-                unsafe { r.lib.fmi2GetInteger(c, vr.as_ptr(), 1, v.as_mut_ptr()) as u32 }
+                unsafe { r.lib.fmi2GetInteger(c, vr.as_ptr(), 1, v.as_mut_ptr()) }
             },
         },
         Cell {
             name: "fmi2GetBoolean",
             allowed: get_states,
             status_when_allowed: OK,
-            call: |r, c| unsafe { r.lib.fmi2GetBoolean(c, null(), 0, null_mut()) as u32 },
+            call: |r, c| unsafe { r.lib.fmi2GetBoolean(c, null(), 0, null_mut()) },
         },
         Cell {
             name: "fmi2GetString",
             allowed: get_states,
             status_when_allowed: OK,
-            call: |r, c| unsafe { r.lib.fmi2GetString(c, null(), 0, null_mut()) as u32 },
+            call: |r, c| unsafe { r.lib.fmi2GetString(c, null(), 0, null_mut()) },
         },
         Cell {
             name: "fmi2SetReal",
@@ -175,26 +172,26 @@ fn cells() -> Vec<Cell> {
             call: |r, c| {
                 let vr = [r.vr("theta")];
                 let v = [0.1];
-                unsafe { r.lib.fmi2SetReal(c, vr.as_ptr(), 1, v.as_ptr()) as u32 }
+                unsafe { r.lib.fmi2SetReal(c, vr.as_ptr(), 1, v.as_ptr()) }
             },
         },
         Cell {
             name: "fmi2SetInteger",
             allowed: set_states,
             status_when_allowed: OK,
-            call: |r, c| unsafe { r.lib.fmi2SetInteger(c, null(), 0, null()) as u32 },
+            call: |r, c| unsafe { r.lib.fmi2SetInteger(c, null(), 0, null()) },
         },
         Cell {
             name: "fmi2SetBoolean",
             allowed: set_states,
             status_when_allowed: OK,
-            call: |r, c| unsafe { r.lib.fmi2SetBoolean(c, null(), 0, null()) as u32 },
+            call: |r, c| unsafe { r.lib.fmi2SetBoolean(c, null(), 0, null()) },
         },
         Cell {
             name: "fmi2SetString",
             allowed: set_states,
             status_when_allowed: OK,
-            call: |r, c| unsafe { r.lib.fmi2SetString(c, null(), 0, null()) as u32 },
+            call: |r, c| unsafe { r.lib.fmi2SetString(c, null(), 0, null()) },
         },
         Cell {
             name: "fmi2GetFMUstate",
@@ -202,7 +199,7 @@ fn cells() -> Vec<Cell> {
             status_when_allowed: OK,
             call: |r, c| unsafe {
                 let mut s: fmi2FMUstate = null_mut();
-                let status = r.lib.fmi2GetFMUstate(c, &mut s) as u32;
+                let status = r.lib.fmi2GetFMUstate(c, &mut s);
                 if !s.is_null() {
                     r.lib.fmi2FreeFMUstate(c, &mut s);
                 }
@@ -214,9 +211,7 @@ fn cells() -> Vec<Cell> {
             allowed: &ALL,
             status_when_allowed: OK,
             call: |r, c| {
-                with_state_of_another_instance(r, |s, _| unsafe {
-                    r.lib.fmi2SetFMUstate(c, s) as u32
-                })
+                with_state_of_another_instance(r, |s, _| unsafe { r.lib.fmi2SetFMUstate(c, s) })
             },
         },
         Cell {
@@ -225,7 +220,7 @@ fn cells() -> Vec<Cell> {
             status_when_allowed: OK,
             call: |r, c| unsafe {
                 let mut s: fmi2FMUstate = null_mut();
-                r.lib.fmi2FreeFMUstate(c, &mut s) as u32
+                r.lib.fmi2FreeFMUstate(c, &mut s)
             },
         },
         Cell {
@@ -235,7 +230,7 @@ fn cells() -> Vec<Cell> {
             call: |r, c| {
                 with_state_of_another_instance(r, |s, _| unsafe {
                     let mut size = 0usize;
-                    r.lib.fmi2SerializedFMUstateSize(c, s, &mut size) as u32
+                    r.lib.fmi2SerializedFMUstateSize(c, s, &mut size)
                 })
             },
         },
@@ -248,7 +243,6 @@ fn cells() -> Vec<Cell> {
                     let mut buffer = vec![0 as binding::fmi2Byte; bytes.len()];
                     r.lib
                         .fmi2SerializeFMUstate(c, s, buffer.as_mut_ptr(), buffer.len())
-                        as u32
                 })
             },
         },
@@ -259,10 +253,12 @@ fn cells() -> Vec<Cell> {
             call: |r, c| {
                 with_state_of_another_instance(r, |_, bytes| unsafe {
                     let mut restored: fmi2FMUstate = null_mut();
-                    let status =
-                        r.lib
-                            .fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), &mut restored)
-                            as u32;
+                    let status = r.lib.fmi2DeSerializeFMUstate(
+                        c,
+                        bytes.as_ptr(),
+                        bytes.len(),
+                        &mut restored,
+                    );
                     if !restored.is_null() {
                         r.lib.fmi2FreeFMUstate(c, &mut restored);
                     }
@@ -278,7 +274,6 @@ fn cells() -> Vec<Cell> {
             call: |r, c| unsafe {
                 r.lib
                     .fmi2GetDirectionalDerivative(c, null(), 0, null(), 0, null(), null_mut())
-                    as u32
             },
         },
         Cell {
@@ -288,7 +283,6 @@ fn cells() -> Vec<Cell> {
             call: |r, c| unsafe {
                 r.lib
                     .fmi2SetRealInputDerivatives(c, null(), 0, null(), null())
-                    as u32
             },
         },
         Cell {
@@ -298,20 +292,19 @@ fn cells() -> Vec<Cell> {
             call: |r, c| unsafe {
                 r.lib
                     .fmi2GetRealOutputDerivatives(c, null(), 0, null(), null_mut())
-                    as u32
             },
         },
         Cell {
             name: "fmi2DoStep",
             allowed: &[StepComplete],
             status_when_allowed: OK,
-            call: |r, c| unsafe { r.lib.fmi2DoStep(c, 0.0, 0.002, 1) as u32 },
+            call: |r, c| unsafe { r.lib.fmi2DoStep(c, 0.0, 0.002, 1) },
         },
         Cell {
             name: "fmi2CancelStep",
             allowed: &[],
             status_when_allowed: OK,
-            call: |r, c| unsafe { r.lib.fmi2CancelStep(c) as u32 },
+            call: |r, c| unsafe { r.lib.fmi2CancelStep(c) },
         },
         // Status inquiries: only what a synchronous slave knows is available.
         Cell {
@@ -322,7 +315,6 @@ fn cells() -> Vec<Cell> {
                 let mut v = 0;
                 r.lib
                     .fmi2GetStatus(c, binding::fmi2StatusKind_fmi2DoStepStatus, &mut v)
-                    as u32
             },
         },
         Cell {
@@ -333,7 +325,6 @@ fn cells() -> Vec<Cell> {
                 let mut v = 0.0;
                 r.lib
                     .fmi2GetRealStatus(c, binding::fmi2StatusKind_fmi2LastSuccessfulTime, &mut v)
-                    as u32
             },
         },
         Cell {
@@ -344,7 +335,6 @@ fn cells() -> Vec<Cell> {
                 let mut v = 0;
                 r.lib
                     .fmi2GetIntegerStatus(c, binding::fmi2StatusKind_fmi2DoStepStatus, &mut v)
-                    as u32
             },
         },
         Cell {
@@ -355,7 +345,6 @@ fn cells() -> Vec<Cell> {
                 let mut v = 0;
                 r.lib
                     .fmi2GetBooleanStatus(c, binding::fmi2StatusKind_fmi2Terminated, &mut v)
-                    as u32
             },
         },
         Cell {
@@ -366,7 +355,6 @@ fn cells() -> Vec<Cell> {
                 let mut v = null();
                 r.lib
                     .fmi2GetStringStatus(c, binding::fmi2StatusKind_fmi2PendingStatus, &mut v)
-                    as u32
             },
         },
     ]
@@ -412,9 +400,9 @@ fn every_function_in_every_state_returns_what_the_standard_says() {
                 unsafe {
                     let vr = [raw.vr("theta")];
                     let v = [0.0];
-                    let set = raw.lib.fmi2SetReal(c, vr.as_ptr(), 1, v.as_ptr()) as u32;
+                    let set = raw.lib.fmi2SetReal(c, vr.as_ptr(), 1, v.as_ptr());
                     let mut out = [0.0];
-                    let get = raw.lib.fmi2GetReal(c, vr.as_ptr(), 1, out.as_mut_ptr()) as u32;
+                    let get = raw.lib.fmi2GetReal(c, vr.as_ptr(), 1, out.as_mut_ptr());
                     if set != ERROR || get != OK {
                         failures.push(format!(
                             "{} in {state:?}: after fmi2Error set gave {set}, get gave {get}",
@@ -439,23 +427,23 @@ fn every_function_in_every_state_returns_what_the_standard_says() {
 fn null_component_and_null_arrays_are_errors_not_crashes() {
     let raw = Raw::load("tsmcspo");
     unsafe {
-        assert_eq!(raw.lib.fmi2DoStep(null_mut(), 0.0, 0.002, 1) as u32, ERROR);
+        assert_eq!(raw.lib.fmi2DoStep(null_mut(), 0.0, 0.002, 1), ERROR);
         assert_eq!(
-            raw.lib.fmi2GetReal(null_mut(), null(), 0, null_mut()) as u32,
+            raw.lib.fmi2GetReal(null_mut(), null(), 0, null_mut()),
             ERROR
         );
         raw.lib.fmi2FreeInstance(null_mut());
         let c = enter(&raw, StepComplete);
-        assert_eq!(raw.lib.fmi2GetReal(c, null(), 1, null_mut()) as u32, ERROR);
+        assert_eq!(raw.lib.fmi2GetReal(c, null(), 1, null_mut()), ERROR);
         assert!(raw.captured.contains("vr[] or value[] is NULL"));
         raw.lib.fmi2FreeInstance(c);
         let c = enter(&raw, StepComplete);
         assert_eq!(
-            raw.lib.fmi2SetReal(c, null(), 0, null()) as u32,
+            raw.lib.fmi2SetReal(c, null(), 0, null()),
             OK,
             "nvr = 0 is valid"
         );
-        assert_eq!(raw.lib.fmi2GetFMUstate(c, null_mut()) as u32, ERROR);
+        assert_eq!(raw.lib.fmi2GetFMUstate(c, null_mut()), ERROR);
         raw.lib.fmi2FreeInstance(c);
     }
 }

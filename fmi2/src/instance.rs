@@ -346,13 +346,14 @@ impl<M: Model> Instance<M> {
                 undo(&mut self.model);
                 return Err(self.model_error(function, &e));
             }
+            self.model.parameters_changed();
         }
         Ok(())
     }
 
     fn refresh(&mut self) {
         if self.state == State::InitializationMode && self.dirty {
-            self.model.update_initial_values();
+            self.model.update_initial_values(self.start_time);
             self.dirty = false;
         }
     }

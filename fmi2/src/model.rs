@@ -90,8 +90,13 @@ pub trait Model: Clone + Send + 'static {
     fn check_parameters(&self) -> Result<(), ModelError>;
 
     /// Called while in initialization mode before a get, after values were set, so that
-    /// outputs and calculated parameters are consistent with the inputs and parameters.
-    fn update_initial_values(&mut self) {}
+    /// outputs and calculated parameters are consistent with the inputs, the parameters and the
+    /// start time (from fmi2SetupExperiment, else 0).
+    fn update_initial_values(&mut self, _start_time: f64) {}
+
+    /// Called during stepping after a tunable parameter was set and passed `check_parameters`,
+    /// so that values derived from it are refreshed once, not in every step.
+    fn parameters_changed(&mut self) {}
 
     /// fmi2ExitInitializationMode, after `check_parameters` passed: start time is `start_time`.
     fn exit_initialization(&mut self, start_time: f64, log: &mut dyn Log)

@@ -16,7 +16,7 @@ type Input = fn(f64) -> f64;
 fn fresh(model: i32) -> HydraulicServo {
     let mut m = HydraulicServo::new();
     m.values_mut().model = model;
-    m.update_initial_values();
+    m.update_initial_values(0.0);
     m.check_parameters().unwrap();
     m.exit_initialization(0.0, &mut NoLog).unwrap();
     m

@@ -245,7 +245,7 @@ impl Model for HydraulicServo {
         params::check(&self.values)
     }
 
-    fn update_initial_values(&mut self) {
+    fn update_initial_values(&mut self, _start_time: f64) {
         self.initialize();
     }
 

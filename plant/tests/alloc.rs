@@ -28,7 +28,7 @@ fn do_step_does_not_allocate() {
         let mut m = HydraulicServo::new();
         m.values_mut().model = model;
         m.values_mut().tau_v = 0.002;
-        m.update_initial_values();
+        m.update_initial_values(0.0);
         m.exit_initialization(0.0, &mut NoLog).unwrap();
         let before = ALLOCATIONS.load(Ordering::SeqCst);
         for k in 0..2000 {

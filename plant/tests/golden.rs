@@ -28,7 +28,7 @@ fn parse(text: &str) -> Vec<Vec<f64>> {
 
 fn simulate(inputs: &[Vec<f64>]) -> Vec<[f64; 5]> {
     let mut m = HydraulicServo::new();
-    m.update_initial_values();
+    m.update_initial_values(0.0);
     m.check_parameters().unwrap();
     m.exit_initialization(0.0, &mut NoLog).unwrap();
     let out = |t: f64, m: &HydraulicServo| {

@@ -10,7 +10,7 @@ use hydraulic_servo::{HydraulicServo, Values, quantize};
 fn check_error(setup: impl FnOnce(&mut Values), name: &str, value: &str) {
     let mut m = HydraulicServo::new();
     setup(m.values_mut());
-    m.update_initial_values();
+    m.update_initial_values(0.0);
     let e = m.check_parameters().unwrap_err();
     assert_eq!(e.kind, fmi2::ErrorKind::Error);
     let msg = e.message;
@@ -75,7 +75,7 @@ fn zero_input_gives_no_motion() {
 fn outputs_are_consistent_with_theta_start_in_initialization() {
     let mut m = HydraulicServo::new();
     m.values_mut().theta_start = 0.3;
-    m.update_initial_values();
+    m.update_initial_values(0.0);
     let v = m.values();
     assert!((v.theta - 0.3).abs() < 1e-15);
     assert!((v.x_p - (0.02 + 0.2 * 0.3)).abs() < 1e-15);

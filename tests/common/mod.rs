@@ -106,16 +106,20 @@ impl Raw {
         let guid = CString::new(import.model_description().guid.clone()).unwrap();
         let resources = CString::new(import.canonical_resource_path_string()).unwrap();
         let captured = Box::<Captured>::default();
-        let logger: unsafe extern "C" fn(
+        type Fixed =
+            unsafe extern "C" fn(*mut c_void, *const c_char, i32, *const c_char, *const c_char);
+        type Variadic = unsafe extern "C" fn(
             *mut c_void,
             *const c_char,
-            i32,
+            binding::fmi2Status,
             *const c_char,
             *const c_char,
-        ) = capture_logger;
+            ...
+        );
+        let logger: Fixed = capture_logger;
         let callbacks = Box::new(binding::fmi2CallbackFunctions {
             // SAFETY: see capture_logger.
-            logger: Some(unsafe { std::mem::transmute(logger) }),
+            logger: Some(unsafe { std::mem::transmute::<Fixed, Variadic>(logger) }),
             allocateMemory: None,
             freeMemory: None,
             stepFinished: None,

@@ -14,7 +14,7 @@ pub const H_COMM: f64 = 0.002;
 pub fn plant(setup: impl FnOnce(&mut Values)) -> HydraulicServo {
     let mut m = HydraulicServo::new();
     setup(m.values_mut());
-    m.update_initial_values();
+    m.update_initial_values(0.0);
     m.check_parameters().unwrap();
     m.exit_initialization(0.0, &mut NoLog).unwrap();
     m
