@@ -1,0 +1,11 @@
+"""Both packed FMUs pass fmpy's validation (schema, variable names, structure)."""
+import pytest
+from fmpy.validation import validate_fmu
+
+from loop_helpers import fmu_path
+
+
+@pytest.mark.parametrize("name", ["tsmcspo.fmu", "hydraulic_servo.fmu"])
+def test_fmu_validates(name):
+    problems = validate_fmu(fmu_path(name))
+    assert problems == [], problems
