@@ -1,0 +1,125 @@
+//! The controller FMU against its golden files: `golden/input.csv` (a measured angle and
+//! velocity history, 2 s at 2 ms) drives the packed FMU with the built-in Figure 6 reference for
+//! each of the four laws; `golden/output.csv` holds the expected outputs. Regenerate after an
+//! intended change with `REGENERATE_GOLDEN=1 cargo test --test golden` and review the diff.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use fmi::fmi2::instance::{CoSimulation, Common};
+use fmi::traits::FmiImport;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+const H: f64 = 0.002;
+const STEPS: usize = 1000;
+const LAWS: [(&str, i32); 4] = [("SMC", 1), ("SMCSPO", 2), ("TSMC", 3), ("TSMCSPO", 4)];
+const OUTPUTS: [&str; 4] = ["u", "theta_hat", "psi_hat", "s_hat"];
+
+fn golden(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("golden")
+        .join(name)
+}
+
+/// A measured angle that lags the Figure 6 ramp a little and carries a small ripple.
+fn input(k: usize) -> (f64, f64) {
+    let t = k as f64 * H;
+    let v = 2.286f64.to_radians();
+    let theta = 0.98 * v * t + 1e-4 * (7.0 * t).sin();
+    let omega = 0.98 * v + 7e-4 * (7.0 * t).cos();
+    (theta, omega)
+}
+
+fn run(law: i32) -> Vec<[f64; 4]> {
+    let import = common::import("tsmcspo");
+    let md = import.model_description();
+    let vr = |n: &str| {
+        md.model_variables
+            .variables
+            .iter()
+            .find(|v| v.name == n)
+            .unwrap()
+            .value_reference
+    };
+    let mut inst = import.instantiate_cs("golden", false, false).unwrap();
+    inst.set_integer(&[vr("controller"), vr("reference")], &[law, 1])
+        .unwrap();
+    Common::setup_experiment(&mut inst, None, 0.0, None).unwrap();
+    Common::enter_initialization_mode(&mut inst).unwrap();
+    Common::exit_initialization_mode(&mut inst).unwrap();
+    let outputs: Vec<u32> = OUTPUTS.iter().map(|n| vr(n)).collect();
+    (0..STEPS)
+        .map(|k| {
+            let (theta, omega) = input(k);
+            inst.set_real(&[vr("theta"), vr("omega")], &[theta, omega])
+                .unwrap();
+            inst.do_step(k as f64 * H, H, true).unwrap();
+            let mut y = [0.0; 4];
+            inst.get_real(&outputs, &mut y).unwrap();
+            y
+        })
+        .collect()
+}
+
+fn parse(text: &str) -> Vec<Vec<f64>> {
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.trim().parse().unwrap()).collect())
+        .collect()
+}
+
+#[test]
+fn controller_reproduces_its_golden_outputs() {
+    let runs: Vec<Vec<[f64; 4]>> = LAWS.iter().map(|(_, law)| run(*law)).collect();
+    if std::env::var_os("REGENERATE_GOLDEN").is_some() {
+        let mut input_csv = String::from("time,theta,omega\n");
+        let mut output_csv = String::from("time");
+        for (name, _) in LAWS {
+            for o in OUTPUTS {
+                write!(output_csv, ",{o}_{name}").unwrap();
+            }
+        }
+        output_csv.push('\n');
+        for k in 0..STEPS {
+            let (theta, omega) = input(k);
+            writeln!(input_csv, "{:e},{theta:e},{omega:e}", k as f64 * H).unwrap();
+            write!(output_csv, "{:e}", k as f64 * H).unwrap();
+            for run in &runs {
+                for y in run[k] {
+                    write!(output_csv, ",{y:e}").unwrap();
+                }
+            }
+            output_csv.push('\n');
+        }
+        std::fs::write(golden("input.csv"), input_csv).unwrap();
+        std::fs::write(golden("output.csv"), output_csv).unwrap();
+    }
+    // The input file is the input this test applies.
+    let inputs = parse(&std::fs::read_to_string(golden("input.csv")).unwrap());
+    assert_eq!(inputs.len(), STEPS);
+    for (k, row) in inputs.iter().enumerate() {
+        let (theta, omega) = input(k);
+        assert_eq!((row[1], row[2]), (theta, omega), "golden/input.csv row {k}");
+    }
+    let expected = parse(&std::fs::read_to_string(golden("output.csv")).unwrap());
+    assert_eq!(expected.len(), STEPS);
+    let mut worst = 0.0f64;
+    for k in 0..STEPS {
+        for (l, run) in runs.iter().enumerate() {
+            for (o, y) in run[k].iter().enumerate() {
+                let want = expected[k][1 + 4 * l + o];
+                let tolerance = 1e-12 * want.abs().max(1.0);
+                worst = worst.max((y - want).abs());
+                assert!(
+                    (y - want).abs() <= tolerance,
+                    "t = {}: {}_{} = {y}, golden {want}",
+                    k as f64 * H,
+                    OUTPUTS[o],
+                    LAWS[l].0
+                );
+            }
+        }
+    }
+    println!("worst deviation from golden/output.csv: {worst:e}");
+}
