@@ -8,13 +8,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 fn main() {
-    let callbacks = Fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
+    let callbacks = Fmi2CallbackFunctions::without_logger();
     let guid = CString::new(tsmcspo::GUID).unwrap();
     const TS: f64 = 0.002;
     const BATCH: usize = 20_000; // 40 s of the paper's scenario

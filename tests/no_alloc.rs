@@ -43,13 +43,7 @@ fn do_step_allocates_nothing_for_any_law_and_reference() {
     COUNTING.store(false, Ordering::SeqCst);
     assert_eq!(ALLOCATIONS.swap(0, Ordering::SeqCst), 1);
 
-    let callbacks = Fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
+    let callbacks = Fmi2CallbackFunctions::without_logger();
     let guid = CString::new(tsmcspo::GUID).unwrap();
     for controller in 1..=4 {
         for reference in 0..=1 {

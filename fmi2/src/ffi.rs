@@ -78,5 +78,19 @@ pub struct Fmi2CallbackFunctions {
     pub component_environment: Fmi2ComponentEnvironment,
 }
 
+impl Fmi2CallbackFunctions {
+    /// Callbacks with no logger and no memory functions (the layer uses Rust's allocator):
+    /// for benchmarks and tests that call the entry points in-process.
+    pub const fn without_logger() -> Self {
+        Fmi2CallbackFunctions {
+            logger: None,
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: core::ptr::null_mut(),
+        }
+    }
+}
+
 pub const TYPES_PLATFORM: &core::ffi::CStr = c"default";
 pub const VERSION: &core::ffi::CStr = c"2.0";

@@ -109,13 +109,7 @@ impl Model for Probe {
 }
 
 fn instantiate() -> Fmi2Component {
-    let callbacks = Fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
+    let callbacks = Fmi2CallbackFunctions::without_logger();
     let guid = CString::new(Probe::GUID).unwrap();
     unsafe {
         let c = instance::instantiate::<Probe>(
