@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="tsmcspo" guid="{64a4f78a-8e02-1dab-b52f-30f3202037ee}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="tsmcspo" guid="{246ac901-b66e-a1c4-b1de-c350b8fcc462}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="tsmcspo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -49,6 +49,12 @@
       <Enumeration>
         <Item name="sign" value="1" description="sign(ŝ), as in the paper&apos;s simulation (eq. 21, 34)"/>
         <Item name="sat" value="2" description="sat(ŝ/eps_c), as in the paper&apos;s experiment (Section 5)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Asymmetry">
+      <Enumeration>
+        <Item name="off" value="0" description="one damping D1 for both directions, u = J1·α3·ū + D1·x̂2 (eq. 34, the paper)"/>
+        <Item name="direction" value="1" description="beyond the paper: D1 while extending (x̂2 ≥ 0), D1_retract while retracting (x̂2 &lt; 0), in the law and in the SPO&apos;s ū (single-rod cylinder)"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -203,18 +209,26 @@
       <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 36 -->
+    <ScalarVariable name="asymmetry" valueReference="120" description="velocity term of the laws: 0 off, one D1 (the paper); 1 direction, D1 extending and D1_retract retracting (single-rod cylinder)" causality="parameter" variability="tunable" initial="exact">
+      <Enumeration declaredType="Asymmetry" start="0"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="D1_retract" valueReference="121" description="damping of eq. 32 while retracting (velocity &lt; 0), used when asymmetry = 1; D1 is then the extending one" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="V.s/rad" start="45.35"/>
+    </ScalarVariable>
+    <!-- index 38 -->
     <ScalarVariable name="k1" valueReference="130" description="SPO gain k1 = 3·λd·ε0 (eq. 15: k1/ε0 = 3λd)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- index 37 -->
+    <!-- index 39 -->
     <ScalarVariable name="k2" valueReference="131" description="SPO gain k2 = 3·λd²·ε0 (eq. 15: k2/ε0 = 3λd²)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <!-- index 38 -->
+    <!-- index 40 -->
     <ScalarVariable name="alpha3" valueReference="132" description="SPO gain α3 = √(λd/3) (eq. 15) [s^-1/2]" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 39 -->
+    <!-- index 41 -->
     <ScalarVariable name="R_max" valueReference="133" description="R_max = max over ω of |x̃2/Ψ| (eq. 18), 0.11877 s for λd = 10" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
@@ -243,10 +257,10 @@
       <Unknown index="13"/>
       <Unknown index="14"/>
       <Unknown index="15"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
       <Unknown index="38"/>
       <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

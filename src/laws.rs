@@ -15,12 +15,25 @@ pub enum Switching {
     Sat,
 }
 
+/// The velocity term of eq. 34 (`asymmetry` parameter): one D1, as in the paper, or one per
+/// direction of motion for a single-rod cylinder (eq. A1 of docs/controller.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Asymmetry {
+    /// D1·x2 (the paper).
+    Off,
+    /// D1·x2 for x2 ≥ 0 (extending), D1_retract·x2 for x2 < 0 (retracting).
+    Direction,
+}
+
 /// Every gain the laws use (defaults: Table 1 and Section 4).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Gains {
     /// J1 and D1 of eq. 32.
     pub j1: f64,
     pub d1: f64,
+    /// D1 for retraction (x2 < 0), used with `Asymmetry::Direction` only.
+    pub d1_retract: f64,
+    pub asymmetry: Asymmetry,
     /// β of the terminal surface (eq. 19).
     pub beta: f64,
     /// η1 of TSMCSPO (eq. 21).
@@ -105,13 +118,27 @@ pub fn terminal(e: f64, e_dot: f64, r: f64, delta: f64, cap: f64) -> (f64, f64) 
     }
 }
 
+/// The velocity term of the laws, D(x2)·x2 (eq. 34's D1·x̂2; eq. A1 of docs/controller.md):
+/// D1·x2 with `Asymmetry::Off` (bit for bit the paper's product), and with
+/// `Asymmetry::Direction` D1·x2 for x2 ≥ 0, D1_retract·x2 for x2 < 0. The function is
+/// continuous (both branches are 0 at x2 = 0), so the switch adds no discontinuity to u and no
+/// chattering; only its slope changes at rest.
+#[inline]
+pub fn damping(g: &Gains, x2: f64) -> f64 {
+    match g.asymmetry {
+        Asymmetry::Direction if x2 < 0.0 => g.d1_retract * x2,
+        _ => g.d1 * x2,
+    }
+}
+
 /// SMC (Section 4 (a)), full state feedback: s = ė + c·e,
 /// u = −J1·K1·sat(s/εc) + D1·θ̇ + J1·θ̈d − J1·c·ė.
 pub fn smc(g: &Gains, theta: f64, omega: f64, d: &Desired) -> Command {
     let e = theta - d.theta;
     let e_dot = omega - d.omega;
     let s = e_dot + g.c * e;
-    let u = -g.j1 * g.k1_smc * sat(s, g.eps_c) + g.d1 * omega + g.j1 * d.alpha - g.j1 * g.c * e_dot;
+    let u = -g.j1 * g.k1_smc * sat(s, g.eps_c) + damping(g, omega) + g.j1 * d.alpha
+        - g.j1 * g.c * e_dot;
     Command { u, s }
 }
 
@@ -123,9 +150,10 @@ pub fn tsmc(g: &Gains, theta: f64, omega: f64, d: &Desired) -> Command {
     let e_dot = omega - d.omega;
     let (term, term_dot) = terminal(e, e_dot, g.r, g.delta, g.cap);
     let s = e_dot + g.beta * term;
-    let u =
-        -g.eta2 * g.j1 * sign(s) - g.eta3 * g.j1 * sig_pow(s, g.r) + g.d1 * omega + g.j1 * d.alpha
-            - g.j1 * g.beta * term_dot;
+    let u = -g.eta2 * g.j1 * sign(s) - g.eta3 * g.j1 * sig_pow(s, g.r)
+        + damping(g, omega)
+        + g.j1 * d.alpha
+        - g.j1 * g.beta * term_dot;
     Command { u, s }
 }
 
@@ -139,7 +167,7 @@ pub fn smcspo(g: &Gains, est: &Estimate, d: &Desired) -> Command {
     let s = e_dot + g.c * e;
     let v = -g.k1_smc * sat(s, g.eps_c) + est.compensation + d.alpha - est.psi - g.c * e_dot;
     Command {
-        u: g.j1 * v + g.d1 * est.x2,
+        u: g.j1 * v + damping(g, est.x2),
         s,
     }
 }
@@ -162,7 +190,7 @@ pub fn tsmcspo(g: &Gains, est: &Estimate, d: &Desired) -> Command {
         - est.psi
         - g.beta * term_dot;
     Command {
-        u: g.j1 * v + g.d1 * est.x2,
+        u: g.j1 * v + damping(g, est.x2),
         s,
     }
 }
@@ -177,6 +205,8 @@ mod tests {
         Gains {
             j1: 3.47,
             d1: 45.35,
+            d1_retract: 45.35,
+            asymmetry: Asymmetry::Off,
             beta: 10.0,
             eta: 10.0,
             r: 0.7,
@@ -371,5 +401,56 @@ mod tests {
             3.47 * (g.switching_gain - g.switching_gain * s / 2.0),
             1e-12,
         );
+    }
+
+    #[test]
+    fn direction_dependent_damping_by_hand() {
+        let off = gains();
+        let on = Gains {
+            d1: 7.6,
+            d1_retract: 8.6,
+            asymmetry: Asymmetry::Direction,
+            ..off
+        };
+        // off: D1·x2 for both signs, even with a different D1_retract set
+        let off2 = Gains {
+            d1_retract: 1.0,
+            ..off
+        };
+        for x2 in [0.3, -0.3, 0.0, -0.0, 1e-300] {
+            assert_eq!(damping(&off2, x2).to_bits(), (45.35 * x2).to_bits());
+        }
+        // on: D1 extending, D1_retract retracting, continuous (0) at rest
+        assert_eq!(damping(&on, 0.3), 7.6 * 0.3);
+        assert_eq!(damping(&on, -0.3), 8.6 * -0.3);
+        assert_eq!(damping(&on, 0.0), 0.0);
+        assert!(damping(&on, -1e-12).abs() < 1e-11 && damping(&on, 1e-12).abs() < 1e-11);
+        // the laws: only the velocity term changes. TSMCSPO with x̂2 = 0.2 ≥ 0 uses D1 = 7.6;
+        // with x̂2 < 0 it uses D1_retract = 8.6.
+        let d = Desired {
+            theta: 0.05,
+            omega: 0.25,
+            alpha: -0.3,
+        };
+        let est = estimate();
+        let base = tsmcspo(&off, &est, &d);
+        let c = tsmcspo(&on, &est, &d);
+        assert_eq!(c.s, base.s);
+        close(c.u - base.u, (7.6 - 45.35) * 0.2, 1e-12);
+        let neg = Estimate { x2: -0.2, ..est };
+        let base = tsmcspo(&off, &neg, &d);
+        let c = tsmcspo(&on, &neg, &d);
+        close(c.u - base.u, (8.6 - 45.35) * -0.2, 1e-12);
+        // SMCSPO, SMC, TSMC take the same term (SMC/TSMC on the measured θ̇)
+        let c = smcspo(&on, &neg, &d);
+        close(c.u - smcspo(&off, &neg, &d).u, (8.6 - 45.35) * -0.2, 1e-12);
+        let c = smc(&on, 0.1, -0.2, &d);
+        close(
+            c.u - smc(&off, 0.1, -0.2, &d).u,
+            (8.6 - 45.35) * -0.2,
+            1e-12,
+        );
+        let c = tsmc(&on, 0.1, 0.2, &d);
+        close(c.u - tsmc(&off, 0.1, 0.2, &d).u, (7.6 - 45.35) * 0.2, 1e-12);
     }
 }

@@ -26,7 +26,7 @@ mod generated {
 pub use generated::{GUID, MODEL_DESCRIPTION_XML, Values, vr};
 
 use fmi2::{Log, Model, ModelError, StateError, StateReader, StateWriter, require};
-use laws::{Desired, Gains, Switching};
+use laws::{Asymmetry, Desired, Gains, Switching};
 use reference::Figure6;
 use sampler::Sampler;
 use spo::{Discrete, Spo, SpoGains};
@@ -153,6 +153,12 @@ impl Controller {
         Gains {
             j1: v.J1,
             d1: v.D1,
+            d1_retract: v.D1_retract,
+            asymmetry: if v.asymmetry == 1 {
+                Asymmetry::Direction
+            } else {
+                Asymmetry::Off
+            },
             beta: v.beta,
             eta: v.eta,
             r: v.r,
@@ -238,8 +244,9 @@ impl Controller {
             _ => laws::tsmcspo(gains, &est, &desired),
         };
         let u = cmd.u.clamp(-v.u_max, v.u_max);
-        // The SPO's input is what the plant really gets, the limit included (eq. 34 inverted).
-        let u_bar = (u - v.D1 * est.x2) / (v.J1 * g.alpha3);
+        // The SPO's input is what the plant really gets, the limit included (eq. 34 inverted,
+        // with the same velocity term as the law: eq. A2 of docs/controller.md).
+        let u_bar = (u - laws::damping(gains, est.x2)) / (v.J1 * g.alpha3);
         st.theta_prev = theta;
         st.u_bar_prev = u_bar;
         Outputs {
@@ -333,6 +340,7 @@ impl Model for Controller {
         pos("Ts", v.Ts)?;
         pos("J1", v.J1)?;
         nonneg("D1", v.D1)?;
+        nonneg("D1_retract", v.D1_retract)?;
         pos("lambda_d", v.lambda_d)?;
         pos("u_max", v.u_max)?;
         require("r", v.r, v.r > 0.0 && v.r < 1.0, "0 < r < 1")?;
@@ -374,6 +382,12 @@ impl Model for Controller {
             f64::from(v.switching),
             (1..=2).contains(&v.switching),
             "1 (sign) or 2 (sat)",
+        )?;
+        require(
+            "asymmetry",
+            f64::from(v.asymmetry),
+            (0..=1).contains(&v.asymmetry),
+            "0 (off) or 1 (direction)",
         )
     }
 

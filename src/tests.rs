@@ -58,6 +58,10 @@ fn parameter_checks_name_parameter_value_and_range() {
         ("reference", Box::new(|v| v.reference = 2)),
         ("switching", Box::new(|v| v.switching = 0)),
         ("r", Box::new(|v| v.r = f64::NAN)),
+        ("D1_retract", Box::new(|v| v.D1_retract = -0.1)),
+        ("D1_retract", Box::new(|v| v.D1_retract = f64::INFINITY)),
+        ("asymmetry", Box::new(|v| v.asymmetry = 2)),
+        ("asymmetry", Box::new(|v| v.asymmetry = -1)),
     ];
     for (name, set) in cases {
         let mut c = Controller::new();
@@ -120,6 +124,77 @@ fn u_is_limited_and_the_observer_sees_the_limited_u() {
     let v = c.values();
     assert_eq!(v.u, 0.5);
     assert!((v.u_bar - (0.5 - v.D1 * v.omega_hat) / (v.J1 * v.alpha3)).abs() < 1e-15);
+}
+
+/// Runs `controller` for 2 s on a fixed input history (θ swinging both ways) and returns the
+/// outputs after every step.
+fn outputs_history(controller: i32, set: impl FnOnce(&mut Values)) -> Vec<Values> {
+    let mut c = ready(|v| {
+        v.controller = controller;
+        v.reference = 1;
+        set(v);
+    });
+    (0..1000)
+        .map(|k| {
+            let t = k as f64 * 0.002;
+            c.values_mut().theta = 0.05 * (3.0 * t).sin();
+            c.values_mut().omega = 0.15 * (3.0 * t).cos();
+            c.do_step(t, 0.002, &mut NoLog).unwrap();
+            c.values().clone()
+        })
+        .collect()
+}
+
+fn bits(v: &Values) -> [u64; 5] {
+    [v.u, v.u_bar, v.theta_hat, v.omega_hat, v.psi_hat].map(f64::to_bits)
+}
+
+#[test]
+fn asymmetry_off_is_bit_identical_to_the_paper_law() {
+    for controller in [SMC, SMCSPO, TSMC, TSMCSPO] {
+        let paper = outputs_history(controller, |_| {});
+        // off: D1_retract is ignored
+        let off = outputs_history(controller, |v| v.D1_retract = 1.0);
+        // on with D1_retract = D1: the same products, bit for bit
+        let same = outputs_history(controller, |v| v.asymmetry = 1);
+        for ((a, b), c) in paper.iter().zip(&off).zip(&same) {
+            assert_eq!(bits(a), bits(b), "controller {controller}");
+            assert_eq!(bits(a), bits(c), "controller {controller}");
+        }
+    }
+}
+
+#[test]
+fn asymmetry_direction_uses_d1_retract_while_retracting_in_law_and_observer() {
+    let paper = outputs_history(TSMCSPO, |_| {});
+    let on = outputs_history(TSMCSPO, |v| {
+        v.asymmetry = 1;
+        v.D1_retract = 30.0;
+    });
+    let (mut ext, mut ret) = (0, 0);
+    for (k, (a, b)) in paper.iter().zip(&on).enumerate() {
+        // the observer's ū inverts the law's own velocity term (eq. A2)
+        let d = if b.omega_hat < 0.0 { 30.0 } else { b.D1 };
+        let u_bar = (b.u - d * b.omega_hat) / (b.J1 * b.alpha3);
+        assert!(
+            (b.u_bar - u_bar).abs() <= 1e-12 * (1.0 + u_bar.abs()),
+            "sample {k}"
+        );
+        // the first sample (x̂2 = 0) is the same on both runs
+        if b.omega_hat < 0.0 {
+            ret += 1;
+        } else {
+            ext += 1;
+        }
+        if k == 0 {
+            assert_eq!(bits(a), bits(b));
+        }
+    }
+    assert!(ext > 100 && ret > 100, "{ext} {ret}");
+    assert!(
+        paper.iter().zip(&on).any(|(a, b)| a.u != b.u),
+        "D1_retract had no effect"
+    );
 }
 
 // ------------------------------------------------------------------------------------------

@@ -62,6 +62,22 @@ pub const SWITCHING: EnumerationType = EnumerationType {
     ],
 };
 
+pub const ASYMMETRY: EnumerationType = EnumerationType {
+    name: "Asymmetry",
+    items: &[
+        EnumerationItem {
+            name: "off",
+            value: 0,
+            description: "one damping D1 for both directions, u = J1·α3·ū + D1·x̂2 (eq. 34, the paper)",
+        },
+        EnumerationItem {
+            name: "direction",
+            value: 1,
+            description: "beyond the paper: D1 while extending (x̂2 ≥ 0), D1_retract while retracting (x̂2 < 0), in the law and in the SPO's ū (single-rod cylinder)",
+        },
+    ],
+};
+
 pub const DESCRIPTION: ModelDescription = ModelDescription {
     model_name: "tsmcspo",
     model_identifier: "tsmcspo",
@@ -78,7 +94,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
         units::V_S2_PER_RAD,
         units::V_S_PER_RAD,
     ],
-    enumerations: &[CONTROLLER, REFERENCE, SWITCHING],
+    enumerations: &[CONTROLLER, REFERENCE, SWITCHING, ASYMMETRY],
     default_experiment: DefaultExperiment {
         start_time: 0.0,
         stop_time: 40.0,
@@ -308,6 +324,23 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
         .parameter()
         .unit("rad")
         .display_unit("deg"),
+        // --- beyond the paper: direction-dependent damping (docs/controller.md, eq. A1-A3) ---
+        Variable::enumeration(
+            "asymmetry",
+            120,
+            "Asymmetry",
+            0,
+            "velocity term of the laws: 0 off, one D1 (the paper); 1 direction, D1 extending and D1_retract retracting (single-rod cylinder)",
+        )
+        .tunable(),
+        Variable::real(
+            "D1_retract",
+            121,
+            45.35,
+            "damping of eq. 32 while retracting (velocity < 0), used when asymmetry = 1; D1 is then the extending one",
+        )
+        .tunable()
+        .unit("V.s/rad"),
         // --- SPO design values derived from lambda_d and eps_0 (eq. 15, 18) ---
         Variable::real(
             "k1",

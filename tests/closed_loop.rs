@@ -5,7 +5,7 @@
 
 use closed_loop::ident::{Excitation, SplitMix, identify};
 use closed_loop::metrics::{DEG, metrics, metrics_window};
-use closed_loop::scenarios::{section4, section5, start_value};
+use closed_loop::scenarios::{section4, section5, section5_asymmetric, start_value};
 use closed_loop::{Fmu, Trace, Value, run_loop};
 use std::sync::OnceLock;
 
@@ -108,6 +108,57 @@ fn nonlinear_plant_targets() {
             of("TSMCSPO") < of("SMCSPO"),
             "TSMCSPO does not beat SMCSPO at λd = {lambda_d}: {max:?}"
         );
+    }
+}
+
+/// Beyond the paper: direction-dependent damping (`asymmetry` = direction) with identify's
+/// steady-velocity split lowers the nonlinear plant's TSMCSPO max error at λd = 10. Measured:
+/// 0.0504° → 0.0189° (−62 %); asserted with headroom: at least 40 % lower. At λd = 20
+/// (0.0315° → 0.0132°, −58 %) at least 25 % lower. It keeps the other targets.
+#[test]
+fn asymmetry_option_lowers_the_nonlinear_plant_error() {
+    let (c, p) = fmus();
+    let id = identify(
+        p,
+        &[("model".to_string(), Value::Int(2))],
+        &Excitation::default(),
+    )
+    .unwrap();
+    let st = id.steady.unwrap();
+    assert!(
+        st.d1_retract > 1.05 * st.d1_extend,
+        "the single-rod cylinder retracts with the larger D1: {}",
+        id.report()
+    );
+    let theta_start = start_value(p, "theta_start").unwrap();
+    for (lambda_d, at_most) in [(10.0, 0.6), (20.0, 0.75)] {
+        let paper = run_loop(
+            c,
+            p,
+            &section5("TSMCSPO", lambda_d, id.j1, id.d1, theta_start).unwrap(),
+        )
+        .unwrap();
+        let cfg = section5_asymmetric(
+            "TSMCSPO",
+            lambda_d,
+            id.j1,
+            st.d1_extend,
+            st.d1_retract,
+            theta_start,
+        )
+        .unwrap();
+        let asym = run_loop(c, p, &cfg).unwrap();
+        let before = metrics(&paper.t(), &paper.error());
+        let after = metrics(&asym.t(), &asym.error());
+        assert!(
+            after.max_error <= at_most * before.max_error,
+            "λd = {lambda_d}: asymmetry gives {} deg vs {} deg without",
+            after.max_error,
+            before.max_error
+        );
+        let u_max = asym.column("u").iter().fold(0.0_f64, |m, u| m.max(u.abs()));
+        assert!(u_max < 10.0, "|u| reached {u_max}");
+        assert!(after.steady_state <= 0.018, "{after:?}");
     }
 }
 

@@ -120,7 +120,36 @@ pub struct Identified {
     pub sim_fit_a: f64,
     pub sim_fit_b: f64,
     pub samples: usize,
+    /// The direction split at steady velocity (`identify` runs its step experiment; `fit` alone
+    /// leaves it `None`).
+    pub steady: Option<Steady>,
 }
+
+/// The velocity gains of the two directions at steady velocity: the D1 of each direction that
+/// the controller's `asymmetry` = direction option takes (docs/controller.md, eq. A1).
+///
+/// **Experiment.** The plant alone, open loop, u held at +A, −A, −A, +A, then the same with 2A
+/// (A = `Excitation::amplitude`), each for `STEP_HOLD` s; in the last `STEP_WINDOW` s of each
+/// hold the velocity has settled (the pressures have swung to the direction's load-holding
+/// levels) and its mean is ω_i = Δθ/Δt over the window. **Fit.** Least squares over the eight
+/// windows of u_i − γ·(θ̄_i − θ0) = D_ext·max(ω_i, 0) + D_ret·min(ω_i, 0) + c, with γ the
+/// stiffness of the PRBS fit: D_ext, D_ret are incremental gains (the constant load c is the
+/// observer's business). Why not the PRBS split of fit A±/L: the PRBS reverses every 2-200 ms,
+/// faster than the chamber pressures settle after a reversal, so splitting its samples by the
+/// sign of u mixes the two directions (8.19 vs 8.37 on the nonlinear plant, where the steady
+/// gains are 7.6 and 8.6).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Steady {
+    pub d1_extend: f64,
+    pub d1_retract: f64,
+    /// The constant load c [V] and the fit's rms residual [V].
+    pub offset: f64,
+    pub rms_residual: f64,
+}
+
+/// Hold time of each step and the settled window at its end [s].
+pub const STEP_HOLD: f64 = 0.6;
+pub const STEP_WINDOW: f64 = 0.25;
 
 impl Identified {
     pub fn report(&self) -> String {
@@ -170,6 +199,12 @@ impl Identified {
             )),
         }
         s.push_str(&format!("{} samples at 2 ms\n", self.samples));
+        if let Some(st) = &self.steady {
+            s.push_str(&format!(
+                "steady velocity (steps +-1, +-2 x amplitude, {STEP_HOLD} s): D1 extending = {:.4}, retracting = {:.4} V.s/rad; offset {:.4} V, rms residual {:.2e} V\n",
+                st.d1_extend, st.d1_retract, st.offset, st.rms_residual
+            ));
+        }
         s
     }
 }
@@ -452,12 +487,85 @@ pub fn fit(rec: &Record) -> Result<Identified> {
         sim_fit_a,
         sim_fit_b,
         samples: n,
+        steady: None,
     })
 }
 
+/// The step experiment and fit of [`Steady`] (the plant's parameters `params` set first;
+/// `stiffness` [V/rad] from the PRBS fit).
+pub fn steady_gains(
+    plant: &Fmu,
+    params: &[(String, Value)],
+    ex: &Excitation,
+    stiffness: f64,
+) -> Result<Steady> {
+    let levels = [1.0, -1.0, -1.0, 1.0, 2.0, -2.0, -2.0, 2.0].map(|l| l * ex.amplitude);
+    let hold = (STEP_HOLD / ex.h).round() as usize;
+    let window = (STEP_WINDOW / ex.h).round() as usize;
+    let duration = levels.len() as f64 * STEP_HOLD;
+    let mut p = plant.instantiate("identify_steps")?;
+    for (name, v) in params {
+        p.set(name, *v)?;
+    }
+    p.setup_experiment(0.0, duration)?;
+    p.enter_initialization_mode()?;
+    p.exit_initialization_mode()?;
+    let vr_theta = plant.vr("theta")?;
+    let vr_u = plant.vr("u")?;
+    let mut y = [0.0];
+    p.get_reals(&[vr_theta], &mut y)?;
+    let theta0 = y[0];
+    let mut rows = Vec::new();
+    let mut target = Vec::new();
+    let mut k = 0usize;
+    for &u in &levels {
+        let (mut theta_w0, mut sum, mut count) = (0.0, 0.0, 0usize);
+        for j in 0..hold {
+            if j == hold - window {
+                theta_w0 = y[0];
+            }
+            if j >= hold - window {
+                sum += y[0];
+                count += 1;
+            }
+            p.set_reals(&[vr_u], &[u])?;
+            p.do_step(k as f64 * ex.h, ex.h)?;
+            p.get_reals(&[vr_theta], &mut y)?;
+            k += 1;
+        }
+        let omega = (y[0] - theta_w0) / (window as f64 * ex.h);
+        let theta_mean = sum / count.max(1) as f64;
+        rows.push(vec![omega.max(0.0), omega.min(0.0), 1.0]);
+        target.push(u - stiffness * (theta_mean - theta0));
+    }
+    p.terminate()?;
+    let f = least_squares(&rows, &target)?;
+    let st = Steady {
+        d1_extend: f.x[0],
+        d1_retract: f.x[1],
+        offset: f.x[2],
+        rms_residual: f.rms_residual,
+    };
+    if !(st.d1_extend > 0.0
+        && st.d1_retract > 0.0
+        && st.d1_extend.is_finite()
+        && st.d1_retract.is_finite())
+    {
+        return Err(format!(
+            "identification: the step experiment gave non-physical D1 extending = {}, retracting = {}",
+            st.d1_extend, st.d1_retract
+        )
+        .into());
+    }
+    Ok(st)
+}
+
 /// Excites the plant FMU and fits J1, D1.
+/// Also runs the step experiment for the direction split at steady velocity ([`Steady`]).
 pub fn identify(plant: &Fmu, params: &[(String, Value)], ex: &Excitation) -> Result<Identified> {
-    fit(&excite(plant, params, ex)?)
+    let mut id = fit(&excite(plant, params, ex)?)?;
+    id.steady = Some(steady_gains(plant, params, ex, id.stiffness)?);
+    Ok(id)
 }
 
 #[cfg(test)]

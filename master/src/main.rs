@@ -94,7 +94,7 @@ fn timed_run(controller: &Fmu, plant: &Fmu, cfg: &LoopConfig) -> Result<Trace> {
     let trace = run_loop(controller, plant, cfg)?;
     let dt = start.elapsed().as_secs_f64();
     println!(
-        "  ran {:<16} {:>6} steps of {} ms, {:.0} s simulated in {:.3} s ({:.0}x real time)",
+        "  ran {:<18} {:>6} steps of {} ms, {:.0} s simulated in {:.3} s ({:.0}x real time)",
         cfg.label,
         trace.rows.len(),
         cfg.h * 1e3,
@@ -167,19 +167,65 @@ J1 = {:.4e}, D1 = {:.4}, reference from theta_start = {:.3} deg",
         let umax = max_abs(&trace.column("u"));
         rig.push((law, lambda_d, paper, m, umax));
     }
+    // Beyond the paper: TSMCSPO with direction-dependent damping, D1 of each direction from
+    // identify's step experiment (docs/controller.md, eq. A1-A3).
+    let steady = id
+        .steady
+        .ok_or("identify did not run its step experiment (no direction split)")?;
+    let mut asym = Vec::new();
+    for lambda_d in [10.0, 20.0] {
+        let cfg = scenarios::section5_asymmetric(
+            "TSMCSPO",
+            lambda_d,
+            id.j1,
+            steady.d1_extend,
+            steady.d1_retract,
+            theta_start,
+        )?;
+        let trace = timed_run(&controller, &plant, &cfg)?;
+        trace.write_csv(&out.join(format!("section5_TSMCSPO_asymmetry_ld{lambda_d}.csv")))?;
+        let m = metrics_of(&trace);
+        let umax = max_abs(&trace.column("u"));
+        asym.push((lambda_d, m, umax));
+    }
     let mut s5 = String::from(
         "Section 5 analogue (ours on the nonlinear plant FMU | paper's rig), degrees\n",
     );
     s5.push_str(&format!(
-        "{:<10}{:>6}{:>26}{:>14}{:>12}{:>10}\n",
+        "{:<22}{:>6}{:>26}{:>14}{:>12}{:>10}\n",
         "law", "ld", "max error 1-25 s | rig", "t of max", "ss error", "max |u|"
     ));
     for (law, lambda_d, paper, m, umax) in &rig {
         s5.push_str(&format!(
-            "{:<10}{:>6}{:>26}{:>14.2}{:>12.5}{:>10.3}\n",
+            "{:<22}{:>6}{:>26}{:>14.2}{:>12.5}{:>10.3}\n",
             law,
             lambda_d,
             format!("{:.4} | {:.4}", m.max_error, paper),
+            m.t_max_error,
+            m.steady_state,
+            umax
+        ));
+    }
+    s5.push_str(&format!(
+        "Beyond the paper (asymmetry = direction, D1 = {:.4} extending, D1_retract = {:.4} retracting, from identify's steps):\n",
+        steady.d1_extend, steady.d1_retract
+    ));
+    for (lambda_d, m, umax) in &asym {
+        let base = rig
+            .iter()
+            .find(|(law, ld, ..)| *law == "TSMCSPO" && ld == lambda_d)
+            .map(|(_, _, _, m, _)| m.max_error)
+            .unwrap_or(f64::NAN);
+        s5.push_str(&format!(
+            "{:<22}{:>6}{:>26}{:>14.2}{:>12.5}{:>10.3}\n",
+            "TSMCSPO + asymmetry",
+            lambda_d,
+            format!(
+                "{:.4} ({:+.0} % vs {:.4})",
+                m.max_error,
+                100.0 * (m.max_error / base - 1.0),
+                base
+            ),
             m.t_max_error,
             m.steady_state,
             umax
@@ -288,6 +334,12 @@ fn identify_cmd(a: &Args) -> Result {
         "controller parameters: J1 = {:.6e}, D1 = {:.6}",
         id.j1, id.d1
     );
+    if let Some(st) = &id.steady {
+        println!(
+            "  with asymmetry = 1 (direction): D1 = {:.6}, D1_retract = {:.6}",
+            st.d1_extend, st.d1_retract
+        );
+    }
     Ok(())
 }
 

@@ -65,3 +65,21 @@ pub fn start_value(fmu: &Fmu, name: &str) -> Result<f64> {
     s.enter_initialization_mode()?;
     s.get_real(name)
 }
+
+/// Beyond the paper: a Section 5 loop with the controller's direction-dependent damping
+/// (`asymmetry` = direction): `d1_extend` for x̂2 ≥ 0 (the `D1` parameter) and `d1_retract`
+/// for x̂2 < 0 (docs/controller.md, eq. A1-A3).
+pub fn section5_asymmetric(
+    law: &str,
+    lambda_d: f64,
+    j1: f64,
+    d1_extend: f64,
+    d1_retract: f64,
+    theta_start: f64,
+) -> Result<LoopConfig> {
+    let mut cfg = section5(law, lambda_d, j1, d1_extend, theta_start)?
+        .controller("asymmetry", Value::Int(1))
+        .controller("D1_retract", Value::Real(d1_retract));
+    cfg.label = format!("{law}+asym_ld{lambda_d}");
+    Ok(cfg)
+}
