@@ -16,7 +16,7 @@ pub enum Switching {
 }
 
 /// The velocity term of eq. 34 (`asymmetry` parameter): one D1, as in the paper, or one per
-/// direction of motion for a single-rod cylinder (eq. A1 of docs/controller.md).
+/// direction of motion for a single-rod cylinder (eq. 34a of docs/controller.md).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Asymmetry {
     /// D1·x2 (the paper).
@@ -118,7 +118,7 @@ pub fn terminal(e: f64, e_dot: f64, r: f64, delta: f64, cap: f64) -> (f64, f64) 
     }
 }
 
-/// The velocity term of the laws, D(x2)·x2 (eq. 34's D1·x̂2; eq. A1 of docs/controller.md):
+/// The velocity term of the laws, D(x2)·x2 (eq. 34's D1·x̂2; eq. 34a of docs/controller.md):
 /// D1·x2 with `Asymmetry::Off` (bit for bit the paper's product), and with
 /// `Asymmetry::Direction` D1·x2 for x2 ≥ 0, D1_retract·x2 for x2 < 0. The function is
 /// continuous (both branches are 0 at x2 = 0), so the switch adds no discontinuity to u and no

@@ -245,7 +245,7 @@ impl Controller {
         };
         let u = cmd.u.clamp(-v.u_max, v.u_max);
         // The SPO's input is what the plant really gets, the limit included (eq. 34 inverted,
-        // with the same velocity term as the law: eq. A2 of docs/controller.md).
+        // with the same velocity term as the law: eq. 34b of docs/controller.md).
         let u_bar = (u - laws::damping(gains, est.x2)) / (v.J1 * g.alpha3);
         st.theta_prev = theta;
         st.u_bar_prev = u_bar;

@@ -173,7 +173,7 @@ fn asymmetry_direction_uses_d1_retract_while_retracting_in_law_and_observer() {
     });
     let (mut ext, mut ret) = (0, 0);
     for (k, (a, b)) in paper.iter().zip(&on).enumerate() {
-        // the observer's ū inverts the law's own velocity term (eq. A2)
+        // the observer's ū inverts the law's own velocity term (eq. 34b)
         let d = if b.omega_hat < 0.0 { 30.0 } else { b.D1 };
         let u_bar = (b.u - d * b.omega_hat) / (b.J1 * b.alpha3);
         assert!(

@@ -324,7 +324,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
         .parameter()
         .unit("rad")
         .display_unit("deg"),
-        // --- beyond the paper: direction-dependent damping (docs/controller.md, eq. A1-A3) ---
+        // --- beyond the paper: direction-dependent damping (docs/controller.md, eq. 34a-34c) ---
         Variable::enumeration(
             "asymmetry",
             120,

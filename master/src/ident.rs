@@ -126,7 +126,7 @@ pub struct Identified {
 }
 
 /// The velocity gains of the two directions at steady velocity: the D1 of each direction that
-/// the controller's `asymmetry` = direction option takes (docs/controller.md, eq. A1).
+/// the controller's `asymmetry` = direction option takes (docs/controller.md, eq. 34a; the experiment and fit are eq. 34c).
 ///
 /// **Experiment.** The plant alone, open loop, u held at +A, −A, −A, +A, then the same with 2A
 /// (A = `Excitation::amplitude`), each for `STEP_HOLD` s; in the last `STEP_WINDOW` s of each

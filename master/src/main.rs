@@ -168,7 +168,7 @@ J1 = {:.4e}, D1 = {:.4}, reference from theta_start = {:.3} deg",
         rig.push((law, lambda_d, paper, m, umax));
     }
     // Beyond the paper: TSMCSPO with direction-dependent damping, D1 of each direction from
-    // identify's step experiment (docs/controller.md, eq. A1-A3).
+    // identify's step experiment (docs/controller.md, eq. 34a-34c).
     let steady = id
         .steady
         .ok_or("identify did not run its step experiment (no direction split)")?;

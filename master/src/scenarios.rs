@@ -68,7 +68,7 @@ pub fn start_value(fmu: &Fmu, name: &str) -> Result<f64> {
 
 /// Beyond the paper: a Section 5 loop with the controller's direction-dependent damping
 /// (`asymmetry` = direction): `d1_extend` for x̂2 ≥ 0 (the `D1` parameter) and `d1_retract`
-/// for x̂2 < 0 (docs/controller.md, eq. A1-A3).
+/// for x̂2 < 0 (docs/controller.md, eq. 34a-34c).
 pub fn section5_asymmetric(
     law: &str,
     lambda_d: f64,
