@@ -9,21 +9,15 @@ use closed_loop::scenarios::{section4, section5, section5_asymmetric, start_valu
 use closed_loop::{Fmu, Trace, Value, run_loop};
 use std::sync::OnceLock;
 
-/// Packs the FMUs once (`cargo xtask fmu`, a no-op build when nothing changed) and loads them.
+mod common;
+
+/// The packed FMUs (packed once per test binary by `common::fmu_path`), loaded by the master.
 fn fmus() -> &'static (Fmu, Fmu) {
     static FMUS: OnceLock<(Fmu, Fmu)> = OnceLock::new();
     FMUS.get_or_init(|| {
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let status = std::process::Command::new(cargo)
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            .args(["run", "--quiet", "-p", "xtask", "--", "fmu"])
-            .status()
-            .expect("running cargo xtask fmu");
-        assert!(status.success(), "cargo xtask fmu failed");
-        let dir = closed_loop::fmu_dir();
         (
-            Fmu::load(&dir.join("tsmcspo.fmu")).unwrap(),
-            Fmu::load(&dir.join("hydraulic_servo.fmu")).unwrap(),
+            Fmu::load(&common::fmu_path("tsmcspo")).unwrap(),
+            Fmu::load(&common::fmu_path("hydraulic_servo")).unwrap(),
         )
     })
 }
