@@ -125,3 +125,20 @@ fn documentation_lists_every_variable_with_its_unit() {
     }
     assert!(html.contains(tsmcspo::GUID));
 }
+
+#[test]
+fn interface_document_names_every_variable_of_both_fmus() {
+    use fmi::traits::FmiImport;
+    let doc =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/INTERFACE.md")).unwrap();
+    for name in ["tsmcspo", "hydraulic_servo"] {
+        let import = common::import(name);
+        for v in &import.model_description().model_variables.variables {
+            assert!(
+                doc.contains(&format!("`{}`", v.name)),
+                "docs/INTERFACE.md does not list {name}.{}",
+                v.name
+            );
+        }
+    }
+}
