@@ -17,6 +17,7 @@ pub mod hash;
 pub mod instance;
 pub mod model;
 pub mod resource;
+pub mod review;
 pub mod state;
 pub mod units;
 

@@ -95,7 +95,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
     enumerations: &[MODEL],
     default_experiment: DefaultExperiment {
         start_time: 0.0,
-        stop_time: 10.0,
+        stop_time: 40.0,
         step_size: 0.002,
     },
     variables: &[
