@@ -1,10 +1,8 @@
-//! Least squares by the normal equations with Cholesky (the regressors here are few and scaled),
-//! with the parameters' standard errors.
-
-// Index loops read like the formulas here.
-#![allow(clippy::needless_range_loop)]
+//! Least squares through nalgebra's SVD on column-scaled regressors, with the parameters'
+//! standard errors.
 
 use crate::Result;
+use nalgebra::{DMatrix, DVector};
 
 /// The solution of min ‖A·x − b‖ and its statistics.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,58 +19,51 @@ pub struct LeastSquares {
 pub fn least_squares(a: &[Vec<f64>], b: &[f64]) -> Result<LeastSquares> {
     let n = a.len().min(b.len());
     let m = a.first().map(Vec::len).unwrap_or(0);
-    if n <= m || m == 0 {
+    if n <= m || m == 0 || a.iter().take(n).any(|row| row.len() != m) {
         return Err(format!("least squares: {n} rows for {m} unknowns").into());
     }
-    // Column scaling for conditioning.
-    let mut scale = vec![0.0; m];
-    for row in a.iter().take(n) {
-        for (s, v) in scale.iter_mut().zip(row) {
-            *s += v * v;
-        }
+    let raw = DMatrix::from_fn(n, m, |i, j| a[i][j]);
+    // Column scaling to unit norm, for conditioning.
+    let scale: Vec<f64> = raw
+        .column_iter()
+        .map(|c| {
+            let norm = c.norm();
+            if norm > 0.0 { 1.0 / norm } else { 1.0 }
+        })
+        .collect();
+    let scaled = DMatrix::from_fn(n, m, |i, j| raw[(i, j)] * scale[j]);
+    let target = DVector::from_fn(n, |i, _| b[i]);
+    let svd = scaled.clone().svd(true, true);
+    let largest = svd.singular_values.max();
+    // Directions with a singular value below 1e-12 of the largest are treated as absent (an
+    // over-parameterized regression stays solvable); they carry no information anyway.
+    let cutoff = 1e-12 * largest;
+    if largest <= 0.0 || svd.singular_values.iter().any(|s| !s.is_finite()) {
+        return Err("least squares: the regressors are zero or not finite".into());
     }
-    for s in scale.iter_mut() {
-        *s = if *s > 0.0 { 1.0 / s.sqrt() } else { 1.0 };
-    }
-    let mut ata = vec![vec![0.0; m]; m];
-    let mut atb = vec![0.0; m];
-    for (row, &y) in a.iter().zip(b).take(n) {
-        for i in 0..m {
-            let ai = row[i] * scale[i];
-            atb[i] += ai * y;
-            for j in 0..=i {
-                ata[i][j] += ai * row[j] * scale[j];
-            }
-        }
-    }
-    for i in 0..m {
-        for j in 0..i {
-            ata[j][i] = ata[i][j];
-        }
-        // The scaled matrix has a unit diagonal: a 1e-12 ridge keeps an over-parameterized
-        // (exactly rank-deficient) regression solvable and changes nothing measurable else.
-        ata[i][i] += 1e-12;
-    }
-    let l = cholesky(&ata)?;
-    let z = solve_cholesky(&l, &atb);
+    let z = svd
+        .solve(&target, cutoff)
+        .map_err(|e| format!("least squares: {e}"))?;
     let x: Vec<f64> = z.iter().zip(&scale).map(|(z, s)| z * s).collect();
-    let mean = b.iter().take(n).sum::<f64>() / n as f64;
-    let mut ss_res = 0.0;
-    let mut ss_tot = 0.0;
-    for (row, &y) in a.iter().zip(b).take(n) {
-        let pred: f64 = row.iter().zip(&x).map(|(a, x)| a * x).sum();
-        ss_res += (y - pred).powi(2);
-        ss_tot += (y - mean).powi(2);
-    }
+    let residual = &target - &scaled * &z;
+    let ss_res = residual.norm_squared();
+    let mean = target.mean();
+    let ss_tot = target.iter().map(|y| (y - mean).powi(2)).sum::<f64>();
     let sigma2 = ss_res / (n - m) as f64;
-    // diag of (AᵀA)⁻¹ in the scaled variables, unscaled.
-    let mut std_err = vec![0.0; m];
-    for i in 0..m {
-        let mut e = vec![0.0; m];
-        e[i] = 1.0;
-        let col = solve_cholesky(&l, &e);
-        std_err[i] = (sigma2 * col[i]).max(0.0).sqrt() * scale[i];
-    }
+    // diag((AᵀA)⁻¹) = Σ_k (V_ik / σ_k)² in the scaled variables, then unscaled.
+    let v_t = svd.v_t.as_ref().ok_or("least squares: the SVD has no V")?;
+    let std_err = (0..m)
+        .map(|i| {
+            let d: f64 = svd
+                .singular_values
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| **s > cutoff)
+                .map(|(k, s)| (v_t[(k, i)] / s).powi(2))
+                .sum();
+            (sigma2 * d).max(0.0).sqrt() * scale[i]
+        })
+        .collect();
     Ok(LeastSquares {
         x,
         std_err,
@@ -83,49 +74,6 @@ pub fn least_squares(a: &[Vec<f64>], b: &[f64]) -> Result<LeastSquares> {
         },
         rms_residual: (ss_res / n as f64).sqrt(),
     })
-}
-
-fn cholesky(a: &[Vec<f64>]) -> Result<Vec<Vec<f64>>> {
-    let m = a.len();
-    let mut l = vec![vec![0.0; m]; m];
-    for i in 0..m {
-        for j in 0..=i {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= l[i][k] * l[j][k];
-            }
-            if i == j {
-                if s <= 0.0 {
-                    return Err("least squares: the regressors are linearly dependent".into());
-                }
-                l[i][i] = s.sqrt();
-            } else {
-                l[i][j] = s / l[j][j];
-            }
-        }
-    }
-    Ok(l)
-}
-
-fn solve_cholesky(l: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
-    let m = l.len();
-    let mut y = vec![0.0; m];
-    for i in 0..m {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i][k] * y[k];
-        }
-        y[i] = s / l[i][i];
-    }
-    let mut x = vec![0.0; m];
-    for i in (0..m).rev() {
-        let mut s = y[i];
-        for k in i + 1..m {
-            s -= l[k][i] * x[k];
-        }
-        x[i] = s / l[i][i];
-    }
-    x
 }
 
 #[cfg(test)]
@@ -140,5 +88,18 @@ mod tests {
         let ls = least_squares(&a, &b).unwrap();
         assert!((ls.x[0] - 3.0).abs() < 1e-9 && (ls.x[1] + 2.0).abs() < 1e-9);
         assert!(ls.r2 > 0.999_999);
+    }
+
+    #[test]
+    fn standard_errors_match_the_textbook_formula_for_a_mean() {
+        // y = c + noise: the standard error of c is s/√n.
+        let b = [1.0, 2.0, 4.0, 1.0, 2.0];
+        let a: Vec<Vec<f64>> = b.iter().map(|_| vec![1.0]).collect();
+        let ls = least_squares(&a, &b).unwrap();
+        let n = b.len() as f64;
+        let mean = b.iter().sum::<f64>() / n;
+        let s = (b.iter().map(|y| (y - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        assert!((ls.x[0] - mean).abs() < 1e-12);
+        assert!((ls.std_err[0] - s / n.sqrt()).abs() < 1e-12);
     }
 }
