@@ -405,11 +405,23 @@ impl Model for Controller {
     fn exit_initialization(
         &mut self,
         start_time: f64,
-        _log: &mut dyn Log,
+        log: &mut dyn Log,
     ) -> Result<(), ModelError> {
         self.update_derived();
         self.state = Internal::new(start_time, self.values.Ts);
         self.preview(start_time);
+        if log.events_enabled() {
+            let v = &self.values;
+            let law = variables::CONTROLLER
+                .items
+                .iter()
+                .find(|i| i.value == v.controller)
+                .map_or("?", |i| i.name);
+            log.event(&format!(
+                "{law} initialized at t = {start_time} s: Ts = {} s, lambda_d = {} 1/s (k1 = {}, k2 = {}, alpha3 = {}, R_max = {} s, eq. 15 and 18)",
+                v.Ts, v.lambda_d, v.k1, v.k2, v.alpha3, v.R_max
+            ));
+        }
         Ok(())
     }
 

@@ -473,3 +473,33 @@ fn a_tunable_gain_set_while_stepping_takes_effect_at_the_next_sample() {
     assert_eq!(get_real(&raw, c, "J1"), 3.47);
     unsafe { raw.lib.fmi2FreeInstance(c) };
 }
+
+#[test]
+fn events_reach_the_logger_only_when_debug_logging_asks_for_them() {
+    let raw = Raw::load("tsmcspo");
+    let quiet = initialized(&raw);
+    assert!(
+        raw.captured.take().is_empty(),
+        "no events without fmi2SetDebugLogging"
+    );
+    unsafe { raw.lib.fmi2FreeInstance(quiet) };
+    let c = raw.instantiate();
+    let cats = [c"logEvents".as_ptr()];
+    assert_eq!(
+        unsafe { raw.lib.fmi2SetDebugLogging(c, 1, 1, cats.as_ptr()) },
+        OK
+    );
+    unsafe {
+        raw.lib.fmi2EnterInitializationMode(c);
+        raw.lib.fmi2ExitInitializationMode(c);
+    }
+    let log = raw.captured.take();
+    assert!(
+        log.iter().any(|(s, cat, m)| *s as u32 == OK
+            && cat == "logEvents"
+            && m.contains("TSMCSPO initialized")
+            && m.contains("k1 = 30")),
+        "{log:?}"
+    );
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+}
