@@ -90,11 +90,22 @@ pub fn sat(x: f64, eps: f64) -> f64 {
     (x / eps).clamp(-1.0, 1.0)
 }
 
+/// a^p for a > 0 as exp(p·ln a): within a few ulp of `powf`, and cheaper, since it skips
+/// `powf`'s special cases (negative bases, integer exponents) that cannot occur here.
+#[inline]
+fn pow_positive(a: f64, p: f64) -> f64 {
+    (p * a.ln()).exp()
+}
+
 /// |x|^r·sign(x).
 #[inline]
 pub fn sig_pow(x: f64, r: f64) -> f64 {
     let a = x.abs();
-    if a == 0.0 { 0.0 } else { a.powf(r) * sign(x) }
+    if a == 0.0 {
+        0.0
+    } else {
+        pow_positive(a, r) * sign(x)
+    }
 }
 
 /// r·Δ^(r−1): the largest gain r·|e|^(r−1) the singularity rule of eq. 22 lets through.
@@ -113,7 +124,7 @@ pub fn terminal(e: f64, e_dot: f64, r: f64, delta: f64, cap: f64) -> (f64, f64) 
     if a < delta {
         (sig_pow(e, r), cap * e_dot)
     } else {
-        let p = a.powf(r - 1.0); // |e|^(r−1)
+        let p = pow_positive(a, r - 1.0); // |e|^(r−1)
         (p * e, r * p * e_dot) // |e|^r·sign(e) = |e|^(r−1)·e
     }
 }

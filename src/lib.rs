@@ -287,6 +287,10 @@ impl Controller {
 
     fn check_inputs(&self) -> Result<(), ModelError> {
         let v = &self.values;
+        // The layer refuses non-finite sets, so this holds in practice: check it cheaply first.
+        if (v.theta + v.omega + v.theta_ref + v.omega_ref + v.alpha_ref).is_finite() {
+            return Ok(());
+        }
         for (name, x) in [
             ("theta", v.theta),
             ("omega", v.omega),
@@ -427,11 +431,10 @@ impl Model for Controller {
 
     fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
         self.check_inputs()?;
-        let ctx = self.ctx;
         let mut st = self.state;
         let mut last = None;
         while let Some(tk) = st.sampler.due(t + h) {
-            let o = self.run_sample(&mut st, tk, &ctx);
+            let o = self.run_sample(&mut st, tk, &self.ctx);
             if let Some((name, x)) = o.first_non_finite() {
                 return Err(ModelError::discard(format!(
                     "at the sample instant t = {tk} the output {name} = {x} is not finite: the step is refused and the outputs keep their last values"
