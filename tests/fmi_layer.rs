@@ -503,3 +503,25 @@ fn events_reach_the_logger_only_when_debug_logging_asks_for_them() {
     );
     unsafe { raw.lib.fmi2FreeInstance(c) };
 }
+
+#[test]
+fn every_single_byte_corruption_of_a_serialized_state_is_refused() {
+    let raw = Raw::load("tsmcspo");
+    let c = initialized(&raw);
+    unsafe { raw.lib.fmi2DoStep(c, 0.0, 0.01, 1) };
+    let bytes = serialize(&raw, c);
+    let (status, mut good) = deserialize(&raw, c, &bytes);
+    assert_eq!(status, OK);
+    unsafe { raw.lib.fmi2FreeFMUstate(c, &mut good) };
+    for i in 0..bytes.len() {
+        for mask in [0x01u8, 0x80] {
+            let mut bad = bytes.clone();
+            bad[i] = (bad[i] as u8 ^ mask) as i8;
+            let (status, s) = deserialize(&raw, c, &bad);
+            assert_eq!(status, ERROR, "byte {i} ^ {mask:#x} was accepted");
+            assert!(s.is_null());
+            unsafe { raw.lib.fmi2Reset(c) };
+        }
+    }
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+}
