@@ -38,10 +38,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-scipy_integrate = pytest.importorskip("scipy.integrate")
-fmpy = pytest.importorskip("fmpy")
-from fmpy import read_model_description  # noqa: E402
-from fmpy.fmi2 import FMU2Slave  # noqa: E402
+# Plain imports: a missing package (fmu-test/requirements.txt) must fail, not skip.
+import fmpy
+import scipy.integrate as scipy_integrate
+from fmpy import read_model_description
+from fmpy.fmi2 import FMU2Slave
 
 REPO = Path(__file__).resolve().parents[1]
 H = 0.002  # communication step [s]
@@ -415,8 +416,9 @@ def compare(name) -> Result:
 
 @pytest.fixture(scope="module")
 def fmu_available():
+    # A missing FMU is a failure, never a skipped check: `cargo xtask test` packs it first.
     if not fmu_path().is_file():
-        pytest.skip(f"{fmu_path()} not found: run `cargo xtask fmu` first")
+        pytest.fail(f"{fmu_path()} not found: run `cargo xtask fmu` first")
     return fmu_path()
 
 
