@@ -1,0 +1,238 @@
+//! FMU state snapshots (fmi3GetFMUState and its siblings) and their serialized form, in the
+//! versioned envelope of `fmi2::state`.
+
+use super::{Instance, State, mask, slice, with_instance};
+use crate::Fmi3Model;
+use crate::ffi::*;
+use fmi2::state::{self, StateError, StateReader, StateWriter};
+
+/// What fmi3GetFMUState hands out. `token` comes first so that a state of another FMU is
+/// recognised before it is used.
+#[repr(C)]
+pub(super) struct Snapshot<M: Fmi3Model> {
+    token: &'static str,
+    state: State,
+    start_time: f64,
+    time: f64,
+    model: M,
+}
+
+impl<M: Fmi3Model> Instance<M> {
+    fn snapshot(&self) -> Snapshot<M> {
+        Snapshot {
+            token: M::INSTANTIATION_TOKEN,
+            state: self.state,
+            start_time: self.start_time,
+            time: self.time,
+            model: self.model.clone(),
+        }
+    }
+}
+
+/// Serializes a snapshot in the versioned format of `fmi2::state` (its envelope, with the
+/// instantiation token where FMI 2.0 writes the GUID, so that neither standard's instance accepts
+/// the other's state), with the FMI 3.0 state machine's state.
+fn serialize<M: Fmi3Model>(s: &Snapshot<M>) -> Vec<u8> {
+    let mut payload = StateWriter::new();
+    payload.u8(s.state as u8);
+    payload.f64(s.start_time);
+    payload.f64(s.time);
+    state::write_model(&s.model, &mut payload);
+    state::seal(
+        &M::DESCRIPTION.state_magic,
+        M::INSTANTIATION_TOKEN,
+        payload.as_bytes(),
+    )
+}
+
+fn deserialize<M: Fmi3Model>(bytes: &[u8]) -> Result<Snapshot<M>, StateError> {
+    let mut p = StateReader::new(state::open(
+        bytes,
+        &M::DESCRIPTION.state_magic,
+        M::INSTANTIATION_TOKEN,
+    )?);
+    let machine = State::from_u8(p.u8()?).ok_or(StateError::InvalidValue("the FMI state"))?;
+    let start_time = p.f64()?;
+    let time = p.f64()?;
+    let model = state::read_model::<M>(&mut p)?;
+    if p.remaining() != 0 {
+        return Err(StateError::TrailingBytes(p.remaining()));
+    }
+    Ok(Snapshot {
+        token: M::INSTANTIATION_TOKEN,
+        state: machine,
+        start_time,
+        time,
+        model,
+    })
+}
+
+/// # Safety
+/// `state` is null or a pointer from `get_fmu_state::<M>`/`deserialize_fmu_state::<M>`.
+unsafe fn snapshot_ref<'a, M: Fmi3Model>(state: Fmi3FmuState) -> Option<&'a mut Snapshot<M>> {
+    if state.is_null() {
+        return None;
+    }
+    // SAFETY: by the contract above; the token is read first to refuse another FMU's state.
+    let snapshot = unsafe { &mut *(state as *mut Snapshot<M>) };
+    (snapshot.token == M::INSTANTIATION_TOKEN).then_some(snapshot)
+}
+
+/// # Safety
+/// As the standard specifies.
+pub unsafe fn get_fmu_state<M: Fmi3Model>(c: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status {
+    unsafe {
+        with_instance::<M>(c, "fmi3GetFMUState", mask::ANY, |inst| {
+            if state.is_null() {
+                return inst.fail("fmi3GetFMUState", Fmi3Status::Error, "FMUState is NULL");
+            }
+            let snapshot = inst.snapshot();
+            match snapshot_ref::<M>(*state) {
+                Some(existing) => *existing = snapshot,
+                None => *state = Box::into_raw(Box::new(snapshot)) as Fmi3FmuState,
+            }
+            Fmi3Status::Ok
+        })
+    }
+}
+
+/// # Safety
+/// As the standard specifies.
+pub unsafe fn set_fmu_state<M: Fmi3Model>(c: Fmi3Instance, state: Fmi3FmuState) -> Fmi3Status {
+    unsafe {
+        with_instance::<M>(c, "fmi3SetFMUState", mask::ANY, |inst| {
+            let Some(s) = snapshot_ref::<M>(state) else {
+                return inst.fail(
+                    "fmi3SetFMUState",
+                    Fmi3Status::Error,
+                    "FMUState is NULL or not a state of this FMU",
+                );
+            };
+            inst.state = s.state;
+            inst.start_time = s.start_time;
+            inst.time = s.time;
+            inst.model = s.model.clone();
+            inst.dirty = true;
+            inst.outputs_stale = true;
+            Fmi3Status::Ok
+        })
+    }
+}
+
+/// # Safety
+/// As the standard specifies.
+pub unsafe fn free_fmu_state<M: Fmi3Model>(
+    c: Fmi3Instance,
+    state: *mut Fmi3FmuState,
+) -> Fmi3Status {
+    unsafe {
+        with_instance::<M>(c, "fmi3FreeFMUState", mask::ANY, |inst| {
+            if state.is_null() || (*state).is_null() {
+                return Fmi3Status::Ok;
+            }
+            if snapshot_ref::<M>(*state).is_none() {
+                return inst.fail(
+                    "fmi3FreeFMUState",
+                    Fmi3Status::Error,
+                    "FMUState is not a state of this FMU",
+                );
+            }
+            drop(Box::from_raw(*state as *mut Snapshot<M>));
+            *state = core::ptr::null_mut();
+            Fmi3Status::Ok
+        })
+    }
+}
+
+/// # Safety
+/// As the standard specifies.
+pub unsafe fn serialized_fmu_state_size<M: Fmi3Model>(
+    c: Fmi3Instance,
+    state: Fmi3FmuState,
+    size: *mut usize,
+) -> Fmi3Status {
+    const F: &str = "fmi3SerializedFMUStateSize";
+    unsafe {
+        with_instance::<M>(c, F, mask::ANY, |inst| {
+            let Some(s) = snapshot_ref::<M>(state) else {
+                return inst.fail(
+                    F,
+                    Fmi3Status::Error,
+                    "FMUState is NULL or not a state of this FMU",
+                );
+            };
+            if size.is_null() {
+                return inst.fail(F, Fmi3Status::Error, "size is NULL");
+            }
+            *size = serialize(s).len();
+            Fmi3Status::Ok
+        })
+    }
+}
+
+/// # Safety
+/// As the standard specifies.
+pub unsafe fn serialize_fmu_state<M: Fmi3Model>(
+    c: Fmi3Instance,
+    state: Fmi3FmuState,
+    buffer: *mut Fmi3Byte,
+    size: usize,
+) -> Fmi3Status {
+    const F: &str = "fmi3SerializeFMUState";
+    unsafe {
+        with_instance::<M>(c, F, mask::ANY, |inst| {
+            let Some(s) = snapshot_ref::<M>(state) else {
+                return inst.fail(
+                    F,
+                    Fmi3Status::Error,
+                    "FMUState is NULL or not a state of this FMU",
+                );
+            };
+            let bytes = serialize(s);
+            if buffer.is_null() || size < bytes.len() {
+                return inst.fail(
+                    F,
+                    Fmi3Status::Error,
+                    &format!(
+                        "the buffer holds {size} bytes, the state needs {}",
+                        bytes.len()
+                    ),
+                );
+            }
+            core::ptr::copy_nonoverlapping(bytes.as_ptr(), buffer, bytes.len());
+            Fmi3Status::Ok
+        })
+    }
+}
+
+/// # Safety
+/// As the standard specifies.
+pub unsafe fn deserialize_fmu_state<M: Fmi3Model>(
+    c: Fmi3Instance,
+    buffer: *const Fmi3Byte,
+    size: usize,
+    state: *mut Fmi3FmuState,
+) -> Fmi3Status {
+    const F: &str = "fmi3DeserializeFMUState";
+    unsafe {
+        with_instance::<M>(c, F, mask::ANY, |inst| {
+            if state.is_null() || (buffer.is_null() && size > 0) {
+                return inst.fail(F, Fmi3Status::Error, "serializedState or FMUState is NULL");
+            }
+            match deserialize::<M>(slice(buffer, size)) {
+                Err(e) => inst.fail(
+                    F,
+                    Fmi3Status::Error,
+                    &format!("the serialized state is refused: {e}"),
+                ),
+                Ok(snapshot) => {
+                    match snapshot_ref::<M>(*state) {
+                        Some(existing) => *existing = snapshot,
+                        None => *state = Box::into_raw(Box::new(snapshot)) as Fmi3FmuState,
+                    }
+                    Fmi3Status::Ok
+                }
+            }
+        })
+    }
+}

@@ -1,0 +1,68 @@
+//! The importer's logger and the `Log` a model writes to.
+
+use crate::ffi::*;
+use core::ffi::CStr;
+use fmi2::model::Log;
+use std::ffi::CString;
+
+pub(super) fn category_name(status: Fmi3Status) -> &'static CStr {
+    match status {
+        Fmi3Status::Ok => c"logEvents",
+        Fmi3Status::Warning => c"logStatusWarning",
+        Fmi3Status::Discard => c"logStatusDiscard",
+        Fmi3Status::Error => c"logStatusError",
+        Fmi3Status::Fatal => c"logStatusFatal",
+    }
+}
+
+/// Calls the importer's logger, if any. FMI 3.0 messages are plain text (no printf format);
+/// interior NULs are dropped.
+pub(super) fn emit(
+    log_message: Fmi3LogMessageCallback,
+    environment: Fmi3InstanceEnvironment,
+    status: Fmi3Status,
+    message: &str,
+) {
+    let Some(logger) = log_message else {
+        return;
+    };
+    let Ok(text) = CString::new(message.replace('\0', "")) else {
+        return;
+    };
+    // SAFETY: the importer gave us this callback with this environment; the strings are
+    // NUL-terminated and live for the call.
+    unsafe {
+        logger(
+            environment,
+            status,
+            category_name(status).as_ptr(),
+            text.as_ptr(),
+        );
+    }
+}
+
+/// A `Log` over the importer's logger.
+pub(super) struct Logger {
+    pub(super) log_message: Fmi3LogMessageCallback,
+    pub(super) environment: Fmi3InstanceEnvironment,
+    pub(super) events: bool,
+}
+
+impl Log for Logger {
+    fn events_enabled(&self) -> bool {
+        self.events
+    }
+    fn event(&mut self, message: &str) {
+        if self.events {
+            emit(self.log_message, self.environment, Fmi3Status::Ok, message);
+        }
+    }
+    fn warning(&mut self, message: &str) {
+        emit(
+            self.log_message,
+            self.environment,
+            Fmi3Status::Warning,
+            message,
+        );
+    }
+}

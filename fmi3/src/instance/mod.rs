@@ -1,0 +1,710 @@
+//! One FMU instance behind an `fmi3Instance`, and the generic body of every FMI 3.0 function.
+//! The FMI 3.0 Co-Simulation state machine is enforced here, in one place: each function names
+//! the states it is allowed in.
+//!
+//! Every function is `unsafe`: the caller (the `export_fmi3!` entry points) passes pointers from
+//! the importer. Each null pointer is checked; each body runs under `catch_unwind`, so a panic
+//! becomes fmi3Fatal with a log message instead of unwinding into C. The rules are those of the
+//! `fmi2` layer: a refused call names the function, the variable and the value; a refused set
+//! changes nothing; fmi3Error and fmi3Fatal move the instance to the error states.
+
+use crate::Fmi3Model;
+use crate::ffi::*;
+use crate::model_exchange::ContinuousModel;
+use core::ffi::{CStr, c_char};
+use fmi2::description::LOG_CATEGORIES;
+use fmi2::model::{ErrorKind, ModelError};
+use std::ffi::CString;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::PathBuf;
+
+mod fmu_state;
+mod log;
+mod model_exchange;
+mod panics;
+mod unsupported;
+mod values;
+
+pub use fmu_state::*;
+pub use model_exchange::*;
+pub use unsupported::*;
+pub use values::*;
+
+use log::{Logger, emit};
+use panics::panic_text;
+
+/// The states of the FMI 3.0 Co-Simulation state machine this synchronous layer can be in.
+/// The FMUs declare `hasEventMode="false"`, so Event Mode, Configuration Mode and the clock
+/// states never occur. `StepDiscarded` is Step Mode after a step returned fmi3Discard with
+/// `terminateSimulation = true`: values can be read and the state rolled back, no step is taken.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum State {
+    Instantiated = 1,
+    InitializationMode = 2,
+    StepMode = 3,
+    StepDiscarded = 4,
+    Terminated = 5,
+    Error = 6,
+    Fatal = 7,
+    /// Model Exchange: discrete changes happen here (after initialization and at events).
+    EventMode = 8,
+    /// Model Exchange: the importer's solver integrates the continuous states.
+    ContinuousTimeMode = 9,
+}
+
+/// The interface an instance was created for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
+impl State {
+    const fn bit(self) -> u16 {
+        1 << (self as u8)
+    }
+    fn from_u8(v: u8) -> Option<State> {
+        Some(match v {
+            1 => State::Instantiated,
+            2 => State::InitializationMode,
+            3 => State::StepMode,
+            4 => State::StepDiscarded,
+            5 => State::Terminated,
+            6 => State::Error,
+            7 => State::Fatal,
+            8 => State::EventMode,
+            9 => State::ContinuousTimeMode,
+            _ => return None,
+        })
+    }
+}
+
+/// Sets of states in which a function may be called.
+pub mod mask {
+    use super::State::*;
+    pub const INSTANTIATED: u16 = Instantiated.bit();
+    pub const INITIALIZATION_MODE: u16 = InitializationMode.bit();
+    pub const STEP_MODE: u16 = StepMode.bit();
+    /// Everything but Fatal: logging, reset, the FMU-state functions.
+    pub const ANY: u16 = Instantiated.bit()
+        | InitializationMode.bit()
+        | StepMode.bit()
+        | StepDiscarded.bit()
+        | Terminated.bit()
+        | Error.bit()
+        | EventMode.bit()
+        | ContinuousTimeMode.bit();
+    pub const TERMINATE: u16 =
+        StepMode.bit() | StepDiscarded.bit() | EventMode.bit() | ContinuousTimeMode.bit();
+    pub const GET: u16 = InitializationMode.bit()
+        | StepMode.bit()
+        | StepDiscarded.bit()
+        | Terminated.bit()
+        | Error.bit()
+        | EventMode.bit()
+        | ContinuousTimeMode.bit();
+    pub const SET: u16 = Instantiated.bit()
+        | InitializationMode.bit()
+        | StepMode.bit()
+        | EventMode.bit()
+        | ContinuousTimeMode.bit();
+    pub const EVENT_MODE: u16 = EventMode.bit();
+    pub const CONTINUOUS_TIME_MODE: u16 = ContinuousTimeMode.bit();
+    pub const SET_TIME: u16 = EventMode.bit() | ContinuousTimeMode.bit();
+    /// States, derivatives, event indicators: readable once initialization has begun.
+    pub const GET_CONTINUOUS: u16 = InitializationMode.bit()
+        | EventMode.bit()
+        | ContinuousTimeMode.bit()
+        | Terminated.bit()
+        | Error.bit();
+    pub const GET_NOMINALS: u16 = Instantiated.bit() | GET_CONTINUOUS;
+}
+
+/// A Model Exchange model's check of its configuration (`ContinuousModel::check_model_exchange`).
+type CheckFn<M> = fn(&M) -> Result<(), ModelError>;
+
+/// The instance behind an `fmi3Instance`.
+pub struct Instance<M: Fmi3Model> {
+    name: CString,
+    environment: Fmi3InstanceEnvironment,
+    log_message: Fmi3LogMessageCallback,
+    logging_on: bool,
+    /// Enabled debug categories, in the order of `LOG_CATEGORIES`.
+    categories: [bool; LOG_CATEGORIES.len()],
+    state: State,
+    model: M,
+    start_time: f64,
+    /// The independent variable: the start time, then the end of the last successful step.
+    time: f64,
+    resource_dir: Option<PathBuf>,
+    /// Values were set in initialization mode since the model last updated its outputs.
+    dirty: bool,
+    interface: Interface,
+    /// Model Exchange: time, states or inputs changed since the outputs were last updated.
+    outputs_stale: bool,
+    /// Model Exchange: brings the outputs up to date with time, states and inputs (the
+    /// model's `ContinuousModel::update_outputs`; None for Co-Simulation instances).
+    update_outputs: Option<fn(&mut M, f64)>,
+    check_model_exchange: Option<CheckFn<M>>,
+}
+
+impl<M: Fmi3Model> Instance<M> {
+    fn events_enabled(&self) -> bool {
+        self.logging_on && (self.categories[0] || self.categories[LOG_CATEGORIES.len() - 1])
+    }
+
+    fn log(&self, status: Fmi3Status, message: &str) {
+        if status == Fmi3Status::Ok && !self.events_enabled() {
+            return;
+        }
+        emit(self.log_message, self.environment, status, message);
+    }
+
+    /// Logs `function: message` and returns `status`.
+    fn fail(&self, function: &str, status: Fmi3Status, message: &str) -> Fmi3Status {
+        self.log(status, &format!("{function}: {message}"));
+        status
+    }
+
+    fn split(&mut self) -> (&mut M, Logger) {
+        let logger = Logger {
+            log_message: self.log_message,
+            environment: self.environment,
+            events: self.events_enabled(),
+        };
+        (&mut self.model, logger)
+    }
+
+    fn model_error(&self, function: &str, e: &ModelError) -> Fmi3Status {
+        let status = match e.kind {
+            ErrorKind::Discard => Fmi3Status::Discard,
+            ErrorKind::Error => Fmi3Status::Error,
+        };
+        self.fail(function, status, &e.message)
+    }
+
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    pub fn resource_dir(&self) -> Option<&std::path::Path> {
+        self.resource_dir.as_deref()
+    }
+
+    fn refresh(&mut self) {
+        if self.state == State::InitializationMode && self.dirty {
+            self.model.update_initial_values(self.start_time);
+            self.dirty = false;
+        }
+        if let Some(update) = self.update_outputs
+            && self.outputs_stale
+            && matches!(self.state, State::EventMode | State::ContinuousTimeMode)
+        {
+            update(&mut self.model, self.time);
+            self.outputs_stale = false;
+        }
+    }
+}
+
+/// The common frame of every instance function: null check, state check, panic guard, and the
+/// transition to the error states that fmi3Error and fmi3Fatal prescribe.
+///
+/// # Safety
+/// `c` is null or a pointer returned by `instantiate_co_simulation::<M>` and not yet freed.
+unsafe fn with_instance<M: Fmi3Model>(
+    c: Fmi3Instance,
+    function: &str,
+    allowed: u16,
+    body: impl FnOnce(&mut Instance<M>) -> Fmi3Status,
+) -> Fmi3Status {
+    if c.is_null() {
+        return Fmi3Status::Error;
+    }
+    // SAFETY: by the contract above.
+    let instance = unsafe { &mut *(c as *mut Instance<M>) };
+    if instance.state.bit() & allowed == 0 {
+        instance.log(
+            Fmi3Status::Error,
+            &format!(
+                "{function}: illegal call sequence (the instance is in state {:?})",
+                instance.state
+            ),
+        );
+        if instance.state != State::Fatal {
+            instance.state = State::Error;
+        }
+        return Fmi3Status::Error;
+    }
+    match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
+        Ok(status) => {
+            match status {
+                Fmi3Status::Error => instance.state = State::Error,
+                Fmi3Status::Fatal => instance.state = State::Fatal,
+                _ => {}
+            }
+            status
+        }
+        Err(payload) => {
+            instance.state = State::Fatal;
+            let text = panic_text(payload.as_ref());
+            instance.log(
+                Fmi3Status::Fatal,
+                &format!("{function}: internal error, the instance is unusable: {text}"),
+            );
+            Fmi3Status::Fatal
+        }
+    }
+}
+
+/// # Safety
+/// `s` is null or a NUL-terminated string.
+unsafe fn text(s: *const c_char) -> Option<String> {
+    if s.is_null() {
+        None
+    } else {
+        // SAFETY: by the contract above.
+        Some(unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
+    }
+}
+
+/// # Safety
+/// Valid for `n` elements if `n > 0` and `p` is not null.
+unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
+    if n == 0 || p.is_null() {
+        &[]
+    } else {
+        // SAFETY: by the contract above.
+        unsafe { core::slice::from_raw_parts(p, n) }
+    }
+}
+
+/// # Safety
+/// As `slice`, for writing.
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
+    if n == 0 || p.is_null() {
+        &mut []
+    } else {
+        // SAFETY: by the contract above.
+        unsafe { core::slice::from_raw_parts_mut(p, n) }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Functions without an instance
+// ---------------------------------------------------------------------------------------------
+
+pub fn get_version() -> *const c_char {
+    VERSION.as_ptr()
+}
+
+/// fmi3InstantiateCoSimulation.
+///
+/// # Safety
+/// Pointers as the FMI 3.0 standard specifies them.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
+    instance_name: Fmi3String,
+    instantiation_token: Fmi3String,
+    resource_path: Fmi3String,
+    _visible: Fmi3BooleanIn,
+    logging_on: Fmi3BooleanIn,
+    event_mode_used: Fmi3BooleanIn,
+    early_return_allowed: Fmi3BooleanIn,
+    _required_intermediate_variables: *const Fmi3ValueReference,
+    n_required_intermediate_variables: usize,
+    environment: Fmi3InstanceEnvironment,
+    log_message: Fmi3LogMessageCallback,
+    _intermediate_update: Fmi3IntermediateUpdateCallback,
+) -> Fmi3Instance {
+    const F: &str = "fmi3InstantiateCoSimulation";
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let say = |message: &str| emit(log_message, environment, Fmi3Status::Error, message);
+        // SAFETY: strings from the importer are NUL-terminated or null.
+        let Some(name) = unsafe { text(instance_name) }.filter(|n| !n.is_empty()) else {
+            say(&format!("{F}: instanceName is missing or empty"));
+            return core::ptr::null_mut();
+        };
+        // SAFETY: as above.
+        let token = unsafe { text(instantiation_token) }.unwrap_or_default();
+        if token != M::INSTANTIATION_TOKEN {
+            say(&format!(
+                "{F}: instantiationToken {token} does not match this FMU's token {} ({}): the modelDescription.xml and the binary disagree",
+                M::INSTANTIATION_TOKEN,
+                M::DESCRIPTION.model_identifier
+            ));
+            return core::ptr::null_mut();
+        }
+        if event_mode_used != 0 {
+            say(&format!(
+                "{F}: eventModeUsed = true is not supported: {} declares hasEventMode=\"false\"",
+                M::DESCRIPTION.model_identifier
+            ));
+            return core::ptr::null_mut();
+        }
+        if n_required_intermediate_variables > 0 {
+            say(&format!(
+                "{F}: {n_required_intermediate_variables} required intermediate variables: this FMU declares providesIntermediateUpdate=\"false\""
+            ));
+            return core::ptr::null_mut();
+        }
+        // earlyReturnAllowed is harmless: this FMU never returns early.
+        let _ = early_return_allowed;
+        // SAFETY: as above.
+        let resource_dir = unsafe { text(resource_path) };
+        new_instance::<M>(
+            F,
+            &name,
+            resource_dir,
+            logging_on,
+            environment,
+            log_message,
+            Interface::CoSimulation,
+            None,
+            None,
+        )
+    }));
+    result.unwrap_or(core::ptr::null_mut())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn new_instance<M: Fmi3Model>(
+    function: &str,
+    name: &str,
+    resource_dir: Option<String>,
+    logging_on: Fmi3BooleanIn,
+    environment: Fmi3InstanceEnvironment,
+    log_message: Fmi3LogMessageCallback,
+    interface: Interface,
+    update_outputs: Option<fn(&mut M, f64)>,
+    check_model_exchange: Option<CheckFn<M>>,
+) -> Fmi3Instance {
+    let instance = Instance::<M> {
+        name: CString::new(name.replace('\0', "")).unwrap_or_default(),
+        environment,
+        log_message,
+        logging_on: logging_on != 0,
+        categories: [true; LOG_CATEGORIES.len()],
+        state: State::Instantiated,
+        model: M::new(),
+        start_time: 0.0,
+        time: 0.0,
+        resource_dir: resource_dir.filter(|p| !p.is_empty()).map(PathBuf::from),
+        dirty: true,
+        interface,
+        outputs_stale: true,
+        update_outputs,
+        check_model_exchange,
+    };
+    instance.log(
+        Fmi3Status::Ok,
+        &format!(
+            "{function}: instantiated {}",
+            instance.name.to_string_lossy()
+        ),
+    );
+    Box::into_raw(Box::new(instance)) as Fmi3Instance
+}
+
+/// fmi3InstantiateModelExchange.
+///
+/// # Safety
+/// Pointers as the FMI 3.0 standard specifies them.
+pub unsafe fn instantiate_model_exchange<M: ContinuousModel + Fmi3Model>(
+    instance_name: Fmi3String,
+    instantiation_token: Fmi3String,
+    resource_path: Fmi3String,
+    _visible: Fmi3BooleanIn,
+    logging_on: Fmi3BooleanIn,
+    environment: Fmi3InstanceEnvironment,
+    log_message: Fmi3LogMessageCallback,
+) -> Fmi3Instance {
+    const F: &str = "fmi3InstantiateModelExchange";
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let say = |message: &str| emit(log_message, environment, Fmi3Status::Error, message);
+        // SAFETY: strings from the importer are NUL-terminated or null.
+        let Some(name) = unsafe { text(instance_name) }.filter(|n| !n.is_empty()) else {
+            say(&format!("{F}: instanceName is missing or empty"));
+            return core::ptr::null_mut();
+        };
+        // SAFETY: as above.
+        let token = unsafe { text(instantiation_token) }.unwrap_or_default();
+        if token != M::INSTANTIATION_TOKEN {
+            say(&format!(
+                "{F}: instantiationToken {token} does not match this FMU's token {} ({}): the modelDescription.xml and the binary disagree",
+                M::INSTANTIATION_TOKEN,
+                M::DESCRIPTION.model_identifier
+            ));
+            return core::ptr::null_mut();
+        }
+        // SAFETY: as above.
+        let resource_dir = unsafe { text(resource_path) };
+        new_instance::<M>(
+            F,
+            &name,
+            resource_dir,
+            logging_on,
+            environment,
+            log_message,
+            Interface::ModelExchange,
+            Some(M::update_outputs),
+            Some(M::check_model_exchange),
+        )
+    }));
+    result.unwrap_or(core::ptr::null_mut())
+}
+
+/// fmi3InstantiateModelExchange and fmi3InstantiateScheduledExecution of a Co-Simulation-only
+/// FMU: no instance, and a message that says why.
+pub fn instantiate_refused<M: Fmi3Model>(
+    function: &str,
+    interface: &str,
+    environment: Fmi3InstanceEnvironment,
+    log_message: Fmi3LogMessageCallback,
+) -> Fmi3Instance {
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        emit(
+            log_message,
+            environment,
+            Fmi3Status::Error,
+            &format!(
+                "{function}: {} does not provide {interface} in FMI 3.0: instantiate it with fmi3InstantiateCoSimulation",
+                M::DESCRIPTION.model_identifier
+            ),
+        )
+    }));
+    core::ptr::null_mut()
+}
+
+/// fmi3FreeInstance. Allowed in every state, Fatal included, so that memory is always released.
+///
+/// # Safety
+/// `c` is null or from `instantiate_co_simulation::<M>`, not yet freed.
+pub unsafe fn free_instance<M: Fmi3Model>(c: Fmi3Instance) {
+    if c.is_null() {
+        return;
+    }
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: by the contract above; ownership returns to Rust and is dropped.
+        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
+    }));
+}
+
+/// # Safety
+/// Pointers as the standard specifies them.
+pub unsafe fn set_debug_logging<M: Fmi3Model>(
+    c: Fmi3Instance,
+    logging_on: Fmi3BooleanIn,
+    n_categories: usize,
+    categories: *const Fmi3String,
+) -> Fmi3Status {
+    const F: &str = "fmi3SetDebugLogging";
+    unsafe {
+        with_instance::<M>(c, F, mask::ANY, |inst| {
+            if n_categories > 0 && categories.is_null() {
+                return inst.fail(F, Fmi3Status::Error, "categories[] is NULL");
+            }
+            inst.logging_on = logging_on != 0;
+            let names = slice(categories, n_categories);
+            if names.is_empty() {
+                inst.categories = [inst.logging_on; LOG_CATEGORIES.len()];
+                return Fmi3Status::Ok;
+            }
+            let mut status = Fmi3Status::Ok;
+            for &p in names {
+                let name = text(p).unwrap_or_default();
+                match LOG_CATEGORIES.iter().position(|(n, _)| *n == name) {
+                    Some(i) => inst.categories[i] = inst.logging_on,
+                    None => {
+                        status = inst.fail(
+                            F,
+                            Fmi3Status::Warning,
+                            &format!("unknown log category {name:?} is ignored"),
+                        )
+                    }
+                }
+            }
+            status
+        })
+    }
+}
+
+/// fmi3EnterInitializationMode: the experiment's start time is set here in FMI 3.0.
+///
+/// # Safety
+/// `c` as for `with_instance`.
+pub unsafe fn enter_initialization_mode<M: Fmi3Model>(
+    c: Fmi3Instance,
+    _tolerance_defined: Fmi3BooleanIn,
+    _tolerance: f64,
+    start_time: f64,
+    _stop_time_defined: Fmi3BooleanIn,
+    _stop_time: f64,
+) -> Fmi3Status {
+    const F: &str = "fmi3EnterInitializationMode";
+    unsafe {
+        with_instance::<M>(c, F, mask::INSTANTIATED, |inst| {
+            if !start_time.is_finite() {
+                return inst.fail(
+                    F,
+                    Fmi3Status::Error,
+                    &format!("startTime = {start_time} is not a finite number"),
+                );
+            }
+            inst.start_time = start_time;
+            inst.time = start_time;
+            inst.state = State::InitializationMode;
+            inst.dirty = true;
+            Fmi3Status::Ok
+        })
+    }
+}
+
+/// fmi3ExitInitializationMode: straight to Step Mode (no event mode).
+///
+/// # Safety
+/// `c` as for `with_instance`.
+pub unsafe fn exit_initialization_mode<M: Fmi3Model>(c: Fmi3Instance) -> Fmi3Status {
+    const F: &str = "fmi3ExitInitializationMode";
+    unsafe {
+        with_instance::<M>(c, F, mask::INITIALIZATION_MODE, |inst| {
+            if let Err(e) = inst.model.check_parameters() {
+                return inst.model_error(F, &e);
+            }
+            inst.refresh();
+            let start_time = inst.start_time;
+            let (model, mut log) = inst.split();
+            if let Err(e) = model.exit_initialization(start_time, &mut log) {
+                return inst.model_error(F, &e);
+            }
+            inst.time = start_time;
+            inst.state = match inst.interface {
+                Interface::CoSimulation => State::StepMode,
+                Interface::ModelExchange => {
+                    if let Some(check) = inst.check_model_exchange
+                        && let Err(e) = check(&inst.model)
+                    {
+                        return inst.model_error(F, &e);
+                    }
+                    inst.outputs_stale = true;
+                    State::EventMode
+                }
+            };
+            Fmi3Status::Ok
+        })
+    }
+}
+
+/// # Safety
+/// `c` as for `with_instance`.
+pub unsafe fn terminate<M: Fmi3Model>(c: Fmi3Instance) -> Fmi3Status {
+    unsafe {
+        with_instance::<M>(c, "fmi3Terminate", mask::TERMINATE, |inst| {
+            inst.state = State::Terminated;
+            Fmi3Status::Ok
+        })
+    }
+}
+
+/// fmi3Reset: back to the state right after instantiation, every variable at its start value.
+///
+/// # Safety
+/// `c` as for `with_instance`.
+pub unsafe fn reset<M: Fmi3Model>(c: Fmi3Instance) -> Fmi3Status {
+    unsafe {
+        with_instance::<M>(c, "fmi3Reset", mask::ANY, |inst| {
+            inst.model = M::new();
+            inst.state = State::Instantiated;
+            inst.start_time = 0.0;
+            inst.time = 0.0;
+            inst.dirty = true;
+            inst.outputs_stale = true;
+            Fmi3Status::Ok
+        })
+    }
+}
+
+/// fmi3DoStep. Allocation-free on the success path. A discarded step leaves the instance in
+/// `StepDiscarded` and asks the importer to stop (`terminateSimulation`), as a failed step of
+/// the FMI 2.0 layer does; fmi3SetFMUState or fmi3Reset take it back.
+///
+/// # Safety
+/// `c` as for `with_instance`; the out pointers null or valid.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn do_step<M: Fmi3Model>(
+    c: Fmi3Instance,
+    t: f64,
+    h: f64,
+    _no_set_prior: Fmi3BooleanIn,
+    event_handling_needed: *mut Fmi3Boolean,
+    terminate_simulation: *mut Fmi3Boolean,
+    early_return: *mut Fmi3Boolean,
+    last_successful_time: *mut f64,
+) -> Fmi3Status {
+    const F: &str = "fmi3DoStep";
+    // The flags are defined even when the call is refused: no events, no early return.
+    for flag in [event_handling_needed, terminate_simulation, early_return] {
+        if !flag.is_null() {
+            // SAFETY: non-null out pointers from the importer are valid for writing.
+            unsafe { *flag = false };
+        }
+    }
+    unsafe {
+        with_instance::<M>(c, F, mask::STEP_MODE, |inst| {
+            if event_handling_needed.is_null()
+                || terminate_simulation.is_null()
+                || early_return.is_null()
+                || last_successful_time.is_null()
+            {
+                return inst.fail(
+                    F,
+                    Fmi3Status::Error,
+                    "eventHandlingNeeded, terminateSimulation, earlyReturn or lastSuccessfulTime is NULL",
+                );
+            }
+            *event_handling_needed = false;
+            *early_return = false;
+            *terminate_simulation = false;
+            *last_successful_time = inst.time;
+            if !(t.is_finite() && h.is_finite() && h > 0.0) {
+                return inst.fail(
+                    F,
+                    Fmi3Status::Error,
+                    &format!("currentCommunicationPoint = {t} and communicationStepSize = {h}: both must be finite and the step > 0"),
+                );
+            }
+            let (model, mut log) = inst.split();
+            match model.do_step(t, h, &mut log) {
+                Ok(()) => {
+                    inst.time = t + h;
+                    *last_successful_time = inst.time;
+                    Fmi3Status::Ok
+                }
+                Err(e) => {
+                    let status = inst.model_error(F, &e);
+                    if status == Fmi3Status::Discard {
+                        inst.state = State::StepDiscarded;
+                        *terminate_simulation = true;
+                    }
+                    status
+                }
+            }
+        })
+    }
+}
+
+///
+/// # Safety
+/// `c` from `instantiate_co_simulation::<M>`, not freed.
+pub unsafe fn instance_ref<'a, M: Fmi3Model>(c: Fmi3Instance) -> Option<&'a Instance<M>> {
+    if c.is_null() {
+        None
+    } else {
+        // SAFETY: by the contract above.
+        Some(unsafe { &*(c as *const Instance<M>) })
+    }
+}
