@@ -25,6 +25,7 @@ pub mod hash;
 pub mod instance;
 pub mod model;
 pub mod model_exchange;
+pub mod panics;
 pub mod resource;
 pub mod state;
 pub mod text;

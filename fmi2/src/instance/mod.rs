@@ -15,7 +15,6 @@
 pub mod fmu_state;
 pub mod log;
 pub mod model_exchange;
-mod panics;
 pub mod unsupported;
 pub mod values;
 
@@ -25,6 +24,7 @@ pub use values::*;
 
 use crate::ffi::*;
 use crate::model::{ErrorKind, Model, ModelError};
+use crate::panics;
 use crate::resource::file_uri_to_path;
 use crate::text::Num;
 use core::ffi::{CStr, c_char};

@@ -3,7 +3,7 @@
 //! the states it is allowed in.
 //!
 //! Every function is `unsafe`: the caller (the `export_fmi3!` entry points) passes pointers from
-//! the importer. Each null pointer is checked; each body runs under `catch_unwind`, so a panic
+//! the importer. Each null pointer is checked; each body runs under `fmi2::panics::guarded`, so a panic
 //! becomes fmi3Fatal with a log message instead of unwinding into C. The rules are those of the
 //! `fmi2` layer: a refused call names the function, the variable and the value; a refused set
 //! changes nothing; fmi3Error and fmi3Fatal move the instance to the error states.
@@ -14,14 +14,13 @@ use crate::model_exchange::ContinuousModel;
 use core::ffi::{CStr, c_char};
 use fmi2::description::LOG_CATEGORIES;
 use fmi2::model::{ErrorKind, ModelError};
+use fmi2::panics;
 use std::ffi::CString;
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
 mod fmu_state;
 mod log;
 mod model_exchange;
-mod panics;
 mod unsupported;
 mod values;
 
@@ -31,7 +30,6 @@ pub use unsupported::*;
 pub use values::*;
 
 use log::{Logger, emit};
-use panics::panic_text;
 
 /// The states of the FMI 3.0 Co-Simulation state machine this synchronous layer can be in.
 /// The FMUs declare `hasEventMode="false"`, so Event Mode, Configuration Mode and the clock
@@ -240,7 +238,7 @@ unsafe fn with_instance<M: Fmi3Model>(
         }
         return Fmi3Status::Error;
     }
-    match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
+    match panics::guarded(|| body(&mut *instance)) {
         Ok(status) => {
             match status {
                 Fmi3Status::Error => instance.state = State::Error,
@@ -249,9 +247,8 @@ unsafe fn with_instance<M: Fmi3Model>(
             }
             status
         }
-        Err(payload) => {
+        Err(text) => {
             instance.state = State::Fatal;
-            let text = panic_text(payload.as_ref());
             instance.log(
                 Fmi3Status::Fatal,
                 &format!("{function}: internal error, the instance is unusable: {text}"),
@@ -322,7 +319,8 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
     _intermediate_update: Fmi3IntermediateUpdateCallback,
 ) -> Fmi3Instance {
     const F: &str = "fmi3InstantiateCoSimulation";
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    panics::install();
+    let result = panics::guarded(|| {
         let say = |message: &str| emit(log_message, environment, Fmi3Status::Error, message);
         // SAFETY: strings from the importer are NUL-terminated or null.
         let Some(name) = unsafe { text(instance_name) }.filter(|n| !n.is_empty()) else {
@@ -367,7 +365,7 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
             None,
             None,
         )
-    }));
+    });
     result.unwrap_or(core::ptr::null_mut())
 }
 
@@ -424,7 +422,8 @@ pub unsafe fn instantiate_model_exchange<M: ContinuousModel + Fmi3Model>(
     log_message: Fmi3LogMessageCallback,
 ) -> Fmi3Instance {
     const F: &str = "fmi3InstantiateModelExchange";
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    panics::install();
+    let result = panics::guarded(|| {
         let say = |message: &str| emit(log_message, environment, Fmi3Status::Error, message);
         // SAFETY: strings from the importer are NUL-terminated or null.
         let Some(name) = unsafe { text(instance_name) }.filter(|n| !n.is_empty()) else {
@@ -454,7 +453,7 @@ pub unsafe fn instantiate_model_exchange<M: ContinuousModel + Fmi3Model>(
             Some(M::update_outputs),
             Some(M::check_model_exchange),
         )
-    }));
+    });
     result.unwrap_or(core::ptr::null_mut())
 }
 
@@ -466,7 +465,7 @@ pub fn instantiate_refused<M: Fmi3Model>(
     environment: Fmi3InstanceEnvironment,
     log_message: Fmi3LogMessageCallback,
 ) -> Fmi3Instance {
-    let _ = catch_unwind(AssertUnwindSafe(|| {
+    let _ = panics::guarded(|| {
         emit(
             log_message,
             environment,
@@ -476,7 +475,7 @@ pub fn instantiate_refused<M: Fmi3Model>(
                 M::DESCRIPTION.model_identifier
             ),
         )
-    }));
+    });
     core::ptr::null_mut()
 }
 
@@ -488,10 +487,10 @@ pub unsafe fn free_instance<M: Fmi3Model>(c: Fmi3Instance) {
     if c.is_null() {
         return;
     }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
+    let _ = panics::guarded(|| {
         // SAFETY: by the contract above; ownership returns to Rust and is dropped.
         drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
-    }));
+    });
 }
 
 /// # Safety

@@ -1,6 +1,7 @@
-//! Panics inside an FMI call: caught, and reported through the FMI logger only. Rust's default
-//! hook would print to the host's stderr and, with RUST_BACKTRACE set, capture a backtrace
-//! (tens of MB); inside an FMI call this hook only notes where the panic happened.
+//! Panics inside an FMI call, of either standard's layer: caught, and reported through the FMI
+//! logger only. Rust's default hook would print to the host's stderr and, with RUST_BACKTRACE
+//! set, capture a backtrace (tens of MB); inside an FMI call this hook only notes where the
+//! panic happened.
 
 use std::any::Any;
 use std::cell::{Cell, RefCell};
