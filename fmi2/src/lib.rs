@@ -26,6 +26,7 @@ pub mod instance;
 pub mod model;
 pub mod model_exchange;
 pub mod panics;
+pub mod raw;
 pub mod resource;
 pub mod state;
 pub mod text;

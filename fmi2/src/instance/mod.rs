@@ -25,9 +25,10 @@ pub use values::*;
 use crate::ffi::*;
 use crate::model::{ErrorKind, Model, ModelError};
 use crate::panics;
+use crate::raw::{slice, slice_mut, text};
 use crate::resource::file_uri_to_path;
 use crate::text::Num;
-use core::ffi::{CStr, c_char};
+use core::ffi::c_char;
 use log::{LogFilter, Logger, emit};
 use std::ffi::CString;
 use std::path::PathBuf;
@@ -293,39 +294,6 @@ fn run<M: Model>(
             );
             Fmi2Status::Fatal
         }
-    }
-}
-
-/// # Safety
-/// `s` is null or a NUL-terminated string.
-unsafe fn text(s: *const c_char) -> Option<String> {
-    if s.is_null() {
-        None
-    } else {
-        // SAFETY: by the contract above.
-        Some(unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
-    }
-}
-
-/// # Safety
-/// Valid for `n` elements if `n > 0`; `null` only when `n == 0`.
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
-    if n == 0 || p.is_null() {
-        &[]
-    } else {
-        // SAFETY: by the contract above.
-        unsafe { core::slice::from_raw_parts(p, n) }
-    }
-}
-
-/// # Safety
-/// As `slice`, for writing, and not aliased by any other slice.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
-    if n == 0 || p.is_null() {
-        &mut []
-    } else {
-        // SAFETY: by the contract above.
-        unsafe { core::slice::from_raw_parts_mut(p, n) }
     }
 }
 

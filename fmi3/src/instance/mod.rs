@@ -11,10 +11,11 @@
 use crate::Fmi3Model;
 use crate::ffi::*;
 use crate::model_exchange::ContinuousModel;
-use core::ffi::{CStr, c_char};
+use core::ffi::c_char;
 use fmi2::description::LOG_CATEGORIES;
 use fmi2::model::{ErrorKind, ModelError};
 use fmi2::panics;
+use fmi2::raw::{slice, slice_mut, text};
 use std::ffi::CString;
 use std::path::PathBuf;
 
@@ -255,39 +256,6 @@ unsafe fn with_instance<M: Fmi3Model>(
             );
             Fmi3Status::Fatal
         }
-    }
-}
-
-/// # Safety
-/// `s` is null or a NUL-terminated string.
-unsafe fn text(s: *const c_char) -> Option<String> {
-    if s.is_null() {
-        None
-    } else {
-        // SAFETY: by the contract above.
-        Some(unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
-    }
-}
-
-/// # Safety
-/// Valid for `n` elements if `n > 0` and `p` is not null.
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
-    if n == 0 || p.is_null() {
-        &[]
-    } else {
-        // SAFETY: by the contract above.
-        unsafe { core::slice::from_raw_parts(p, n) }
-    }
-}
-
-/// # Safety
-/// As `slice`, for writing.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
-    if n == 0 || p.is_null() {
-        &mut []
-    } else {
-        // SAFETY: by the contract above.
-        unsafe { core::slice::from_raw_parts_mut(p, n) }
     }
 }
 
