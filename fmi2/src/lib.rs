@@ -23,6 +23,7 @@ pub mod description;
 pub mod ffi;
 pub mod hash;
 pub mod instance;
+pub mod message;
 pub mod model;
 pub mod model_exchange;
 pub mod panics;

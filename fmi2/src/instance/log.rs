@@ -3,6 +3,7 @@
 
 use crate::description::LOG_CATEGORIES;
 use crate::ffi::{Fmi2CallbackFunctions, Fmi2Status};
+use crate::message::{Format, MESSAGE_CAPACITY, c_message};
 use crate::model::Log;
 use core::ffi::CStr;
 
@@ -86,48 +87,6 @@ impl LogFilter {
     }
 }
 
-/// The longest message, in bytes after escaping, that reaches the master; a longer one is cut
-/// at a character boundary and ends in "...". Messages are built on a stack buffer so that a
-/// warning from fmi2DoStep allocates nothing.
-const MESSAGE_CAPACITY: usize = 1024;
-
-/// `message` with `%` doubled (masters format it with printf) and interior NULs dropped, cut to
-/// fit `buffer` with its terminating NUL; the C string returned lives in `buffer`.
-fn escape_into<'b>(message: &str, buffer: &'b mut [u8; MESSAGE_CAPACITY]) -> &'b CStr {
-    const ELLIPSIS: &[u8] = b"...";
-    let escaped_len = |c: char| if c == '%' { 2 } else { c.len_utf8() };
-    let chars = || message.chars().filter(|&c| c != '\0');
-    let room = MESSAGE_CAPACITY - 1; // the terminating NUL
-    let fits = chars().map(escaped_len).sum::<usize>() <= room;
-    let limit = if fits { room } else { room - ELLIPSIS.len() };
-    let mut len = 0;
-    for c in chars() {
-        let mut utf8 = [0u8; 4];
-        let encoded: &[u8] = if c == '%' {
-            b"%%"
-        } else {
-            c.encode_utf8(&mut utf8).as_bytes()
-        };
-        if len + encoded.len() > limit {
-            break;
-        }
-        if let Some(slot) = buffer.get_mut(len..len + encoded.len()) {
-            slot.copy_from_slice(encoded);
-            len += encoded.len();
-        }
-    }
-    if !fits {
-        if let Some(slot) = buffer.get_mut(len..len + ELLIPSIS.len()) {
-            slot.copy_from_slice(ELLIPSIS);
-            len += ELLIPSIS.len();
-        }
-    }
-    if let Some(nul) = buffer.get_mut(len) {
-        *nul = 0;
-    }
-    CStr::from_bytes_until_nul(buffer.as_slice()).unwrap_or(c"")
-}
-
 /// Calls the master's logger, if any. `%` is doubled because masters format the message with
 /// printf; interior NULs are dropped. Allocates nothing.
 pub fn emit(callbacks: &Fmi2CallbackFunctions, name: &CStr, status: Fmi2Status, message: &str) {
@@ -135,7 +94,7 @@ pub fn emit(callbacks: &Fmi2CallbackFunctions, name: &CStr, status: Fmi2Status, 
         return;
     };
     let mut buffer = [0u8; MESSAGE_CAPACITY];
-    let text = escape_into(message, &mut buffer);
+    let text = c_message(message, Format::Printf, &mut buffer);
     // SAFETY: the master gave us this logger for this component environment; all strings are
     // NUL-terminated and live for the call, and the message has no `%` left to format.
     unsafe {
@@ -173,40 +132,5 @@ impl Log for Logger<'_> {
     }
     fn warning(&mut self, message: &str) {
         self.log(Fmi2Status::Warning, message);
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn escaped(message: &str) -> String {
-        let mut buffer = [0u8; MESSAGE_CAPACITY];
-        escape_into(message, &mut buffer)
-            .to_string_lossy()
-            .into_owned()
-    }
-
-    #[test]
-    fn percent_is_doubled_and_nul_dropped() {
-        assert_eq!(escaped("100% of u\0_max"), "100%% of u_max");
-    }
-
-    #[test]
-    fn a_message_that_fits_exactly_is_not_cut() {
-        let m = "a".repeat(MESSAGE_CAPACITY - 1);
-        assert_eq!(escaped(&m), m);
-    }
-
-    #[test]
-    fn a_long_message_is_cut_at_a_character_boundary_with_an_ellipsis() {
-        let m = "é".repeat(MESSAGE_CAPACITY);
-        let e = escaped(&m);
-        assert!(e.len() < MESSAGE_CAPACITY, "{}", e.len());
-        assert!(e.ends_with("é..."), "{e}");
-        let p = "%".repeat(MESSAGE_CAPACITY);
-        let e = escaped(&p);
-        assert!(e.ends_with("%%..."));
-        assert_eq!(e.len(), MESSAGE_CAPACITY - 1);
     }
 }

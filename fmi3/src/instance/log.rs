@@ -2,8 +2,8 @@
 
 use crate::ffi::*;
 use core::ffi::CStr;
+use fmi2::message::{Format, MESSAGE_CAPACITY, c_message};
 use fmi2::model::Log;
-use std::ffi::CString;
 
 pub(super) fn category_name(status: Fmi3Status) -> &'static CStr {
     match status {
@@ -16,7 +16,7 @@ pub(super) fn category_name(status: Fmi3Status) -> &'static CStr {
 }
 
 /// Calls the importer's logger, if any. FMI 3.0 messages are plain text (no printf format);
-/// interior NULs are dropped.
+/// interior NULs are dropped. Allocates nothing (the shared stack-buffer message of `fmi2`).
 pub(super) fn emit(
     log_message: Fmi3LogMessageCallback,
     environment: Fmi3InstanceEnvironment,
@@ -26,9 +26,8 @@ pub(super) fn emit(
     let Some(logger) = log_message else {
         return;
     };
-    let Ok(text) = CString::new(message.replace('\0', "")) else {
-        return;
-    };
+    let mut buffer = [0u8; MESSAGE_CAPACITY];
+    let text = c_message(message, Format::Plain, &mut buffer);
     // SAFETY: the importer gave us this callback with this environment; the strings are
     // NUL-terminated and live for the call.
     unsafe {
