@@ -29,6 +29,7 @@ pub mod model_exchange;
 pub mod panics;
 pub mod raw;
 pub mod resource;
+pub mod rules;
 pub mod state;
 pub mod text;
 pub mod units;

@@ -3,9 +3,10 @@
 //! [`ValueType`]; the export shims call these bodies directly.
 
 use super::{Instance, State, component, mask, run, slice, slice_mut};
-use crate::description::{BaseType, Causality, Value, Variability, Variable};
+use crate::description::{BaseType, Causality, Value, Variable};
 use crate::ffi::*;
 use crate::model::{Model, VariableValues};
+use crate::rules::{self, Refusal, SetPhase};
 
 /// One of the FMI 2.0 base types as the C API passes it.
 pub trait ValueType {
@@ -150,81 +151,32 @@ impl<M: Model> Instance<M> {
     /// Whether the standard lets the master set `v` in the current state.
     #[inline]
     fn settable(&self, v: &Variable) -> bool {
-        if v.variability == Variability::Constant || v.is_calculated() {
-            return false;
-        }
-        match self.state {
-            State::Instantiated | State::InitializationMode => true,
-            State::StepComplete | State::EventMode => {
-                v.causality == Causality::Input
-                    || (v.causality == Causality::Parameter
-                        && v.variability == Variability::Tunable)
-            }
-            // Model Exchange between events: continuous inputs only.
-            State::ContinuousTimeMode => {
-                v.causality == Causality::Input && v.variability == Variability::Continuous
-            }
-            _ => false,
-        }
+        let phase = match self.state {
+            State::Instantiated | State::InitializationMode => SetPhase::Configuring,
+            State::StepComplete | State::EventMode => SetPhase::Stepping,
+            State::ContinuousTimeMode => SetPhase::ContinuousTime,
+            _ => SetPhase::Closed,
+        };
+        rules::settable(v, phase)
     }
 
     #[cold]
     fn refuse_set(&self, function: &str, v: &Variable) -> Fmi2Status {
-        let why = if v.variability == Variability::Constant {
-            "it is a constant".to_string()
-        } else if v.is_calculated() {
-            format!("it is calculated by the FMU (causality {:?})", v.causality)
-        } else {
-            format!(
-                "a {:?} {:?} variable cannot be set in state {:?}",
-                v.variability, v.causality, self.state
-            )
-        };
-        self.fail(
-            function,
-            Fmi2Status::Error,
-            &format!(
-                "cannot set {} (value reference {}): {why}",
-                v.name, v.value_reference
-            ),
-        )
+        let message = rules::refuse_set_message(v, self.state);
+        self.fail(function, Fmi2Status::Error, &message)
     }
 
     /// Checks a value against the table: a non-finite Real is discarded, a value out of range
     /// or not an item of its enumeration is an error.
     #[inline]
     fn check_range(&self, function: &str, v: &Variable, value: Value) -> Result<(), Fmi2Status> {
-        // Fast path of the master's every-step set of a Real input.
-        if let Value::Real(x) = value
-            && x.is_finite()
-            && v.in_range(x)
-        {
-            return Ok(());
-        }
-        self.check_range_slowly(function, v, value)
-    }
-
-    #[cold]
-    fn check_range_slowly(
-        &self,
-        function: &str,
-        v: &Variable,
-        value: Value,
-    ) -> Result<(), Fmi2Status> {
-        match M::DESCRIPTION.check_value(v, value) {
-            Ok(()) => Ok(()),
-            Err(message) => {
-                let status = match value {
-                    Value::Real(x) if !x.is_finite() => Fmi2Status::Discard,
-                    _ => Fmi2Status::Error,
-                };
-                Err(self.fail(
-                    function,
-                    status,
-                    &format!("{message}: the value is refused"),
-                ))
-            }
-        }
+        rules::check_value(&M::DESCRIPTION, v, value).map_err(|(refusal, message)| {
+            let status = match refusal {
+                Refusal::Discard => Fmi2Status::Discard,
+                Refusal::Error => Fmi2Status::Error,
+            };
+            self.fail(function, status, &message)
+        })
     }
 }
 

@@ -4,8 +4,9 @@
 use super::{Instance, State, mask, slice, slice_mut, with_instance};
 use crate::ffi::*;
 use crate::{Fmi3Model, TIME_VALUE_REFERENCE};
-use fmi2::description::{BaseType, Causality, Value, Variability, Variable};
+use fmi2::description::{BaseType, Causality, Value, Variable};
 use fmi2::model::VariableValues;
+use fmi2::rules::{self, Refusal, SetPhase};
 
 /// The variable types of the FMI 3.0 get/set functions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -82,64 +83,28 @@ impl<M: Fmi3Model> Instance<M> {
 
     /// Whether the standard lets the importer set `v` in the current state.
     fn settable(&self, v: &Variable) -> bool {
-        if v.variability == Variability::Constant || v.is_calculated() {
-            return false;
-        }
-        match self.state {
-            State::Instantiated | State::InitializationMode => true,
-            State::StepMode | State::EventMode => {
-                v.causality == Causality::Input
-                    || (v.causality == Causality::Parameter
-                        && v.variability == Variability::Tunable)
-            }
-            State::ContinuousTimeMode => {
-                v.causality == Causality::Input && v.variability == Variability::Continuous
-            }
-            _ => false,
-        }
+        let phase = match self.state {
+            State::Instantiated | State::InitializationMode => SetPhase::Configuring,
+            State::StepMode | State::EventMode => SetPhase::Stepping,
+            State::ContinuousTimeMode => SetPhase::ContinuousTime,
+            _ => SetPhase::Closed,
+        };
+        rules::settable(v, phase)
     }
 
     fn refuse_set(&self, function: &str, v: &Variable) -> Fmi3Status {
-        let why = if v.variability == Variability::Constant {
-            "it is a constant".to_string()
-        } else if v.is_calculated() {
-            format!("it is calculated by the FMU (causality {:?})", v.causality)
-        } else {
-            format!(
-                "a {:?} {:?} variable cannot be set in state {:?}",
-                v.variability, v.causality, self.state
-            )
-        };
-        self.fail(
-            function,
-            Fmi3Status::Error,
-            &format!(
-                "cannot set {} (value reference {}): {why}",
-                v.name, v.value_reference
-            ),
-        )
+        let message = rules::refuse_set_message(v, self.state);
+        self.fail(function, Fmi3Status::Error, &message)
     }
 
-    /// Checks a value against the table (finite, in range, an item of its enumeration) with
-    /// the table's own check, so both standards say the same.
+    /// Checks a value against the table with the rules both standards share.
     fn check_range(&self, function: &str, v: &Variable, value: Value) -> Result<(), Fmi3Status> {
-        // Fast path of the importer's every-step set of a Float64 input.
-        if let Value::Real(x) = value
-            && x.is_finite()
-            && v.in_range(x)
-        {
-            return Ok(());
-        }
-        M::DESCRIPTION.check_value(v, value).map_err(|message| {
-            let status = match value {
-                Value::Real(x) if !x.is_finite() => Fmi3Status::Discard,
-                _ => Fmi3Status::Error,
+        rules::check_value(&M::DESCRIPTION, v, value).map_err(|(refusal, message)| {
+            let status = match refusal {
+                Refusal::Discard => Fmi3Status::Discard,
+                Refusal::Error => Fmi3Status::Error,
             };
-            self.fail(
-                function,
-                status,
-                &format!("{message}: the value is refused"),
-            )
+            self.fail(function, status, &message)
         })
     }
 
