@@ -5,6 +5,7 @@
 //! Co-Simulation integrator uses.
 
 use crate::model::{Model, ModelError};
+use crate::text::Num;
 
 /// One continuous state: the table variable that holds it, the value reference of the
 /// generated derivative variable `der(<state>)`, and the state's nominal magnitude.
@@ -57,4 +58,103 @@ pub trait ContinuousModel: Model {
     /// At an event (fmi2NewDiscreteStates, fmi3UpdateDiscreteStates): applies what the model does there (a state
     /// reset, for instance); returns whether the continuous states changed.
     fn update_at_event(&mut self, t: f64) -> bool;
+}
+
+/// The arrays an importer's solver exchanges with a [`ContinuousModel`], with the checks and
+/// messages both standards' layers give them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Array {
+    Derivatives,
+    EventIndicators,
+    States,
+    Nominals,
+}
+
+impl Array {
+    /// The plural the messages use.
+    pub fn what(self) -> &'static str {
+        match self {
+            Array::Derivatives => "derivatives",
+            Array::EventIndicators => "event indicators",
+            Array::States => "states",
+            Array::Nominals => "nominals",
+        }
+    }
+
+    /// How many elements the model has.
+    pub fn len<M: ContinuousModel>(self) -> usize {
+        match self {
+            Array::EventIndicators => M::MODEL_EXCHANGE.event_indicators.len(),
+            _ => M::MODEL_EXCHANGE.states.len(),
+        }
+    }
+
+    /// The variable element `i` stands for, as messages name it.
+    pub fn element_name<M: ContinuousModel>(self, i: usize) -> String {
+        let state = || {
+            M::MODEL_EXCHANGE
+                .states
+                .get(i)
+                .map_or(String::new(), |s| s.state.to_string())
+        };
+        match self {
+            Array::Derivatives => format!("der({})", state()),
+            Array::EventIndicators => M::MODEL_EXCHANGE
+                .event_indicators
+                .get(i)
+                .map_or(String::new(), |z| z.name.to_string()),
+            Array::States | Array::Nominals => state(),
+        }
+    }
+
+    /// Why an array of `n` elements (`null` if the pointer is null) is refused, if it is.
+    pub fn length_error<M: ContinuousModel>(self, null: bool, n: usize) -> Option<String> {
+        let expected = self.len::<M>();
+        if n != expected {
+            Some(format!(
+                "{n} {} asked for, this FMU has {expected}",
+                self.what()
+            ))
+        } else if null && n > 0 {
+            Some("the array is NULL".to_string())
+        } else {
+            None
+        }
+    }
+
+    /// Fills `out` from the model at time `t`; then names the first non-finite element, if
+    /// any (never a silent NaN).
+    pub fn fill<M: ContinuousModel>(self, model: &M, t: f64, out: &mut [f64]) -> Option<String> {
+        match self {
+            Array::Derivatives => model.derivatives(t, out),
+            Array::EventIndicators => model.event_indicators(t, out),
+            Array::States => model.continuous_states(out),
+            Array::Nominals => {
+                for (slot, s) in out.iter_mut().zip(M::MODEL_EXCHANGE.states) {
+                    *slot = s.nominal;
+                }
+            }
+        }
+        let i = out.iter().position(|v| !v.is_finite())?;
+        Some(format!(
+            "{} = {} at t = {}: the model is not finite there",
+            self.element_name::<M>(i),
+            Num(out[i]),
+            Num(t)
+        ))
+    }
+}
+
+/// Why states from the importer are refused (a non-finite one), if they are.
+pub fn refuse_states<M: ContinuousModel>(x: &[f64]) -> Option<String> {
+    let (s, v) = M::MODEL_EXCHANGE
+        .states
+        .iter()
+        .zip(x)
+        .find(|(_, v)| !v.is_finite())?;
+    Some(format!(
+        "{} = {} is not a finite number: the states are refused",
+        s.state,
+        Num(*v)
+    ))
 }

@@ -6,7 +6,7 @@
 
 use super::{Instance, State, component, mask, run, slice, slice_mut};
 use crate::ffi::*;
-use crate::model_exchange::ContinuousModel;
+use crate::model_exchange::{Array, ContinuousModel, refuse_states};
 use crate::text::Num;
 
 /// Refuses a call on an instance that was not instantiated as fmi2ModelExchange.
@@ -28,23 +28,15 @@ fn require_model_exchange<M: ContinuousModel>(
 fn check_length<M: ContinuousModel>(
     inst: &Instance<M>,
     function: &str,
+    array: Array,
     null: bool,
     n: usize,
-    expected: usize,
-    what: &str,
 ) -> Result<(), Fmi2Status> {
     require_model_exchange(inst, function)?;
-    if n != expected {
-        return Err(inst.fail(
-            function,
-            Fmi2Status::Error,
-            &format!("{n} {what} asked for, this FMU has {expected}"),
-        ));
+    match array.length_error::<M>(null, n) {
+        Some(message) => Err(inst.fail(function, Fmi2Status::Error, &message)),
+        None => Ok(()),
     }
-    if null && n > 0 {
-        return Err(inst.fail(function, Fmi2Status::Error, "the array is NULL"));
-    }
-    Ok(())
 }
 
 /// A transition between the ME modes.
@@ -193,22 +185,13 @@ pub unsafe fn set_continuous_states<M: ContinuousModel>(
     // SAFETY: `c` as the standard specifies (this function's contract).
     let instance = unsafe { component::<M>(c) };
     run(instance, F, mask::SET_CONTINUOUS_STATES, |inst| {
-        let states = M::MODEL_EXCHANGE.states;
-        if let Err(status) = check_length(inst, F, x.is_null(), n, states.len(), "states") {
+        if let Err(status) = check_length(inst, F, Array::States, x.is_null(), n) {
             return status;
         }
         // SAFETY: `x` holds `n` elements (this function's contract), checked non-null.
         let values = unsafe { slice(x, n) };
-        if let Some((s, v)) = states.iter().zip(values).find(|(_, v)| !v.is_finite()) {
-            return inst.fail(
-                F,
-                Fmi2Status::Discard,
-                &format!(
-                    "{} = {} is not a finite number: the states are refused",
-                    s.state,
-                    Num(*v)
-                ),
-            );
+        if let Some(message) = refuse_states::<M>(values) {
+            return inst.fail(F, Fmi2Status::Discard, &message);
         }
         inst.model.set_continuous_states(values);
         inst.dirty = true;
@@ -218,60 +201,28 @@ pub unsafe fn set_continuous_states<M: ContinuousModel>(
 
 /// The body of the functions that fill an array from the model. A non-finite result is
 /// fmi2Error with the element named, never a silent NaN.
-#[allow(clippy::too_many_arguments)]
 fn fill<M: ContinuousModel>(
     c: Fmi2Component,
     function: &'static str,
     allowed: u16,
+    array: Array,
     out: *mut f64,
     n: usize,
-    names: fn(usize) -> String,
-    expected: usize,
-    what: &str,
-    compute: impl Fn(&Instance<M>, &mut [f64]),
 ) -> Fmi2Status {
     // SAFETY: `c` as the standard specifies (the caller's contract).
     let instance = unsafe { component::<M>(c) };
     run(instance, function, allowed, |inst| {
-        if let Err(status) = check_length(inst, function, out.is_null(), n, expected, what) {
+        if let Err(status) = check_length(inst, function, array, out.is_null(), n) {
             return status;
         }
         inst.refresh();
         // SAFETY: `out` holds `n` elements (the caller's contract), checked non-null.
         let values = unsafe { slice_mut(out, n) };
-        compute(inst, values);
-        if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return inst.fail(
-                function,
-                Fmi2Status::Error,
-                &format!(
-                    "{} = {} at t = {}: the model is not finite there",
-                    names(i),
-                    Num(*v),
-                    Num(inst.last_successful_time)
-                ),
-            );
+        match array.fill(&inst.model, inst.last_successful_time, values) {
+            Some(message) => inst.fail(function, Fmi2Status::Error, &message),
+            None => Fmi2Status::Ok,
         }
-        Fmi2Status::Ok
     })
-}
-
-fn state_name<M: ContinuousModel>(i: usize) -> String {
-    M::MODEL_EXCHANGE
-        .states
-        .get(i)
-        .map_or(String::new(), |s| s.state.to_string())
-}
-
-fn derivative_name<M: ContinuousModel>(i: usize) -> String {
-    format!("der({})", state_name::<M>(i))
-}
-
-fn indicator_name<M: ContinuousModel>(i: usize) -> String {
-    M::MODEL_EXCHANGE
-        .event_indicators
-        .get(i)
-        .map_or(String::new(), |z| z.name.to_string())
 }
 
 /// fmi2GetDerivatives.
@@ -283,17 +234,8 @@ pub unsafe fn get_derivatives<M: ContinuousModel>(
     dx: *mut f64,
     n: usize,
 ) -> Fmi2Status {
-    fill::<M>(
-        c,
-        "fmi2GetDerivatives",
-        mask::GET_CONTINUOUS,
-        dx,
-        n,
-        derivative_name::<M>,
-        M::MODEL_EXCHANGE.states.len(),
-        "derivatives",
-        |inst, out| inst.model.derivatives(inst.last_successful_time, out),
-    )
+    let (f, allowed) = ("fmi2GetDerivatives", mask::GET_CONTINUOUS);
+    fill::<M>(c, f, allowed, Array::Derivatives, dx, n)
 }
 
 /// fmi2GetEventIndicators.
@@ -305,17 +247,8 @@ pub unsafe fn get_event_indicators<M: ContinuousModel>(
     z: *mut f64,
     n: usize,
 ) -> Fmi2Status {
-    fill::<M>(
-        c,
-        "fmi2GetEventIndicators",
-        mask::GET_CONTINUOUS,
-        z,
-        n,
-        indicator_name::<M>,
-        M::MODEL_EXCHANGE.event_indicators.len(),
-        "event indicators",
-        |inst, out| inst.model.event_indicators(inst.last_successful_time, out),
-    )
+    let (f, allowed) = ("fmi2GetEventIndicators", mask::GET_CONTINUOUS);
+    fill::<M>(c, f, allowed, Array::EventIndicators, z, n)
 }
 
 /// fmi2GetContinuousStates.
@@ -327,17 +260,8 @@ pub unsafe fn get_continuous_states<M: ContinuousModel>(
     x: *mut f64,
     n: usize,
 ) -> Fmi2Status {
-    fill::<M>(
-        c,
-        "fmi2GetContinuousStates",
-        mask::GET_CONTINUOUS,
-        x,
-        n,
-        state_name::<M>,
-        M::MODEL_EXCHANGE.states.len(),
-        "states",
-        |inst, out| inst.model.continuous_states(out),
-    )
+    let (f, allowed) = ("fmi2GetContinuousStates", mask::GET_CONTINUOUS);
+    fill::<M>(c, f, allowed, Array::States, x, n)
 }
 
 /// fmi2GetNominalsOfContinuousStates.
@@ -349,19 +273,6 @@ pub unsafe fn get_nominals_of_continuous_states<M: ContinuousModel>(
     x: *mut f64,
     n: usize,
 ) -> Fmi2Status {
-    fill::<M>(
-        c,
-        "fmi2GetNominalsOfContinuousStates",
-        mask::GET_NOMINALS,
-        x,
-        n,
-        state_name::<M>,
-        M::MODEL_EXCHANGE.states.len(),
-        "nominals",
-        |_, out| {
-            for (slot, s) in out.iter_mut().zip(M::MODEL_EXCHANGE.states) {
-                *slot = s.nominal;
-            }
-        },
-    )
+    let (f, allowed) = ("fmi2GetNominalsOfContinuousStates", mask::GET_NOMINALS);
+    fill::<M>(c, f, allowed, Array::Nominals, x, n)
 }

@@ -6,6 +6,7 @@ use crate::Fmi3Model;
 use crate::ffi::*;
 use crate::model_exchange::ContinuousModel;
 
+/// The number of states or event indicators an array must hold, checked.
 fn check_length<M: Fmi3Model>(
     inst: &Instance<M>,
     function: &str,
