@@ -4,28 +4,20 @@
 use super::{Instance, State, mask, slice, slice_mut, with_instance};
 use crate::Fmi3Model;
 use crate::ffi::*;
-use crate::model_exchange::ContinuousModel;
+use crate::model_exchange::{Array, ContinuousModel, refuse_states};
 
 /// The number of states or event indicators an array must hold, checked.
-fn check_length<M: Fmi3Model>(
+fn check_length<M: ContinuousModel + Fmi3Model>(
     inst: &Instance<M>,
     function: &str,
+    array: Array,
     null: bool,
     n: usize,
-    expected: usize,
-    what: &str,
 ) -> Result<(), Fmi3Status> {
-    if n != expected {
-        return Err(inst.fail(
-            function,
-            Fmi3Status::Error,
-            &format!("{n} {what} asked for, this FMU has {expected}"),
-        ));
+    match array.length_error::<M>(null, n) {
+        Some(message) => Err(inst.fail(function, Fmi3Status::Error, &message)),
+        None => Ok(()),
     }
-    if null && n > 0 {
-        return Err(inst.fail(function, Fmi3Status::Error, "the array is NULL"));
-    }
-    Ok(())
 }
 
 /// fmi3EnterEventMode: from Continuous-Time Mode.
@@ -159,20 +151,12 @@ pub unsafe fn set_continuous_states<M: ContinuousModel + Fmi3Model>(
     const F: &str = "fmi3SetContinuousStates";
     unsafe {
         with_instance::<M>(c, F, mask::CONTINUOUS_TIME_MODE, |inst| {
-            let states = M::MODEL_EXCHANGE.states;
-            if let Err(status) = check_length(inst, F, x.is_null(), n, states.len(), "states") {
+            if let Err(status) = check_length(inst, F, Array::States, x.is_null(), n) {
                 return status;
             }
             let values = slice(x, n);
-            if let Some((s, v)) = states.iter().zip(values).find(|(_, v)| !v.is_finite()) {
-                return inst.fail(
-                    F,
-                    Fmi3Status::Discard,
-                    &format!(
-                        "{} = {v} is not a finite number: the states are refused",
-                        s.state
-                    ),
-                );
+            if let Some(message) = refuse_states::<M>(values) {
+                return inst.fail(F, Fmi3Status::Discard, &message);
             }
             inst.model.set_continuous_states(values);
             inst.outputs_stale = true;
@@ -182,59 +166,30 @@ pub unsafe fn set_continuous_states<M: ContinuousModel + Fmi3Model>(
 }
 
 /// The body of the functions that fill an array from the model: derivatives, event indicators,
-/// states. A non-finite result is fmi3Error with the element named, never a silent NaN.
-#[allow(clippy::too_many_arguments)]
+/// states, nominals. A non-finite result is fmi3Error with the element named, never a silent NaN.
+///
+/// # Safety
+/// `c` as for `with_instance`; `out` valid for `n` elements.
 unsafe fn fill<M: ContinuousModel + Fmi3Model>(
     c: Fmi3Instance,
     function: &'static str,
+    allowed: u16,
+    array: Array,
     out: *mut f64,
     n: usize,
-    names: &dyn Fn(usize) -> String,
-    expected: usize,
-    what: &str,
-    compute: impl Fn(&Instance<M>, &mut [f64]),
 ) -> Fmi3Status {
     unsafe {
-        with_instance::<M>(c, function, mask::GET_CONTINUOUS, |inst| {
-            if let Err(status) = check_length(inst, function, out.is_null(), n, expected, what) {
+        with_instance::<M>(c, function, allowed, |inst| {
+            if let Err(status) = check_length(inst, function, array, out.is_null(), n) {
                 return status;
             }
             inst.refresh();
-            let values = slice_mut(out, n);
-            compute(inst, values);
-            if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-                return inst.fail(
-                    function,
-                    Fmi3Status::Error,
-                    &format!(
-                        "{} = {} at t = {}: the model is not finite there",
-                        names(i),
-                        values[i],
-                        inst.time
-                    ),
-                );
+            match array.fill(&inst.model, inst.time, slice_mut(out, n)) {
+                Some(message) => inst.fail(function, Fmi3Status::Error, &message),
+                None => Fmi3Status::Ok,
             }
-            Fmi3Status::Ok
         })
     }
-}
-
-fn state_name<M: ContinuousModel + Fmi3Model>(i: usize) -> String {
-    M::MODEL_EXCHANGE
-        .states
-        .get(i)
-        .map_or(String::new(), |s| s.state.to_string())
-}
-
-fn derivative_name<M: ContinuousModel + Fmi3Model>(i: usize) -> String {
-    format!("der({})", state_name::<M>(i))
-}
-
-fn indicator_name<M: ContinuousModel + Fmi3Model>(i: usize) -> String {
-    M::MODEL_EXCHANGE
-        .event_indicators
-        .get(i)
-        .map_or(String::new(), |z| z.name.to_string())
 }
 
 /// # Safety
@@ -244,18 +199,8 @@ pub unsafe fn get_continuous_state_derivatives<M: ContinuousModel + Fmi3Model>(
     dx: *mut f64,
     n: usize,
 ) -> Fmi3Status {
-    unsafe {
-        fill::<M>(
-            c,
-            "fmi3GetContinuousStateDerivatives",
-            dx,
-            n,
-            &derivative_name::<M>,
-            M::MODEL_EXCHANGE.states.len(),
-            "derivatives",
-            |inst, out| inst.model.derivatives(inst.time, out),
-        )
-    }
+    let (f, allowed) = ("fmi3GetContinuousStateDerivatives", mask::GET_CONTINUOUS);
+    unsafe { fill::<M>(c, f, allowed, Array::Derivatives, dx, n) }
 }
 
 /// # Safety
@@ -265,18 +210,8 @@ pub unsafe fn get_event_indicators<M: ContinuousModel + Fmi3Model>(
     z: *mut f64,
     n: usize,
 ) -> Fmi3Status {
-    unsafe {
-        fill::<M>(
-            c,
-            "fmi3GetEventIndicators",
-            z,
-            n,
-            &indicator_name::<M>,
-            M::MODEL_EXCHANGE.event_indicators.len(),
-            "event indicators",
-            |inst, out| inst.model.event_indicators(inst.time, out),
-        )
-    }
+    let (f, allowed) = ("fmi3GetEventIndicators", mask::GET_CONTINUOUS);
+    unsafe { fill::<M>(c, f, allowed, Array::EventIndicators, z, n) }
 }
 
 /// # Safety
@@ -286,18 +221,8 @@ pub unsafe fn get_continuous_states<M: ContinuousModel + Fmi3Model>(
     x: *mut f64,
     n: usize,
 ) -> Fmi3Status {
-    unsafe {
-        fill::<M>(
-            c,
-            "fmi3GetContinuousStates",
-            x,
-            n,
-            &state_name::<M>,
-            M::MODEL_EXCHANGE.states.len(),
-            "states",
-            |inst, out| inst.model.continuous_states(out),
-        )
-    }
+    let (f, allowed) = ("fmi3GetContinuousStates", mask::GET_CONTINUOUS);
+    unsafe { fill::<M>(c, f, allowed, Array::States, x, n) }
 }
 
 /// # Safety
@@ -307,21 +232,8 @@ pub unsafe fn get_nominals_of_continuous_states<M: ContinuousModel + Fmi3Model>(
     nominals: *mut f64,
     n: usize,
 ) -> Fmi3Status {
-    const F: &str = "fmi3GetNominalsOfContinuousStates";
-    unsafe {
-        with_instance::<M>(c, F, mask::GET_NOMINALS, |inst| {
-            let states = M::MODEL_EXCHANGE.states;
-            if let Err(status) =
-                check_length(inst, F, nominals.is_null(), n, states.len(), "nominals")
-            {
-                return status;
-            }
-            for (slot, s) in slice_mut(nominals, n).iter_mut().zip(states) {
-                *slot = s.nominal;
-            }
-            Fmi3Status::Ok
-        })
-    }
+    let (f, allowed) = ("fmi3GetNominalsOfContinuousStates", mask::GET_NOMINALS);
+    unsafe { fill::<M>(c, f, allowed, Array::Nominals, nominals, n) }
 }
 
 /// fmi3GetNumberOfContinuousStates / fmi3GetNumberOfEventIndicators.
