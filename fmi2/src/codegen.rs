@@ -6,10 +6,13 @@ use crate::description::*;
 use crate::hash::guid_of;
 use crate::model_exchange::ModelExchangeDescription;
 use quick_xml::Writer;
-use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
+use quick_xml::events::{BytesDecl, BytesText, Event};
 use std::fmt::Write as _;
 
 pub mod html;
+pub mod xml;
+
+use xml::*;
 
 /// What the generator found wrong with a table.
 #[derive(Debug)]
@@ -98,82 +101,6 @@ pub fn check(md: &ModelDescription) -> Result<(), TableError> {
         }
     }
     Ok(())
-}
-
-/// Shortest text that reads back as the same f64.
-fn real_text(x: f64) -> String {
-    let plain = format!("{x}");
-    let sci = format!("{x:e}");
-    if sci.len() < plain.len() { sci } else { plain }
-}
-
-fn causality_text(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-    }
-}
-
-fn variability_text(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-fn initial_text(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
-}
-
-type XmlResult = Result<(), TableError>;
-
-fn xml_err(e: impl std::fmt::Display) -> TableError {
-    TableError(format!("writing XML: {e}"))
-}
-
-struct Xml {
-    writer: Writer<Vec<u8>>,
-}
-
-impl Xml {
-    fn start(&mut self, name: &str, attrs: &[(&str, String)], empty: bool) -> XmlResult {
-        let mut element = BytesStart::new(name);
-        for (k, v) in attrs {
-            element.push_attribute((*k, v.as_str()));
-        }
-        let event = if empty {
-            Event::Empty(element)
-        } else {
-            Event::Start(element)
-        };
-        self.writer.write_event(event).map_err(xml_err)
-    }
-    fn end(&mut self, name: &str) -> XmlResult {
-        self.writer
-            .write_event(Event::End(BytesEnd::new(name)))
-            .map_err(xml_err)
-    }
-}
-
-fn attrs<'a>(pairs: &[(&'a str, Option<String>)]) -> Vec<(&'a str, String)> {
-    pairs
-        .iter()
-        .filter_map(|(k, v)| v.as_ref().map(|v| (*k, v.clone())))
-        .collect()
-}
-
-fn some(s: impl Into<String>) -> Option<String> {
-    Some(s.into())
 }
 
 /// One `<Unknown>` of ModelStructure: 1-based indices into ModelVariables.
@@ -418,41 +345,7 @@ fn render(
         true,
     )?;
 
-    x.start("UnitDefinitions", &[], false)?;
-    for u in md.units {
-        x.start("Unit", &attrs(&[("name", some(u.name))]), false)?;
-        let b = &u.base_unit;
-        let exp = |e: i32| (e != 0).then(|| e.to_string());
-        x.start(
-            "BaseUnit",
-            &attrs(&[
-                ("kg", exp(b.kg)),
-                ("m", exp(b.m)),
-                ("s", exp(b.s)),
-                ("A", exp(b.a)),
-                ("K", exp(b.k)),
-                ("mol", exp(b.mol)),
-                ("cd", exp(b.cd)),
-                ("rad", exp(b.rad)),
-                ("factor", (b.factor != 1.0).then(|| real_text(b.factor))),
-                ("offset", (b.offset != 0.0).then(|| real_text(b.offset))),
-            ]),
-            true,
-        )?;
-        for d in u.display_units {
-            x.start(
-                "DisplayUnit",
-                &attrs(&[
-                    ("name", some(d.name)),
-                    ("factor", some(real_text(d.factor))),
-                    ("offset", (d.offset != 0.0).then(|| real_text(d.offset))),
-                ]),
-                true,
-            )?;
-        }
-        x.end("Unit")?;
-    }
-    x.end("UnitDefinitions")?;
+    unit_definitions(&mut x, md.units)?;
 
     if !md.enumerations.is_empty() {
         x.start("TypeDefinitions", &[], false)?;

@@ -5,46 +5,12 @@
 use crate::TIME_VALUE_REFERENCE;
 use crate::model_exchange::ModelExchangeDescription;
 use fmi2::codegen::TableError;
+use fmi2::codegen::xml::*;
 use fmi2::description::*;
 use fmi2::hash::guid_of;
 use quick_xml::Writer;
-use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use quick_xml::events::{BytesDecl, Event};
 use std::fmt::Write as _;
-
-/// Shortest text that reads back as the same f64.
-fn real_text(x: f64) -> String {
-    let plain = format!("{x}");
-    let sci = format!("{x:e}");
-    if sci.len() < plain.len() { sci } else { plain }
-}
-
-fn causality_text(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-    }
-}
-
-fn variability_text(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-fn initial_text(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
-}
 
 /// The FMI 3.0 element of a table base type: Real is Float64, Integer is Int32.
 pub fn element_name(t: BaseType) -> &'static str {
@@ -54,52 +20,6 @@ pub fn element_name(t: BaseType) -> &'static str {
         BaseType::Boolean => "Boolean",
         BaseType::Enumeration(_) => "Enumeration",
     }
-}
-
-type Attrs<'a> = Vec<(&'a str, String)>;
-
-fn attrs<'a>(pairs: &[(&'a str, Option<String>)]) -> Attrs<'a> {
-    pairs
-        .iter()
-        .filter_map(|(k, v)| v.as_ref().map(|v| (*k, v.clone())))
-        .collect()
-}
-
-fn some(s: impl Into<String>) -> Option<String> {
-    Some(s.into())
-}
-
-struct Xml {
-    writer: Writer<Vec<u8>>,
-}
-
-impl Xml {
-    fn element(
-        &mut self,
-        name: &str,
-        attrs: &[(&str, String)],
-        empty: bool,
-    ) -> Result<(), TableError> {
-        let mut element = BytesStart::new(name);
-        for (k, v) in attrs {
-            element.push_attribute((*k, v.as_str()));
-        }
-        let event = if empty {
-            Event::Empty(element)
-        } else {
-            Event::Start(element)
-        };
-        self.writer.write_event(event).map_err(xml_err)
-    }
-    fn end(&mut self, name: &str) -> Result<(), TableError> {
-        self.writer
-            .write_event(Event::End(BytesEnd::new(name)))
-            .map_err(xml_err)
-    }
-}
-
-fn xml_err(e: impl std::fmt::Display) -> TableError {
-    TableError(format!("writing XML: {e}"))
 }
 
 /// What FMI 3.0 asks beyond the table check of the `fmi2` layer.
@@ -193,7 +113,7 @@ fn render(
     x.writer
         .write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
         .map_err(xml_err)?;
-    x.element(
+    x.start(
         "fmiModelDescription",
         &attrs(&[
             ("fmiVersion", some("3.0")),
@@ -208,7 +128,7 @@ fn render(
         false,
     )?;
     if me.is_some() {
-        x.element(
+        x.start(
             "ModelExchange",
             &attrs(&[
                 ("modelIdentifier", some(md.model_identifier)),
@@ -225,7 +145,7 @@ fn render(
             true,
         )?;
     }
-    x.element(
+    x.start(
         "CoSimulation",
         &attrs(&[
             ("modelIdentifier", some(md.model_identifier)),
@@ -247,48 +167,14 @@ fn render(
         true,
     )?;
 
-    x.element("UnitDefinitions", &[], false)?;
-    for u in md.units {
-        x.element("Unit", &attrs(&[("name", some(u.name))]), false)?;
-        let b = &u.base_unit;
-        let exp = |e: i32| (e != 0).then(|| e.to_string());
-        x.element(
-            "BaseUnit",
-            &attrs(&[
-                ("kg", exp(b.kg)),
-                ("m", exp(b.m)),
-                ("s", exp(b.s)),
-                ("A", exp(b.a)),
-                ("K", exp(b.k)),
-                ("mol", exp(b.mol)),
-                ("cd", exp(b.cd)),
-                ("rad", exp(b.rad)),
-                ("factor", (b.factor != 1.0).then(|| real_text(b.factor))),
-                ("offset", (b.offset != 0.0).then(|| real_text(b.offset))),
-            ]),
-            true,
-        )?;
-        for d in u.display_units {
-            x.element(
-                "DisplayUnit",
-                &attrs(&[
-                    ("name", some(d.name)),
-                    ("factor", some(real_text(d.factor))),
-                    ("offset", (d.offset != 0.0).then(|| real_text(d.offset))),
-                ]),
-                true,
-            )?;
-        }
-        x.end("Unit")?;
-    }
-    x.end("UnitDefinitions")?;
+    unit_definitions(&mut x, md.units)?;
 
     if !md.enumerations.is_empty() {
-        x.element("TypeDefinitions", &[], false)?;
+        x.start("TypeDefinitions", &[], false)?;
         for e in md.enumerations {
-            x.element("EnumerationType", &attrs(&[("name", some(e.name))]), false)?;
+            x.start("EnumerationType", &attrs(&[("name", some(e.name))]), false)?;
             for item in e.items {
-                x.element(
+                x.start(
                     "Item",
                     &attrs(&[
                         ("name", some(item.name)),
@@ -303,11 +189,11 @@ fn render(
         x.end("TypeDefinitions")?;
     }
 
-    x.element("LogCategories", &[], false)?;
+    x.start("LogCategories", &[], false)?;
     for (name, description) in LOG_CATEGORIES {
         // The shared category names; the descriptions speak of FMI 3.0 statuses.
         let description = description.replace("fmi2", "fmi3");
-        x.element(
+        x.start(
             "Category",
             &attrs(&[("name", some(*name)), ("description", some(description))]),
             true,
@@ -316,7 +202,7 @@ fn render(
     x.end("LogCategories")?;
 
     let de = &md.default_experiment;
-    x.element(
+    x.start(
         "DefaultExperiment",
         &attrs(&[
             ("startTime", some(real_text(de.start_time))),
@@ -326,8 +212,8 @@ fn render(
         true,
     )?;
 
-    x.element("ModelVariables", &[], false)?;
-    x.element(
+    x.start("ModelVariables", &[], false)?;
+    x.start(
         "Float64",
         &attrs(&[
             ("name", some("time")),
@@ -369,13 +255,13 @@ fn render(
             BaseType::Boolean => attrs(&[("start", start)]),
             BaseType::Enumeration(t) => attrs(&[("declaredType", some(t)), ("start", start)]),
         });
-        x.element(element_name(v.base_type), &a, true)?;
+        x.start(element_name(v.base_type), &a, true)?;
     }
     let states = me.map_or(&[][..], |me| me.states);
     let indicators = me.map_or(&[][..], |me| me.event_indicators);
     for st in states {
         let state_vr = md.variable(st.state).map_or(0, |v| v.value_reference);
-        x.element(
+        x.start(
             "Float64",
             &attrs(&[
                 ("name", some(format!("der({})", st.state))),
@@ -396,7 +282,7 @@ fn render(
         )?;
     }
     for z in indicators {
-        x.element(
+        x.start(
             "Float64",
             &attrs(&[
                 ("name", some(z.name)),
@@ -426,12 +312,12 @@ fn render(
             ("dependencies", some(deps.join(" "))),
         ])
     };
-    x.element("ModelStructure", &[], false)?;
+    x.start("ModelStructure", &[], false)?;
     for u in &structure.outputs {
-        x.element("Output", &unknown_attrs(u), true)?;
+        x.start("Output", &unknown_attrs(u), true)?;
     }
     for st in states {
-        x.element(
+        x.start(
             "ContinuousStateDerivative",
             &attrs(&[(
                 "valueReference",
@@ -441,11 +327,11 @@ fn render(
         )?;
     }
     for u in &structure.initial_unknowns {
-        x.element("InitialUnknown", &unknown_attrs(u), true)?;
+        x.start("InitialUnknown", &unknown_attrs(u), true)?;
     }
     // The derivatives are initial unknowns too (computed at initialization).
     for st in states {
-        x.element(
+        x.start(
             "InitialUnknown",
             &attrs(&[(
                 "valueReference",
@@ -455,7 +341,7 @@ fn render(
         )?;
     }
     for z in indicators {
-        x.element(
+        x.start(
             "EventIndicator",
             &attrs(&[("valueReference", some(z.value_reference.to_string()))]),
             true,
