@@ -5,8 +5,7 @@
 use crate::description::*;
 use crate::hash::guid_of;
 use crate::model_exchange::ModelExchangeDescription;
-use quick_xml::Writer;
-use quick_xml::events::{BytesDecl, BytesText, Event};
+use quick_xml::events::{BytesText, Event};
 use std::fmt::Write as _;
 
 pub mod html;
@@ -290,12 +289,7 @@ fn render(
 ) -> Result<String, TableError> {
     let states = me.map_or(&[][..], |me| me.states);
     let indicator_count = me.map_or(0, |me| me.event_indicators.len());
-    let mut x = Xml {
-        writer: Writer::new_with_indent(Vec::new(), b' ', 2),
-    };
-    x.writer
-        .write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
-        .map_err(xml_err)?;
+    let mut x = Xml::new()?;
     x.start(
         "fmiModelDescription",
         &attrs(&[
@@ -352,43 +346,15 @@ fn render(
         for e in md.enumerations {
             x.start("SimpleType", &attrs(&[("name", some(e.name))]), false)?;
             x.start("Enumeration", &[], false)?;
-            for item in e.items {
-                x.start(
-                    "Item",
-                    &attrs(&[
-                        ("name", some(item.name)),
-                        ("value", some(item.value.to_string())),
-                        ("description", some(item.description)),
-                    ]),
-                    true,
-                )?;
-            }
+            enumeration_items(&mut x, e)?;
             x.end("Enumeration")?;
             x.end("SimpleType")?;
         }
         x.end("TypeDefinitions")?;
     }
 
-    x.start("LogCategories", &[], false)?;
-    for (name, description) in LOG_CATEGORIES {
-        x.start(
-            "Category",
-            &attrs(&[("name", some(*name)), ("description", some(*description))]),
-            true,
-        )?;
-    }
-    x.end("LogCategories")?;
-
-    let de = &md.default_experiment;
-    x.start(
-        "DefaultExperiment",
-        &attrs(&[
-            ("startTime", some(real_text(de.start_time))),
-            ("stopTime", some(real_text(de.stop_time))),
-            ("stepSize", some(real_text(de.step_size))),
-        ]),
-        true,
-    )?;
+    log_categories(&mut x, "fmi2")?;
+    default_experiment(&mut x, &md.default_experiment)?;
 
     x.start("ModelVariables", &[], false)?;
     for (i, v) in md.variables.iter().enumerate() {
@@ -399,52 +365,14 @@ fn render(
                 i + 1
             ))))
             .map_err(xml_err)?;
-        x.start(
-            "ScalarVariable",
-            &attrs(&[
-                ("name", some(v.name)),
-                ("valueReference", some(v.value_reference.to_string())),
-                ("description", some(v.description)),
-                ("causality", some(causality_text(v.causality))),
-                ("variability", some(variability_text(v.variability))),
-                ("initial", v.initial.map(|i| initial_text(i).to_string())),
-            ]),
-            false,
-        )?;
-        let start_text = v.start.map(|s| match s {
-            Value::Real(r) => real_text(r),
-            Value::Integer(i) => i.to_string(),
-            Value::Boolean(b) => b.to_string(),
-        });
-        match v.base_type {
-            BaseType::Real => x.start(
-                "Real",
-                &attrs(&[
-                    ("unit", v.unit.map(String::from)),
-                    ("displayUnit", v.display_unit.map(String::from)),
-                    ("min", v.min.map(real_text)),
-                    ("max", v.max.map(real_text)),
-                    ("nominal", v.nominal.map(real_text)),
-                    ("start", start_text),
-                ]),
-                true,
-            )?,
-            BaseType::Integer => x.start(
-                "Integer",
-                &attrs(&[
-                    ("min", v.min.map(|m| (m as i64).to_string())),
-                    ("max", v.max.map(|m| (m as i64).to_string())),
-                    ("start", start_text),
-                ]),
-                true,
-            )?,
-            BaseType::Boolean => x.start("Boolean", &attrs(&[("start", start_text)]), true)?,
-            BaseType::Enumeration(t) => x.start(
-                "Enumeration",
-                &attrs(&[("declaredType", some(t)), ("start", start_text)]),
-                true,
-            )?,
-        }
+        x.start("ScalarVariable", &variable_attrs(v), false)?;
+        let element = match v.base_type {
+            BaseType::Real => "Real",
+            BaseType::Integer => "Integer",
+            BaseType::Boolean => "Boolean",
+            BaseType::Enumeration(_) => "Enumeration",
+        };
+        x.start(element, &type_attrs(v, true), true)?;
         x.end("ScalarVariable")?;
     }
     // Model Exchange: der(state) for each state, after the table's variables.
@@ -461,23 +389,7 @@ fn render(
                 md.variables.len() + k + 1
             ))))
             .map_err(xml_err)?;
-        x.start(
-            "ScalarVariable",
-            &attrs(&[
-                ("name", some(format!("der({})", st.state))),
-                (
-                    "valueReference",
-                    some(st.derivative_value_reference.to_string()),
-                ),
-                (
-                    "description",
-                    some(format!("time derivative of {}", st.state)),
-                ),
-                ("causality", some("local")),
-                ("variability", some("continuous")),
-            ]),
-            false,
-        )?;
+        x.start("ScalarVariable", &derivative_attrs(st), false)?;
         x.start(
             "Real",
             &attrs(&[("derivative", some(state_index(st.state).to_string()))]),
@@ -542,9 +454,7 @@ fn render(
     x.end("ModelStructure")?;
     x.end("fmiModelDescription")?;
 
-    let mut text = String::from_utf8(x.writer.into_inner()).map_err(xml_err)?;
-    text.push('\n');
-    Ok(text)
+    x.finish()
 }
 
 fn rust_type(t: BaseType) -> &'static str {

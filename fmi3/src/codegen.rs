@@ -8,8 +8,6 @@ use fmi2::codegen::TableError;
 use fmi2::codegen::xml::*;
 use fmi2::description::*;
 use fmi2::hash::guid_of;
-use quick_xml::Writer;
-use quick_xml::events::{BytesDecl, Event};
 use std::fmt::Write as _;
 
 /// The FMI 3.0 element of a table base type: Real is Float64, Integer is Int32.
@@ -107,12 +105,7 @@ fn render(
     me: Option<&ModelExchangeDescription>,
     token: &str,
 ) -> Result<String, TableError> {
-    let mut x = Xml {
-        writer: Writer::new_with_indent(Vec::new(), b' ', 2),
-    };
-    x.writer
-        .write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
-        .map_err(xml_err)?;
+    let mut x = Xml::new()?;
     x.start(
         "fmiModelDescription",
         &attrs(&[
@@ -173,44 +166,15 @@ fn render(
         x.start("TypeDefinitions", &[], false)?;
         for e in md.enumerations {
             x.start("EnumerationType", &attrs(&[("name", some(e.name))]), false)?;
-            for item in e.items {
-                x.start(
-                    "Item",
-                    &attrs(&[
-                        ("name", some(item.name)),
-                        ("value", some(item.value.to_string())),
-                        ("description", some(item.description)),
-                    ]),
-                    true,
-                )?;
-            }
+            enumeration_items(&mut x, e)?;
             x.end("EnumerationType")?;
         }
         x.end("TypeDefinitions")?;
     }
 
-    x.start("LogCategories", &[], false)?;
-    for (name, description) in LOG_CATEGORIES {
-        // The shared category names; the descriptions speak of FMI 3.0 statuses.
-        let description = description.replace("fmi2", "fmi3");
-        x.start(
-            "Category",
-            &attrs(&[("name", some(*name)), ("description", some(description))]),
-            true,
-        )?;
-    }
-    x.end("LogCategories")?;
-
-    let de = &md.default_experiment;
-    x.start(
-        "DefaultExperiment",
-        &attrs(&[
-            ("startTime", some(real_text(de.start_time))),
-            ("stopTime", some(real_text(de.stop_time))),
-            ("stepSize", some(real_text(de.step_size))),
-        ]),
-        true,
-    )?;
+    // The shared category names; the descriptions speak of FMI 3.0 statuses.
+    log_categories(&mut x, "fmi3")?;
+    default_experiment(&mut x, &md.default_experiment)?;
 
     x.start("ModelVariables", &[], false)?;
     x.start(
@@ -225,61 +189,21 @@ fn render(
         true,
     )?;
     for v in md.variables {
-        let start = v.start.map(|s| match s {
-            Value::Real(r) => real_text(r),
-            Value::Integer(i) => i.to_string(),
-            Value::Boolean(b) => b.to_string(),
-        });
-        let mut a = attrs(&[
-            ("name", some(v.name)),
-            ("valueReference", some(v.value_reference.to_string())),
-            ("description", some(v.description)),
-            ("causality", some(causality_text(v.causality))),
-            ("variability", some(variability_text(v.variability))),
-            ("initial", v.initial.map(|i| initial_text(i).to_string())),
-        ]);
-        let integer = |m: f64| (m as i64).to_string();
-        a.extend(match v.base_type {
-            BaseType::Real => attrs(&[
-                ("unit", v.unit.map(String::from)),
-                ("displayUnit", v.display_unit.map(String::from)),
-                ("min", v.min.map(real_text)),
-                ("max", v.max.map(real_text)),
-                ("start", start),
-            ]),
-            BaseType::Integer => attrs(&[
-                ("min", v.min.map(integer)),
-                ("max", v.max.map(integer)),
-                ("start", start),
-            ]),
-            BaseType::Boolean => attrs(&[("start", start)]),
-            BaseType::Enumeration(t) => attrs(&[("declaredType", some(t)), ("start", start)]),
-        });
+        let mut a = variable_attrs(v);
+        // FMI 3.0 writes the type's attributes on the variable's own element.
+        a.extend(type_attrs(v, false));
         x.start(element_name(v.base_type), &a, true)?;
     }
     let states = me.map_or(&[][..], |me| me.states);
     let indicators = me.map_or(&[][..], |me| me.event_indicators);
     for st in states {
         let state_vr = md.variable(st.state).map_or(0, |v| v.value_reference);
-        x.start(
-            "Float64",
-            &attrs(&[
-                ("name", some(format!("der({})", st.state))),
-                (
-                    "valueReference",
-                    some(st.derivative_value_reference.to_string()),
-                ),
-                (
-                    "description",
-                    some(format!("time derivative of {}", st.state)),
-                ),
-                ("causality", some("local")),
-                ("variability", some("continuous")),
-                ("initial", some("calculated")),
-                ("derivative", some(state_vr.to_string())),
-            ]),
-            true,
-        )?;
+        let mut a = derivative_attrs(st);
+        a.extend(attrs(&[
+            ("initial", some("calculated")),
+            ("derivative", some(state_vr.to_string())),
+        ]));
+        x.start("Float64", &a, true)?;
     }
     for z in indicators {
         x.start(
@@ -350,9 +274,7 @@ fn render(
     x.end("ModelStructure")?;
     x.end("fmiModelDescription")?;
 
-    let mut text = String::from_utf8(x.writer.into_inner()).map_err(xml_err)?;
-    text.push('\n');
-    Ok(text)
+    x.finish()
 }
 
 /// For a build script: writes `fmi3/modelDescription.xml` and `fmi3.rs` (with

@@ -3,9 +3,13 @@
 //! element (the same in FMI 2.0 and FMI 3.0).
 
 use super::TableError;
-use crate::description::{Causality, Initial, Unit, Variability};
+use crate::description::{
+    BaseType, Causality, DefaultExperiment, EnumerationType, Initial, LOG_CATEGORIES, Unit, Value,
+    Variability, Variable,
+};
+use crate::model_exchange::ContinuousState;
 use quick_xml::Writer;
-use quick_xml::events::{BytesEnd, BytesStart, Event};
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 
 /// Shortest text that reads back as the same f64.
 pub fn real_text(x: f64) -> String {
@@ -120,4 +124,124 @@ pub fn unit_definitions(x: &mut Xml, units: &[Unit]) -> XmlResult {
         x.end("Unit")?;
     }
     x.end("UnitDefinitions")
+}
+
+impl Xml {
+    /// A writer that has written the XML declaration.
+    pub fn new() -> Result<Xml, TableError> {
+        let mut x = Xml {
+            writer: Writer::new_with_indent(Vec::new(), b' ', 2),
+        };
+        x.writer
+            .write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
+            .map_err(xml_err)?;
+        Ok(x)
+    }
+
+    /// The document written, with a final newline.
+    pub fn finish(self) -> Result<String, TableError> {
+        let mut text = String::from_utf8(self.writer.into_inner()).map_err(xml_err)?;
+        text.push('\n');
+        Ok(text)
+    }
+}
+
+/// The `<Item>`s of an enumeration type.
+pub fn enumeration_items(x: &mut Xml, e: &EnumerationType) -> XmlResult {
+    for item in e.items {
+        x.start(
+            "Item",
+            &attrs(&[
+                ("name", some(item.name)),
+                ("value", some(item.value.to_string())),
+                ("description", some(item.description)),
+            ]),
+            true,
+        )?;
+    }
+    Ok(())
+}
+
+/// `<LogCategories>`: the shared categories, their descriptions naming the statuses with
+/// `status_prefix` ("fmi2", "fmi3").
+pub fn log_categories(x: &mut Xml, status_prefix: &str) -> XmlResult {
+    x.start("LogCategories", &[], false)?;
+    for (name, description) in LOG_CATEGORIES {
+        let description = description.replace("fmi2", status_prefix);
+        x.start(
+            "Category",
+            &attrs(&[("name", some(*name)), ("description", some(description))]),
+            true,
+        )?;
+    }
+    x.end("LogCategories")
+}
+
+pub fn default_experiment(x: &mut Xml, de: &DefaultExperiment) -> XmlResult {
+    x.start(
+        "DefaultExperiment",
+        &attrs(&[
+            ("startTime", some(real_text(de.start_time))),
+            ("stopTime", some(real_text(de.stop_time))),
+            ("stepSize", some(real_text(de.step_size))),
+        ]),
+        true,
+    )
+}
+
+/// The attributes every variable of the table has, in both standards.
+pub fn variable_attrs(v: &Variable) -> Vec<(&'static str, String)> {
+    attrs(&[
+        ("name", some(v.name)),
+        ("valueReference", some(v.value_reference.to_string())),
+        ("description", some(v.description)),
+        ("causality", some(causality_text(v.causality))),
+        ("variability", some(variability_text(v.variability))),
+        ("initial", v.initial.map(|i| initial_text(i).to_string())),
+    ])
+}
+
+/// The attributes of a variable's type: unit, range (and `nominal` where the standard's
+/// element carries it, `with_nominal`), start.
+pub fn type_attrs(v: &Variable, with_nominal: bool) -> Vec<(&'static str, String)> {
+    let start = v.start.map(|s| match s {
+        Value::Real(r) => real_text(r),
+        Value::Integer(i) => i.to_string(),
+        Value::Boolean(b) => b.to_string(),
+    });
+    let integer = |m: f64| (m as i64).to_string();
+    match v.base_type {
+        BaseType::Real => attrs(&[
+            ("unit", v.unit.map(String::from)),
+            ("displayUnit", v.display_unit.map(String::from)),
+            ("min", v.min.map(real_text)),
+            ("max", v.max.map(real_text)),
+            ("nominal", v.nominal.filter(|_| with_nominal).map(real_text)),
+            ("start", start),
+        ]),
+        BaseType::Integer => attrs(&[
+            ("min", v.min.map(integer)),
+            ("max", v.max.map(integer)),
+            ("start", start),
+        ]),
+        BaseType::Boolean => attrs(&[("start", start)]),
+        BaseType::Enumeration(t) => attrs(&[("declaredType", some(t)), ("start", start)]),
+    }
+}
+
+/// The attributes of the generated variable `der(<state>)`, in both standards.
+pub fn derivative_attrs(st: &ContinuousState) -> Vec<(&'static str, String)> {
+    attrs(&[
+        ("name", some(format!("der({})", st.state))),
+        (
+            "valueReference",
+            some(st.derivative_value_reference.to_string()),
+        ),
+        (
+            "description",
+            some(format!("time derivative of {}", st.state)),
+        ),
+        ("causality", some("local")),
+        ("variability", some("continuous")),
+    ])
 }
