@@ -305,36 +305,36 @@ fn render(
         ]),
         false,
     )?;
-    if me.is_some() {
-        x.start(
-            "ModelExchange",
-            &attrs(&[
-                ("modelIdentifier", some(md.model_identifier)),
-                ("needsExecutionTool", some("false")),
-                ("completedIntegratorStepNotNeeded", some("true")),
-                ("canBeInstantiatedOnlyOncePerProcess", some("false")),
-                ("canNotUseMemoryManagementFunctions", some("true")),
-                ("canGetAndSetFMUstate", some("true")),
-                ("canSerializeFMUstate", some("true")),
-                ("providesDirectionalDerivative", some("false")),
-            ]),
-            true,
-        )?;
-    }
-    x.start(
-        "CoSimulation",
-        &attrs(&[
+    // Both interface elements begin and end alike; what each adds stands in between.
+    let interface = |specific: &[(&'static str, Option<String>)]| {
+        let mut a = attrs(&[
             ("modelIdentifier", some(md.model_identifier)),
             ("needsExecutionTool", some("false")),
-            ("canHandleVariableCommunicationStepSize", some("true")),
-            ("canInterpolateInputs", some("false")),
-            ("maxOutputDerivativeOrder", some("0")),
-            ("canRunAsynchronuously", some("false")),
+        ]);
+        a.extend(attrs(specific));
+        a.extend(attrs(&[
             ("canBeInstantiatedOnlyOncePerProcess", some("false")),
             ("canNotUseMemoryManagementFunctions", some("true")),
             ("canGetAndSetFMUstate", some("true")),
             ("canSerializeFMUstate", some("true")),
             ("providesDirectionalDerivative", some("false")),
+        ]));
+        a
+    };
+    if me.is_some() {
+        x.start(
+            "ModelExchange",
+            &interface(&[("completedIntegratorStepNotNeeded", some("true"))]),
+            true,
+        )?;
+    }
+    x.start(
+        "CoSimulation",
+        &interface(&[
+            ("canHandleVariableCommunicationStepSize", some("true")),
+            ("canInterpolateInputs", some("false")),
+            ("maxOutputDerivativeOrder", some("0")),
+            ("canRunAsynchronuously", some("false")),
         ]),
         true,
     )?;

@@ -120,27 +120,9 @@ fn render(
         ]),
         false,
     )?;
-    if me.is_some() {
-        x.start(
-            "ModelExchange",
-            &attrs(&[
-                ("modelIdentifier", some(md.model_identifier)),
-                ("needsExecutionTool", some("false")),
-                ("canBeInstantiatedOnlyOncePerProcess", some("false")),
-                ("canGetAndSetFMUState", some("true")),
-                ("canSerializeFMUState", some("true")),
-                ("providesDirectionalDerivatives", some("false")),
-                ("providesAdjointDerivatives", some("false")),
-                ("providesPerElementDependencies", some("false")),
-                ("needsCompletedIntegratorStep", some("false")),
-                ("providesEvaluateDiscreteStates", some("false")),
-            ]),
-            true,
-        )?;
-    }
-    x.start(
-        "CoSimulation",
-        &attrs(&[
+    // What every interface element of these FMUs declares alike, then what it adds.
+    let interface = |specific: &[(&'static str, Option<String>)]| {
+        let mut a = attrs(&[
             ("modelIdentifier", some(md.model_identifier)),
             ("needsExecutionTool", some("false")),
             ("canBeInstantiatedOnlyOncePerProcess", some("false")),
@@ -149,6 +131,23 @@ fn render(
             ("providesDirectionalDerivatives", some("false")),
             ("providesAdjointDerivatives", some("false")),
             ("providesPerElementDependencies", some("false")),
+        ]);
+        a.extend(attrs(specific));
+        a
+    };
+    if me.is_some() {
+        x.start(
+            "ModelExchange",
+            &interface(&[
+                ("needsCompletedIntegratorStep", some("false")),
+                ("providesEvaluateDiscreteStates", some("false")),
+            ]),
+            true,
+        )?;
+    }
+    x.start(
+        "CoSimulation",
+        &interface(&[
             ("canHandleVariableCommunicationStepSize", some("true")),
             ("maxOutputDerivativeOrder", some("0")),
             ("providesIntermediateUpdate", some("false")),
