@@ -286,94 +286,107 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
     log_message: Fmi3LogMessageCallback,
     _intermediate_update: Fmi3IntermediateUpdateCallback,
 ) -> Fmi3Instance {
-    const F: &str = "fmi3InstantiateCoSimulation";
+    let request = Request {
+        function: "fmi3InstantiateCoSimulation",
+        instance_name,
+        instantiation_token,
+        resource_path,
+        logging_on,
+        environment,
+        log_message,
+    };
+    // earlyReturnAllowed is harmless: this FMU never returns early.
+    let _ = early_return_allowed;
+    let refusal = || {
+        if event_mode_used != 0 {
+            Some(format!(
+                "eventModeUsed = true is not supported: {} declares hasEventMode=\"false\"",
+                M::DESCRIPTION.model_identifier
+            ))
+        } else if n_required_intermediate_variables > 0 {
+            Some(format!(
+                "{n_required_intermediate_variables} required intermediate variables: this FMU declares providesIntermediateUpdate=\"false\""
+            ))
+        } else {
+            None
+        }
+    };
+    // SAFETY: the importer's pointers, as this function's contract says.
+    unsafe { instantiate::<M>(&request, Interface::CoSimulation, None, refusal) }
+}
+
+/// The arguments both fmi3Instantiate functions take alike.
+struct Request {
+    function: &'static str,
+    instance_name: Fmi3String,
+    instantiation_token: Fmi3String,
+    resource_path: Fmi3String,
+    logging_on: Fmi3BooleanIn,
+    environment: Fmi3InstanceEnvironment,
+    log_message: Fmi3LogMessageCallback,
+}
+
+/// The body of both fmi3Instantiate functions: the name and the token checked, then what the
+/// interface refuses (`refusal`), then a new instance, all under the panic guard.
+///
+/// # Safety
+/// The strings of `request` are NUL-terminated or null.
+unsafe fn instantiate<M: Fmi3Model>(
+    request: &Request,
+    interface: Interface,
+    model_exchange: Option<(fn(&mut M, f64), CheckFn<M>)>,
+    refusal: impl FnOnce() -> Option<String>,
+) -> Fmi3Instance {
+    let r = request;
+    let f = r.function;
     panics::install();
     let result = panics::guarded(|| {
-        let say = |message: &str| emit(log_message, environment, Fmi3Status::Error, message);
+        let say = |message: &str| emit(r.log_message, r.environment, Fmi3Status::Error, message);
         // SAFETY: strings from the importer are NUL-terminated or null.
-        let Some(name) = unsafe { text(instance_name) }.filter(|n| !n.is_empty()) else {
-            say(&format!("{F}: instanceName is missing or empty"));
+        let Some(name) = unsafe { text(r.instance_name) }.filter(|n| !n.is_empty()) else {
+            say(&format!("{f}: instanceName is missing or empty"));
             return core::ptr::null_mut();
         };
         // SAFETY: as above.
-        let token = unsafe { text(instantiation_token) }.unwrap_or_default();
+        let token = unsafe { text(r.instantiation_token) }.unwrap_or_default();
         if token != M::INSTANTIATION_TOKEN {
             say(&format!(
-                "{F}: instantiationToken {token} does not match this FMU's token {} ({}): the modelDescription.xml and the binary disagree",
+                "{f}: instantiationToken {token} does not match this FMU's token {} ({}): the modelDescription.xml and the binary disagree",
                 M::INSTANTIATION_TOKEN,
                 M::DESCRIPTION.model_identifier
             ));
             return core::ptr::null_mut();
         }
-        if event_mode_used != 0 {
-            say(&format!(
-                "{F}: eventModeUsed = true is not supported: {} declares hasEventMode=\"false\"",
-                M::DESCRIPTION.model_identifier
-            ));
+        if let Some(why) = refusal() {
+            say(&format!("{f}: {why}"));
             return core::ptr::null_mut();
         }
-        if n_required_intermediate_variables > 0 {
-            say(&format!(
-                "{F}: {n_required_intermediate_variables} required intermediate variables: this FMU declares providesIntermediateUpdate=\"false\""
-            ));
-            return core::ptr::null_mut();
-        }
-        // earlyReturnAllowed is harmless: this FMU never returns early.
-        let _ = early_return_allowed;
         // SAFETY: as above.
-        let resource_dir = unsafe { text(resource_path) };
-        new_instance::<M>(
-            F,
-            &name,
-            resource_dir,
-            logging_on,
-            environment,
-            log_message,
-            Interface::CoSimulation,
-            None,
-            None,
-        )
+        let resource_dir = unsafe { text(r.resource_path) };
+        let instance = Instance::<M> {
+            name: CString::new(name.replace('\0', "")).unwrap_or_default(),
+            environment: r.environment,
+            log_message: r.log_message,
+            logging_on: r.logging_on != 0,
+            categories: [true; LOG_CATEGORIES.len()],
+            state: State::Instantiated,
+            model: M::new(),
+            start_time: 0.0,
+            time: 0.0,
+            resource_dir: resource_dir.filter(|p| !p.is_empty()).map(PathBuf::from),
+            dirty: true,
+            interface,
+            outputs_stale: true,
+            update_outputs: model_exchange.map(|(update, _)| update),
+            check_model_exchange: model_exchange.map(|(_, check)| check),
+        };
+        instance.log(
+            Fmi3Status::Ok,
+            &format!("{f}: instantiated {}", instance.name.to_string_lossy()),
+        );
+        Box::into_raw(Box::new(instance)) as Fmi3Instance
     });
     result.unwrap_or(core::ptr::null_mut())
-}
-
-#[allow(clippy::too_many_arguments)]
-fn new_instance<M: Fmi3Model>(
-    function: &str,
-    name: &str,
-    resource_dir: Option<String>,
-    logging_on: Fmi3BooleanIn,
-    environment: Fmi3InstanceEnvironment,
-    log_message: Fmi3LogMessageCallback,
-    interface: Interface,
-    update_outputs: Option<fn(&mut M, f64)>,
-    check_model_exchange: Option<CheckFn<M>>,
-) -> Fmi3Instance {
-    let instance = Instance::<M> {
-        name: CString::new(name.replace('\0', "")).unwrap_or_default(),
-        environment,
-        log_message,
-        logging_on: logging_on != 0,
-        categories: [true; LOG_CATEGORIES.len()],
-        state: State::Instantiated,
-        model: M::new(),
-        start_time: 0.0,
-        time: 0.0,
-        resource_dir: resource_dir.filter(|p| !p.is_empty()).map(PathBuf::from),
-        dirty: true,
-        interface,
-        outputs_stale: true,
-        update_outputs,
-        check_model_exchange,
-    };
-    instance.log(
-        Fmi3Status::Ok,
-        &format!(
-            "{function}: instantiated {}",
-            instance.name.to_string_lossy()
-        ),
-    );
-    Box::into_raw(Box::new(instance)) as Fmi3Instance
 }
 
 /// fmi3InstantiateModelExchange.
@@ -389,40 +402,18 @@ pub unsafe fn instantiate_model_exchange<M: ContinuousModel + Fmi3Model>(
     environment: Fmi3InstanceEnvironment,
     log_message: Fmi3LogMessageCallback,
 ) -> Fmi3Instance {
-    const F: &str = "fmi3InstantiateModelExchange";
-    panics::install();
-    let result = panics::guarded(|| {
-        let say = |message: &str| emit(log_message, environment, Fmi3Status::Error, message);
-        // SAFETY: strings from the importer are NUL-terminated or null.
-        let Some(name) = unsafe { text(instance_name) }.filter(|n| !n.is_empty()) else {
-            say(&format!("{F}: instanceName is missing or empty"));
-            return core::ptr::null_mut();
-        };
-        // SAFETY: as above.
-        let token = unsafe { text(instantiation_token) }.unwrap_or_default();
-        if token != M::INSTANTIATION_TOKEN {
-            say(&format!(
-                "{F}: instantiationToken {token} does not match this FMU's token {} ({}): the modelDescription.xml and the binary disagree",
-                M::INSTANTIATION_TOKEN,
-                M::DESCRIPTION.model_identifier
-            ));
-            return core::ptr::null_mut();
-        }
-        // SAFETY: as above.
-        let resource_dir = unsafe { text(resource_path) };
-        new_instance::<M>(
-            F,
-            &name,
-            resource_dir,
-            logging_on,
-            environment,
-            log_message,
-            Interface::ModelExchange,
-            Some(M::update_outputs),
-            Some(M::check_model_exchange),
-        )
-    });
-    result.unwrap_or(core::ptr::null_mut())
+    let request = Request {
+        function: "fmi3InstantiateModelExchange",
+        instance_name,
+        instantiation_token,
+        resource_path,
+        logging_on,
+        environment,
+        log_message,
+    };
+    let hooks: (fn(&mut M, f64), CheckFn<M>) = (M::update_outputs, M::check_model_exchange);
+    // SAFETY: the importer's pointers, as this function's contract says.
+    unsafe { instantiate::<M>(&request, Interface::ModelExchange, Some(hooks), || None) }
 }
 
 /// fmi3InstantiateModelExchange and fmi3InstantiateScheduledExecution of a Co-Simulation-only
