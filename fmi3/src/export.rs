@@ -39,51 +39,16 @@ macro_rules! __fmi3_common {
             pub extern "C" fn fmi3GetVersion() -> *const c_char {
                 i::get_version()
             }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetDebugLogging(
-                c: Fmi3Instance,
-                on: Fmi3BooleanIn,
-                n: usize,
-                categories: *const Fmi3String,
-            ) -> Fmi3Status {
-                unsafe { i::set_debug_logging::<M>(c, on, n, categories) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
-                name: Fmi3String,
-                token: Fmi3String,
-                resources: Fmi3String,
-                visible: Fmi3BooleanIn,
-                logging_on: Fmi3BooleanIn,
-                event_mode_used: Fmi3BooleanIn,
-                early_return_allowed: Fmi3BooleanIn,
-                required: *const Fmi3ValueReference,
-                n_required: usize,
-                environment: Fmi3InstanceEnvironment,
-                log_message: Fmi3LogMessageCallback,
-                intermediate_update: Fmi3IntermediateUpdateCallback,
-            ) -> Fmi3Instance {
-                unsafe {
-                    i::instantiate_co_simulation::<M>(
-                        name,
-                        token,
-                        resources,
-                        visible,
-                        logging_on,
-                        event_mode_used,
-                        early_return_allowed,
-                        required,
-                        n_required,
-                        environment,
-                        log_message,
-                        intermediate_update,
-                    )
-                }
-            }
+            $crate::__fmi3_forward!(M, fmi3SetDebugLogging => set_debug_logging(
+                c: Fmi3Instance, on: Fmi3BooleanIn, n: usize, categories: *const Fmi3String
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3InstantiateCoSimulation => instantiate_co_simulation(
+                name: Fmi3String, token: Fmi3String, resources: Fmi3String, visible: Fmi3BooleanIn,
+                logging_on: Fmi3BooleanIn, event_mode_used: Fmi3BooleanIn, early_return_allowed:
+                Fmi3BooleanIn, required: *const Fmi3ValueReference, n_required: usize, environment:
+                Fmi3InstanceEnvironment, log_message: Fmi3LogMessageCallback, intermediate_update:
+                Fmi3IntermediateUpdateCallback
+            ) -> Fmi3Instance);
             /// # Safety
             /// As the FMI 3.0 standard specifies.
             #[unsafe(no_mangle)]
@@ -112,143 +77,48 @@ macro_rules! __fmi3_common {
             pub unsafe extern "C" fn fmi3FreeInstance(c: Fmi3Instance) {
                 unsafe { i::free_instance::<M>(c) }
             }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3EnterInitializationMode(
-                c: Fmi3Instance,
-                tolerance_defined: Fmi3BooleanIn,
-                tolerance: f64,
-                start_time: f64,
-                stop_time_defined: Fmi3BooleanIn,
-                stop_time: f64,
-            ) -> Fmi3Status {
-                unsafe {
-                    i::enter_initialization_mode::<M>(
-                        c,
-                        tolerance_defined,
-                        tolerance,
-                        start_time,
-                        stop_time_defined,
-                        stop_time,
-                    )
-                }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status {
-                unsafe { i::exit_initialization_mode::<M>(c) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3Terminate(c: Fmi3Instance) -> Fmi3Status {
-                unsafe { i::terminate::<M>(c) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3Reset(c: Fmi3Instance) -> Fmi3Status {
-                unsafe { i::reset::<M>(c) }
-            }
+            $crate::__fmi3_forward!(M, fmi3EnterInitializationMode => enter_initialization_mode(
+                c: Fmi3Instance, tolerance_defined: Fmi3BooleanIn, tolerance: f64, start_time: f64,
+                stop_time_defined: Fmi3BooleanIn, stop_time: f64
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3ExitInitializationMode => exit_initialization_mode(
+                c: Fmi3Instance
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3Terminate => terminate(c: Fmi3Instance) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3Reset => reset(c: Fmi3Instance) -> Fmi3Status);
 
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetFloat64(
-                c: Fmi3Instance,
-                vr: *const Fmi3ValueReference,
-                nvr: usize,
-                values: *mut f64,
-                n_values: usize,
-            ) -> Fmi3Status {
-                unsafe { i::get_float64::<M>(c, vr, nvr, values, n_values) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetInt32(
-                c: Fmi3Instance,
-                vr: *const Fmi3ValueReference,
-                nvr: usize,
-                values: *mut i32,
-                n_values: usize,
-            ) -> Fmi3Status {
-                unsafe { i::get_int32::<M>(c, vr, nvr, values, n_values) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetInt64(
-                c: Fmi3Instance,
-                vr: *const Fmi3ValueReference,
-                nvr: usize,
-                values: *mut i64,
-                n_values: usize,
-            ) -> Fmi3Status {
-                unsafe { i::get_int64::<M>(c, vr, nvr, values, n_values) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetBoolean(
-                c: Fmi3Instance,
-                vr: *const Fmi3ValueReference,
-                nvr: usize,
-                values: *mut Fmi3Boolean,
-                n_values: usize,
-            ) -> Fmi3Status {
-                unsafe { i::get_boolean::<M>(c, vr, nvr, values, n_values) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetFloat64(
-                c: Fmi3Instance,
-                vr: *const Fmi3ValueReference,
-                nvr: usize,
-                values: *const f64,
-                n_values: usize,
-            ) -> Fmi3Status {
-                unsafe { i::set_float64::<M>(c, vr, nvr, values, n_values) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetInt32(
-                c: Fmi3Instance,
-                vr: *const Fmi3ValueReference,
-                nvr: usize,
-                values: *const i32,
-                n_values: usize,
-            ) -> Fmi3Status {
-                unsafe { i::set_int32::<M>(c, vr, nvr, values, n_values) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetInt64(
-                c: Fmi3Instance,
-                vr: *const Fmi3ValueReference,
-                nvr: usize,
-                values: *const i64,
-                n_values: usize,
-            ) -> Fmi3Status {
-                unsafe { i::set_int64::<M>(c, vr, nvr, values, n_values) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetBoolean(
-                c: Fmi3Instance,
-                vr: *const Fmi3ValueReference,
-                nvr: usize,
-                values: *const Fmi3BooleanIn,
-                n_values: usize,
-            ) -> Fmi3Status {
-                unsafe { i::set_boolean::<M>(c, vr, nvr, values, n_values) }
-            }
+            $crate::__fmi3_forward!(M, fmi3GetFloat64 => get_float64(
+                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut f64,
+                n_values: usize
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3GetInt32 => get_int32(
+                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut i32,
+                n_values: usize
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3GetInt64 => get_int64(
+                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut i64,
+                n_values: usize
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3GetBoolean => get_boolean(
+                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut
+                Fmi3Boolean, n_values: usize
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3SetFloat64 => set_float64(
+                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const f64,
+                n_values: usize
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3SetInt32 => set_int32(
+                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const i32,
+                n_values: usize
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3SetInt64 => set_int64(
+                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const i64,
+                n_values: usize
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3SetBoolean => set_boolean(
+                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const
+                Fmi3BooleanIn, n_values: usize
+            ) -> Fmi3Status);
 
             $crate::__fmi3_no_variables!(M, fmi3GetFloat32, Float32, false, _v: *mut f32, _n: usize);
             $crate::__fmi3_no_variables!(M, fmi3GetInt8, Int8, false, _v: *mut i8, _n: usize);
@@ -271,93 +141,30 @@ macro_rules! __fmi3_common {
             $crate::__fmi3_no_variables!(M, fmi3SetBinary, Binary, true, _sizes: *const usize, _v: *const Fmi3Binary, _n: usize);
             $crate::__fmi3_no_variables!(M, fmi3SetClock, Clock, true, _v: *const Fmi3BooleanIn);
 
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetFMUState(
-                c: Fmi3Instance,
-                state: *mut Fmi3FmuState,
-            ) -> Fmi3Status {
-                unsafe { i::get_fmu_state::<M>(c, state) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetFMUState(
-                c: Fmi3Instance,
-                state: Fmi3FmuState,
-            ) -> Fmi3Status {
-                unsafe { i::set_fmu_state::<M>(c, state) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3FreeFMUState(
-                c: Fmi3Instance,
-                state: *mut Fmi3FmuState,
-            ) -> Fmi3Status {
-                unsafe { i::free_fmu_state::<M>(c, state) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
-                c: Fmi3Instance,
-                state: Fmi3FmuState,
-                size: *mut usize,
-            ) -> Fmi3Status {
-                unsafe { i::serialized_fmu_state_size::<M>(c, state, size) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SerializeFMUState(
-                c: Fmi3Instance,
-                state: Fmi3FmuState,
-                buffer: *mut Fmi3Byte,
-                size: usize,
-            ) -> Fmi3Status {
-                unsafe { i::serialize_fmu_state::<M>(c, state, buffer, size) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3DeserializeFMUState(
-                c: Fmi3Instance,
-                buffer: *const Fmi3Byte,
-                size: usize,
-                state: *mut Fmi3FmuState,
-            ) -> Fmi3Status {
-                unsafe { i::deserialize_fmu_state::<M>(c, buffer, size, state) }
-            }
+            $crate::__fmi3_forward!(M, fmi3GetFMUState => get_fmu_state(
+                c: Fmi3Instance, state: *mut Fmi3FmuState
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3SetFMUState => set_fmu_state(
+                c: Fmi3Instance, state: Fmi3FmuState
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3FreeFMUState => free_fmu_state(
+                c: Fmi3Instance, state: *mut Fmi3FmuState
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3SerializedFMUStateSize => serialized_fmu_state_size(
+                c: Fmi3Instance, state: Fmi3FmuState, size: *mut usize
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3SerializeFMUState => serialize_fmu_state(
+                c: Fmi3Instance, state: Fmi3FmuState, buffer: *mut Fmi3Byte, size: usize
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3DeserializeFMUState => deserialize_fmu_state(
+                c: Fmi3Instance, buffer: *const Fmi3Byte, size: usize, state: *mut Fmi3FmuState
+            ) -> Fmi3Status);
 
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            #[allow(clippy::too_many_arguments)]
-            pub unsafe extern "C" fn fmi3DoStep(
-                c: Fmi3Instance,
-                t: f64,
-                h: f64,
-                no_set_prior: Fmi3BooleanIn,
-                event_handling_needed: *mut Fmi3Boolean,
-                terminate_simulation: *mut Fmi3Boolean,
-                early_return: *mut Fmi3Boolean,
-                last_successful_time: *mut f64,
-            ) -> Fmi3Status {
-                unsafe {
-                    i::do_step::<M>(
-                        c,
-                        t,
-                        h,
-                        no_set_prior,
-                        event_handling_needed,
-                        terminate_simulation,
-                        early_return,
-                        last_successful_time,
-                    )
-                }
-            }
+            $crate::__fmi3_forward!(M, fmi3DoStep => do_step(
+                c: Fmi3Instance, t: f64, h: f64, no_set_prior: Fmi3BooleanIn, event_handling_needed:
+                *mut Fmi3Boolean, terminate_simulation: *mut Fmi3Boolean, early_return: *mut
+                Fmi3Boolean, last_successful_time: *mut f64
+            ) -> Fmi3Status);
 
             const NO_DEPENDENCIES: &str = "the dependencies are those of ModelStructure (providesPerElementDependencies=\"false\")";
             const NO_DERIVATIVES: &str = "providesDirectionalDerivatives=\"false\" and providesAdjointDerivatives=\"false\"";
@@ -384,6 +191,22 @@ macro_rules! __fmi3_common {
             $crate::__fmi3_unsupported!(M, fmi3EvaluateDiscreteStates, NO_EVENT_MODE);
         }
         pub use fmi3_exports::*;
+    };
+}
+
+/// An entry point that hands its arguments to the generic body of the same name in `instance`
+/// (used by `export_fmi3!`): one line per function instead of a hand-written shim each.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_forward {
+    ($m:ty, $name:ident => $body:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty) => {
+        /// # Safety
+        /// As the FMI 3.0 standard specifies.
+        #[unsafe(no_mangle)]
+        #[allow(clippy::too_many_arguments)]
+        pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+            unsafe { $crate::instance::$body::<$m>($($arg),*) }
+        }
     };
 }
 
@@ -500,135 +323,44 @@ macro_rules! __fmi3_model_exchange {
 
             type M = $model;
 
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-                name: Fmi3String,
-                token: Fmi3String,
-                resources: Fmi3String,
-                visible: Fmi3BooleanIn,
-                logging_on: Fmi3BooleanIn,
-                environment: Fmi3InstanceEnvironment,
-                log_message: Fmi3LogMessageCallback,
-            ) -> Fmi3Instance {
-                unsafe {
-                    i::instantiate_model_exchange::<M>(
-                        name,
-                        token,
-                        resources,
-                        visible,
-                        logging_on,
-                        environment,
-                        log_message,
-                    )
-                }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3EnterEventMode(c: Fmi3Instance) -> Fmi3Status {
-                unsafe { i::enter_event_mode::<M>(c) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
-                c: Fmi3Instance,
-                need_update: *mut Fmi3Boolean,
-                terminate: *mut Fmi3Boolean,
-                nominals_changed: *mut Fmi3Boolean,
-                values_changed: *mut Fmi3Boolean,
-                next_defined: *mut Fmi3Boolean,
-                next_time: *mut f64,
-            ) -> Fmi3Status {
-                unsafe {
-                    i::update_discrete_states::<M>(
-                        c,
-                        need_update,
-                        terminate,
-                        nominals_changed,
-                        values_changed,
-                        next_defined,
-                        next_time,
-                    )
-                }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: Fmi3Instance) -> Fmi3Status {
-                unsafe { i::enter_continuous_time_mode::<M>(c) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
-                c: Fmi3Instance,
-                no_set_prior: Fmi3BooleanIn,
-                enter_event_mode: *mut Fmi3Boolean,
-                terminate: *mut Fmi3Boolean,
-            ) -> Fmi3Status {
-                unsafe {
-                    i::completed_integrator_step::<M>(c, no_set_prior, enter_event_mode, terminate)
-                }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetTime(c: Fmi3Instance, time: f64) -> Fmi3Status {
-                unsafe { i::set_time::<M>(c, time) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetContinuousStates(
-                c: Fmi3Instance,
-                x: *const f64,
-                n: usize,
-            ) -> Fmi3Status {
-                unsafe { i::set_continuous_states::<M>(c, x, n) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
-                c: Fmi3Instance,
-                dx: *mut f64,
-                n: usize,
-            ) -> Fmi3Status {
-                unsafe { i::get_continuous_state_derivatives::<M>(c, dx, n) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetEventIndicators(
-                c: Fmi3Instance,
-                z: *mut f64,
-                n: usize,
-            ) -> Fmi3Status {
-                unsafe { i::get_event_indicators::<M>(c, z, n) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetContinuousStates(
-                c: Fmi3Instance,
-                x: *mut f64,
-                n: usize,
-            ) -> Fmi3Status {
-                unsafe { i::get_continuous_states::<M>(c, x, n) }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
-                c: Fmi3Instance,
-                nominals: *mut f64,
-                n: usize,
-            ) -> Fmi3Status {
-                unsafe { i::get_nominals_of_continuous_states::<M>(c, nominals, n) }
-            }
+            $crate::__fmi3_forward!(M, fmi3InstantiateModelExchange => instantiate_model_exchange(
+                name: Fmi3String, token: Fmi3String, resources: Fmi3String, visible: Fmi3BooleanIn,
+                logging_on: Fmi3BooleanIn, environment: Fmi3InstanceEnvironment, log_message:
+                Fmi3LogMessageCallback
+            ) -> Fmi3Instance);
+            $crate::__fmi3_forward!(M, fmi3EnterEventMode => enter_event_mode(
+                c: Fmi3Instance
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3UpdateDiscreteStates => update_discrete_states(
+                c: Fmi3Instance, need_update: *mut Fmi3Boolean, terminate: *mut Fmi3Boolean,
+                nominals_changed: *mut Fmi3Boolean, values_changed: *mut Fmi3Boolean, next_defined:
+                *mut Fmi3Boolean, next_time: *mut f64
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3EnterContinuousTimeMode => enter_continuous_time_mode(
+                c: Fmi3Instance
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3CompletedIntegratorStep => completed_integrator_step(
+                c: Fmi3Instance, no_set_prior: Fmi3BooleanIn, enter_event_mode: *mut Fmi3Boolean,
+                terminate: *mut Fmi3Boolean
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3SetTime => set_time(
+                c: Fmi3Instance, time: f64
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3SetContinuousStates => set_continuous_states(
+                c: Fmi3Instance, x: *const f64, n: usize
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3GetContinuousStateDerivatives => get_continuous_state_derivatives(
+                c: Fmi3Instance, dx: *mut f64, n: usize
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3GetEventIndicators => get_event_indicators(
+                c: Fmi3Instance, z: *mut f64, n: usize
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3GetContinuousStates => get_continuous_states(
+                c: Fmi3Instance, x: *mut f64, n: usize
+            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, fmi3GetNominalsOfContinuousStates => get_nominals_of_continuous_states(
+                c: Fmi3Instance, nominals: *mut f64, n: usize
+            ) -> Fmi3Status);
             /// # Safety
             /// As the FMI 3.0 standard specifies.
             #[unsafe(no_mangle)]
