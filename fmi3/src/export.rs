@@ -40,14 +40,15 @@ macro_rules! __fmi3_common {
                 i::get_version()
             }
             $crate::__fmi3_forward!(M, fmi3SetDebugLogging => set_debug_logging(
-                c: Fmi3Instance, on: Fmi3BooleanIn, n: usize, categories: *const Fmi3String
+                c: Fmi3Instance, on: Fmi3BooleanIn, n: usize, categories: *const Fmi3String,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3InstantiateCoSimulation => instantiate_co_simulation(
                 name: Fmi3String, token: Fmi3String, resources: Fmi3String, visible: Fmi3BooleanIn,
-                logging_on: Fmi3BooleanIn, event_mode_used: Fmi3BooleanIn, early_return_allowed:
-                Fmi3BooleanIn, required: *const Fmi3ValueReference, n_required: usize, environment:
-                Fmi3InstanceEnvironment, log_message: Fmi3LogMessageCallback, intermediate_update:
-                Fmi3IntermediateUpdateCallback
+                logging_on: Fmi3BooleanIn, event_mode_used: Fmi3BooleanIn,
+                early_return_allowed: Fmi3BooleanIn, required: *const Fmi3ValueReference,
+                n_required: usize, environment: Fmi3InstanceEnvironment,
+                log_message: Fmi3LogMessageCallback,
+                intermediate_update: Fmi3IntermediateUpdateCallback,
             ) -> Fmi3Instance);
             /// # Safety
             /// As the FMI 3.0 standard specifies.
@@ -79,46 +80,22 @@ macro_rules! __fmi3_common {
             }
             $crate::__fmi3_forward!(M, fmi3EnterInitializationMode => enter_initialization_mode(
                 c: Fmi3Instance, tolerance_defined: Fmi3BooleanIn, tolerance: f64, start_time: f64,
-                stop_time_defined: Fmi3BooleanIn, stop_time: f64
+                stop_time_defined: Fmi3BooleanIn, stop_time: f64,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3ExitInitializationMode => exit_initialization_mode(
-                c: Fmi3Instance
+                c: Fmi3Instance,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3Terminate => terminate(c: Fmi3Instance) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3Reset => reset(c: Fmi3Instance) -> Fmi3Status);
 
-            $crate::__fmi3_forward!(M, fmi3GetFloat64 => get_float64(
-                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut f64,
-                n_values: usize
-            ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3GetInt32 => get_int32(
-                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut i32,
-                n_values: usize
-            ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3GetInt64 => get_int64(
-                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut i64,
-                n_values: usize
-            ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3GetBoolean => get_boolean(
-                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut
-                Fmi3Boolean, n_values: usize
-            ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3SetFloat64 => set_float64(
-                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const f64,
-                n_values: usize
-            ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3SetInt32 => set_int32(
-                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const i32,
-                n_values: usize
-            ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3SetInt64 => set_int64(
-                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const i64,
-                n_values: usize
-            ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3SetBoolean => set_boolean(
-                c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const
-                Fmi3BooleanIn, n_values: usize
-            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, values fmi3GetFloat64 => get_float64, *mut f64);
+            $crate::__fmi3_forward!(M, values fmi3GetInt32 => get_int32, *mut i32);
+            $crate::__fmi3_forward!(M, values fmi3GetInt64 => get_int64, *mut i64);
+            $crate::__fmi3_forward!(M, values fmi3GetBoolean => get_boolean, *mut Fmi3Boolean);
+            $crate::__fmi3_forward!(M, values fmi3SetFloat64 => set_float64, *const f64);
+            $crate::__fmi3_forward!(M, values fmi3SetInt32 => set_int32, *const i32);
+            $crate::__fmi3_forward!(M, values fmi3SetInt64 => set_int64, *const i64);
+            $crate::__fmi3_forward!(M, values fmi3SetBoolean => set_boolean, *const Fmi3BooleanIn);
 
             $crate::__fmi3_no_variables!(M, fmi3GetFloat32, Float32, false, _v: *mut f32, _n: usize);
             $crate::__fmi3_no_variables!(M, fmi3GetInt8, Int8, false, _v: *mut i8, _n: usize);
@@ -142,28 +119,28 @@ macro_rules! __fmi3_common {
             $crate::__fmi3_no_variables!(M, fmi3SetClock, Clock, true, _v: *const Fmi3BooleanIn);
 
             $crate::__fmi3_forward!(M, fmi3GetFMUState => get_fmu_state(
-                c: Fmi3Instance, state: *mut Fmi3FmuState
+                c: Fmi3Instance, state: *mut Fmi3FmuState,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3SetFMUState => set_fmu_state(
-                c: Fmi3Instance, state: Fmi3FmuState
+                c: Fmi3Instance, state: Fmi3FmuState,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3FreeFMUState => free_fmu_state(
-                c: Fmi3Instance, state: *mut Fmi3FmuState
+                c: Fmi3Instance, state: *mut Fmi3FmuState,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3SerializedFMUStateSize => serialized_fmu_state_size(
-                c: Fmi3Instance, state: Fmi3FmuState, size: *mut usize
+                c: Fmi3Instance, state: Fmi3FmuState, size: *mut usize,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3SerializeFMUState => serialize_fmu_state(
-                c: Fmi3Instance, state: Fmi3FmuState, buffer: *mut Fmi3Byte, size: usize
+                c: Fmi3Instance, state: Fmi3FmuState, buffer: *mut Fmi3Byte, size: usize,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3DeserializeFMUState => deserialize_fmu_state(
-                c: Fmi3Instance, buffer: *const Fmi3Byte, size: usize, state: *mut Fmi3FmuState
+                c: Fmi3Instance, buffer: *const Fmi3Byte, size: usize, state: *mut Fmi3FmuState,
             ) -> Fmi3Status);
 
             $crate::__fmi3_forward!(M, fmi3DoStep => do_step(
-                c: Fmi3Instance, t: f64, h: f64, no_set_prior: Fmi3BooleanIn, event_handling_needed:
-                *mut Fmi3Boolean, terminate_simulation: *mut Fmi3Boolean, early_return: *mut
-                Fmi3Boolean, last_successful_time: *mut f64
+                c: Fmi3Instance, t: f64, h: f64, no_set_prior: Fmi3BooleanIn,
+                event_handling_needed: *mut Fmi3Boolean, terminate_simulation: *mut Fmi3Boolean,
+                early_return: *mut Fmi3Boolean, last_successful_time: *mut f64,
             ) -> Fmi3Status);
 
             const NO_DEPENDENCIES: &str = "the dependencies are those of ModelStructure (providesPerElementDependencies=\"false\")";
@@ -199,6 +176,16 @@ macro_rules! __fmi3_common {
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_forward {
+    // fmi3Get/Set<Type>: the same five arguments, `values` of the type's C pointer.
+    ($m:ty, values $name:ident => $body:ident, $values:ty) => {
+        $crate::__fmi3_forward!($m, $name => $body(
+            c: $crate::ffi::Fmi3Instance,
+            vr: *const $crate::ffi::Fmi3ValueReference,
+            nvr: usize,
+            values: $values,
+            n_values: usize,
+        ) -> $crate::ffi::Fmi3Status);
+    };
     ($m:ty, $name:ident => $body:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty) => {
         /// # Safety
         /// As the FMI 3.0 standard specifies.
@@ -325,41 +312,41 @@ macro_rules! __fmi3_model_exchange {
 
             $crate::__fmi3_forward!(M, fmi3InstantiateModelExchange => instantiate_model_exchange(
                 name: Fmi3String, token: Fmi3String, resources: Fmi3String, visible: Fmi3BooleanIn,
-                logging_on: Fmi3BooleanIn, environment: Fmi3InstanceEnvironment, log_message:
-                Fmi3LogMessageCallback
+                logging_on: Fmi3BooleanIn, environment: Fmi3InstanceEnvironment,
+                log_message: Fmi3LogMessageCallback,
             ) -> Fmi3Instance);
             $crate::__fmi3_forward!(M, fmi3EnterEventMode => enter_event_mode(
-                c: Fmi3Instance
+                c: Fmi3Instance,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3UpdateDiscreteStates => update_discrete_states(
                 c: Fmi3Instance, need_update: *mut Fmi3Boolean, terminate: *mut Fmi3Boolean,
-                nominals_changed: *mut Fmi3Boolean, values_changed: *mut Fmi3Boolean, next_defined:
-                *mut Fmi3Boolean, next_time: *mut f64
+                nominals_changed: *mut Fmi3Boolean, values_changed: *mut Fmi3Boolean,
+                next_defined: *mut Fmi3Boolean, next_time: *mut f64,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3EnterContinuousTimeMode => enter_continuous_time_mode(
-                c: Fmi3Instance
+                c: Fmi3Instance,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3CompletedIntegratorStep => completed_integrator_step(
                 c: Fmi3Instance, no_set_prior: Fmi3BooleanIn, enter_event_mode: *mut Fmi3Boolean,
-                terminate: *mut Fmi3Boolean
+                terminate: *mut Fmi3Boolean,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3SetTime => set_time(
-                c: Fmi3Instance, time: f64
+                c: Fmi3Instance, time: f64,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3SetContinuousStates => set_continuous_states(
-                c: Fmi3Instance, x: *const f64, n: usize
+                c: Fmi3Instance, x: *const f64, n: usize,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3GetContinuousStateDerivatives => get_continuous_state_derivatives(
-                c: Fmi3Instance, dx: *mut f64, n: usize
+                c: Fmi3Instance, dx: *mut f64, n: usize,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3GetEventIndicators => get_event_indicators(
-                c: Fmi3Instance, z: *mut f64, n: usize
+                c: Fmi3Instance, z: *mut f64, n: usize,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3GetContinuousStates => get_continuous_states(
-                c: Fmi3Instance, x: *mut f64, n: usize
+                c: Fmi3Instance, x: *mut f64, n: usize,
             ) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3GetNominalsOfContinuousStates => get_nominals_of_continuous_states(
-                c: Fmi3Instance, nominals: *mut f64, n: usize
+                c: Fmi3Instance, nominals: *mut f64, n: usize,
             ) -> Fmi3Status);
             /// # Safety
             /// As the FMI 3.0 standard specifies.
