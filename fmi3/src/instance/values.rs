@@ -159,153 +159,6 @@ fn check_arrays<M: Fmi3Model>(
     Ok(())
 }
 
-/// The body shared by fmi3GetFloat64/Int32/Int64/Boolean.
-///
-/// # Safety
-/// `vr` and `value` valid for `nvr` elements (or `nvr == 0`).
-#[allow(clippy::too_many_arguments)]
-unsafe fn get_values<M: Fmi3Model, T: Copy>(
-    c: Fmi3Instance,
-    function: &'static str,
-    access: Access,
-    vr: *const Fmi3ValueReference,
-    nvr: usize,
-    value: *mut T,
-    n_values: usize,
-    read: impl Fn(&Instance<M>, u32) -> Option<T>,
-) -> Fmi3Status {
-    unsafe {
-        with_instance::<M>(c, function, mask::GET, |inst| {
-            if let Err(status) =
-                check_arrays(inst, function, vr.is_null(), value.is_null(), nvr, n_values)
-            {
-                return status;
-            }
-            inst.refresh();
-            let refs = slice(vr, nvr);
-            let out = slice_mut(value, nvr);
-            for (r, slot) in refs.iter().zip(out.iter_mut()) {
-                if !(access == Access::Float64 && *r == TIME_VALUE_REFERENCE)
-                    && let Err(status) = inst.variable(function, *r, access)
-                {
-                    return status;
-                }
-                match read(inst, *r) {
-                    Some(x) => *slot = x,
-                    None => {
-                        return inst.fail(
-                            function,
-                            Fmi3Status::Error,
-                            &format!("value reference {r} has no {access:?} value"),
-                        );
-                    }
-                }
-            }
-            Fmi3Status::Ok
-        })
-    }
-}
-
-/// # Safety
-/// As the standard specifies.
-pub unsafe fn get_float64<M: Fmi3Model>(
-    c: Fmi3Instance,
-    vr: *const Fmi3ValueReference,
-    nvr: usize,
-    value: *mut f64,
-    n_values: usize,
-) -> Fmi3Status {
-    unsafe {
-        get_values::<M, f64>(
-            c,
-            "fmi3GetFloat64",
-            Access::Float64,
-            vr,
-            nvr,
-            value,
-            n_values,
-            |inst, r| {
-                if r == TIME_VALUE_REFERENCE {
-                    Some(inst.time)
-                } else {
-                    inst.model.values().real(r)
-                }
-            },
-        )
-    }
-}
-
-/// # Safety
-/// As the standard specifies.
-pub unsafe fn get_int32<M: Fmi3Model>(
-    c: Fmi3Instance,
-    vr: *const Fmi3ValueReference,
-    nvr: usize,
-    value: *mut i32,
-    n_values: usize,
-) -> Fmi3Status {
-    unsafe {
-        get_values::<M, i32>(
-            c,
-            "fmi3GetInt32",
-            Access::Int32,
-            vr,
-            nvr,
-            value,
-            n_values,
-            |inst, r| inst.model.values().integer(r),
-        )
-    }
-}
-
-/// Enumerations are read with fmi3GetInt64.
-///
-/// # Safety
-/// As the standard specifies.
-pub unsafe fn get_int64<M: Fmi3Model>(
-    c: Fmi3Instance,
-    vr: *const Fmi3ValueReference,
-    nvr: usize,
-    value: *mut i64,
-    n_values: usize,
-) -> Fmi3Status {
-    unsafe {
-        get_values::<M, i64>(
-            c,
-            "fmi3GetInt64",
-            Access::Int64,
-            vr,
-            nvr,
-            value,
-            n_values,
-            |inst, r| inst.model.values().integer(r).map(i64::from),
-        )
-    }
-}
-
-/// # Safety
-/// As the standard specifies.
-pub unsafe fn get_boolean<M: Fmi3Model>(
-    c: Fmi3Instance,
-    vr: *const Fmi3ValueReference,
-    nvr: usize,
-    value: *mut Fmi3Boolean,
-    n_values: usize,
-) -> Fmi3Status {
-    unsafe {
-        get_values::<M, Fmi3Boolean>(
-            c,
-            "fmi3GetBoolean",
-            Access::Boolean,
-            vr,
-            nvr,
-            value,
-            n_values,
-            |inst, r| inst.model.values().boolean(r),
-        )
-    }
-}
-
 /// The get and set functions of the types these FMUs have no variables of (Float32, the other
 /// integer widths, String, Binary, Clock): an empty call succeeds, any value reference is
 /// refused with its real type named.
@@ -342,20 +195,172 @@ pub unsafe fn no_variables_of_type<M: Fmi3Model>(
     }
 }
 
-/// The body shared by fmi3SetFloat64/Int32/Int64/Boolean: every value is checked (settable in
-/// this state, finite, in range) before any is written, so a refused call changes nothing.
-#[allow(clippy::too_many_arguments)]
-unsafe fn set_values<M: Fmi3Model, T: Copy + core::fmt::Display>(
+/// One FMI 3.0 type these FMUs have variables of, as its get and set functions pass it.
+pub trait Typed {
+    /// What fmi3Get<Type> writes.
+    type Out: Copy;
+    /// What fmi3Set<Type> reads.
+    type In: Copy + core::fmt::Display;
+    const ACCESS: Access;
+    const GET: &'static str;
+    const SET: &'static str;
+    /// The value of `vr`, or `None` if it has no value of this type.
+    fn read<V: VariableValues>(values: &V, vr: u32) -> Option<Self::Out>;
+    /// The table's value of `x`, or `None` if it does not fit (an Int64 beyond 32 bits).
+    fn value(x: Self::In) -> Option<Value>;
+    /// The independent variable, for the one type that reads it.
+    fn time(_t: f64) -> Option<Self::Out> {
+        None
+    }
+}
+
+/// fmi3Float64.
+pub enum Float64 {}
+/// fmi3Int32.
+pub enum Int32 {}
+/// fmi3Int64: the enumerations, whose values are 32-bit in the table.
+pub enum Int64 {}
+/// fmi3Boolean.
+pub enum Boolean {}
+
+impl Typed for Float64 {
+    type Out = f64;
+    type In = f64;
+    const ACCESS: Access = Access::Float64;
+    const GET: &'static str = "fmi3GetFloat64";
+    const SET: &'static str = "fmi3SetFloat64";
+    fn read<V: VariableValues>(values: &V, vr: u32) -> Option<f64> {
+        values.real(vr)
+    }
+    fn value(x: f64) -> Option<Value> {
+        Some(Value::Real(x))
+    }
+    fn time(t: f64) -> Option<f64> {
+        Some(t)
+    }
+}
+
+impl Typed for Int32 {
+    type Out = i32;
+    type In = i32;
+    const ACCESS: Access = Access::Int32;
+    const GET: &'static str = "fmi3GetInt32";
+    const SET: &'static str = "fmi3SetInt32";
+    fn read<V: VariableValues>(values: &V, vr: u32) -> Option<i32> {
+        values.integer(vr)
+    }
+    fn value(x: i32) -> Option<Value> {
+        Some(Value::Integer(x))
+    }
+}
+
+impl Typed for Int64 {
+    type Out = i64;
+    type In = i64;
+    const ACCESS: Access = Access::Int64;
+    const GET: &'static str = "fmi3GetInt64";
+    const SET: &'static str = "fmi3SetInt64";
+    fn read<V: VariableValues>(values: &V, vr: u32) -> Option<i64> {
+        values.integer(vr).map(i64::from)
+    }
+    fn value(x: i64) -> Option<Value> {
+        i32::try_from(x).ok().map(Value::Integer)
+    }
+}
+
+impl Typed for Boolean {
+    type Out = Fmi3Boolean;
+    type In = Fmi3BooleanIn;
+    const ACCESS: Access = Access::Boolean;
+    const GET: &'static str = "fmi3GetBoolean";
+    const SET: &'static str = "fmi3SetBoolean";
+    fn read<V: VariableValues>(values: &V, vr: u32) -> Option<Fmi3Boolean> {
+        values.boolean(vr)
+    }
+    /// Booleans are read as bytes: non-zero is true.
+    fn value(b: Fmi3BooleanIn) -> Option<Value> {
+        Some(Value::Boolean(b != 0))
+    }
+}
+
+/// Writes `x` into the slot of its type, returning the value it replaces, or `None` if `r`
+/// has no slot of that type.
+fn write_value<V: VariableValues>(values: &mut V, r: u32, x: Value) -> Option<Value> {
+    match x {
+        Value::Real(x) => values
+            .real_mut(r)
+            .map(|slot| Value::Real(core::mem::replace(slot, x))),
+        Value::Integer(x) => values
+            .integer_mut(r)
+            .map(|slot| Value::Integer(core::mem::replace(slot, x))),
+        Value::Boolean(x) => values
+            .boolean_mut(r)
+            .map(|slot| Value::Boolean(core::mem::replace(slot, x))),
+    }
+}
+
+/// The body of fmi3GetFloat64/Int32/Int64/Boolean.
+///
+/// # Safety
+/// `vr` and `value` valid for `nvr` elements (or `nvr == 0`).
+unsafe fn get_values<M: Fmi3Model, T: Typed>(
     c: Fmi3Instance,
-    function: &'static str,
-    access: Access,
     vr: *const Fmi3ValueReference,
     nvr: usize,
-    value: *const T,
+    value: *mut T::Out,
     n_values: usize,
-    as_value: impl Fn(T) -> Option<Value>,
-    write: impl Fn(&mut M::Values, u32, Value) -> Option<Value>,
 ) -> Fmi3Status {
+    let (function, access) = (T::GET, T::ACCESS);
+    unsafe {
+        with_instance::<M>(c, function, mask::GET, |inst| {
+            if let Err(status) =
+                check_arrays(inst, function, vr.is_null(), value.is_null(), nvr, n_values)
+            {
+                return status;
+            }
+            inst.refresh();
+            let refs = slice(vr, nvr);
+            let out = slice_mut(value, nvr);
+            for (r, slot) in refs.iter().zip(out.iter_mut()) {
+                let time = if *r == TIME_VALUE_REFERENCE {
+                    T::time(inst.time)
+                } else {
+                    None
+                };
+                if time.is_none()
+                    && let Err(status) = inst.variable(function, *r, access)
+                {
+                    return status;
+                }
+                match time.or_else(|| T::read(inst.model.values(), *r)) {
+                    Some(x) => *slot = x,
+                    None => {
+                        return inst.fail(
+                            function,
+                            Fmi3Status::Error,
+                            &format!("value reference {r} has no {access:?} value"),
+                        );
+                    }
+                }
+            }
+            Fmi3Status::Ok
+        })
+    }
+}
+
+/// The body of fmi3SetFloat64/Int32/Int64/Boolean: every value is checked (settable in this
+/// state, finite, in range) before any is written, so a refused call changes nothing.
+///
+/// # Safety
+/// `vr` and `value` valid for `nvr` elements (or `nvr == 0`).
+unsafe fn set_values<M: Fmi3Model, T: Typed>(
+    c: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    value: *const T::In,
+    n_values: usize,
+) -> Fmi3Status {
+    let (function, access) = (T::SET, T::ACCESS);
     unsafe {
         with_instance::<M>(c, function, mask::SET, |inst| {
             if let Err(status) =
@@ -382,7 +387,7 @@ unsafe fn set_values<M: Fmi3Model, T: Copy + core::fmt::Display>(
                 if !inst.settable(v) {
                     return inst.refuse_set(function, v);
                 }
-                let Some(value) = as_value(*x) else {
+                let Some(value) = T::value(*x) else {
                     return inst.fail(
                         function,
                         Fmi3Status::Error,
@@ -394,11 +399,11 @@ unsafe fn set_values<M: Fmi3Model, T: Copy + core::fmt::Display>(
                 }
             }
             for (r, x) in refs.iter().zip(values) {
-                let (Some(index), Some(value)) = (M::Values::index_of(*r), as_value(*x)) else {
+                let (Some(index), Some(value)) = (M::Values::index_of(*r), T::value(*x)) else {
                     continue;
                 };
                 let v = &M::DESCRIPTION.variables[index];
-                let Some(old) = write(inst.model.values_mut(), *r, value) else {
+                let Some(old) = write_value(inst.model.values_mut(), *r, value) else {
                     return inst.fail(
                         function,
                         Fmi3Status::Error,
@@ -407,7 +412,7 @@ unsafe fn set_values<M: Fmi3Model, T: Copy + core::fmt::Display>(
                 };
                 let r = *r;
                 if let Err(status) = inst.after_set(function, v, |m| {
-                    write(m.values_mut(), r, old);
+                    write_value(m.values_mut(), r, old);
                 }) {
                     return status;
                 }
@@ -417,127 +422,42 @@ unsafe fn set_values<M: Fmi3Model, T: Copy + core::fmt::Display>(
     }
 }
 
-fn write_real<V: VariableValues>(vals: &mut V, r: u32, x: Value) -> Option<Value> {
-    let slot = vals.real_mut(r)?;
-    let old = *slot;
-    if let Value::Real(x) = x {
-        *slot = x;
-    }
-    Some(Value::Real(old))
+/// A typed fmi3Get<Type> or fmi3Set<Type>: the shared body for one type.
+macro_rules! typed {
+    ($(#[$doc:meta])* $name:ident = $body:ident::<$t:ty>($values:ty)) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// As the standard specifies.
+        pub unsafe fn $name<M: Fmi3Model>(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            value: $values,
+            n_values: usize,
+        ) -> Fmi3Status {
+            unsafe { $body::<M, $t>(c, vr, nvr, value, n_values) }
+        }
+    };
 }
 
-fn write_integer<V: VariableValues>(vals: &mut V, r: u32, x: Value) -> Option<Value> {
-    let slot = vals.integer_mut(r)?;
-    let old = *slot;
-    if let Value::Integer(x) = x {
-        *slot = x;
-    }
-    Some(Value::Integer(old))
-}
-
-fn write_boolean<V: VariableValues>(vals: &mut V, r: u32, x: Value) -> Option<Value> {
-    let slot = vals.boolean_mut(r)?;
-    let old = *slot;
-    if let Value::Boolean(x) = x {
-        *slot = x;
-    }
-    Some(Value::Boolean(old))
-}
-
-/// # Safety
-/// As the standard specifies.
-pub unsafe fn set_float64<M: Fmi3Model>(
-    c: Fmi3Instance,
-    vr: *const Fmi3ValueReference,
-    nvr: usize,
-    value: *const f64,
-    n_values: usize,
-) -> Fmi3Status {
-    unsafe {
-        set_values::<M, f64>(
-            c,
-            "fmi3SetFloat64",
-            Access::Float64,
-            vr,
-            nvr,
-            value,
-            n_values,
-            |x| Some(Value::Real(x)),
-            write_real,
-        )
-    }
-}
-
-/// # Safety
-/// As the standard specifies.
-pub unsafe fn set_int32<M: Fmi3Model>(
-    c: Fmi3Instance,
-    vr: *const Fmi3ValueReference,
-    nvr: usize,
-    value: *const i32,
-    n_values: usize,
-) -> Fmi3Status {
-    unsafe {
-        set_values::<M, i32>(
-            c,
-            "fmi3SetInt32",
-            Access::Int32,
-            vr,
-            nvr,
-            value,
-            n_values,
-            |x| Some(Value::Integer(x)),
-            write_integer,
-        )
-    }
-}
-
-/// Enumerations are set with fmi3SetInt64; values beyond 32 bits are refused by name.
-///
-/// # Safety
-/// As the standard specifies.
-pub unsafe fn set_int64<M: Fmi3Model>(
-    c: Fmi3Instance,
-    vr: *const Fmi3ValueReference,
-    nvr: usize,
-    value: *const i64,
-    n_values: usize,
-) -> Fmi3Status {
-    unsafe {
-        set_values::<M, i64>(
-            c,
-            "fmi3SetInt64",
-            Access::Int64,
-            vr,
-            nvr,
-            value,
-            n_values,
-            |x| i32::try_from(x).ok().map(Value::Integer),
-            write_integer,
-        )
-    }
-}
-
-/// # Safety
-/// As the standard specifies; booleans are read as bytes (non-zero is true).
-pub unsafe fn set_boolean<M: Fmi3Model>(
-    c: Fmi3Instance,
-    vr: *const Fmi3ValueReference,
-    nvr: usize,
-    value: *const Fmi3BooleanIn,
-    n_values: usize,
-) -> Fmi3Status {
-    unsafe {
-        set_values::<M, Fmi3BooleanIn>(
-            c,
-            "fmi3SetBoolean",
-            Access::Boolean,
-            vr,
-            nvr,
-            value,
-            n_values,
-            |b| Some(Value::Boolean(b != 0)),
-            write_boolean,
-        )
-    }
-}
+typed!(
+    /// Float64 values, and `time`.
+    get_float64 = get_values::<Float64>(*mut f64)
+);
+typed!(get_int32 = get_values::<Int32>(*mut i32));
+typed!(
+    /// Enumerations are read with fmi3GetInt64.
+    get_int64 = get_values::<Int64>(*mut i64)
+);
+typed!(get_boolean = get_values::<Boolean>(*mut Fmi3Boolean));
+typed!(set_float64 = set_values::<Float64>(*const f64));
+typed!(set_int32 = set_values::<Int32>(*const i32));
+typed!(
+    /// Enumerations are set with fmi3SetInt64; values beyond 32 bits are refused by name.
+    set_int64 = set_values::<Int64>(*const i64)
+);
+typed!(
+    /// Booleans are read as bytes (non-zero is true).
+    set_boolean = set_values::<Boolean>(*const Fmi3BooleanIn)
+);
