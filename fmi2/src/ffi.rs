@@ -93,3 +93,9 @@ pub struct Fmi2EventInfo {
     pub next_event_time_defined: Fmi2Boolean,
     pub next_event_time: Fmi2Real,
 }
+
+impl crate::frame::Status for Fmi2Status {
+    const DISCARD: Self = Fmi2Status::Discard;
+    const ERROR: Self = Fmi2Status::Error;
+    const FATAL: Self = Fmi2Status::Fatal;
+}

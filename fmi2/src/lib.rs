@@ -21,6 +21,7 @@
 pub mod codegen;
 pub mod description;
 pub mod ffi;
+pub mod frame;
 pub mod hash;
 pub mod instance;
 pub mod message;

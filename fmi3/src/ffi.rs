@@ -62,3 +62,9 @@ pub type Fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
 pub type Fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
 
 pub const VERSION: &core::ffi::CStr = c"3.0";
+
+impl fmi2::frame::Status for Fmi3Status {
+    const DISCARD: Self = Fmi3Status::Discard;
+    const ERROR: Self = Fmi3Status::Error;
+    const FATAL: Self = Fmi3Status::Fatal;
+}

@@ -23,7 +23,8 @@ pub use unsupported::*;
 pub use values::*;
 
 use crate::ffi::*;
-use crate::model::{ErrorKind, Model, ModelError};
+use crate::frame::{self, Machine, MachineState, Status};
+use crate::model::{Model, ModelError};
 use crate::panics;
 use crate::raw::{slice, slice_mut, text};
 use crate::resource::file_uri_to_path;
@@ -68,6 +69,14 @@ impl State {
             9 => State::ContinuousTimeMode,
             _ => return None,
         })
+    }
+}
+
+impl MachineState for State {
+    const ERROR: State = State::Error;
+    const FATAL: State = State::Fatal;
+    fn bit(self) -> u16 {
+        State::bit(self)
     }
 }
 
@@ -198,11 +207,7 @@ impl<M: Model> Instance<M> {
     }
 
     fn model_error(&self, function: &str, e: &ModelError) -> Fmi2Status {
-        let status = match e.kind {
-            ErrorKind::Discard => Fmi2Status::Discard,
-            ErrorKind::Error => Fmi2Status::Error,
-        };
-        self.fail(function, status, &e.message)
+        self.fail(function, Status::of(e.kind), &e.message)
     }
 
     pub fn state(&self) -> State {
@@ -253,47 +258,29 @@ unsafe fn component<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Instance<M
     unsafe { c.cast::<Instance<M>>().as_mut() }
 }
 
-/// The common frame of every instance function: state check, panic guard, and the transition
-/// to the error states that fmi2Error and fmi2Fatal prescribe.
+/// The common frame of every instance function: a null component is an error, the rest is
+/// the frame both standards share (`frame::run`).
+#[inline]
 fn run<M: Model>(
     instance: Option<&mut Instance<M>>,
     function: &str,
     allowed: u16,
     body: impl FnOnce(&mut Instance<M>) -> Fmi2Status,
 ) -> Fmi2Status {
-    let Some(instance) = instance else {
-        return Fmi2Status::Error;
-    };
-    if instance.state.bit() & allowed == 0 {
-        instance.log(
-            Fmi2Status::Error,
-            &format!(
-                "{function}: illegal call sequence (the instance is in state {:?})",
-                instance.state
-            ),
-        );
-        if instance.state != State::Fatal {
-            instance.state = State::Error;
-        }
-        return Fmi2Status::Error;
+    match instance {
+        Some(instance) => frame::run(instance, function, allowed, body),
+        None => Fmi2Status::Error,
     }
-    match panics::guarded(|| body(&mut *instance)) {
-        Ok(status) => {
-            match status {
-                Fmi2Status::Error => instance.state = State::Error,
-                Fmi2Status::Fatal => instance.state = State::Fatal,
-                _ => {}
-            }
-            status
-        }
-        Err(text) => {
-            instance.state = State::Fatal;
-            instance.log(
-                Fmi2Status::Fatal,
-                &format!("{function}: internal error, the instance is unusable: {text}"),
-            );
-            Fmi2Status::Fatal
-        }
+}
+
+impl<M: Model> Machine for Instance<M> {
+    type Status = Fmi2Status;
+    type State = State;
+    fn state_mut(&mut self) -> &mut State {
+        &mut self.state
+    }
+    fn log(&self, status: Fmi2Status, message: &str) {
+        self.logger().log(status, message);
     }
 }
 

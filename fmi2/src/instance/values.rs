@@ -5,8 +5,9 @@
 use super::{Instance, State, component, mask, run, slice, slice_mut};
 use crate::description::{BaseType, Causality, Value, Variable};
 use crate::ffi::*;
+use crate::frame::Status;
 use crate::model::{Model, VariableValues};
-use crate::rules::{self, Refusal, SetPhase};
+use crate::rules::{self, SetPhase};
 
 /// One of the FMI 2.0 base types as the C API passes it.
 pub trait ValueType {
@@ -170,13 +171,8 @@ impl<M: Model> Instance<M> {
     /// or not an item of its enumeration is an error.
     #[inline]
     fn check_range(&self, function: &str, v: &Variable, value: Value) -> Result<(), Fmi2Status> {
-        rules::check_value(&M::DESCRIPTION, v, value).map_err(|(refusal, message)| {
-            let status = match refusal {
-                Refusal::Discard => Fmi2Status::Discard,
-                Refusal::Error => Fmi2Status::Error,
-            };
-            self.fail(function, status, &message)
-        })
+        rules::check_value(&M::DESCRIPTION, v, value)
+            .map_err(|(refusal, message)| self.fail(function, Status::refusing(refusal), &message))
     }
 }
 

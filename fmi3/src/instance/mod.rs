@@ -13,7 +13,8 @@ use crate::ffi::*;
 use crate::model_exchange::ContinuousModel;
 use core::ffi::c_char;
 use fmi2::description::LOG_CATEGORIES;
-use fmi2::model::{ErrorKind, ModelError};
+use fmi2::frame::{self, Machine, MachineState, Status};
+use fmi2::model::ModelError;
 use fmi2::panics;
 use fmi2::raw::{slice, slice_mut, text};
 use std::ffi::CString;
@@ -76,6 +77,14 @@ impl State {
             9 => State::ContinuousTimeMode,
             _ => return None,
         })
+    }
+}
+
+impl MachineState for State {
+    const ERROR: State = State::Error;
+    const FATAL: State = State::Fatal;
+    fn bit(self) -> u16 {
+        State::bit(self)
     }
 }
 
@@ -176,11 +185,7 @@ impl<M: Fmi3Model> Instance<M> {
     }
 
     fn model_error(&self, function: &str, e: &ModelError) -> Fmi3Status {
-        let status = match e.kind {
-            ErrorKind::Discard => Fmi3Status::Discard,
-            ErrorKind::Error => Fmi3Status::Error,
-        };
-        self.fail(function, status, &e.message)
+        self.fail(function, Status::of(e.kind), &e.message)
     }
 
     pub fn state(&self) -> State {
@@ -210,8 +215,8 @@ impl<M: Fmi3Model> Instance<M> {
     }
 }
 
-/// The common frame of every instance function: null check, state check, panic guard, and the
-/// transition to the error states that fmi3Error and fmi3Fatal prescribe.
+/// The common frame of every instance function: a null instance is an error, the rest is the
+/// frame both standards share (`fmi2::frame::run`).
 ///
 /// # Safety
 /// `c` is null or a pointer returned by `instantiate_co_simulation::<M>` and not yet freed.
@@ -221,41 +226,21 @@ unsafe fn with_instance<M: Fmi3Model>(
     allowed: u16,
     body: impl FnOnce(&mut Instance<M>) -> Fmi3Status,
 ) -> Fmi3Status {
-    if c.is_null() {
-        return Fmi3Status::Error;
+    // SAFETY: by the contract above; `as_mut` handles null.
+    match unsafe { c.cast::<Instance<M>>().as_mut() } {
+        Some(instance) => frame::run(instance, function, allowed, body),
+        None => Fmi3Status::Error,
     }
-    // SAFETY: by the contract above.
-    let instance = unsafe { &mut *(c as *mut Instance<M>) };
-    if instance.state.bit() & allowed == 0 {
-        instance.log(
-            Fmi3Status::Error,
-            &format!(
-                "{function}: illegal call sequence (the instance is in state {:?})",
-                instance.state
-            ),
-        );
-        if instance.state != State::Fatal {
-            instance.state = State::Error;
-        }
-        return Fmi3Status::Error;
+}
+
+impl<M: Fmi3Model> Machine for Instance<M> {
+    type Status = Fmi3Status;
+    type State = State;
+    fn state_mut(&mut self) -> &mut State {
+        &mut self.state
     }
-    match panics::guarded(|| body(&mut *instance)) {
-        Ok(status) => {
-            match status {
-                Fmi3Status::Error => instance.state = State::Error,
-                Fmi3Status::Fatal => instance.state = State::Fatal,
-                _ => {}
-            }
-            status
-        }
-        Err(text) => {
-            instance.state = State::Fatal;
-            instance.log(
-                Fmi3Status::Fatal,
-                &format!("{function}: internal error, the instance is unusable: {text}"),
-            );
-            Fmi3Status::Fatal
-        }
+    fn log(&self, status: Fmi3Status, message: &str) {
+        Instance::log(self, status, message);
     }
 }
 

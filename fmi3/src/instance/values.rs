@@ -5,8 +5,9 @@ use super::{Instance, State, mask, slice, slice_mut, with_instance};
 use crate::ffi::*;
 use crate::{Fmi3Model, TIME_VALUE_REFERENCE};
 use fmi2::description::{BaseType, Causality, Value, Variable};
+use fmi2::frame::Status;
 use fmi2::model::VariableValues;
-use fmi2::rules::{self, Refusal, SetPhase};
+use fmi2::rules::{self, SetPhase};
 
 /// The variable types of the FMI 3.0 get/set functions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -99,13 +100,8 @@ impl<M: Fmi3Model> Instance<M> {
 
     /// Checks a value against the table with the rules both standards share.
     fn check_range(&self, function: &str, v: &Variable, value: Value) -> Result<(), Fmi3Status> {
-        rules::check_value(&M::DESCRIPTION, v, value).map_err(|(refusal, message)| {
-            let status = match refusal {
-                Refusal::Discard => Fmi3Status::Discard,
-                Refusal::Error => Fmi3Status::Error,
-            };
-            self.fail(function, status, &message)
-        })
+        rules::check_value(&M::DESCRIPTION, v, value)
+            .map_err(|(refusal, message)| self.fail(function, Status::refusing(refusal), &message))
     }
 
     /// In Step Mode a new tunable parameter must pass the model's check, else it is undone.
