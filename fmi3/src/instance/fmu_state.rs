@@ -78,6 +78,30 @@ unsafe fn snapshot_ref<'a, M: Fmi3Model>(state: Fmi3FmuState) -> Option<&'a mut 
     (snapshot.token == M::INSTANTIATION_TOKEN).then_some(snapshot)
 }
 
+/// The frame of the functions that take an FMU state: it must be one of this FMU's.
+///
+/// # Safety
+/// `c` as for `with_instance`; `state` as for `snapshot_ref`.
+unsafe fn with_snapshot<M: Fmi3Model>(
+    c: Fmi3Instance,
+    function: &'static str,
+    state: Fmi3FmuState,
+    body: impl FnOnce(&mut Instance<M>, &Snapshot<M>) -> Fmi3Status,
+) -> Fmi3Status {
+    unsafe {
+        with_instance::<M>(c, function, mask::ANY, |inst| {
+            match snapshot_ref::<M>(state) {
+                Some(s) => body(inst, s),
+                None => inst.fail(
+                    function,
+                    Fmi3Status::Error,
+                    "FMUState is NULL or not a state of this FMU",
+                ),
+            }
+        })
+    }
+}
+
 /// # Safety
 /// As the standard specifies.
 pub unsafe fn get_fmu_state<M: Fmi3Model>(c: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status {
@@ -100,14 +124,7 @@ pub unsafe fn get_fmu_state<M: Fmi3Model>(c: Fmi3Instance, state: *mut Fmi3FmuSt
 /// As the standard specifies.
 pub unsafe fn set_fmu_state<M: Fmi3Model>(c: Fmi3Instance, state: Fmi3FmuState) -> Fmi3Status {
     unsafe {
-        with_instance::<M>(c, "fmi3SetFMUState", mask::ANY, |inst| {
-            let Some(s) = snapshot_ref::<M>(state) else {
-                return inst.fail(
-                    "fmi3SetFMUState",
-                    Fmi3Status::Error,
-                    "FMUState is NULL or not a state of this FMU",
-                );
-            };
+        with_snapshot::<M>(c, "fmi3SetFMUState", state, |inst, s| {
             inst.state = s.state;
             inst.start_time = s.start_time;
             inst.time = s.time;
@@ -153,14 +170,7 @@ pub unsafe fn serialized_fmu_state_size<M: Fmi3Model>(
 ) -> Fmi3Status {
     const F: &str = "fmi3SerializedFMUStateSize";
     unsafe {
-        with_instance::<M>(c, F, mask::ANY, |inst| {
-            let Some(s) = snapshot_ref::<M>(state) else {
-                return inst.fail(
-                    F,
-                    Fmi3Status::Error,
-                    "FMUState is NULL or not a state of this FMU",
-                );
-            };
+        with_snapshot::<M>(c, F, state, |inst, s| {
             if size.is_null() {
                 return inst.fail(F, Fmi3Status::Error, "size is NULL");
             }
@@ -180,14 +190,7 @@ pub unsafe fn serialize_fmu_state<M: Fmi3Model>(
 ) -> Fmi3Status {
     const F: &str = "fmi3SerializeFMUState";
     unsafe {
-        with_instance::<M>(c, F, mask::ANY, |inst| {
-            let Some(s) = snapshot_ref::<M>(state) else {
-                return inst.fail(
-                    F,
-                    Fmi3Status::Error,
-                    "FMUState is NULL or not a state of this FMU",
-                );
-            };
+        with_snapshot::<M>(c, F, state, |inst, s| {
             let bytes = serialize(s);
             if buffer.is_null() || size < bytes.len() {
                 return inst.fail(
