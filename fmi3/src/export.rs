@@ -176,6 +176,14 @@ macro_rules! __fmi3_common {
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_forward {
+    // The Model Exchange arrays: an instance, the array, its length.
+    ($m:ty, array $name:ident => $body:ident, $values:ty) => {
+        $crate::__fmi3_forward!($m, $name => $body(
+            c: $crate::ffi::Fmi3Instance,
+            values: $values,
+            n: usize,
+        ) -> $crate::ffi::Fmi3Status);
+    };
     // fmi3Get/Set<Type>: the same five arguments, `values` of the type's C pointer.
     ($m:ty, values $name:ident => $body:ident, $values:ty) => {
         $crate::__fmi3_forward!($m, $name => $body(
@@ -333,21 +341,11 @@ macro_rules! __fmi3_model_exchange {
             $crate::__fmi3_forward!(M, fmi3SetTime => set_time(
                 c: Fmi3Instance, time: f64,
             ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3SetContinuousStates => set_continuous_states(
-                c: Fmi3Instance, x: *const f64, n: usize,
-            ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3GetContinuousStateDerivatives => get_continuous_state_derivatives(
-                c: Fmi3Instance, dx: *mut f64, n: usize,
-            ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3GetEventIndicators => get_event_indicators(
-                c: Fmi3Instance, z: *mut f64, n: usize,
-            ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3GetContinuousStates => get_continuous_states(
-                c: Fmi3Instance, x: *mut f64, n: usize,
-            ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3GetNominalsOfContinuousStates => get_nominals_of_continuous_states(
-                c: Fmi3Instance, nominals: *mut f64, n: usize,
-            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, array fmi3SetContinuousStates => set_continuous_states, *const f64);
+            $crate::__fmi3_forward!(M, array fmi3GetContinuousStateDerivatives => get_continuous_state_derivatives, *mut f64);
+            $crate::__fmi3_forward!(M, array fmi3GetEventIndicators => get_event_indicators, *mut f64);
+            $crate::__fmi3_forward!(M, array fmi3GetContinuousStates => get_continuous_states, *mut f64);
+            $crate::__fmi3_forward!(M, array fmi3GetNominalsOfContinuousStates => get_nominals_of_continuous_states, *mut f64);
             /// # Safety
             /// As the FMI 3.0 standard specifies.
             #[unsafe(no_mangle)]
