@@ -82,7 +82,7 @@ impl Array {
     }
 
     /// How many elements the model has.
-    pub fn len<M: ContinuousModel>(self) -> usize {
+    pub fn count<M: ContinuousModel>(self) -> usize {
         match self {
             Array::EventIndicators => M::MODEL_EXCHANGE.event_indicators.len(),
             _ => M::MODEL_EXCHANGE.states.len(),
@@ -109,7 +109,7 @@ impl Array {
 
     /// Why an array of `n` elements (`null` if the pointer is null) is refused, if it is.
     pub fn length_error<M: ContinuousModel>(self, null: bool, n: usize) -> Option<String> {
-        let expected = self.len::<M>();
+        let expected = self.count::<M>();
         if n != expected {
             Some(format!(
                 "{n} {} asked for, this FMU has {expected}",
@@ -135,11 +135,11 @@ impl Array {
                 }
             }
         }
-        let i = out.iter().position(|v| !v.is_finite())?;
+        let (i, v) = out.iter().enumerate().find(|(_, v)| !v.is_finite())?;
         Some(format!(
             "{} = {} at t = {}: the model is not finite there",
             self.element_name::<M>(i),
-            Num(out[i]),
+            Num(*v),
             Num(t)
         ))
     }

@@ -171,7 +171,7 @@ impl<M: Model> Instance<M> {
     /// or not an item of its enumeration is an error.
     #[inline]
     fn check_range(&self, function: &str, v: &Variable, value: Value) -> Result<(), Fmi2Status> {
-        rules::check_value(&M::DESCRIPTION, v, value)
+        rules::check_value(M::DESCRIPTION, v, value)
             .map_err(|(refusal, message)| self.fail(function, Status::refusing(refusal), &message))
     }
 }

@@ -132,6 +132,10 @@ pub mod mask {
 /// A Model Exchange model's check of its configuration (`ContinuousModel::check_model_exchange`).
 type CheckFn<M> = fn(&M) -> Result<(), ModelError>;
 
+/// What a Model Exchange instance calls of its `ContinuousModel`: `update_outputs` and
+/// `check_model_exchange`.
+type ModelExchangeHooks<M> = (fn(&mut M, f64), CheckFn<M>);
+
 /// The instance behind an `fmi3Instance`.
 pub struct Instance<M: Fmi3Model> {
     name: CString,
@@ -319,7 +323,7 @@ struct Request {
 unsafe fn instantiate<M: Fmi3Model>(
     request: &Request,
     interface: Interface,
-    model_exchange: Option<(fn(&mut M, f64), CheckFn<M>)>,
+    model_exchange: Option<ModelExchangeHooks<M>>,
     refusal: impl FnOnce() -> Option<String>,
 ) -> Fmi3Instance {
     let r = request;
@@ -396,7 +400,7 @@ pub unsafe fn instantiate_model_exchange<M: ContinuousModel + Fmi3Model>(
         environment,
         log_message,
     };
-    let hooks: (fn(&mut M, f64), CheckFn<M>) = (M::update_outputs, M::check_model_exchange);
+    let hooks: ModelExchangeHooks<M> = (M::update_outputs, M::check_model_exchange);
     // SAFETY: the importer's pointers, as this function's contract says.
     unsafe { instantiate::<M>(&request, Interface::ModelExchange, Some(hooks), || None) }
 }

@@ -100,7 +100,7 @@ impl<M: Fmi3Model> Instance<M> {
 
     /// Checks a value against the table with the rules both standards share.
     fn check_range(&self, function: &str, v: &Variable, value: Value) -> Result<(), Fmi3Status> {
-        rules::check_value(&M::DESCRIPTION, v, value)
+        rules::check_value(M::DESCRIPTION, v, value)
             .map_err(|(refusal, message)| self.fail(function, Status::refusing(refusal), &message))
     }
 
