@@ -264,3 +264,42 @@ pub fn read_model<M: crate::Model>(r: &mut StateReader) -> Result<M, StateError>
     model.read_state(r)?;
     Ok(model)
 }
+
+/// What both standards' layers keep of an instance in an FMU state: the state machine's state
+/// (a byte of the layer that took it), the start time, the current time and the model.
+#[derive(Clone, Debug)]
+pub struct Saved<M> {
+    pub machine: u8,
+    pub start_time: f64,
+    pub time: f64,
+    pub model: M,
+}
+
+/// Serializes an instance's state in the envelope of `identity` (the GUID in FMI 2.0, the
+/// instantiation token in FMI 3.0, so that neither standard's instance accepts the other's).
+pub fn serialize<M: crate::Model>(identity: &str, s: &Saved<&M>) -> Vec<u8> {
+    let mut payload = StateWriter::new();
+    payload.u8(s.machine);
+    payload.f64(s.start_time);
+    payload.f64(s.time);
+    write_model(s.model, &mut payload);
+    seal(&M::DESCRIPTION.state_magic, identity, payload.as_bytes())
+}
+
+/// Reads what `serialize` wrote, refusing truncated, foreign, corrupted and newer buffers.
+pub fn deserialize<M: crate::Model>(identity: &str, bytes: &[u8]) -> Result<Saved<M>, StateError> {
+    let mut p = StateReader::new(open(bytes, &M::DESCRIPTION.state_magic, identity)?);
+    let machine = p.u8()?;
+    let start_time = p.f64()?;
+    let time = p.f64()?;
+    let model = read_model::<M>(&mut p)?;
+    if p.remaining() != 0 {
+        return Err(StateError::TrailingBytes(p.remaining()));
+    }
+    Ok(Saved {
+        machine,
+        start_time,
+        time,
+        model,
+    })
+}

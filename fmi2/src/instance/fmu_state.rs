@@ -5,7 +5,7 @@
 use super::{Instance, State, component, mask, run, slice};
 use crate::ffi::*;
 use crate::model::{Model, check_table};
-use crate::state::{StateError, StateReader, StateWriter, open, read_model, seal, write_model};
+use crate::state::{self, Saved, StateError};
 
 /// What fmi2GetFMUstate hands out: a copy of everything that makes up the instance's state.
 /// `guid` comes first so that a state of another FMU is recognised before it is used.
@@ -31,34 +31,21 @@ impl<M: Model> Snapshot<M> {
     }
 }
 
-/// Serializes a snapshot in the format of `crate::state`: the layer's three fields, then the
-/// model part that every standard's layer writes alike, in the common envelope.
+/// Serializes a snapshot in the format of `crate::state`, under this FMU's GUID.
 pub fn serialize<M: Model>(s: &Snapshot<M>) -> Vec<u8> {
-    let mut payload = StateWriter::new();
-    payload.u8(s.machine);
-    payload.f64(s.start_time);
-    payload.f64(s.last_successful_time);
-    write_model(&s.model, &mut payload);
-    seal(&M::DESCRIPTION.state_magic, M::GUID, payload.as_bytes())
+    let saved = Saved {
+        machine: s.machine,
+        start_time: s.start_time,
+        time: s.last_successful_time,
+        model: &s.model,
+    };
+    state::serialize(M::GUID, &saved)
 }
 
 /// Reads what `serialize` wrote, refusing truncated, foreign, corrupted and newer buffers.
 pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, StateError> {
-    let payload = open(bytes, &M::DESCRIPTION.state_magic, M::GUID)?;
-    let mut p = StateReader::new(payload);
-    let machine = p.u8()?;
-    let start_time = p.f64()?;
-    let last_successful_time = p.f64()?;
-    let model = read_model::<M>(&mut p)?;
-    if p.remaining() != 0 {
-        return Err(StateError::TrailingBytes(p.remaining()));
-    }
-    Ok(Snapshot::new(
-        machine,
-        start_time,
-        last_successful_time,
-        model,
-    ))
+    let s = state::deserialize::<M>(M::GUID, bytes)?;
+    Ok(Snapshot::new(s.machine, s.start_time, s.time, s.model))
 }
 
 impl<M: Model> Instance<M> {

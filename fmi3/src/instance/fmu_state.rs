@@ -4,7 +4,7 @@
 use super::{Instance, State, mask, slice, with_instance};
 use crate::Fmi3Model;
 use crate::ffi::*;
-use fmi2::state::{self, StateError, StateReader, StateWriter};
+use fmi2::state::{self, Saved, StateError};
 
 /// What fmi3GetFMUState hands out. `token` comes first so that a state of another FMU is
 /// recognised before it is used.
@@ -29,41 +29,28 @@ impl<M: Fmi3Model> Instance<M> {
     }
 }
 
-/// Serializes a snapshot in the versioned format of `fmi2::state` (its envelope, with the
-/// instantiation token where FMI 2.0 writes the GUID, so that neither standard's instance accepts
-/// the other's state), with the FMI 3.0 state machine's state.
+/// Serializes a snapshot in the versioned format of `fmi2::state`, under the instantiation
+/// token (where FMI 2.0 writes the GUID, so that neither standard's instance accepts the other's
+/// state), with the FMI 3.0 state machine's state.
 fn serialize<M: Fmi3Model>(s: &Snapshot<M>) -> Vec<u8> {
-    let mut payload = StateWriter::new();
-    payload.u8(s.state as u8);
-    payload.f64(s.start_time);
-    payload.f64(s.time);
-    state::write_model(&s.model, &mut payload);
-    state::seal(
-        &M::DESCRIPTION.state_magic,
-        M::INSTANTIATION_TOKEN,
-        payload.as_bytes(),
-    )
+    let saved = Saved {
+        machine: s.state as u8,
+        start_time: s.start_time,
+        time: s.time,
+        model: &s.model,
+    };
+    state::serialize(M::INSTANTIATION_TOKEN, &saved)
 }
 
 fn deserialize<M: Fmi3Model>(bytes: &[u8]) -> Result<Snapshot<M>, StateError> {
-    let mut p = StateReader::new(state::open(
-        bytes,
-        &M::DESCRIPTION.state_magic,
-        M::INSTANTIATION_TOKEN,
-    )?);
-    let machine = State::from_u8(p.u8()?).ok_or(StateError::InvalidValue("the FMI state"))?;
-    let start_time = p.f64()?;
-    let time = p.f64()?;
-    let model = state::read_model::<M>(&mut p)?;
-    if p.remaining() != 0 {
-        return Err(StateError::TrailingBytes(p.remaining()));
-    }
+    let s = state::deserialize::<M>(M::INSTANTIATION_TOKEN, bytes)?;
+    let machine = State::from_u8(s.machine).ok_or(StateError::InvalidValue("the FMI state"))?;
     Ok(Snapshot {
         token: M::INSTANTIATION_TOKEN,
         state: machine,
-        start_time,
-        time,
-        model,
+        start_time: s.start_time,
+        time: s.time,
+        model: s.model,
     })
 }
 
