@@ -21,6 +21,9 @@
 pub mod codegen;
 pub mod description;
 pub mod ffi;
+#[cfg(any(test, feature = "test-support"))]
+#[doc(hidden)]
+pub mod fixture;
 pub mod frame;
 pub mod hash;
 pub mod instance;

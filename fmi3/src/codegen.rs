@@ -418,31 +418,7 @@ mod tests {
     ];
 
     const fn table(variables: &'static [Variable]) -> ModelDescription {
-        ModelDescription {
-            model_name: "t",
-            model_identifier: "t",
-            description: "test",
-            version: "1",
-            author: "a",
-            generation_tool: "test",
-            state_magic: *b"TESTST\0\0",
-            feedthrough: fmi2::description::Feedthrough::AllInputs,
-            units: &[units::RAD],
-            enumerations: &[EnumerationType {
-                name: "Mode",
-                items: &[EnumerationItem {
-                    name: "one",
-                    value: 1,
-                    description: "1",
-                }],
-            }],
-            default_experiment: DefaultExperiment {
-                start_time: 0.0,
-                stop_time: 1.0,
-                step_size: 0.002,
-            },
-            variables,
-        }
+        fmi2::fixture::table("t", "t", &[units::RAD], variables)
     }
 
     #[test]

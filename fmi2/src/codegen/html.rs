@@ -210,7 +210,6 @@ pub fn read_fragment(
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-    use crate::description::{DefaultExperiment, EnumerationItem, EnumerationType, Feedthrough};
 
     const VARIABLES: &[Variable] = &[
         Variable::real("x", 7, 1.5, "an \"input\" <x> & more")
@@ -221,31 +220,7 @@ mod tests {
         Variable::enumeration("mode", 9, "Mode", 1, "a mode").parameter(),
     ];
 
-    const TABLE: ModelDescription = ModelDescription {
-        model_name: "m<1>",
-        model_identifier: "m",
-        description: "test",
-        version: "1",
-        author: "a",
-        generation_tool: "test",
-        state_magic: *b"TESTST\0\0",
-        units: &[],
-        enumerations: &[EnumerationType {
-            name: "Mode",
-            items: &[EnumerationItem {
-                name: "one",
-                value: 1,
-                description: "1",
-            }],
-        }],
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 1.0,
-            step_size: 0.002,
-        },
-        feedthrough: Feedthrough::AllInputs,
-        variables: VARIABLES,
-    };
+    const TABLE: ModelDescription = crate::fixture::table("m<1>", "m", &[], VARIABLES);
 
     #[test]
     fn every_variable_is_a_row_as_the_xml_describes_it() {
