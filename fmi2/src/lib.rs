@@ -13,6 +13,12 @@
 //!   (snapshots and their serialization), `model_exchange` (the ME functions) and `unsupported`;
 //! - [`export_fmi2!`]: the `extern "C"` entry points of one FMU, each catching panics.
 //!
+//! What the `fmi3` layer uses of this crate names nothing of FMI 2.0: [`frame`] (the state
+//! check, panic guard and error transitions of every call), [`panics`], [`raw`] (the pointer
+//! operations), [`message`] (logger messages on a stack buffer), [`rules`] (who may set what,
+//! refusals, range checks), [`model_exchange`], [`state`] (the FMU-state format) and, at build
+//! time, `codegen::xml`. One copy of each, so both standards behave alike.
+//!
 //! Every `unsafe` block says why it is sound, and no slice is indexed (a panic there would be
 //! an fmi2Fatal): the layer denies both beyond the workspace's lint wall.
 #![deny(clippy::undocumented_unsafe_blocks, clippy::indexing_slicing)]
