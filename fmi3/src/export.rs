@@ -200,6 +200,7 @@ macro_rules! __fmi3_forward {
         #[unsafe(no_mangle)]
         #[allow(clippy::too_many_arguments)]
         pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+            // SAFETY: the importer's arguments, passed on as the standard specifies them.
             unsafe { $crate::instance::$body::<$m>($($arg),*) }
         }
     };

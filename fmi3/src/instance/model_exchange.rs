@@ -200,6 +200,7 @@ pub unsafe fn get_continuous_state_derivatives<M: ContinuousModel + Fmi3Model>(
     n: usize,
 ) -> Fmi3Status {
     let (f, allowed) = ("fmi3GetContinuousStateDerivatives", mask::GET_CONTINUOUS);
+    // SAFETY: `c` and the array as this function's contract says.
     unsafe { fill::<M>(c, f, allowed, Array::Derivatives, dx, n) }
 }
 
@@ -211,6 +212,7 @@ pub unsafe fn get_event_indicators<M: ContinuousModel + Fmi3Model>(
     n: usize,
 ) -> Fmi3Status {
     let (f, allowed) = ("fmi3GetEventIndicators", mask::GET_CONTINUOUS);
+    // SAFETY: `c` and the array as this function's contract says.
     unsafe { fill::<M>(c, f, allowed, Array::EventIndicators, z, n) }
 }
 
@@ -222,6 +224,7 @@ pub unsafe fn get_continuous_states<M: ContinuousModel + Fmi3Model>(
     n: usize,
 ) -> Fmi3Status {
     let (f, allowed) = ("fmi3GetContinuousStates", mask::GET_CONTINUOUS);
+    // SAFETY: `c` and the array as this function's contract says.
     unsafe { fill::<M>(c, f, allowed, Array::States, x, n) }
 }
 
@@ -233,6 +236,7 @@ pub unsafe fn get_nominals_of_continuous_states<M: ContinuousModel + Fmi3Model>(
     n: usize,
 ) -> Fmi3Status {
     let (f, allowed) = ("fmi3GetNominalsOfContinuousStates", mask::GET_NOMINALS);
+    // SAFETY: `c` and the array as this function's contract says.
     unsafe { fill::<M>(c, f, allowed, Array::Nominals, nominals, n) }
 }
 

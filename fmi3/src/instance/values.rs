@@ -432,6 +432,7 @@ macro_rules! typed {
             value: $values,
             n_values: usize,
         ) -> Fmi3Status {
+            // SAFETY: the arrays as this function's contract says.
             unsafe { $body::<M, $t>(c, vr, nvr, value, n_values) }
         }
     };
