@@ -295,6 +295,32 @@ fn write_value<V: VariableValues>(values: &mut V, r: u32, x: Value) -> Option<Va
     }
 }
 
+/// The frame of the typed get and set functions: the instance frame, then the array checks;
+/// `body` gets the value references.
+///
+/// # Safety
+/// `c` as for `with_instance`; `vr` valid for `nvr` elements (or `nvr == 0`).
+#[allow(clippy::too_many_arguments)]
+unsafe fn with_arrays<M: Fmi3Model>(
+    c: Fmi3Instance,
+    function: &'static str,
+    allowed: u16,
+    vr: *const Fmi3ValueReference,
+    values_null: bool,
+    nvr: usize,
+    n_values: usize,
+    body: impl FnOnce(&mut Instance<M>, &[Fmi3ValueReference]) -> Fmi3Status,
+) -> Fmi3Status {
+    unsafe {
+        with_instance::<M>(c, function, allowed, |inst| {
+            match check_arrays(inst, function, vr.is_null(), values_null, nvr, n_values) {
+                Err(status) => status,
+                Ok(()) => body(inst, slice(vr, nvr)),
+            }
+        })
+    }
+}
+
 /// The body of fmi3GetFloat64/Int32/Int64/Boolean.
 ///
 /// # Safety
@@ -307,40 +333,44 @@ unsafe fn get_values<M: Fmi3Model, T: Typed>(
     n_values: usize,
 ) -> Fmi3Status {
     let (function, access) = (T::GET, T::ACCESS);
+    // SAFETY: the arrays as this function's contract says.
     unsafe {
-        with_instance::<M>(c, function, mask::GET, |inst| {
-            if let Err(status) =
-                check_arrays(inst, function, vr.is_null(), value.is_null(), nvr, n_values)
-            {
-                return status;
-            }
-            inst.refresh();
-            let refs = slice(vr, nvr);
-            let out = slice_mut(value, nvr);
-            for (r, slot) in refs.iter().zip(out.iter_mut()) {
-                let time = if *r == TIME_VALUE_REFERENCE {
-                    T::time(inst.time)
-                } else {
-                    None
-                };
-                if time.is_none()
-                    && let Err(status) = inst.variable(function, *r, access)
-                {
-                    return status;
-                }
-                match time.or_else(|| T::read(inst.model.values(), *r)) {
-                    Some(x) => *slot = x,
-                    None => {
-                        return inst.fail(
-                            function,
-                            Fmi3Status::Error,
-                            &format!("value reference {r} has no {access:?} value"),
-                        );
+        with_arrays::<M>(
+            c,
+            function,
+            mask::GET,
+            vr,
+            value.is_null(),
+            nvr,
+            n_values,
+            |inst, refs| {
+                inst.refresh();
+                let out = slice_mut(value, nvr);
+                for (r, slot) in refs.iter().zip(out.iter_mut()) {
+                    let time = if *r == TIME_VALUE_REFERENCE {
+                        T::time(inst.time)
+                    } else {
+                        None
+                    };
+                    if time.is_none()
+                        && let Err(status) = inst.variable(function, *r, access)
+                    {
+                        return status;
+                    }
+                    match time.or_else(|| T::read(inst.model.values(), *r)) {
+                        Some(x) => *slot = x,
+                        None => {
+                            return inst.fail(
+                                function,
+                                Fmi3Status::Error,
+                                &format!("value reference {r} has no {access:?} value"),
+                            );
+                        }
                     }
                 }
-            }
-            Fmi3Status::Ok
-        })
+                Fmi3Status::Ok
+            },
+        )
     }
 }
 
@@ -357,64 +387,68 @@ unsafe fn set_values<M: Fmi3Model, T: Typed>(
     n_values: usize,
 ) -> Fmi3Status {
     let (function, access) = (T::SET, T::ACCESS);
+    // SAFETY: the arrays as this function's contract says.
     unsafe {
-        with_instance::<M>(c, function, mask::SET, |inst| {
-            if let Err(status) =
-                check_arrays(inst, function, vr.is_null(), value.is_null(), nvr, n_values)
-            {
-                return status;
-            }
-            let refs = slice(vr, nvr);
-            let values = slice(value, nvr);
-            for (r, x) in refs.iter().zip(values) {
-                if *r == TIME_VALUE_REFERENCE {
-                    return inst.fail(
+        with_arrays::<M>(
+            c,
+            function,
+            mask::SET,
+            vr,
+            value.is_null(),
+            nvr,
+            n_values,
+            |inst, refs| {
+                let values = slice(value, nvr);
+                for (r, x) in refs.iter().zip(values) {
+                    if *r == TIME_VALUE_REFERENCE {
+                        return inst.fail(
                         function,
                         Fmi3Status::Error,
                         &format!(
                             "cannot set time (value reference {r}): it is the independent variable"
                         ),
                     );
+                    }
+                    let v = match inst.variable(function, *r, access) {
+                        Ok(v) => v,
+                        Err(status) => return status,
+                    };
+                    if !inst.settable(v) {
+                        return inst.refuse_set(function, v);
+                    }
+                    let Some(value) = T::value(*x) else {
+                        return inst.fail(
+                            function,
+                            Fmi3Status::Error,
+                            &format!("{} = {x} is out of the range of a 32-bit integer", v.name),
+                        );
+                    };
+                    if let Err(status) = inst.check_range(function, v, value) {
+                        return status;
+                    }
                 }
-                let v = match inst.variable(function, *r, access) {
-                    Ok(v) => v,
-                    Err(status) => return status,
-                };
-                if !inst.settable(v) {
-                    return inst.refuse_set(function, v);
+                for (r, x) in refs.iter().zip(values) {
+                    let (Some(index), Some(value)) = (M::Values::index_of(*r), T::value(*x)) else {
+                        continue;
+                    };
+                    let v = &M::DESCRIPTION.variables[index];
+                    let Some(old) = write_value(inst.model.values_mut(), *r, value) else {
+                        return inst.fail(
+                            function,
+                            Fmi3Status::Error,
+                            &format!("value reference {r} has no {access:?} slot"),
+                        );
+                    };
+                    let r = *r;
+                    if let Err(status) = inst.after_set(function, v, |m| {
+                        write_value(m.values_mut(), r, old);
+                    }) {
+                        return status;
+                    }
                 }
-                let Some(value) = T::value(*x) else {
-                    return inst.fail(
-                        function,
-                        Fmi3Status::Error,
-                        &format!("{} = {x} is out of the range of a 32-bit integer", v.name),
-                    );
-                };
-                if let Err(status) = inst.check_range(function, v, value) {
-                    return status;
-                }
-            }
-            for (r, x) in refs.iter().zip(values) {
-                let (Some(index), Some(value)) = (M::Values::index_of(*r), T::value(*x)) else {
-                    continue;
-                };
-                let v = &M::DESCRIPTION.variables[index];
-                let Some(old) = write_value(inst.model.values_mut(), *r, value) else {
-                    return inst.fail(
-                        function,
-                        Fmi3Status::Error,
-                        &format!("value reference {r} has no {access:?} slot"),
-                    );
-                };
-                let r = *r;
-                if let Err(status) = inst.after_set(function, v, |m| {
-                    write_value(m.values_mut(), r, old);
-                }) {
-                    return status;
-                }
-            }
-            Fmi3Status::Ok
-        })
+                Fmi3Status::Ok
+            },
+        )
     }
 }
 
