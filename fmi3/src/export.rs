@@ -76,6 +76,7 @@ macro_rules! __fmi3_common {
             /// As the FMI 3.0 standard specifies.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3FreeInstance(c: Fmi3Instance) {
+                // SAFETY: the importer's instance, passed on as the standard specifies it.
                 unsafe { i::free_instance::<M>(c) }
             }
             $crate::__fmi3_forward!(M, fmi3EnterInitializationMode => enter_initialization_mode(
@@ -221,6 +222,8 @@ macro_rules! __fmi3_no_variables {
             $($arg: $ty),*
         ) -> $crate::ffi::Fmi3Status {
             $(let _ = $arg;)*
+            // SAFETY: the importer's instance and value references, passed on as the standard
+            // specifies them.
             unsafe {
                 $crate::instance::no_variables_of_type::<$m>(
                     c,
@@ -248,6 +251,7 @@ macro_rules! __fmi3_unsupported {
             $(, $arg: $ty)*
         ) -> $crate::ffi::Fmi3Status {
             $(let _ = $arg;)*
+            // SAFETY: the importer's instance, passed on as the standard specifies it.
             unsafe { $crate::instance::unsupported::<$m>(c, stringify!($name), $why) }
         }
     };
@@ -357,6 +361,7 @@ macro_rules! __fmi3_model_exchange {
                 let count = <M as ContinuousModel>::MODEL_EXCHANGE
                     .event_indicators
                     .len();
+                // SAFETY: the importer's arguments, passed on as the standard specifies them.
                 unsafe { i::get_number_of::<M>(c, "fmi3GetNumberOfEventIndicators", n, count) }
             }
             /// # Safety
@@ -367,6 +372,7 @@ macro_rules! __fmi3_model_exchange {
                 n: *mut usize,
             ) -> Fmi3Status {
                 let count = <M as ContinuousModel>::MODEL_EXCHANGE.states.len();
+                // SAFETY: the importer's arguments, passed on as the standard specifies them.
                 unsafe { i::get_number_of::<M>(c, "fmi3GetNumberOfContinuousStates", n, count) }
             }
         }

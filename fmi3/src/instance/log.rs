@@ -28,16 +28,10 @@ pub(super) fn emit(
     };
     let mut buffer = [0u8; MESSAGE_CAPACITY];
     let text = c_message(message, Format::Plain, &mut buffer);
+    let category = category_name(status);
     // SAFETY: the importer gave us this callback with this environment; the strings are
     // NUL-terminated and live for the call.
-    unsafe {
-        logger(
-            environment,
-            status,
-            category_name(status).as_ptr(),
-            text.as_ptr(),
-        );
-    }
+    unsafe { logger(environment, status, category.as_ptr(), text.as_ptr()) };
 }
 
 /// A `Log` over the importer's logger.
