@@ -1,7 +1,7 @@
 //! FMU state snapshots (fmi3GetFMUState and its siblings) and their serialized form, in the
 //! versioned envelope of `fmi2::state`.
 
-use super::{Instance, State, mask, slice, with_instance};
+use super::{Instance, State, instance_mut, mask, slice, with_instance};
 use crate::Fmi3Model;
 use crate::ffi::*;
 use fmi2::state::{self, Saved, StateError};
@@ -65,53 +65,65 @@ unsafe fn snapshot_ref<'a, M: Fmi3Model>(state: Fmi3FmuState) -> Option<&'a mut 
     (snapshot.token == M::INSTANTIATION_TOKEN).then_some(snapshot)
 }
 
-/// The frame of the functions that take an FMU state: it must be one of this FMU's.
+/// Stores `snapshot` in `*slot`: over the existing one if `*slot` is a state of this FMU, else
+/// in a new allocation that the importer frees with fmi3FreeFMUState.
 ///
 /// # Safety
-/// `c` as for `with_instance`; `state` as for `snapshot_ref`.
-unsafe fn with_snapshot<M: Fmi3Model>(
-    c: Fmi3Instance,
+/// `*slot` as `state` for `snapshot_ref`.
+unsafe fn store<M: Fmi3Model>(slot: &mut Fmi3FmuState, snapshot: Snapshot<M>) {
+    // SAFETY: by the contract above.
+    match unsafe { snapshot_ref::<M>(*slot) } {
+        Some(existing) => *existing = snapshot,
+        None => *slot = Box::into_raw(Box::new(snapshot)).cast(),
+    }
+}
+
+/// The frame of the functions that take an FMU state: the instance frame, and the state must
+/// be one of this FMU's (`snapshot` is what `snapshot_ref` found).
+fn with_snapshot<M: Fmi3Model>(
+    instance: Option<&mut Instance<M>>,
     function: &'static str,
-    state: Fmi3FmuState,
+    snapshot: Option<&Snapshot<M>>,
     body: impl FnOnce(&mut Instance<M>, &Snapshot<M>) -> Fmi3Status,
 ) -> Fmi3Status {
-    unsafe {
-        with_instance::<M>(c, function, mask::ANY, |inst| {
-            match snapshot_ref::<M>(state) {
-                Some(s) => body(inst, s),
-                None => inst.fail(
-                    function,
-                    Fmi3Status::Error,
-                    "FMUState is NULL or not a state of this FMU",
-                ),
-            }
-        })
-    }
+    with_instance(instance, function, mask::ANY, |inst| match snapshot {
+        Some(s) => body(inst, s),
+        None => inst.fail(
+            function,
+            Fmi3Status::Error,
+            "FMUState is NULL or not a state of this FMU",
+        ),
+    })
 }
 
 /// # Safety
 /// As the standard specifies.
 pub unsafe fn get_fmu_state<M: Fmi3Model>(c: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status {
-    unsafe {
-        with_instance::<M>(c, "fmi3GetFMUState", mask::ANY, |inst| {
-            if state.is_null() {
-                return inst.fail("fmi3GetFMUState", Fmi3Status::Error, "FMUState is NULL");
-            }
-            let snapshot = inst.snapshot();
-            match snapshot_ref::<M>(*state) {
-                Some(existing) => *existing = snapshot,
-                None => *state = Box::into_raw(Box::new(snapshot)) as Fmi3FmuState,
-            }
-            Fmi3Status::Ok
-        })
-    }
+    const F: &str = "fmi3GetFMUState";
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, F, mask::ANY, |inst| {
+        // SAFETY: `state` is null or points to the importer's FMU state pointer (this
+        // function's contract).
+        let Some(slot) = (unsafe { state.as_mut() }) else {
+            return inst.fail(F, Fmi3Status::Error, "FMUState is NULL");
+        };
+        // SAFETY: `*slot` is null or a state the importer got from an FMU (the contract).
+        unsafe { store(slot, inst.snapshot()) };
+        Fmi3Status::Ok
+    })
 }
 
 /// # Safety
 /// As the standard specifies.
 pub unsafe fn set_fmu_state<M: Fmi3Model>(c: Fmi3Instance, state: Fmi3FmuState) -> Fmi3Status {
-    unsafe {
-        with_snapshot::<M>(c, "fmi3SetFMUState", state, |inst, s| {
+    // SAFETY: `c` and `state` as the standard specifies (this function's contract).
+    let (instance, snapshot) = unsafe { (instance_mut::<M>(c), snapshot_ref::<M>(state)) };
+    with_snapshot(
+        instance,
+        "fmi3SetFMUState",
+        snapshot.as_deref(),
+        |inst, s| {
             inst.state = s.state;
             inst.start_time = s.start_time;
             inst.time = s.time;
@@ -119,8 +131,8 @@ pub unsafe fn set_fmu_state<M: Fmi3Model>(c: Fmi3Instance, state: Fmi3FmuState) 
             inst.dirty = true;
             inst.outputs_stale = true;
             Fmi3Status::Ok
-        })
-    }
+        },
+    )
 }
 
 /// # Safety
@@ -129,23 +141,28 @@ pub unsafe fn free_fmu_state<M: Fmi3Model>(
     c: Fmi3Instance,
     state: *mut Fmi3FmuState,
 ) -> Fmi3Status {
-    unsafe {
-        with_instance::<M>(c, "fmi3FreeFMUState", mask::ANY, |inst| {
-            if state.is_null() || (*state).is_null() {
-                return Fmi3Status::Ok;
-            }
-            if snapshot_ref::<M>(*state).is_none() {
-                return inst.fail(
-                    "fmi3FreeFMUState",
-                    Fmi3Status::Error,
-                    "FMUState is not a state of this FMU",
-                );
-            }
-            drop(Box::from_raw(*state as *mut Snapshot<M>));
-            *state = core::ptr::null_mut();
-            Fmi3Status::Ok
-        })
-    }
+    const F: &str = "fmi3FreeFMUState";
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, F, mask::ANY, |inst| {
+        // SAFETY: `state` is null or points to the importer's FMU state pointer (this
+        // function's contract).
+        let Some(slot) = (unsafe { state.as_mut() }) else {
+            return Fmi3Status::Ok;
+        };
+        if slot.is_null() {
+            return Fmi3Status::Ok;
+        }
+        // SAFETY: `*slot` is a state the importer got from an FMU (the contract).
+        if unsafe { snapshot_ref::<M>(*slot) }.is_none() {
+            return inst.fail(F, Fmi3Status::Error, "FMUState is not a state of this FMU");
+        }
+        // SAFETY: `*slot` is a snapshot of this FMU (checked just above), allocated by `store`
+        // with `Box::into_raw`; the importer gives it up with this call.
+        drop(unsafe { Box::from_raw(slot.cast::<Snapshot<M>>()) });
+        *slot = core::ptr::null_mut();
+        Fmi3Status::Ok
+    })
 }
 
 /// # Safety
@@ -156,15 +173,16 @@ pub unsafe fn serialized_fmu_state_size<M: Fmi3Model>(
     size: *mut usize,
 ) -> Fmi3Status {
     const F: &str = "fmi3SerializedFMUStateSize";
-    unsafe {
-        with_snapshot::<M>(c, F, state, |inst, s| {
-            if size.is_null() {
-                return inst.fail(F, Fmi3Status::Error, "size is NULL");
-            }
-            *size = serialize(s).len();
-            Fmi3Status::Ok
-        })
-    }
+    // SAFETY: `c` and `state` as the standard specifies (this function's contract).
+    let (instance, snapshot) = unsafe { (instance_mut::<M>(c), snapshot_ref::<M>(state)) };
+    with_snapshot(instance, F, snapshot.as_deref(), |inst, s| {
+        // SAFETY: `size` is null or points to a size the importer owns (the contract).
+        let Some(size) = (unsafe { size.as_mut() }) else {
+            return inst.fail(F, Fmi3Status::Error, "size is NULL");
+        };
+        *size = serialize(s).len();
+        Fmi3Status::Ok
+    })
 }
 
 /// # Safety
@@ -176,23 +194,26 @@ pub unsafe fn serialize_fmu_state<M: Fmi3Model>(
     size: usize,
 ) -> Fmi3Status {
     const F: &str = "fmi3SerializeFMUState";
-    unsafe {
-        with_snapshot::<M>(c, F, state, |inst, s| {
-            let bytes = serialize(s);
-            if buffer.is_null() || size < bytes.len() {
-                return inst.fail(
-                    F,
-                    Fmi3Status::Error,
-                    &format!(
-                        "the buffer holds {size} bytes, the state needs {}",
-                        bytes.len()
-                    ),
-                );
-            }
-            core::ptr::copy_nonoverlapping(bytes.as_ptr(), buffer, bytes.len());
-            Fmi3Status::Ok
-        })
-    }
+    // SAFETY: `c` and `state` as the standard specifies (this function's contract).
+    let (instance, snapshot) = unsafe { (instance_mut::<M>(c), snapshot_ref::<M>(state)) };
+    with_snapshot(instance, F, snapshot.as_deref(), |inst, s| {
+        let bytes = serialize(s);
+        if buffer.is_null() || size < bytes.len() {
+            return inst.fail(
+                F,
+                Fmi3Status::Error,
+                &format!(
+                    "the buffer holds {size} bytes, the state needs {}",
+                    bytes.len()
+                ),
+            );
+        }
+        // SAFETY: `buffer` is non-null and holds `size` >= `bytes.len()` bytes (checked just
+        // above, the importer's buffer per the contract); `bytes` is a fresh Vec, so the two
+        // cannot overlap.
+        unsafe { core::ptr::copy_nonoverlapping(bytes.as_ptr(), buffer, bytes.len()) };
+        Fmi3Status::Ok
+    })
 }
 
 /// # Safety
@@ -204,25 +225,26 @@ pub unsafe fn deserialize_fmu_state<M: Fmi3Model>(
     state: *mut Fmi3FmuState,
 ) -> Fmi3Status {
     const F: &str = "fmi3DeserializeFMUState";
-    unsafe {
-        with_instance::<M>(c, F, mask::ANY, |inst| {
-            if state.is_null() || (buffer.is_null() && size > 0) {
-                return inst.fail(F, Fmi3Status::Error, "serializedState or FMUState is NULL");
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, F, mask::ANY, |inst| {
+        if state.is_null() || (buffer.is_null() && size > 0) {
+            return inst.fail(F, Fmi3Status::Error, "serializedState or FMUState is NULL");
+        }
+        // SAFETY: `buffer` holds `size` bytes (the contract), checked non-null if `size > 0`.
+        let bytes = unsafe { slice(buffer, size) };
+        match deserialize::<M>(bytes) {
+            Err(e) => inst.fail(
+                F,
+                Fmi3Status::Error,
+                &format!("the serialized state is refused: {e}"),
+            ),
+            Ok(snapshot) => {
+                // SAFETY: `state` is non-null (checked above) and points to the importer's FMU
+                // state pointer, which is null or a state it got from an FMU (the contract).
+                unsafe { store(&mut *state, snapshot) };
+                Fmi3Status::Ok
             }
-            match deserialize::<M>(slice(buffer, size)) {
-                Err(e) => inst.fail(
-                    F,
-                    Fmi3Status::Error,
-                    &format!("the serialized state is refused: {e}"),
-                ),
-                Ok(snapshot) => {
-                    match snapshot_ref::<M>(*state) {
-                        Some(existing) => *existing = snapshot,
-                        None => *state = Box::into_raw(Box::new(snapshot)) as Fmi3FmuState,
-                    }
-                    Fmi3Status::Ok
-                }
-            }
-        })
-    }
+        }
+    })
 }

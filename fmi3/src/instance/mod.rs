@@ -163,7 +163,9 @@ pub struct Instance<M: Fmi3Model> {
 
 impl<M: Fmi3Model> Instance<M> {
     fn events_enabled(&self) -> bool {
-        self.logging_on && (self.categories[0] || self.categories[LOG_CATEGORIES.len() - 1])
+        // The first category is logEvents, the last logAll.
+        let on = |enabled: Option<&bool>| enabled.copied().unwrap_or(false);
+        self.logging_on && (on(self.categories.first()) || on(self.categories.last()))
     }
 
     fn log(&self, status: Fmi3Status, message: &str) {
@@ -219,19 +221,27 @@ impl<M: Fmi3Model> Instance<M> {
     }
 }
 
-/// The common frame of every instance function: a null instance is an error, the rest is the
-/// frame both standards share (`fmi2::frame::run`).
+/// The instance behind an `fmi3Instance`, or `None` for null.
 ///
 /// # Safety
-/// `c` is null or a pointer returned by `instantiate_co_simulation::<M>` and not yet freed.
-unsafe fn with_instance<M: Fmi3Model>(
-    c: Fmi3Instance,
+/// `c` is null or a pointer returned by `instantiate_co_simulation::<M>` or
+/// `instantiate_model_exchange::<M>`, not yet freed, and not used by another call at the same
+/// time (the standard's rule for one instance).
+unsafe fn instance_mut<'a, M: Fmi3Model>(c: Fmi3Instance) -> Option<&'a mut Instance<M>> {
+    // SAFETY: by the contract above; `as_mut` handles null.
+    unsafe { c.cast::<Instance<M>>().as_mut() }
+}
+
+/// The common frame of every instance function: a null instance (`None` from `instance_mut`)
+/// is an error, the rest is the frame both standards share (`fmi2::frame::run`).
+#[inline]
+fn with_instance<M: Fmi3Model>(
+    instance: Option<&mut Instance<M>>,
     function: &str,
     allowed: u16,
     body: impl FnOnce(&mut Instance<M>) -> Fmi3Status,
 ) -> Fmi3Status {
-    // SAFETY: by the contract above; `as_mut` handles null.
-    match unsafe { c.cast::<Instance<M>>().as_mut() } {
+    match instance {
         Some(instance) => frame::run(instance, function, allowed, body),
         None => Fmi3Status::Error,
     }
@@ -450,40 +460,45 @@ pub unsafe fn set_debug_logging<M: Fmi3Model>(
     categories: *const Fmi3String,
 ) -> Fmi3Status {
     const F: &str = "fmi3SetDebugLogging";
-    unsafe {
-        with_instance::<M>(c, F, mask::ANY, |inst| {
-            if n_categories > 0 && categories.is_null() {
-                return inst.fail(F, Fmi3Status::Error, "categories[] is NULL");
-            }
-            inst.logging_on = logging_on != 0;
-            let names = slice(categories, n_categories);
-            if names.is_empty() {
-                inst.categories = [inst.logging_on; LOG_CATEGORIES.len()];
-                return Fmi3Status::Ok;
-            }
-            let mut status = Fmi3Status::Ok;
-            for &p in names {
-                let name = text(p).unwrap_or_default();
-                match LOG_CATEGORIES.iter().position(|(n, _)| *n == name) {
-                    Some(i) => inst.categories[i] = inst.logging_on,
-                    None => {
-                        status = inst.fail(
-                            F,
-                            Fmi3Status::Warning,
-                            &format!("unknown log category {name:?} is ignored"),
-                        )
-                    }
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, F, mask::ANY, |inst| {
+        if n_categories > 0 && categories.is_null() {
+            return inst.fail(F, Fmi3Status::Error, "categories[] is NULL");
+        }
+        let on = logging_on != 0;
+        inst.logging_on = on;
+        // SAFETY: the importer passes `n_categories` strings (checked non-null above if any).
+        let names = unsafe { slice(categories, n_categories) };
+        if names.is_empty() {
+            inst.categories = [on; LOG_CATEGORIES.len()];
+            return Fmi3Status::Ok;
+        }
+        let mut status = Fmi3Status::Ok;
+        for &p in names {
+            // SAFETY: each category is null or a NUL-terminated string (the standard).
+            let name = unsafe { text(p) }.unwrap_or_default();
+            let category =
+                (inst.categories.iter_mut().zip(LOG_CATEGORIES)).find(|(_, (n, _))| *n == name);
+            match category {
+                Some((enabled, _)) => *enabled = on,
+                None => {
+                    status = inst.fail(
+                        F,
+                        Fmi3Status::Warning,
+                        &format!("unknown log category {name:?} is ignored"),
+                    )
                 }
             }
-            status
-        })
-    }
+        }
+        status
+    })
 }
 
 /// fmi3EnterInitializationMode: the experiment's start time is set here in FMI 3.0.
 ///
 /// # Safety
-/// `c` as for `with_instance`.
+/// `c` as for `instance_mut`.
 pub unsafe fn enter_initialization_mode<M: Fmi3Model>(
     c: Fmi3Instance,
     _tolerance_defined: Fmi3BooleanIn,
@@ -493,86 +508,86 @@ pub unsafe fn enter_initialization_mode<M: Fmi3Model>(
     _stop_time: f64,
 ) -> Fmi3Status {
     const F: &str = "fmi3EnterInitializationMode";
-    unsafe {
-        with_instance::<M>(c, F, mask::INSTANTIATED, |inst| {
-            if !start_time.is_finite() {
-                return inst.fail(
-                    F,
-                    Fmi3Status::Error,
-                    &format!("startTime = {start_time} is not a finite number"),
-                );
-            }
-            inst.start_time = start_time;
-            inst.time = start_time;
-            inst.state = State::InitializationMode;
-            inst.dirty = true;
-            Fmi3Status::Ok
-        })
-    }
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, F, mask::INSTANTIATED, |inst| {
+        if !start_time.is_finite() {
+            return inst.fail(
+                F,
+                Fmi3Status::Error,
+                &format!("startTime = {start_time} is not a finite number"),
+            );
+        }
+        inst.start_time = start_time;
+        inst.time = start_time;
+        inst.state = State::InitializationMode;
+        inst.dirty = true;
+        Fmi3Status::Ok
+    })
 }
 
 /// fmi3ExitInitializationMode: straight to Step Mode (no event mode).
 ///
 /// # Safety
-/// `c` as for `with_instance`.
+/// `c` as for `instance_mut`.
 pub unsafe fn exit_initialization_mode<M: Fmi3Model>(c: Fmi3Instance) -> Fmi3Status {
     const F: &str = "fmi3ExitInitializationMode";
-    unsafe {
-        with_instance::<M>(c, F, mask::INITIALIZATION_MODE, |inst| {
-            if let Err(e) = inst.model.check_parameters() {
-                return inst.model_error(F, &e);
-            }
-            inst.refresh();
-            let start_time = inst.start_time;
-            let (model, mut log) = inst.split();
-            if let Err(e) = model.exit_initialization(start_time, &mut log) {
-                return inst.model_error(F, &e);
-            }
-            inst.time = start_time;
-            inst.state = match inst.interface {
-                Interface::CoSimulation => State::StepMode,
-                Interface::ModelExchange => {
-                    if let Some(check) = inst.check_model_exchange
-                        && let Err(e) = check(&inst.model)
-                    {
-                        return inst.model_error(F, &e);
-                    }
-                    inst.outputs_stale = true;
-                    State::EventMode
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, F, mask::INITIALIZATION_MODE, |inst| {
+        if let Err(e) = inst.model.check_parameters() {
+            return inst.model_error(F, &e);
+        }
+        inst.refresh();
+        let start_time = inst.start_time;
+        let (model, mut log) = inst.split();
+        if let Err(e) = model.exit_initialization(start_time, &mut log) {
+            return inst.model_error(F, &e);
+        }
+        inst.time = start_time;
+        inst.state = match inst.interface {
+            Interface::CoSimulation => State::StepMode,
+            Interface::ModelExchange => {
+                if let Some(check) = inst.check_model_exchange
+                    && let Err(e) = check(&inst.model)
+                {
+                    return inst.model_error(F, &e);
                 }
-            };
-            Fmi3Status::Ok
-        })
-    }
+                inst.outputs_stale = true;
+                State::EventMode
+            }
+        };
+        Fmi3Status::Ok
+    })
 }
 
 /// # Safety
-/// `c` as for `with_instance`.
+/// `c` as for `instance_mut`.
 pub unsafe fn terminate<M: Fmi3Model>(c: Fmi3Instance) -> Fmi3Status {
-    unsafe {
-        with_instance::<M>(c, "fmi3Terminate", mask::TERMINATE, |inst| {
-            inst.state = State::Terminated;
-            Fmi3Status::Ok
-        })
-    }
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, "fmi3Terminate", mask::TERMINATE, |inst| {
+        inst.state = State::Terminated;
+        Fmi3Status::Ok
+    })
 }
 
 /// fmi3Reset: back to the state right after instantiation, every variable at its start value.
 ///
 /// # Safety
-/// `c` as for `with_instance`.
+/// `c` as for `instance_mut`.
 pub unsafe fn reset<M: Fmi3Model>(c: Fmi3Instance) -> Fmi3Status {
-    unsafe {
-        with_instance::<M>(c, "fmi3Reset", mask::ANY, |inst| {
-            inst.model = M::new();
-            inst.state = State::Instantiated;
-            inst.start_time = 0.0;
-            inst.time = 0.0;
-            inst.dirty = true;
-            inst.outputs_stale = true;
-            Fmi3Status::Ok
-        })
-    }
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, "fmi3Reset", mask::ANY, |inst| {
+        inst.model = M::new();
+        inst.state = State::Instantiated;
+        inst.start_time = 0.0;
+        inst.time = 0.0;
+        inst.dirty = true;
+        inst.outputs_stale = true;
+        Fmi3Status::Ok
+    })
 }
 
 /// fmi3DoStep. Allocation-free on the success path. A discarded step leaves the instance in
@@ -580,7 +595,7 @@ pub unsafe fn reset<M: Fmi3Model>(c: Fmi3Instance) -> Fmi3Status {
 /// the FMI 2.0 layer does; fmi3SetFMUState or fmi3Reset take it back.
 ///
 /// # Safety
-/// `c` as for `with_instance`; the out pointers null or valid.
+/// `c` as for `instance_mut`; the out pointers null or valid.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn do_step<M: Fmi3Model>(
     c: Fmi3Instance,
@@ -600,58 +615,56 @@ pub unsafe fn do_step<M: Fmi3Model>(
             unsafe { *flag = false };
         }
     }
-    unsafe {
-        with_instance::<M>(c, F, mask::STEP_MODE, |inst| {
-            if event_handling_needed.is_null()
-                || terminate_simulation.is_null()
-                || early_return.is_null()
-                || last_successful_time.is_null()
-            {
-                return inst.fail(
-                    F,
-                    Fmi3Status::Error,
-                    "eventHandlingNeeded, terminateSimulation, earlyReturn or lastSuccessfulTime is NULL",
-                );
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, F, mask::STEP_MODE, |inst| {
+        if event_handling_needed.is_null()
+            || terminate_simulation.is_null()
+            || early_return.is_null()
+            || last_successful_time.is_null()
+        {
+            return inst.fail(
+                F,
+                Fmi3Status::Error,
+                "eventHandlingNeeded, terminateSimulation, earlyReturn or lastSuccessfulTime is NULL",
+            );
+        }
+        // The three flags were set to false above.
+        // SAFETY: checked non-null just above; the importer's out pointer is valid for writing.
+        unsafe { *last_successful_time = inst.time };
+        if !(t.is_finite() && h.is_finite() && h > 0.0) {
+            return inst.fail(
+                F,
+                Fmi3Status::Error,
+                &format!("currentCommunicationPoint = {t} and communicationStepSize = {h}: both must be finite and the step > 0"),
+            );
+        }
+        let (model, mut log) = inst.split();
+        match model.do_step(t, h, &mut log) {
+            Ok(()) => {
+                inst.time = t + h;
+                // SAFETY: as above.
+                unsafe { *last_successful_time = inst.time };
+                Fmi3Status::Ok
             }
-            *event_handling_needed = false;
-            *early_return = false;
-            *terminate_simulation = false;
-            *last_successful_time = inst.time;
-            if !(t.is_finite() && h.is_finite() && h > 0.0) {
-                return inst.fail(
-                    F,
-                    Fmi3Status::Error,
-                    &format!("currentCommunicationPoint = {t} and communicationStepSize = {h}: both must be finite and the step > 0"),
-                );
-            }
-            let (model, mut log) = inst.split();
-            match model.do_step(t, h, &mut log) {
-                Ok(()) => {
-                    inst.time = t + h;
-                    *last_successful_time = inst.time;
-                    Fmi3Status::Ok
+            Err(e) => {
+                let status = inst.model_error(F, &e);
+                if status == Fmi3Status::Discard {
+                    inst.state = State::StepDiscarded;
+                    // SAFETY: checked non-null above; valid for writing.
+                    unsafe { *terminate_simulation = true };
                 }
-                Err(e) => {
-                    let status = inst.model_error(F, &e);
-                    if status == Fmi3Status::Discard {
-                        inst.state = State::StepDiscarded;
-                        *terminate_simulation = true;
-                    }
-                    status
-                }
+                status
             }
-        })
-    }
+        }
+    })
 }
 
+/// The instance behind `c`, for reading (tests and tools), or `None` for null.
 ///
 /// # Safety
-/// `c` from `instantiate_co_simulation::<M>`, not freed.
+/// `c` null or from `instantiate_co_simulation::<M>`, not freed.
 pub unsafe fn instance_ref<'a, M: Fmi3Model>(c: Fmi3Instance) -> Option<&'a Instance<M>> {
-    if c.is_null() {
-        None
-    } else {
-        // SAFETY: by the contract above.
-        Some(unsafe { &*(c as *const Instance<M>) })
-    }
+    // SAFETY: by the contract above; `as_ref` handles null.
+    unsafe { c.cast::<Instance<M>>().as_ref() }
 }

@@ -1,7 +1,7 @@
 //! The FMI 3.0 Model Exchange functions, over a `ContinuousModel`: the importer's solver sets
 //! time and states and reads derivatives and event indicators.
 
-use super::{Instance, State, mask, slice, slice_mut, with_instance};
+use super::{Instance, State, instance_mut, mask, slice, slice_mut, with_instance};
 use crate::Fmi3Model;
 use crate::ffi::*;
 use crate::model_exchange::{Array, ContinuousModel, refuse_states};
@@ -23,26 +23,26 @@ fn check_length<M: ContinuousModel + Fmi3Model>(
 /// fmi3EnterEventMode: from Continuous-Time Mode.
 ///
 /// # Safety
-/// `c` as for `with_instance`.
+/// `c` as for `instance_mut`.
 pub unsafe fn enter_event_mode<M: ContinuousModel + Fmi3Model>(c: Fmi3Instance) -> Fmi3Status {
-    unsafe {
-        with_instance::<M>(
-            c,
-            "fmi3EnterEventMode",
-            mask::CONTINUOUS_TIME_MODE,
-            |inst| {
-                inst.state = State::EventMode;
-                Fmi3Status::Ok
-            },
-        )
-    }
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(
+        instance,
+        "fmi3EnterEventMode",
+        mask::CONTINUOUS_TIME_MODE,
+        |inst| {
+            inst.state = State::EventMode;
+            Fmi3Status::Ok
+        },
+    )
 }
 
 /// fmi3UpdateDiscreteStates: the model's event action; no further event iteration, no time
 /// events.
 ///
 /// # Safety
-/// `c` as for `with_instance`; out pointers null or valid.
+/// `c` as for `instance_mut`; out pointers null or valid.
 pub unsafe fn update_discrete_states<M: ContinuousModel + Fmi3Model>(
     c: Fmi3Instance,
     discrete_states_need_update: *mut Fmi3Boolean,
@@ -53,48 +53,57 @@ pub unsafe fn update_discrete_states<M: ContinuousModel + Fmi3Model>(
     next_event_time: *mut f64,
 ) -> Fmi3Status {
     const F: &str = "fmi3UpdateDiscreteStates";
-    unsafe {
-        with_instance::<M>(c, F, mask::EVENT_MODE, |inst| {
-            let flags = [
-                discrete_states_need_update,
-                terminate_simulation,
-                nominals_changed,
-                values_changed,
-                next_event_time_defined,
-            ];
-            if flags.iter().any(|p| p.is_null()) || next_event_time.is_null() {
-                return inst.fail(F, Fmi3Status::Error, "an out argument is NULL");
-            }
-            let changed = inst.model.update_at_event(inst.time);
-            inst.outputs_stale = true;
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, F, mask::EVENT_MODE, |inst| {
+        let flags = [
+            discrete_states_need_update,
+            terminate_simulation,
+            nominals_changed,
+            values_changed,
+            next_event_time_defined,
+        ];
+        if flags.iter().any(|p| p.is_null()) || next_event_time.is_null() {
+            return inst.fail(F, Fmi3Status::Error, "an out argument is NULL");
+        }
+        let changed = inst.model.update_at_event(inst.time);
+        inst.outputs_stale = true;
+        // SAFETY: all six checked non-null just above; the importer's out pointers are valid
+        // for writing (this function's contract).
+        unsafe {
             *discrete_states_need_update = false;
             *terminate_simulation = false;
             *nominals_changed = false;
             *values_changed = changed;
             *next_event_time_defined = false;
             *next_event_time = 0.0;
-            Fmi3Status::Ok
-        })
-    }
+        }
+        Fmi3Status::Ok
+    })
 }
 
 /// # Safety
-/// `c` as for `with_instance`.
+/// `c` as for `instance_mut`.
 pub unsafe fn enter_continuous_time_mode<M: ContinuousModel + Fmi3Model>(
     c: Fmi3Instance,
 ) -> Fmi3Status {
-    unsafe {
-        with_instance::<M>(c, "fmi3EnterContinuousTimeMode", mask::EVENT_MODE, |inst| {
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(
+        instance,
+        "fmi3EnterContinuousTimeMode",
+        mask::EVENT_MODE,
+        |inst| {
             inst.state = State::ContinuousTimeMode;
             Fmi3Status::Ok
-        })
-    }
+        },
+    )
 }
 
 /// fmi3CompletedIntegratorStep: nothing to do (needsCompletedIntegratorStep="false").
 ///
 /// # Safety
-/// `c` as for `with_instance`; out pointers null or valid.
+/// `c` as for `instance_mut`; out pointers null or valid.
 pub unsafe fn completed_integrator_step<M: ContinuousModel + Fmi3Model>(
     c: Fmi3Instance,
     _no_set_prior: Fmi3BooleanIn,
@@ -102,74 +111,79 @@ pub unsafe fn completed_integrator_step<M: ContinuousModel + Fmi3Model>(
     terminate_simulation: *mut Fmi3Boolean,
 ) -> Fmi3Status {
     const F: &str = "fmi3CompletedIntegratorStep";
-    unsafe {
-        with_instance::<M>(c, F, mask::CONTINUOUS_TIME_MODE, |inst| {
-            if enter_event_mode.is_null() || terminate_simulation.is_null() {
-                return inst.fail(
-                    F,
-                    Fmi3Status::Error,
-                    "enterEventMode or terminateSimulation is NULL",
-                );
-            }
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, F, mask::CONTINUOUS_TIME_MODE, |inst| {
+        if enter_event_mode.is_null() || terminate_simulation.is_null() {
+            return inst.fail(
+                F,
+                Fmi3Status::Error,
+                "enterEventMode or terminateSimulation is NULL",
+            );
+        }
+        // SAFETY: both checked non-null just above; the importer's out pointers are valid for
+        // writing (this function's contract).
+        unsafe {
             *enter_event_mode = false;
             *terminate_simulation = false;
-            Fmi3Status::Ok
-        })
-    }
+        }
+        Fmi3Status::Ok
+    })
 }
 
 /// # Safety
-/// `c` as for `with_instance`.
+/// `c` as for `instance_mut`.
 pub unsafe fn set_time<M: ContinuousModel + Fmi3Model>(c: Fmi3Instance, time: f64) -> Fmi3Status {
     const F: &str = "fmi3SetTime";
-    unsafe {
-        with_instance::<M>(c, F, mask::SET_TIME, |inst| {
-            if !time.is_finite() {
-                return inst.fail(
-                    F,
-                    Fmi3Status::Error,
-                    &format!("time = {time} is not a finite number"),
-                );
-            }
-            inst.time = time;
-            inst.outputs_stale = true;
-            Fmi3Status::Ok
-        })
-    }
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, F, mask::SET_TIME, |inst| {
+        if !time.is_finite() {
+            return inst.fail(
+                F,
+                Fmi3Status::Error,
+                &format!("time = {time} is not a finite number"),
+            );
+        }
+        inst.time = time;
+        inst.outputs_stale = true;
+        Fmi3Status::Ok
+    })
 }
 
 /// Non-finite states are refused (fmi3Discard: the solver may retry with a smaller step), and
 /// the states are left as they were.
 ///
 /// # Safety
-/// `x` valid for `n` elements.
+/// `c` as for `instance_mut`; `x` valid for `n` elements.
 pub unsafe fn set_continuous_states<M: ContinuousModel + Fmi3Model>(
     c: Fmi3Instance,
     x: *const f64,
     n: usize,
 ) -> Fmi3Status {
     const F: &str = "fmi3SetContinuousStates";
-    unsafe {
-        with_instance::<M>(c, F, mask::CONTINUOUS_TIME_MODE, |inst| {
-            if let Err(status) = check_length(inst, F, Array::States, x.is_null(), n) {
-                return status;
-            }
-            let values = slice(x, n);
-            if let Some(message) = refuse_states::<M>(values) {
-                return inst.fail(F, Fmi3Status::Discard, &message);
-            }
-            inst.model.set_continuous_states(values);
-            inst.outputs_stale = true;
-            Fmi3Status::Ok
-        })
-    }
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, F, mask::CONTINUOUS_TIME_MODE, |inst| {
+        if let Err(status) = check_length(inst, F, Array::States, x.is_null(), n) {
+            return status;
+        }
+        // SAFETY: `x` holds `n` elements (this function's contract), checked non-null.
+        let values = unsafe { slice(x, n) };
+        if let Some(message) = refuse_states::<M>(values) {
+            return inst.fail(F, Fmi3Status::Discard, &message);
+        }
+        inst.model.set_continuous_states(values);
+        inst.outputs_stale = true;
+        Fmi3Status::Ok
+    })
 }
 
 /// The body of the functions that fill an array from the model: derivatives, event indicators,
 /// states, nominals. A non-finite result is fmi3Error with the element named, never a silent NaN.
 ///
 /// # Safety
-/// `c` as for `with_instance`; `out` valid for `n` elements.
+/// `c` as for `instance_mut`; `out` valid for `n` elements.
 unsafe fn fill<M: ContinuousModel + Fmi3Model>(
     c: Fmi3Instance,
     function: &'static str,
@@ -178,18 +192,20 @@ unsafe fn fill<M: ContinuousModel + Fmi3Model>(
     out: *mut f64,
     n: usize,
 ) -> Fmi3Status {
-    unsafe {
-        with_instance::<M>(c, function, allowed, |inst| {
-            if let Err(status) = check_length(inst, function, array, out.is_null(), n) {
-                return status;
-            }
-            inst.refresh();
-            match array.fill(&inst.model, inst.time, slice_mut(out, n)) {
-                Some(message) => inst.fail(function, Fmi3Status::Error, &message),
-                None => Fmi3Status::Ok,
-            }
-        })
-    }
+    // SAFETY: `c` as the standard specifies (the caller's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, function, allowed, |inst| {
+        if let Err(status) = check_length(inst, function, array, out.is_null(), n) {
+            return status;
+        }
+        inst.refresh();
+        // SAFETY: `out` holds `n` elements (the caller's contract), checked non-null.
+        let values = unsafe { slice_mut(out, n) };
+        match array.fill(&inst.model, inst.time, values) {
+            Some(message) => inst.fail(function, Fmi3Status::Error, &message),
+            None => Fmi3Status::Ok,
+        }
+    })
 }
 
 /// # Safety
@@ -243,20 +259,21 @@ pub unsafe fn get_nominals_of_continuous_states<M: ContinuousModel + Fmi3Model>(
 /// fmi3GetNumberOfContinuousStates / fmi3GetNumberOfEventIndicators.
 ///
 /// # Safety
-/// `n` null or valid.
+/// `c` as for `instance_mut`; `n` null or valid for writing.
 pub unsafe fn get_number_of<M: ContinuousModel + Fmi3Model>(
     c: Fmi3Instance,
     function: &'static str,
     n: *mut usize,
     count: usize,
 ) -> Fmi3Status {
-    unsafe {
-        with_instance::<M>(c, function, mask::ANY, |inst| {
-            if n.is_null() {
-                return inst.fail(function, Fmi3Status::Error, "the out argument is NULL");
-            }
-            *n = count;
-            Fmi3Status::Ok
-        })
-    }
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, function, mask::ANY, |inst| {
+        if n.is_null() {
+            return inst.fail(function, Fmi3Status::Error, "the out argument is NULL");
+        }
+        // SAFETY: checked non-null just above; the importer's out pointer is valid for writing.
+        unsafe { *n = count };
+        Fmi3Status::Ok
+    })
 }

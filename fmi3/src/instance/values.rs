@@ -1,7 +1,7 @@
 //! fmi3Get/Set of Float64, Int32, Int64 (enumerations) and Boolean values: the variable table
 //! decides what may be read or written, in which state, and in which range.
 
-use super::{Instance, State, mask, slice, slice_mut, with_instance};
+use super::{Instance, State, instance_mut, mask, slice, slice_mut, with_instance};
 use crate::ffi::*;
 use crate::{Fmi3Model, TIME_VALUE_REFERENCE};
 use fmi2::description::{BaseType, Causality, Value, Variable};
@@ -58,14 +58,14 @@ impl<M: Fmi3Model> Instance<M> {
         vr: u32,
         access: Access,
     ) -> Result<&'static Variable, Fmi3Status> {
-        let Some(index) = M::Values::index_of(vr) else {
+        let Some(variable) = M::Values::index_of(vr).and_then(|i| M::DESCRIPTION.variables.get(i))
+        else {
             return Err(self.fail(
                 function,
                 Fmi3Status::Error,
                 &format!("unknown value reference {vr}"),
             ));
         };
-        let variable = &M::DESCRIPTION.variables[index];
         let actual = Access::of(variable.base_type);
         if actual == access {
             Ok(variable)
@@ -160,7 +160,7 @@ fn check_arrays<M: Fmi3Model>(
 /// refused with its real type named.
 ///
 /// # Safety
-/// `vr` valid for `nvr` elements (or `nvr == 0`).
+/// `c` as for `instance_mut`; `vr` valid for `nvr` elements (or `nvr == 0`).
 pub unsafe fn no_variables_of_type<M: Fmi3Model>(
     c: Fmi3Instance,
     function: &'static str,
@@ -170,25 +170,26 @@ pub unsafe fn no_variables_of_type<M: Fmi3Model>(
     nvr: usize,
 ) -> Fmi3Status {
     let allowed = if setter { mask::SET } else { mask::GET };
-    unsafe {
-        with_instance::<M>(c, function, allowed, |inst| {
-            if nvr > 0 && vr.is_null() {
-                return inst.fail(function, Fmi3Status::Error, "valueReferences[] is NULL");
-            }
-            match slice(vr, nvr).first() {
-                None => Fmi3Status::Ok,
-                Some(&r) if r == TIME_VALUE_REFERENCE => inst.fail(
-                    function,
-                    Fmi3Status::Error,
-                    &format!("value reference {r} (time) is of type Float64, not {access:?}"),
-                ),
-                Some(&r) => match inst.variable(function, r, access) {
-                    Err(status) => status,
-                    Ok(_) => Fmi3Status::Error,
-                },
-            }
-        })
-    }
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, function, allowed, |inst| {
+        if nvr > 0 && vr.is_null() {
+            return inst.fail(function, Fmi3Status::Error, "valueReferences[] is NULL");
+        }
+        // SAFETY: `vr` holds `nvr` elements (this function's contract), checked non-null.
+        match unsafe { slice(vr, nvr) }.first() {
+            None => Fmi3Status::Ok,
+            Some(&r) if r == TIME_VALUE_REFERENCE => inst.fail(
+                function,
+                Fmi3Status::Error,
+                &format!("value reference {r} (time) is of type Float64, not {access:?}"),
+            ),
+            Some(&r) => match inst.variable(function, r, access) {
+                Err(status) => status,
+                Ok(_) => Fmi3Status::Error,
+            },
+        }
+    })
 }
 
 /// One FMI 3.0 type these FMUs have variables of, as its get and set functions pass it.
@@ -295,36 +296,32 @@ fn write_value<V: VariableValues>(values: &mut V, r: u32, x: Value) -> Option<Va
     }
 }
 
-/// The frame of the typed get and set functions: the instance frame, then the array checks;
-/// `body` gets the value references.
-///
-/// # Safety
-/// `c` as for `with_instance`; `vr` valid for `nvr` elements (or `nvr == 0`).
+/// The frame of the typed get and set functions: the instance frame, then the array checks
+/// (`check_arrays`); `body` runs once they passed, so it may take both arrays as slices of
+/// `nvr` elements.
 #[allow(clippy::too_many_arguments)]
-unsafe fn with_arrays<M: Fmi3Model>(
-    c: Fmi3Instance,
+fn with_arrays<M: Fmi3Model>(
+    instance: Option<&mut Instance<M>>,
     function: &'static str,
     allowed: u16,
-    vr: *const Fmi3ValueReference,
+    vr_null: bool,
     values_null: bool,
     nvr: usize,
     n_values: usize,
-    body: impl FnOnce(&mut Instance<M>, &[Fmi3ValueReference]) -> Fmi3Status,
+    body: impl FnOnce(&mut Instance<M>) -> Fmi3Status,
 ) -> Fmi3Status {
-    unsafe {
-        with_instance::<M>(c, function, allowed, |inst| {
-            match check_arrays(inst, function, vr.is_null(), values_null, nvr, n_values) {
-                Err(status) => status,
-                Ok(()) => body(inst, slice(vr, nvr)),
-            }
-        })
-    }
+    with_instance(instance, function, allowed, |inst| {
+        match check_arrays(inst, function, vr_null, values_null, nvr, n_values) {
+            Err(status) => status,
+            Ok(()) => body(inst),
+        }
+    })
 }
 
 /// The body of fmi3GetFloat64/Int32/Int64/Boolean.
 ///
 /// # Safety
-/// `vr` and `value` valid for `nvr` elements (or `nvr == 0`).
+/// `c` as for `instance_mut`; `vr` and `value` valid for `nvr` elements (or `nvr == 0`).
 unsafe fn get_values<M: Fmi3Model, T: Typed>(
     c: Fmi3Instance,
     vr: *const Fmi3ValueReference,
@@ -333,52 +330,53 @@ unsafe fn get_values<M: Fmi3Model, T: Typed>(
     n_values: usize,
 ) -> Fmi3Status {
     let (function, access) = (T::GET, T::ACCESS);
-    // SAFETY: the arrays as this function's contract says.
-    unsafe {
-        with_arrays::<M>(
-            c,
-            function,
-            mask::GET,
-            vr,
-            value.is_null(),
-            nvr,
-            n_values,
-            |inst, refs| {
-                inst.refresh();
-                let out = slice_mut(value, nvr);
-                for (r, slot) in refs.iter().zip(out.iter_mut()) {
-                    let time = if *r == TIME_VALUE_REFERENCE {
-                        T::time(inst.time)
-                    } else {
-                        None
-                    };
-                    if time.is_none()
-                        && let Err(status) = inst.variable(function, *r, access)
-                    {
-                        return status;
-                    }
-                    match time.or_else(|| T::read(inst.model.values(), *r)) {
-                        Some(x) => *slot = x,
-                        None => {
-                            return inst.fail(
-                                function,
-                                Fmi3Status::Error,
-                                &format!("value reference {r} has no {access:?} value"),
-                            );
-                        }
+    // SAFETY: `c` as the standard specifies (the caller's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_arrays(
+        instance,
+        function,
+        mask::GET,
+        vr.is_null(),
+        value.is_null(),
+        nvr,
+        n_values,
+        |inst| {
+            inst.refresh();
+            // SAFETY: both arrays hold `nvr` elements (the caller's contract), checked non-null
+            // by `with_arrays`; `value` is the importer's output array, aliased by neither.
+            let (refs, out) = unsafe { (slice(vr, nvr), slice_mut(value, nvr)) };
+            for (r, slot) in refs.iter().zip(out.iter_mut()) {
+                let time = if *r == TIME_VALUE_REFERENCE {
+                    T::time(inst.time)
+                } else {
+                    None
+                };
+                if time.is_none()
+                    && let Err(status) = inst.variable(function, *r, access)
+                {
+                    return status;
+                }
+                match time.or_else(|| T::read(inst.model.values(), *r)) {
+                    Some(x) => *slot = x,
+                    None => {
+                        return inst.fail(
+                            function,
+                            Fmi3Status::Error,
+                            &format!("value reference {r} has no {access:?} value"),
+                        );
                     }
                 }
-                Fmi3Status::Ok
-            },
-        )
-    }
+            }
+            Fmi3Status::Ok
+        },
+    )
 }
 
 /// The body of fmi3SetFloat64/Int32/Int64/Boolean: every value is checked (settable in this
 /// state, finite, in range) before any is written, so a refused call changes nothing.
 ///
 /// # Safety
-/// `vr` and `value` valid for `nvr` elements (or `nvr == 0`).
+/// `c` as for `instance_mut`; `vr` and `value` valid for `nvr` elements (or `nvr == 0`).
 unsafe fn set_values<M: Fmi3Model, T: Typed>(
     c: Fmi3Instance,
     vr: *const Fmi3ValueReference,
@@ -387,69 +385,71 @@ unsafe fn set_values<M: Fmi3Model, T: Typed>(
     n_values: usize,
 ) -> Fmi3Status {
     let (function, access) = (T::SET, T::ACCESS);
-    // SAFETY: the arrays as this function's contract says.
-    unsafe {
-        with_arrays::<M>(
-            c,
-            function,
-            mask::SET,
-            vr,
-            value.is_null(),
-            nvr,
-            n_values,
-            |inst, refs| {
-                let values = slice(value, nvr);
-                for (r, x) in refs.iter().zip(values) {
-                    if *r == TIME_VALUE_REFERENCE {
-                        return inst.fail(
+    // SAFETY: `c` as the standard specifies (the caller's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_arrays(
+        instance,
+        function,
+        mask::SET,
+        vr.is_null(),
+        value.is_null(),
+        nvr,
+        n_values,
+        |inst| {
+            // SAFETY: both arrays hold `nvr` elements (the caller's contract), checked non-null
+            // by `with_arrays`.
+            let (refs, values) = unsafe { (slice(vr, nvr), slice(value, nvr)) };
+            for (r, x) in refs.iter().zip(values) {
+                if *r == TIME_VALUE_REFERENCE {
+                    return inst.fail(
                         function,
                         Fmi3Status::Error,
                         &format!(
                             "cannot set time (value reference {r}): it is the independent variable"
                         ),
                     );
-                    }
-                    let v = match inst.variable(function, *r, access) {
-                        Ok(v) => v,
-                        Err(status) => return status,
-                    };
-                    if !inst.settable(v) {
-                        return inst.refuse_set(function, v);
-                    }
-                    let Some(value) = T::value(*x) else {
-                        return inst.fail(
-                            function,
-                            Fmi3Status::Error,
-                            &format!("{} = {x} is out of the range of a 32-bit integer", v.name),
-                        );
-                    };
-                    if let Err(status) = inst.check_range(function, v, value) {
-                        return status;
-                    }
                 }
-                for (r, x) in refs.iter().zip(values) {
-                    let (Some(index), Some(value)) = (M::Values::index_of(*r), T::value(*x)) else {
-                        continue;
-                    };
-                    let v = &M::DESCRIPTION.variables[index];
-                    let Some(old) = write_value(inst.model.values_mut(), *r, value) else {
-                        return inst.fail(
-                            function,
-                            Fmi3Status::Error,
-                            &format!("value reference {r} has no {access:?} slot"),
-                        );
-                    };
-                    let r = *r;
-                    if let Err(status) = inst.after_set(function, v, |m| {
-                        write_value(m.values_mut(), r, old);
-                    }) {
-                        return status;
-                    }
+                let v = match inst.variable(function, *r, access) {
+                    Ok(v) => v,
+                    Err(status) => return status,
+                };
+                if !inst.settable(v) {
+                    return inst.refuse_set(function, v);
                 }
-                Fmi3Status::Ok
-            },
-        )
-    }
+                let Some(value) = T::value(*x) else {
+                    return inst.fail(
+                        function,
+                        Fmi3Status::Error,
+                        &format!("{} = {x} is out of the range of a 32-bit integer", v.name),
+                    );
+                };
+                if let Err(status) = inst.check_range(function, v, value) {
+                    return status;
+                }
+            }
+            for (r, x) in refs.iter().zip(values) {
+                let variable =
+                    M::Values::index_of(*r).and_then(|i| M::DESCRIPTION.variables.get(i));
+                let (Some(v), Some(value)) = (variable, T::value(*x)) else {
+                    continue;
+                };
+                let Some(old) = write_value(inst.model.values_mut(), *r, value) else {
+                    return inst.fail(
+                        function,
+                        Fmi3Status::Error,
+                        &format!("value reference {r} has no {access:?} slot"),
+                    );
+                };
+                let r = *r;
+                if let Err(status) = inst.after_set(function, v, |m| {
+                    write_value(m.values_mut(), r, old);
+                }) {
+                    return status;
+                }
+            }
+            Fmi3Status::Ok
+        },
+    )
 }
 
 /// A typed fmi3Get<Type> or fmi3Set<Type>: the shared body for one type.
