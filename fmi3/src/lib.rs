@@ -12,6 +12,10 @@
 //!
 //! The symbols are `fmi3*`, disjoint from the FMI 2.0 `fmi2*` ones, so one shared library can
 //! carry both: the FMI 2.0 and the FMI 3.0 FMU then run the very same machine code.
+//!
+//! Every `unsafe` block says why it is sound, and no slice is indexed (a panic there would be
+//! an fmi3Fatal): the layer denies both beyond the workspace's lint wall, as `fmi2` does.
+#![deny(clippy::undocumented_unsafe_blocks, clippy::indexing_slicing)]
 
 #[cfg(feature = "codegen")]
 pub mod codegen;
