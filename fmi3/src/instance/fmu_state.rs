@@ -55,7 +55,8 @@ fn deserialize<M: Fmi3Model>(bytes: &[u8]) -> Result<Snapshot<M>, StateError> {
 }
 
 /// # Safety
-/// `state` is null or a pointer from `get_fmu_state::<M>`/`deserialize_fmu_state::<M>`.
+/// `state` is null or a pointer from `get_fmu_state::<M>`/`deserialize_fmu_state::<M>`, not yet
+/// freed.
 unsafe fn snapshot_ref<'a, M: Fmi3Model>(state: Fmi3FmuState) -> Option<&'a mut Snapshot<M>> {
     if state.is_null() {
         return None;
@@ -108,7 +109,7 @@ pub unsafe fn get_fmu_state<M: Fmi3Model>(c: Fmi3Instance, state: *mut Fmi3FmuSt
         let Some(slot) = (unsafe { state.as_mut() }) else {
             return inst.fail(F, Fmi3Status::Error, "FMUState is NULL");
         };
-        // SAFETY: `*slot` is null or a state the importer got from an FMU (the contract).
+        // SAFETY: `*slot` is null or a state this FMU handed out (the contract).
         unsafe { store(slot, inst.snapshot()) };
         Fmi3Status::Ok
     })
@@ -153,7 +154,7 @@ pub unsafe fn free_fmu_state<M: Fmi3Model>(
         if slot.is_null() {
             return Fmi3Status::Ok;
         }
-        // SAFETY: `*slot` is a state the importer got from an FMU (the contract).
+        // SAFETY: `*slot` is a state this FMU handed out (the contract).
         if unsafe { snapshot_ref::<M>(*slot) }.is_none() {
             return inst.fail(F, Fmi3Status::Error, "FMUState is not a state of this FMU");
         }
@@ -241,7 +242,7 @@ pub unsafe fn deserialize_fmu_state<M: Fmi3Model>(
             ),
             Ok(snapshot) => {
                 // SAFETY: `state` is non-null (checked above) and points to the importer's FMU
-                // state pointer, which is null or a state it got from an FMU (the contract).
+                // state pointer, which is null or a state this FMU handed out (the contract).
                 unsafe { store(&mut *state, snapshot) };
                 Fmi3Status::Ok
             }
