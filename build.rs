@@ -19,5 +19,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &variables::DESCRIPTION,
         std::path::Path::new("src/documentation.html"),
         &out_dir,
+    )?;
+    // The Scheduled Execution FMU tsmcspo_clocked of the same table (fmi3_scheduled/...).
+    fmi3::scheduled_execution_codegen::generate(
+        &variables::DESCRIPTION,
+        &variables::SCHEDULED_EXECUTION,
+        &out_dir,
     )
 }

@@ -284,6 +284,33 @@ impl Controller {
         }
     }
 
+    /// The sample instant `tk`, the next of `st`: the law, the check of its outputs, the
+    /// saturation warning. What fmi2DoStep/fmi3DoStep run for each instant in their step and
+    /// fmi3ActivateModelPartition for its tick. On an error the caller drops `st` (a copy), so the
+    /// state stays that of the last good instant.
+    fn sample(&self, st: &mut Internal, tk: f64, log: &mut dyn Log) -> Result<Outputs, ModelError> {
+        let o = self.run_sample(st, tk, &self.ctx);
+        if let Some((name, x)) = o.first_non_finite() {
+            return Err(ModelError::discard(format!(
+                "at the sample instant t = {} the output {name} = {x} is not finite: the step is refused and the outputs keep their last values",
+                fmi2::Num(tk)
+            )));
+        }
+        st.sampler.done();
+        // Warn once when u has sat at its limit for more than one second of samples.
+        if o.u.abs() >= self.values.u_max {
+            st.saturated += 1;
+            if st.saturated == (1.0 / st.sampler.ts).floor() as u64 + 1 {
+                log.warning(
+                    "u has been at +-u_max for more than 1 s of samples: the plant does not follow; check J1 and D1 (identify the plant first), u_max and the signs of the coupling",
+                );
+            }
+        } else {
+            st.saturated = 0;
+        }
+        Ok(o)
+    }
+
     fn check_inputs(&self) -> Result<(), ModelError> {
         let v = &self.values;
         // The layer refuses non-finite sets, so this holds in practice: check it cheaply first.
@@ -406,26 +433,7 @@ impl Model for Controller {
                     fmi2::Num(st.sampler.ts)
                 )));
             }
-            let o = self.run_sample(&mut st, tk, &self.ctx);
-            if let Some((name, x)) = o.first_non_finite() {
-                return Err(ModelError::discard(format!(
-                    "at the sample instant t = {} the output {name} = {x} is not finite: the step is refused and the outputs keep their last values",
-                    fmi2::Num(tk)
-                )));
-            }
-            st.sampler.done();
-            // Warn once when u has sat at its limit for more than one second of samples.
-            if o.u.abs() >= self.values.u_max {
-                st.saturated += 1;
-                if st.saturated == (1.0 / st.sampler.ts).floor() as u64 + 1 {
-                    log.warning(
-                        "u has been at +-u_max for more than 1 s of samples: the plant does not follow; check J1 and D1 (identify the plant first), u_max and the signs of the coupling",
-                    );
-                }
-            } else {
-                st.saturated = 0;
-            }
-            last = Some(o);
+            last = Some(self.sample(&mut st, tk, log)?);
         }
         self.state = st;
         if let Some(o) = last {
@@ -474,7 +482,41 @@ fmi2::export_fmi2!(Controller);
 pub mod fmi3_description {
     include!(concat!(env!("OUT_DIR"), "/fmi3.rs"));
 }
-fmi3::export_fmi3!(Controller, fmi3_description::INSTANTIATION_TOKEN);
+fmi3::export_fmi3!(
+    Controller,
+    fmi3_description::INSTANTIATION_TOKEN,
+    scheduled_execution = fmi3_scheduled_description::INSTANTIATION_TOKEN
+);
+
+/// The FMI 3.0 Scheduled Execution FMU `tsmcspo_clocked` of the same table (token and XML).
+pub mod fmi3_scheduled_description {
+    include!(concat!(env!("OUT_DIR"), "/fmi3_scheduled.rs"));
+}
+
+/// Scheduled Execution: the clock `sample` ticks at the sample instants t0 + k·Ts, and each
+/// activation runs the one instant due, with the code fmi3DoStep runs for it.
+impl fmi3::scheduled_execution::ScheduledModel for Controller {
+    const SCHEDULED_EXECUTION: &'static fmi3::scheduled_execution::ScheduledExecutionDescription =
+        &variables::SCHEDULED_EXECUTION;
+
+    fn clock_interval(&self) -> f64 {
+        self.values.Ts
+    }
+
+    fn next_tick(&self) -> f64 {
+        self.state.sampler.instant(self.state.sampler.next)
+    }
+
+    fn activate(&mut self, log: &mut dyn Log) -> Result<(), ModelError> {
+        self.check_inputs()?;
+        let mut st = self.state;
+        let tk = st.sampler.instant(st.sampler.next);
+        let o = self.sample(&mut st, tk, log)?;
+        self.state = st;
+        self.hold(&o);
+        Ok(())
+    }
+}
 
 #[cfg(test)]
 #[allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]

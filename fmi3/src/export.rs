@@ -11,10 +11,19 @@ macro_rules! export_fmi3 {
     ($model:ty, $token:expr) => {
         $crate::__fmi3_common!($model, $token);
         $crate::__fmi3_without_model_exchange!($model);
+        $crate::__fmi3_without_scheduled_execution!($model);
     };
     ($model:ty, $token:expr, model_exchange) => {
         $crate::__fmi3_common!($model, $token);
         $crate::__fmi3_model_exchange!($model);
+        $crate::__fmi3_without_scheduled_execution!($model);
+    };
+    // The model's Scheduled Execution FMU (`scheduled_execution`), a separate FMU with its own
+    // token, served by the same binary.
+    ($model:ty, $token:expr, scheduled_execution = $se_token:expr) => {
+        $crate::__fmi3_common!($model, $token, Some($se_token));
+        $crate::__fmi3_without_model_exchange!($model);
+        $crate::__fmi3_scheduled_execution!($model);
     };
 }
 
@@ -23,8 +32,12 @@ macro_rules! export_fmi3 {
 #[macro_export]
 macro_rules! __fmi3_common {
     ($model:ty, $token:expr) => {
+        $crate::__fmi3_common!($model, $token, None);
+    };
+    ($model:ty, $token:expr, $se_token:expr) => {
         impl $crate::Fmi3Model for $model {
             const INSTANTIATION_TOKEN: &'static str = $token;
+            const SCHEDULED_EXECUTION_TOKEN: Option<&'static str> = $se_token;
         }
 
         mod fmi3_exports {
@@ -83,28 +96,6 @@ macro_rules! __fmi3_common {
                         intermediate_update,
                     )
                 }
-            }
-            /// # Safety
-            /// As the FMI 3.0 standard specifies.
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
-                _name: Fmi3String,
-                _token: Fmi3String,
-                _resources: Fmi3String,
-                _visible: Fmi3BooleanIn,
-                _logging_on: Fmi3BooleanIn,
-                environment: Fmi3InstanceEnvironment,
-                log_message: Fmi3LogMessageCallback,
-                _clock_update: Fmi3ClockUpdateCallback,
-                _lock: Fmi3LockPreemptionCallback,
-                _unlock: Fmi3UnlockPreemptionCallback,
-            ) -> Fmi3Instance {
-                i::instantiate_refused::<M>(
-                    "fmi3InstantiateScheduledExecution",
-                    "Scheduled Execution",
-                    environment,
-                    log_message,
-                )
             }
             /// # Safety
             /// As the FMI 3.0 standard specifies.
@@ -371,15 +362,6 @@ macro_rules! __fmi3_common {
             $crate::__fmi3_unsupported!(M, fmi3GetOutputDerivatives, "maxOutputDerivativeOrder=\"0\"", _vr: *const Fmi3ValueReference, _nvr: usize, _orders: *const i32, _v: *mut f64, _n: usize);
             $crate::__fmi3_unsupported!(M, fmi3EnterConfigurationMode, NO_CLOCKS);
             $crate::__fmi3_unsupported!(M, fmi3ExitConfigurationMode, NO_CLOCKS);
-            $crate::__fmi3_unsupported!(M, fmi3GetIntervalDecimal, NO_CLOCKS, _vr: *const Fmi3ValueReference, _nvr: usize, _i: *mut f64, _q: *mut Fmi3IntervalQualifier);
-            $crate::__fmi3_unsupported!(M, fmi3GetIntervalFraction, NO_CLOCKS, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *mut u64, _r: *mut u64, _q: *mut Fmi3IntervalQualifier);
-            $crate::__fmi3_unsupported!(M, fmi3GetShiftDecimal, NO_CLOCKS, _vr: *const Fmi3ValueReference, _nvr: usize, _s: *mut f64);
-            $crate::__fmi3_unsupported!(M, fmi3GetShiftFraction, NO_CLOCKS, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *mut u64, _r: *mut u64);
-            $crate::__fmi3_unsupported!(M, fmi3SetIntervalDecimal, NO_CLOCKS, _vr: *const Fmi3ValueReference, _nvr: usize, _i: *const f64);
-            $crate::__fmi3_unsupported!(M, fmi3SetIntervalFraction, NO_CLOCKS, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *const u64, _r: *const u64);
-            $crate::__fmi3_unsupported!(M, fmi3SetShiftDecimal, NO_CLOCKS, _vr: *const Fmi3ValueReference, _nvr: usize, _s: *const f64);
-            $crate::__fmi3_unsupported!(M, fmi3SetShiftFraction, NO_CLOCKS, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *const u64, _r: *const u64);
-            $crate::__fmi3_unsupported!(M, fmi3ActivateModelPartition, NO_CLOCKS, _clock: Fmi3ValueReference, _t: f64);
             $crate::__fmi3_unsupported!(M, fmi3EnterStepMode, NO_EVENT_MODE);
             $crate::__fmi3_unsupported!(M, fmi3EvaluateDiscreteStates, NO_EVENT_MODE);
         }

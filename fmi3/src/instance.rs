@@ -37,6 +37,8 @@ pub enum State {
     EventMode = 8,
     /// Model Exchange: the importer's solver integrates the continuous states.
     ContinuousTimeMode = 9,
+    /// Scheduled Execution: the importer activates model partitions (`scheduled_execution`).
+    ClockActivationMode = 10,
 }
 
 /// The interface an instance was created for.
@@ -44,10 +46,11 @@ pub enum State {
 pub enum Interface {
     CoSimulation,
     ModelExchange,
+    ScheduledExecution,
 }
 
 impl State {
-    const fn bit(self) -> u16 {
+    pub(crate) const fn bit(self) -> u16 {
         1 << (self as u8)
     }
     fn from_u8(v: u8) -> Option<State> {
@@ -61,6 +64,7 @@ impl State {
             7 => State::Fatal,
             8 => State::EventMode,
             9 => State::ContinuousTimeMode,
+            10 => State::ClockActivationMode,
             _ => return None,
         })
     }
@@ -80,21 +84,27 @@ pub mod mask {
         | Terminated.bit()
         | Error.bit()
         | EventMode.bit()
-        | ContinuousTimeMode.bit();
-    pub const TERMINATE: u16 =
-        StepMode.bit() | StepDiscarded.bit() | EventMode.bit() | ContinuousTimeMode.bit();
+        | ContinuousTimeMode.bit()
+        | ClockActivationMode.bit();
+    pub const TERMINATE: u16 = StepMode.bit()
+        | StepDiscarded.bit()
+        | EventMode.bit()
+        | ContinuousTimeMode.bit()
+        | ClockActivationMode.bit();
     pub const GET: u16 = InitializationMode.bit()
         | StepMode.bit()
         | StepDiscarded.bit()
         | Terminated.bit()
         | Error.bit()
         | EventMode.bit()
-        | ContinuousTimeMode.bit();
+        | ContinuousTimeMode.bit()
+        | ClockActivationMode.bit();
     pub const SET: u16 = Instantiated.bit()
         | InitializationMode.bit()
         | StepMode.bit()
         | EventMode.bit()
-        | ContinuousTimeMode.bit();
+        | ContinuousTimeMode.bit()
+        | ClockActivationMode.bit();
     pub const EVENT_MODE: u16 = EventMode.bit();
     pub const CONTINUOUS_TIME_MODE: u16 = ContinuousTimeMode.bit();
     pub const SET_TIME: u16 = EventMode.bit() | ContinuousTimeMode.bit();
@@ -159,15 +169,15 @@ pub struct Instance<M: Fmi3Model> {
     logging_on: bool,
     /// Enabled debug categories, in the order of `LOG_CATEGORIES`.
     categories: [bool; LOG_CATEGORIES.len()],
-    state: State,
-    model: M,
+    pub(crate) state: State,
+    pub(crate) model: M,
     start_time: f64,
     /// The independent variable: the start time, then the end of the last successful step.
-    time: f64,
+    pub(crate) time: f64,
     resource_dir: Option<PathBuf>,
     /// Values were set in initialization mode since the model last updated its outputs.
     dirty: bool,
-    interface: Interface,
+    pub(crate) interface: Interface,
     /// Model Exchange: time, states or inputs changed since the outputs were last updated.
     outputs_stale: bool,
     /// Model Exchange: brings the outputs up to date with time, states and inputs (the
@@ -199,7 +209,7 @@ fn category_name(status: Fmi3Status) -> &'static CStr {
 
 /// Calls the importer's logger, if any. FMI 3.0 messages are plain text (no printf format);
 /// interior NULs are dropped.
-fn emit(
+pub(crate) fn emit(
     log_message: Fmi3LogMessageCallback,
     environment: Fmi3InstanceEnvironment,
     status: Fmi3Status,
@@ -224,7 +234,7 @@ fn emit(
 }
 
 /// A `Log` over the importer's logger.
-struct Logger {
+pub(crate) struct Logger {
     log_message: Fmi3LogMessageCallback,
     environment: Fmi3InstanceEnvironment,
     events: bool,
@@ -262,12 +272,12 @@ impl<M: Fmi3Model> Instance<M> {
     }
 
     /// Logs `function: message` and returns `status`.
-    fn fail(&self, function: &str, status: Fmi3Status, message: &str) -> Fmi3Status {
+    pub(crate) fn fail(&self, function: &str, status: Fmi3Status, message: &str) -> Fmi3Status {
         self.log(status, &format!("{function}: {message}"));
         status
     }
 
-    fn split(&mut self) -> (&mut M, Logger) {
+    pub(crate) fn split(&mut self) -> (&mut M, Logger) {
         let logger = Logger {
             log_message: self.log_message,
             environment: self.environment,
@@ -276,7 +286,7 @@ impl<M: Fmi3Model> Instance<M> {
         (&mut self.model, logger)
     }
 
-    fn model_error(&self, function: &str, e: &ModelError) -> Fmi3Status {
+    pub(crate) fn model_error(&self, function: &str, e: &ModelError) -> Fmi3Status {
         let status = match e.kind {
             ErrorKind::Discard => Fmi3Status::Discard,
             ErrorKind::Error => Fmi3Status::Error,
@@ -334,7 +344,7 @@ impl<M: Fmi3Model> Instance<M> {
         }
         match self.state {
             State::Instantiated | State::InitializationMode => true,
-            State::StepMode | State::EventMode => {
+            State::StepMode | State::EventMode | State::ClockActivationMode => {
                 v.causality == Causality::Input
                     || (v.causality == Causality::Parameter
                         && v.variability == Variability::Tunable)
@@ -401,8 +411,10 @@ impl<M: Fmi3Model> Instance<M> {
             self.dirty = true;
         }
         self.outputs_stale = true;
-        if matches!(self.state, State::StepMode | State::EventMode)
-            && v.causality == Causality::Parameter
+        if matches!(
+            self.state,
+            State::StepMode | State::EventMode | State::ClockActivationMode
+        ) && v.causality == Causality::Parameter
         {
             if let Err(e) = self.model.check_parameters() {
                 undo(&mut self.model);
@@ -427,9 +439,18 @@ impl<M: Fmi3Model> Instance<M> {
         }
     }
 
+    /// The instantiation token of the FMU this instance is: a Scheduled Execution instance is
+    /// a separate FMU of the same model, so neither accepts the other's FMU states.
+    pub(crate) fn token(&self) -> &'static str {
+        match (self.interface, M::SCHEDULED_EXECUTION_TOKEN) {
+            (Interface::ScheduledExecution, Some(token)) => token,
+            _ => M::INSTANTIATION_TOKEN,
+        }
+    }
+
     fn snapshot(&self) -> Snapshot<M> {
         Snapshot {
-            token: M::INSTANTIATION_TOKEN,
+            token: self.token(),
             state: self.state,
             start_time: self.start_time,
             time: self.time,
@@ -447,19 +468,11 @@ fn serialize<M: Fmi3Model>(s: &Snapshot<M>) -> Vec<u8> {
     payload.f64(s.start_time);
     payload.f64(s.time);
     state::write_model(&s.model, &mut payload);
-    state::seal(
-        &M::DESCRIPTION.state_magic,
-        M::INSTANTIATION_TOKEN,
-        payload.as_bytes(),
-    )
+    state::seal(&M::DESCRIPTION.state_magic, s.token, payload.as_bytes())
 }
 
-fn deserialize<M: Fmi3Model>(bytes: &[u8]) -> Result<Snapshot<M>, StateError> {
-    let mut p = StateReader::new(state::open(
-        bytes,
-        &M::DESCRIPTION.state_magic,
-        M::INSTANTIATION_TOKEN,
-    )?);
+fn deserialize<M: Fmi3Model>(bytes: &[u8], token: &'static str) -> Result<Snapshot<M>, StateError> {
+    let mut p = StateReader::new(state::open(bytes, &M::DESCRIPTION.state_magic, token)?);
     let machine = State::from_u8(p.u8()?).ok_or(StateError::InvalidValue("the FMI state"))?;
     let start_time = p.f64()?;
     let time = p.f64()?;
@@ -468,7 +481,7 @@ fn deserialize<M: Fmi3Model>(bytes: &[u8]) -> Result<Snapshot<M>, StateError> {
         return Err(StateError::TrailingBytes(p.remaining()));
     }
     Ok(Snapshot {
-        token: M::INSTANTIATION_TOKEN,
+        token,
         state: machine,
         start_time,
         time,
@@ -491,7 +504,7 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
 ///
 /// # Safety
 /// `c` is null or a pointer returned by `instantiate_co_simulation::<M>` and not yet freed.
-unsafe fn with_instance<M: Fmi3Model>(
+pub(crate) unsafe fn with_instance<M: Fmi3Model>(
     c: Fmi3Instance,
     function: &str,
     allowed: u16,
@@ -538,7 +551,7 @@ unsafe fn with_instance<M: Fmi3Model>(
 
 /// # Safety
 /// `s` is null or a NUL-terminated string.
-unsafe fn text(s: *const c_char) -> Option<String> {
+pub(crate) unsafe fn text(s: *const c_char) -> Option<String> {
     if s.is_null() {
         None
     } else {
@@ -549,7 +562,7 @@ unsafe fn text(s: *const c_char) -> Option<String> {
 
 /// # Safety
 /// Valid for `n` elements if `n > 0` and `p` is not null.
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
     if n == 0 || p.is_null() {
         &[]
     } else {
@@ -560,7 +573,7 @@ unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
 
 /// # Safety
 /// As `slice`, for writing.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
     if n == 0 || p.is_null() {
         &mut []
     } else {
@@ -606,6 +619,11 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
         };
         // SAFETY: as above.
         let token = unsafe { text(instantiation_token) }.unwrap_or_default();
+        if let Some(message) = crate::scheduled_execution::token_of_other_interface::<M>(F, &token)
+        {
+            say(&message);
+            return core::ptr::null_mut();
+        }
         if token != M::INSTANTIATION_TOKEN {
             say(&format!(
                 "{F}: instantiationToken {token} does not match this FMU's token {} ({}): the modelDescription.xml and the binary disagree",
@@ -647,7 +665,7 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
 }
 
 #[allow(clippy::too_many_arguments)]
-fn new_instance<M: Fmi3Model>(
+pub(crate) fn new_instance<M: Fmi3Model>(
     function: &str,
     name: &str,
     resource_dir: Option<String>,
@@ -859,6 +877,7 @@ pub unsafe fn exit_initialization_mode<M: Fmi3Model>(c: Fmi3Instance) -> Fmi3Sta
             inst.time = start_time;
             inst.state = match inst.interface {
                 Interface::CoSimulation => State::StepMode,
+                Interface::ScheduledExecution => State::ClockActivationMode,
                 Interface::ModelExchange => {
                     if let Some(check) = inst.check_model_exchange
                         && let Err(e) = check(&inst.model)
@@ -1323,13 +1342,16 @@ pub unsafe fn set_boolean<M: Fmi3Model>(
 
 /// # Safety
 /// `state` is null or a pointer from `get_fmu_state::<M>`/`deserialize_fmu_state::<M>`.
-unsafe fn snapshot_ref<'a, M: Fmi3Model>(state: Fmi3FmuState) -> Option<&'a mut Snapshot<M>> {
+unsafe fn snapshot_ref<'a, M: Fmi3Model>(
+    state: Fmi3FmuState,
+    token: &str,
+) -> Option<&'a mut Snapshot<M>> {
     if state.is_null() {
         return None;
     }
     // SAFETY: by the contract above; the token is read first to refuse another FMU's state.
     let snapshot = unsafe { &mut *(state as *mut Snapshot<M>) };
-    (snapshot.token == M::INSTANTIATION_TOKEN).then_some(snapshot)
+    (snapshot.token == token).then_some(snapshot)
 }
 
 /// # Safety
@@ -1341,7 +1363,7 @@ pub unsafe fn get_fmu_state<M: Fmi3Model>(c: Fmi3Instance, state: *mut Fmi3FmuSt
                 return inst.fail("fmi3GetFMUState", Fmi3Status::Error, "FMUState is NULL");
             }
             let snapshot = inst.snapshot();
-            match snapshot_ref::<M>(*state) {
+            match snapshot_ref::<M>(*state, inst.token()) {
                 Some(existing) => *existing = snapshot,
                 None => *state = Box::into_raw(Box::new(snapshot)) as Fmi3FmuState,
             }
@@ -1355,7 +1377,7 @@ pub unsafe fn get_fmu_state<M: Fmi3Model>(c: Fmi3Instance, state: *mut Fmi3FmuSt
 pub unsafe fn set_fmu_state<M: Fmi3Model>(c: Fmi3Instance, state: Fmi3FmuState) -> Fmi3Status {
     unsafe {
         with_instance::<M>(c, "fmi3SetFMUState", mask::ANY, |inst| {
-            let Some(s) = snapshot_ref::<M>(state) else {
+            let Some(s) = snapshot_ref::<M>(state, inst.token()) else {
                 return inst.fail(
                     "fmi3SetFMUState",
                     Fmi3Status::Error,
@@ -1384,7 +1406,7 @@ pub unsafe fn free_fmu_state<M: Fmi3Model>(
             if state.is_null() || (*state).is_null() {
                 return Fmi3Status::Ok;
             }
-            if snapshot_ref::<M>(*state).is_none() {
+            if snapshot_ref::<M>(*state, inst.token()).is_none() {
                 return inst.fail(
                     "fmi3FreeFMUState",
                     Fmi3Status::Error,
@@ -1408,7 +1430,7 @@ pub unsafe fn serialized_fmu_state_size<M: Fmi3Model>(
     const F: &str = "fmi3SerializedFMUStateSize";
     unsafe {
         with_instance::<M>(c, F, mask::ANY, |inst| {
-            let Some(s) = snapshot_ref::<M>(state) else {
+            let Some(s) = snapshot_ref::<M>(state, inst.token()) else {
                 return inst.fail(
                     F,
                     Fmi3Status::Error,
@@ -1435,7 +1457,7 @@ pub unsafe fn serialize_fmu_state<M: Fmi3Model>(
     const F: &str = "fmi3SerializeFMUState";
     unsafe {
         with_instance::<M>(c, F, mask::ANY, |inst| {
-            let Some(s) = snapshot_ref::<M>(state) else {
+            let Some(s) = snapshot_ref::<M>(state, inst.token()) else {
                 return inst.fail(
                     F,
                     Fmi3Status::Error,
@@ -1473,14 +1495,14 @@ pub unsafe fn deserialize_fmu_state<M: Fmi3Model>(
             if state.is_null() || (buffer.is_null() && size > 0) {
                 return inst.fail(F, Fmi3Status::Error, "serializedState or FMUState is NULL");
             }
-            match deserialize::<M>(slice(buffer, size)) {
+            match deserialize::<M>(slice(buffer, size), inst.token()) {
                 Err(e) => inst.fail(
                     F,
                     Fmi3Status::Error,
                     &format!("the serialized state is refused: {e}"),
                 ),
                 Ok(snapshot) => {
-                    match snapshot_ref::<M>(*state) {
+                    match snapshot_ref::<M>(*state, inst.token()) {
                         Some(existing) => *existing = snapshot,
                         None => *state = Box::into_raw(Box::new(snapshot)) as Fmi3FmuState,
                     }

@@ -1,0 +1,419 @@
+//! FMI 3.0 Scheduled Execution for a sampled model with one periodic input clock.
+//!
+//! The Scheduled Execution FMU of a model is a separate FMU (its own modelDescription.xml,
+//! modelIdentifier and instantiation token) served by the same binary and the same instance
+//! type as its Co-Simulation FMU: the variables, get/set rules, logging, FMU state and reset are
+//! those of `instance`. This module adds what Scheduled Execution has beyond them:
+//! `fmi3InstantiateScheduledExecution`, Clock Activation Mode (the state after
+//! `fmi3ExitInitializationMode`), `fmi3ActivateModelPartition` and the clock's interval and
+//! shift.
+//!
+//! The clock is a time-based periodic input clock with `intervalVariability="fixed"` and no
+//! `intervalDecimal`: its interval is a fixed parameter of the model, which the importer reads
+//! with `fmi3GetIntervalDecimal` and `fmi3GetShiftDecimal` in Initialization Mode. Every input
+//! and every output of the table is clocked by it. The model runs one tick per activation, and
+//! an activation must be the model's next tick: an early, late, skipped or repeated one is
+//! refused with both times named, because a sampled model's state is defined only at its ticks.
+
+use crate::Fmi3Model;
+use crate::ffi::*;
+use crate::instance::{
+    Instance, Interface, State, emit, new_instance, slice, slice_mut, text, with_instance,
+};
+use fmi2::model::{Log, ModelError};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+/// The clock of a Scheduled Execution FMU (part of the model's description, beside its
+/// variable table).
+#[derive(Clone, Copy, Debug)]
+pub struct ClockDescription {
+    pub name: &'static str,
+    /// Disjoint from the table's value references and from `time`'s.
+    pub value_reference: u32,
+    pub description: &'static str,
+    /// The `priority` attribute, mandatory for input clocks in Scheduled Execution.
+    pub priority: u32,
+    /// The fixed parameter of the table whose value is the clock's interval [s].
+    pub interval_parameter: &'static str,
+}
+
+/// What the Scheduled Execution FMU of a model declares beyond its variable table.
+#[derive(Clone, Copy, Debug)]
+pub struct ScheduledExecutionDescription {
+    /// The Scheduled Execution FMU's modelIdentifier (its binary's name in the archive).
+    pub model_identifier: &'static str,
+    pub clock: ClockDescription,
+}
+
+/// The model side of Scheduled Execution: a sampled model that runs one tick at a time.
+pub trait ScheduledModel: Fmi3Model {
+    const SCHEDULED_EXECUTION: &'static ScheduledExecutionDescription;
+
+    /// The clock's interval [s], from the parameters as they are now.
+    fn clock_interval(&self) -> f64;
+
+    /// The delay of the first tick after the start time [s].
+    fn clock_shift(&self) -> f64 {
+        0.0
+    }
+
+    /// The time of the next tick that has not run (valid once initialization has ended).
+    fn next_tick(&self) -> f64;
+
+    /// Runs the tick at `next_tick()`: samples the inputs, updates the state and the outputs.
+    /// Must not allocate on success.
+    fn activate(&mut self, log: &mut dyn Log) -> Result<(), ModelError>;
+}
+
+fn mask(states: &[State]) -> u16 {
+    states.iter().fold(0, |m, s| m | s.bit())
+}
+
+/// How close an activation time must be to the tick: the rounding of a master's running sum of
+/// intervals, far below one interval (an activation one tick early or late is refused).
+fn tick_tolerance(interval: f64, t: f64) -> f64 {
+    1e-6 * interval + 4.0 * f64::EPSILON * t.abs()
+}
+
+/// For fmi3InstantiateCoSimulation and fmi3InstantiateModelExchange: the message refusing the
+/// token of the model's Scheduled Execution FMU, which is another FMU.
+pub fn token_of_other_interface<M: Fmi3Model>(function: &str, token: &str) -> Option<String> {
+    (M::SCHEDULED_EXECUTION_TOKEN == Some(token)).then(|| {
+        format!(
+            "{function}: instantiationToken {token} is that of the Scheduled Execution FMU of {} (with a clock): instantiate it with fmi3InstantiateScheduledExecution, or load the Co-Simulation FMU (token {})",
+            M::DESCRIPTION.model_identifier,
+            M::INSTANTIATION_TOKEN
+        )
+    })
+}
+
+/// fmi3InstantiateScheduledExecution. The model has a single clock and a single model
+/// partition, so it never preempts itself and needs neither the clock-update nor the lock
+/// callbacks.
+///
+/// # Safety
+/// Pointers as the FMI 3.0 standard specifies them.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_scheduled_execution<M: ScheduledModel>(
+    instance_name: Fmi3String,
+    instantiation_token: Fmi3String,
+    resource_path: Fmi3String,
+    _visible: Fmi3BooleanIn,
+    logging_on: Fmi3BooleanIn,
+    environment: Fmi3InstanceEnvironment,
+    log_message: Fmi3LogMessageCallback,
+    _clock_update: Fmi3ClockUpdateCallback,
+    _lock_preemption: Fmi3LockPreemptionCallback,
+    _unlock_preemption: Fmi3UnlockPreemptionCallback,
+) -> Fmi3Instance {
+    const F: &str = "fmi3InstantiateScheduledExecution";
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let say = |message: &str| emit(log_message, environment, Fmi3Status::Error, message);
+        let se = M::SCHEDULED_EXECUTION;
+        // SAFETY: strings from the importer are NUL-terminated or null.
+        let Some(name) = unsafe { text(instance_name) }.filter(|n| !n.is_empty()) else {
+            say(&format!("{F}: instanceName is missing or empty"));
+            return core::ptr::null_mut();
+        };
+        // SAFETY: as above.
+        let token = unsafe { text(instantiation_token) }.unwrap_or_default();
+        if token == M::INSTANTIATION_TOKEN {
+            say(&format!(
+                "{F}: instantiationToken {token} is that of the Co-Simulation FMU {}, which has no clocks: instantiate it with fmi3InstantiateCoSimulation, or load the Scheduled Execution FMU {}",
+                M::DESCRIPTION.model_identifier,
+                se.model_identifier
+            ));
+            return core::ptr::null_mut();
+        }
+        if Some(token.as_str()) != M::SCHEDULED_EXECUTION_TOKEN {
+            say(&format!(
+                "{F}: instantiationToken {token} does not match this FMU's token {} ({}): the modelDescription.xml and the binary disagree",
+                M::SCHEDULED_EXECUTION_TOKEN.unwrap_or_default(),
+                se.model_identifier
+            ));
+            return core::ptr::null_mut();
+        }
+        // SAFETY: as above.
+        let resource_dir = unsafe { text(resource_path) };
+        new_instance::<M>(
+            F,
+            &name,
+            resource_dir,
+            logging_on,
+            environment,
+            log_message,
+            Interface::ScheduledExecution,
+            None,
+            None,
+        )
+    }));
+    result.unwrap_or(core::ptr::null_mut())
+}
+
+/// The frame of the clock functions: a Co-Simulation instance of the same binary has no
+/// clocks (its FMU declares none); every value reference must be the clock's.
+///
+/// # Safety
+/// As `with_instance`; `vr` valid for `nvr` elements.
+unsafe fn with_clocks<M: ScheduledModel>(
+    c: Fmi3Instance,
+    function: &'static str,
+    allowed: &[State],
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    out_null: bool,
+    body: impl FnOnce(&mut Instance<M>, usize) -> Fmi3Status,
+) -> Fmi3Status {
+    unsafe {
+        with_instance::<M>(c, function, mask(allowed), |inst| {
+            if inst.interface != Interface::ScheduledExecution {
+                return inst.fail(
+                    function,
+                    Fmi3Status::Error,
+                    &format!(
+                        "not supported: this is a {:?} instance and its FMU has no clocks",
+                        inst.interface
+                    ),
+                );
+            }
+            if nvr > 0 && (vr.is_null() || out_null) {
+                return inst.fail(
+                    function,
+                    Fmi3Status::Error,
+                    "valueReferences[] or an array of values is NULL",
+                );
+            }
+            let clock = &M::SCHEDULED_EXECUTION.clock;
+            if let Some(r) = slice(vr, nvr).iter().find(|r| **r != clock.value_reference) {
+                return inst.fail(
+                    function,
+                    Fmi3Status::Error,
+                    &format!(
+                        "value reference {r} is not a clock: the only clock is {} (value reference {})",
+                        clock.name, clock.value_reference
+                    ),
+                );
+            }
+            body(inst, nvr)
+        })
+    }
+}
+
+/// The clock's interval, checked: a positive finite number.
+fn interval<M: ScheduledModel>(inst: &Instance<M>, function: &str) -> Result<f64, Fmi3Status> {
+    let interval = inst.model.clock_interval();
+    if interval.is_finite() && interval > 0.0 {
+        Ok(interval)
+    } else {
+        let clock = &M::SCHEDULED_EXECUTION.clock;
+        Err(inst.fail(
+            function,
+            Fmi3Status::Error,
+            &format!(
+                "the interval of clock {} is {} = {interval}: it must be a positive finite number",
+                clock.name, clock.interval_parameter
+            ),
+        ))
+    }
+}
+
+/// fmi3GetIntervalDecimal. The interval is that of the fixed parameter: in Initialization
+/// Mode it is reported as fmi3IntervalChanged (the importer could not know it from the XML, and
+/// the parameter may have been set since an earlier call), in Clock Activation Mode as
+/// fmi3IntervalUnchanged (a fixed clock's interval cannot change once initialized).
+///
+/// # Safety
+/// Arrays valid for `nvr` elements.
+pub unsafe fn get_interval_decimal<M: ScheduledModel>(
+    c: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    intervals: *mut f64,
+    qualifiers: *mut Fmi3IntervalQualifier,
+) -> Fmi3Status {
+    const F: &str = "fmi3GetIntervalDecimal";
+    unsafe {
+        with_clocks::<M>(
+            c,
+            F,
+            &[State::InitializationMode, State::ClockActivationMode],
+            vr,
+            nvr,
+            intervals.is_null() || qualifiers.is_null(),
+            |inst, n| {
+                let interval = match interval(inst, F) {
+                    Ok(i) => i,
+                    Err(status) => return status,
+                };
+                let qualifier = if inst.state == State::InitializationMode {
+                    INTERVAL_CHANGED
+                } else {
+                    INTERVAL_UNCHANGED
+                };
+                slice_mut(intervals, n).fill(interval);
+                slice_mut(qualifiers, n).fill(qualifier);
+                Fmi3Status::Ok
+            },
+        )
+    }
+}
+
+/// fmi3GetShiftDecimal: the first tick's delay after the start time.
+///
+/// # Safety
+/// Arrays valid for `nvr` elements.
+pub unsafe fn get_shift_decimal<M: ScheduledModel>(
+    c: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    shifts: *mut f64,
+) -> Fmi3Status {
+    unsafe {
+        with_clocks::<M>(
+            c,
+            "fmi3GetShiftDecimal",
+            &[State::InitializationMode, State::ClockActivationMode],
+            vr,
+            nvr,
+            shifts.is_null(),
+            |inst, n| {
+                slice_mut(shifts, n).fill(inst.model.clock_shift());
+                Fmi3Status::Ok
+            },
+        )
+    }
+}
+
+/// fmi3GetIntervalFraction and fmi3GetShiftFraction: the clock declares no `supportsFraction`.
+///
+/// # Safety
+/// `vr` valid for `nvr` elements.
+pub unsafe fn fraction_refused<M: ScheduledModel>(
+    c: Fmi3Instance,
+    function: &'static str,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+) -> Fmi3Status {
+    unsafe {
+        with_clocks::<M>(c, function, &ANY_SCHEDULED, vr, nvr, false, |inst, _| {
+            let clock = &M::SCHEDULED_EXECUTION.clock;
+            inst.fail(
+                function,
+                Fmi3Status::Error,
+                &format!(
+                    "clock {} declares supportsFraction=\"false\": read its interval and shift with fmi3GetIntervalDecimal and fmi3GetShiftDecimal",
+                    clock.name
+                ),
+            )
+        })
+    }
+}
+
+/// fmi3SetIntervalDecimal/Fraction and fmi3SetShiftDecimal/Fraction: the interval is the
+/// model's parameter, not the importer's, and the shift follows from it.
+///
+/// # Safety
+/// `vr` valid for `nvr` elements.
+pub unsafe fn set_refused<M: ScheduledModel>(
+    c: Fmi3Instance,
+    function: &'static str,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+) -> Fmi3Status {
+    unsafe {
+        with_clocks::<M>(c, function, &ANY_SCHEDULED, vr, nvr, false, |inst, _| {
+            let clock = &M::SCHEDULED_EXECUTION.clock;
+            inst.fail(
+                function,
+                Fmi3Status::Error,
+                &format!(
+                    "clock {} has intervalVariability=\"fixed\" without intervalDecimal: its interval is the parameter {}, so set {} (before fmi3ExitInitializationMode) and read the interval with fmi3GetIntervalDecimal",
+                    clock.name, clock.interval_parameter, clock.interval_parameter
+                ),
+            )
+        })
+    }
+}
+
+/// The states a clock function may be called in at all (the state checks of each function are
+/// stricter where the standard says so).
+const ANY_SCHEDULED: [State; 4] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::ClockActivationMode,
+    State::Terminated,
+];
+
+/// fmi3ActivateModelPartition: runs the model's next tick if `activation_time` is it.
+/// Allocation-free and lock-free on the success path. In Scheduled Execution fmi3Discard is
+/// treated as fmi3Error, so a tick the model refuses is fmi3Error.
+///
+/// # Safety
+/// `c` as for `with_instance`.
+pub unsafe fn activate_model_partition<M: ScheduledModel>(
+    c: Fmi3Instance,
+    clock_reference: Fmi3ValueReference,
+    activation_time: f64,
+) -> Fmi3Status {
+    const F: &str = "fmi3ActivateModelPartition";
+    unsafe {
+        with_instance::<M>(c, F, State::ClockActivationMode.bit(), |inst| {
+            let clock = &M::SCHEDULED_EXECUTION.clock;
+            if clock_reference != clock.value_reference {
+                return inst.fail(
+                    F,
+                    Fmi3Status::Error,
+                    &format!(
+                        "clockReference {clock_reference} is not an input clock: the only clock is {} (value reference {})",
+                        clock.name, clock.value_reference
+                    ),
+                );
+            }
+            let tick = inst.model.next_tick();
+            if !activation_time.is_finite() {
+                return inst.fail(
+                    F,
+                    Fmi3Status::Error,
+                    &format!(
+                        "clock {} activated at activationTime = {activation_time}, which is not a finite number (its next tick is t = {tick})",
+                        clock.name
+                    ),
+                );
+            }
+            let interval = match interval(inst, F) {
+                Ok(i) => i,
+                Err(status) => return status,
+            };
+            if (activation_time - tick).abs() > tick_tolerance(interval, tick) {
+                let what = if activation_time < inst.time {
+                    "back in time"
+                } else if activation_time < tick {
+                    "early, or a tick that has run already"
+                } else {
+                    "late: ticks in between were skipped"
+                };
+                return inst.fail(
+                    F,
+                    Fmi3Status::Error,
+                    &format!(
+                        "clock {} activated at t = {activation_time}, but its next tick is t = {tick} (interval {} = {interval} s): the activation is {what}; activate every tick once, in order",
+                        clock.name, clock.interval_parameter
+                    ),
+                );
+            }
+            let (model, mut log) = inst.split();
+            match model.activate(&mut log) {
+                Ok(()) => {
+                    inst.time = activation_time;
+                    Fmi3Status::Ok
+                }
+                Err(e) => inst.fail(F, Fmi3Status::Error, &e.message),
+            }
+        })
+    }
+}
+
+/// `fmi3IntervalQualifier` values (fmi3FunctionTypes.h).
+pub const INTERVAL_NOT_YET_KNOWN: Fmi3IntervalQualifier = 0;
+pub const INTERVAL_UNCHANGED: Fmi3IntervalQualifier = 1;
+pub const INTERVAL_CHANGED: Fmi3IntervalQualifier = 2;

@@ -1,0 +1,254 @@
+//! Build-time generation of a model's FMI 3.0 Scheduled Execution modelDescription.xml from
+//! the same variable table as its Co-Simulation one (`scheduled_execution`).
+//!
+//! The description is the Co-Simulation description of the table with what Scheduled Execution
+//! changes: `<ScheduledExecution>` with the common capability flags in place of
+//! `<CoSimulation>`, the input `<Clock>`, every input and output clocked by it
+//! (`clocks`, `variability="discrete"`, as the standard requires of clocked variables), and each
+//! output depending on the clock besides its inputs. Deriving it from the rendered
+//! Co-Simulation XML keeps one rendering of the variables for both FMUs.
+
+use crate::TIME_VALUE_REFERENCE;
+use crate::scheduled_execution::ScheduledExecutionDescription;
+use fmi2::codegen::TableError;
+use fmi2::description::{Causality, ModelDescription, Variability};
+use fmi2::hash::guid_of;
+use quick_xml::events::{BytesStart, BytesText, Event};
+use quick_xml::{Reader, Writer};
+
+/// The capability flags common to every interface, kept from `<CoSimulation>`.
+const COMMON_FLAGS: &[&str] = &[
+    "needsExecutionTool",
+    "canBeInstantiatedOnlyOncePerProcess",
+    "canGetAndSetFMUState",
+    "canSerializeFMUState",
+    "providesDirectionalDerivatives",
+    "providesAdjointDerivatives",
+    "providesPerElementDependencies",
+];
+
+fn xml_err(e: impl std::fmt::Display) -> TableError {
+    TableError(format!("writing the Scheduled Execution XML: {e}"))
+}
+
+/// What the clock asks of the table: a free value reference, a fixed parameter as interval.
+pub fn check(md: &ModelDescription, se: &ScheduledExecutionDescription) -> Result<(), TableError> {
+    crate::codegen::check(md)?;
+    let clock = &se.clock;
+    if clock.value_reference == TIME_VALUE_REFERENCE
+        || md
+            .variables
+            .iter()
+            .any(|v| v.value_reference == clock.value_reference)
+    {
+        return Err(TableError(format!(
+            "clock {}: value reference {} is used already",
+            clock.name, clock.value_reference
+        )));
+    }
+    if md.variable(clock.name).is_some() || clock.name == "time" {
+        return Err(TableError(format!(
+            "clock {}: the name is used already",
+            clock.name
+        )));
+    }
+    match md.variable(clock.interval_parameter) {
+        Some(v)
+            if v.causality == Causality::Parameter
+                && v.variability == Variability::Fixed
+                && v.unit == Some("s") => {}
+        _ => {
+            return Err(TableError(format!(
+                "clock {}: its interval {} must be a fixed parameter in s",
+                clock.name, clock.interval_parameter
+            )));
+        }
+    }
+    if se.model_identifier == md.model_identifier {
+        return Err(TableError(format!(
+            "the Scheduled Execution FMU needs a modelIdentifier of its own, not {}",
+            md.model_identifier
+        )));
+    }
+    Ok(())
+}
+
+fn attribute(e: &BytesStart, name: &str) -> Option<String> {
+    e.try_get_attribute(name)
+        .ok()
+        .flatten()
+        .and_then(|a| a.unescape_value().ok().map(|v| v.into_owned()))
+}
+
+/// Copies `e` with the attributes `change` gives (None drops one), adding `extra` at the end.
+fn rewrite(
+    e: &BytesStart,
+    name: &str,
+    change: impl Fn(&str, String) -> Option<String>,
+    extra: &[(&str, String)],
+) -> Result<BytesStart<'static>, TableError> {
+    let mut out = BytesStart::new(name.to_string());
+    for a in e.attributes() {
+        let a = a.map_err(xml_err)?;
+        let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
+        let value = a.unescape_value().map_err(xml_err)?.into_owned();
+        if let Some(v) = change(&key, value) {
+            out.push_attribute((key.as_str(), v.as_str()));
+        }
+    }
+    for (k, v) in extra {
+        out.push_attribute((*k, v.as_str()));
+    }
+    Ok(out)
+}
+
+fn render(
+    md: &ModelDescription,
+    se: &ScheduledExecutionDescription,
+    token: &str,
+) -> Result<String, TableError> {
+    let cs = crate::codegen::model_description_xml(md)?;
+    let clock = &se.clock;
+    let clock_vr = clock.value_reference.to_string();
+    let clocked = |vr: &str| {
+        md.variables.iter().any(|v| {
+            v.value_reference.to_string() == vr
+                && matches!(v.causality, Causality::Input | Causality::Output)
+        })
+    };
+    let mut reader = Reader::from_str(&cs);
+    let mut writer = Writer::new(Vec::new());
+    let mut section = String::new();
+    loop {
+        let event = reader.read_event().map_err(xml_err)?;
+        let out = match &event {
+            Event::Eof => break,
+            Event::Start(e) => {
+                section = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+                if section == "fmiModelDescription" {
+                    Event::Start(rewrite(
+                        e,
+                        "fmiModelDescription",
+                        |k, v| {
+                            Some(if k == "instantiationToken" {
+                                token.into()
+                            } else {
+                                v
+                            })
+                        },
+                        &[],
+                    )?)
+                } else {
+                    event.clone()
+                }
+            }
+            Event::Empty(e) => {
+                let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+                let vr = attribute(e, "valueReference").unwrap_or_default();
+                if name == "CoSimulation" {
+                    Event::Empty(rewrite(
+                        e,
+                        "ScheduledExecution",
+                        |k, v| match k {
+                            "modelIdentifier" => Some(se.model_identifier.into()),
+                            _ if COMMON_FLAGS.contains(&k) => Some(v),
+                            _ => None,
+                        },
+                        &[],
+                    )?)
+                } else if section == "ModelVariables" && vr == TIME_VALUE_REFERENCE.to_string() {
+                    // The clock follows the independent variable.
+                    writer.write_event(event.clone()).map_err(xml_err)?;
+                    writer
+                        .write_event(Event::Text(BytesText::new("\n    ")))
+                        .map_err(xml_err)?;
+                    let mut c = BytesStart::new("Clock");
+                    for (k, v) in [
+                        ("name", clock.name.to_string()),
+                        ("valueReference", clock_vr.clone()),
+                        ("description", clock.description.to_string()),
+                        ("causality", "input".into()),
+                        ("variability", "discrete".into()),
+                        ("intervalVariability", "fixed".into()),
+                        ("priority", clock.priority.to_string()),
+                    ] {
+                        c.push_attribute((k, v.as_str()));
+                    }
+                    Event::Empty(c)
+                } else if section == "ModelVariables" && clocked(&vr) {
+                    Event::Empty(rewrite(
+                        e,
+                        &name,
+                        |k, v| {
+                            Some(if k == "variability" {
+                                "discrete".into()
+                            } else {
+                                v
+                            })
+                        },
+                        &[("clocks", clock_vr.clone())],
+                    )?)
+                } else if name == "Output" {
+                    Event::Empty(rewrite(
+                        e,
+                        "Output",
+                        |k, v| {
+                            Some(if k == "dependencies" {
+                                format!("{clock_vr} {v}").trim_end().to_string()
+                            } else {
+                                v
+                            })
+                        },
+                        &[],
+                    )?)
+                } else {
+                    event.clone()
+                }
+            }
+            _ => event.clone(),
+        };
+        writer.write_event(out).map_err(xml_err)?;
+    }
+    String::from_utf8(writer.into_inner()).map_err(xml_err)
+}
+
+/// The Scheduled Execution FMU's token: the hash of its description rendered with an empty
+/// token, as for the other FMI 3.0 descriptions.
+pub fn instantiation_token(
+    md: &ModelDescription,
+    se: &ScheduledExecutionDescription,
+) -> Result<String, TableError> {
+    Ok(guid_of(&render(md, se, "")?))
+}
+
+/// The complete Scheduled Execution modelDescription.xml with its token.
+pub fn model_description_xml(
+    md: &ModelDescription,
+    se: &ScheduledExecutionDescription,
+) -> Result<String, TableError> {
+    check(md, se)?;
+    render(md, se, &instantiation_token(md, se)?)
+}
+
+/// For a build script: writes `fmi3_scheduled/modelDescription.xml` and `fmi3_scheduled.rs`
+/// (`INSTANTIATION_TOKEN`, `MODEL_DESCRIPTION_XML`) into `out_dir`.
+pub fn generate(
+    md: &ModelDescription,
+    se: &ScheduledExecutionDescription,
+    out_dir: &std::path::Path,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let xml = model_description_xml(md, se)?;
+    let token = instantiation_token(md, se)?;
+    let dir = out_dir.join("fmi3_scheduled");
+    std::fs::create_dir_all(&dir)?;
+    std::fs::write(dir.join("modelDescription.xml"), &xml)?;
+    let rust = format!(
+        "// Generated by fmi3::scheduled_execution_codegen from the variable table. Do not edit.\n\
+         /// Hash of the generated FMI 3.0 Scheduled Execution modelDescription.xml.\n\
+         pub const INSTANTIATION_TOKEN: &str = {token:?};\n\
+         /// The generated Scheduled Execution modelDescription.xml, as packed into its .fmu.\n\
+         pub const MODEL_DESCRIPTION_XML: &str = include_str!(concat!(env!(\"OUT_DIR\"), \"/fmi3_scheduled/modelDescription.xml\"));\n"
+    );
+    std::fs::write(out_dir.join("fmi3_scheduled.rs"), rust)?;
+    Ok(())
+}
