@@ -24,6 +24,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     fmi3::scheduled_execution_codegen::generate(
         &variables::DESCRIPTION,
         &variables::SCHEDULED_EXECUTION,
+        std::path::Path::new("src/documentation.html"),
         &out_dir,
     )
 }

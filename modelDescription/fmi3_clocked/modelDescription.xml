@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="tsmcspo" instantiationToken="{6a38985c-719a-dcfd-8e7f-adeb6c8cb976}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="tsmcspo" instantiationToken="{e3d4aa1c-feed-9ed7-9ade-8be90c6dadcf}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat">
   <ScheduledExecution modelIdentifier="tsmcspo_clocked" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -117,16 +117,6 @@
     <Output valueReference="17" dependencies="1000 0 1 2 3 4"/>
     <Output valueReference="18" dependencies="1000 0 1 2 3 4"/>
     <Output valueReference="19" dependencies="1000 0 1 2 3 4"/>
-    <InitialUnknown valueReference="10" dependencies="0 1 2 3 4 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 134 135"/>
-    <InitialUnknown valueReference="11" dependencies="0 1 2 3 4 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 134 135"/>
-    <InitialUnknown valueReference="12" dependencies="0 1 2 3 4 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 134 135"/>
-    <InitialUnknown valueReference="13" dependencies="0 1 2 3 4 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 134 135"/>
-    <InitialUnknown valueReference="14" dependencies="0 1 2 3 4 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 134 135"/>
-    <InitialUnknown valueReference="15" dependencies="0 1 2 3 4 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 134 135"/>
-    <InitialUnknown valueReference="16" dependencies="0 1 2 3 4 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 134 135"/>
-    <InitialUnknown valueReference="17" dependencies="0 1 2 3 4 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 134 135"/>
-    <InitialUnknown valueReference="18" dependencies="0 1 2 3 4 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 134 135"/>
-    <InitialUnknown valueReference="19" dependencies="0 1 2 3 4 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 134 135"/>
     <InitialUnknown valueReference="130" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 134 135"/>
     <InitialUnknown valueReference="131" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 134 135"/>
     <InitialUnknown valueReference="132" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 134 135"/>

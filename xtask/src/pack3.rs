@@ -35,7 +35,7 @@ pub fn write_fmi3_fmu_for_platforms(
     fmu: &FmuPackage,
     out_dir: &Path,
     built: &[(Platform, Vec<u8>)],
-) -> Result<PathBuf> {
+) -> Result {
     let binaries: Vec<PlatformBinary> = built
         .iter()
         .map(|(platform, bytes)| {
@@ -50,7 +50,32 @@ pub fn write_fmi3_fmu_for_platforms(
             }
         })
         .collect();
-    write_fmi3_fmu_for(fmu, out_dir, &binaries)
+    write_fmi3_fmu_for(fmu, out_dir, &binaries)?;
+    // A model with a Scheduled Execution FMU: its build wrote `fmi3_scheduled/` too.
+    if out_dir
+        .join(SCHEDULED)
+        .join("modelDescription.xml")
+        .exists()
+    {
+        write_archive(out_dir, SCHEDULED, &binaries)?;
+    }
+    Ok(())
+}
+
+/// The folder of `OUT_DIR` where `fmi3::scheduled_execution_codegen` writes.
+const SCHEDULED: &str = "fmi3_scheduled";
+
+/// The modelIdentifier of an FMI 3.0 description (of its first interface element).
+fn model_identifier_of(xml: &str) -> Result<String> {
+    let key = "modelIdentifier=\"";
+    let start = xml
+        .find(key)
+        .ok_or("the FMI 3.0 modelDescription.xml has no modelIdentifier")?
+        + key.len();
+    let end = xml[start..]
+        .find('"')
+        .ok_or("unterminated modelIdentifier")?;
+    Ok(xml[start..start + end].to_string())
 }
 
 /// Writes the FMI 3.0 `.fmu` of one FMU whose build wrote `out_dir`, with one binary per
@@ -60,10 +85,30 @@ pub fn write_fmi3_fmu_for(
     out_dir: &Path,
     binaries: &[PlatformBinary],
 ) -> Result<PathBuf> {
-    let xml = std::fs::read_to_string(out_dir.join("fmi3").join("modelDescription.xml"))?;
+    let path = write_archive(out_dir, "fmi3", binaries)?;
+    let expected = fmu_dir()
+        .join("fmi3")
+        .join(format!("{}.fmu", fmu.model_identifier));
+    if path != expected {
+        return Err(format!(
+            "{}: the FMI 3.0 description names another modelIdentifier ({})",
+            fmu.package,
+            path.display()
+        )
+        .into());
+    }
+    Ok(path)
+}
+
+/// Writes `target/fmu/fmi3/<modelIdentifier>.fmu` from the description and documentation page
+/// in `out_dir/<folder>/`, with the binaries under the description's modelIdentifier (one
+/// binary serves every FMU of a model: the FMI 3.0 functions tell them apart by token).
+fn write_archive(out_dir: &Path, folder: &str, binaries: &[PlatformBinary]) -> Result<PathBuf> {
+    let xml = std::fs::read_to_string(out_dir.join(folder).join("modelDescription.xml"))?;
+    let model_identifier = model_identifier_of(&xml)?;
     let dir = fmu_dir().join("fmi3");
     std::fs::create_dir_all(&dir)?;
-    let path = dir.join(format!("{}.fmu", fmu.model_identifier));
+    let path = dir.join(format!("{model_identifier}.fmu"));
     let file = std::fs::File::create(&path)?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
@@ -73,13 +118,13 @@ pub fn write_fmi3_fmu_for(
     zip.start_file("modelDescription.xml", options)?;
     zip.write_all(xml.as_bytes())?;
     for b in binaries {
-        let name = format!("binaries/{}/{}.{}", b.tuple, fmu.model_identifier, b.suffix);
+        let name = format!("binaries/{}/{model_identifier}.{}", b.tuple, b.suffix);
         zip.start_file(name, options.unix_permissions(0o755))?;
         zip.write_all(b.bytes)?;
     }
     zip.start_file("documentation/index.html", options)?;
     // Generated from the variable table by the FMU's build script, like the FMI 2.0 page.
-    let page_path = out_dir.join("fmi3").join("documentation.html");
+    let page_path = out_dir.join(folder).join("documentation.html");
     let page = std::fs::read_to_string(&page_path).map_err(|e| {
         format!(
             "{}: {e} (written by the FMU's build script)",
@@ -96,6 +141,13 @@ pub fn write_fmi3_fmu_for(
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
+
+    #[test]
+    fn the_archive_is_named_by_the_description() {
+        let xml = "<fmiModelDescription>\n  <ScheduledExecution modelIdentifier=\"m_clocked\" needsExecutionTool=\"false\"/>";
+        assert_eq!(model_identifier_of(xml).unwrap(), "m_clocked");
+        assert!(model_identifier_of("<fmiModelDescription/>").is_err());
+    }
 
     #[test]
     fn platform_tuples_are_those_of_fmi3() {
