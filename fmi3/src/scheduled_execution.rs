@@ -384,11 +384,16 @@ pub unsafe fn activate_model_partition<M: ScheduledModel>(
                 Ok(i) => i,
                 Err(status) => return status,
             };
-            if (activation_time - tick).abs() > tick_tolerance(interval, tick) {
-                let what = if activation_time < inst.time {
+            let tol = tick_tolerance(interval, tick);
+            if (activation_time - tick).abs() > tol {
+                let what = if activation_time < inst.time - tol {
                     "back in time"
+                } else if (activation_time - (tick - interval)).abs() <= tol {
+                    "a tick that has run already"
                 } else if activation_time < tick {
-                    "early, or a tick that has run already"
+                    "early (between ticks)"
+                } else if activation_time < tick + interval - tol {
+                    "late (between ticks)"
                 } else {
                     "late: ticks in between were skipped"
                 };

@@ -17,7 +17,8 @@ pub const FATAL: fmi3Status = binding::fmi3Status_fmi3Fatal;
 
 /// The FMI 3.0 archive beside the FMI 2.0 one (both packed by `cargo xtask fmu`).
 pub fn fmu3_path(name: &str) -> PathBuf {
-    let fmi2 = crate::common::fmu_path(name);
+    // Packs every archive once; the Scheduled Execution FMU tsmcspo_clocked has no FMI 2.0 twin.
+    let fmi2 = crate::common::fmu_path("tsmcspo");
     let path = fmi2
         .parent()
         .unwrap()
@@ -126,6 +127,24 @@ impl Raw3 {
                 0,
                 self.env(),
                 Some(capture_logger),
+                None,
+            )
+        }
+    }
+
+    /// fmi3InstantiateScheduledExecution with `token`.
+    pub fn instantiate_scheduled_with(&self, name: &CStr, token: &CStr) -> fmi3Instance {
+        unsafe {
+            self.lib.fmi3InstantiateScheduledExecution(
+                name.as_ptr(),
+                token.as_ptr(),
+                self.resources.as_ptr(),
+                false,
+                false,
+                self.env(),
+                Some(capture_logger),
+                None,
+                None,
                 None,
             )
         }
