@@ -85,7 +85,9 @@ fn fmi3_do_step_allocates_nothing_for_any_law() {
 #[test]
 fn fmi3_activate_model_partition_allocates_nothing_for_any_law() {
     let token = CString::new(tsmcspo::fmi3_scheduled_description::INSTANTIATION_TOKEN).unwrap();
-    let clock = tsmcspo::variables::SCHEDULED_EXECUTION.clock.value_reference;
+    let clock = tsmcspo::variables::SCHEDULED_EXECUTION
+        .clock
+        .value_reference;
     let inputs = [
         tsmcspo::vr::theta,
         tsmcspo::vr::omega,
@@ -139,7 +141,11 @@ fn fmi3_activate_model_partition_allocates_nothing_for_any_law() {
             });
             tsmcspo::fmi3FreeInstance(c);
             assert_eq!(allocations, 0, "controller {controller}");
-            assert!(u[0].is_finite() && u[0] != 0.0, "the ticks ran: u = {}", u[0]);
+            assert!(
+                u[0].is_finite() && u[0] != 0.0,
+                "the ticks ran: u = {}",
+                u[0]
+            );
         }
     }
 }

@@ -273,3 +273,56 @@ fn interface_document_names_every_variable_of_both_fmus() {
         }
     }
 }
+
+/// The FMI 3.0 archives, the Scheduled Execution controller `tsmcspo_clocked` included: exactly
+/// the description, the documentation and one binary per FMI 3.0 platform tuple, named by the
+/// description's modelIdentifier, each the very binary of the model's FMI 2.0 archive (one
+/// shared library serves every FMU of a model).
+#[test]
+fn fmi3_archives_carry_the_fmi2_binaries_under_their_own_model_identifier() {
+    let read = |path: &std::path::Path, entry: &str| {
+        let mut archive = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
+        let mut bytes = Vec::new();
+        archive
+            .by_name(entry)
+            .unwrap_or_else(|e| panic!("{}: {entry}: {e}", path.display()))
+            .read_to_end(&mut bytes)
+            .unwrap();
+        bytes
+    };
+    let fmi3_dir = common::fmu_path("tsmcspo").parent().unwrap().join("fmi3");
+    for (name, package, interface) in [
+        ("tsmcspo", "tsmcspo", "CoSimulation"),
+        ("tsmcspo_clocked", "tsmcspo", "ScheduledExecution"),
+        ("hydraulic_servo", "hydraulic_servo", "CoSimulation"),
+    ] {
+        let path = fmi3_dir.join(format!("{name}.fmu"));
+        let archive = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
+        let mut names: Vec<String> = archive.file_names().map(String::from).collect();
+        names.sort();
+        let mut expected = vec![
+            format!("binaries/x86_64-linux/{name}.so"),
+            format!("binaries/x86_64-windows/{name}.dll"),
+            "documentation/index.html".to_string(),
+            "modelDescription.xml".to_string(),
+        ];
+        expected.sort();
+        assert_eq!(names, expected, "{name}");
+        let xml = String::from_utf8(read(&path, "modelDescription.xml")).unwrap();
+        assert!(
+            xml.contains(&format!("<{interface} modelIdentifier=\"{name}\"")),
+            "{name}: <{interface}> names the archive's binaries"
+        );
+        let fmi2 = common::fmu_path(package);
+        for (tuple, folder, suffix) in [
+            ("x86_64-linux", "linux64", "so"),
+            ("x86_64-windows", "win64", "dll"),
+        ] {
+            assert!(
+                read(&path, &format!("binaries/{tuple}/{name}.{suffix}"))
+                    == read(&fmi2, &format!("binaries/{folder}/{package}.{suffix}")),
+                "{name}: the {tuple} binary is that of {package}.fmu"
+            );
+        }
+    }
+}
