@@ -320,6 +320,24 @@ fn clock_functions_refuse_bad_arguments_with_the_reason() {
     assert_eq!(status, ERROR);
     assert!(last_message(&raw).contains("NULL"));
     unsafe { raw.lib.fmi3FreeInstance(c) };
+    // The input clock is activated, never set or read.
+    let c = in_state(&raw, S::ClockActivation);
+    let status = unsafe {
+        raw.lib
+            .fmi3SetClock(c, [CLOCK].as_ptr(), 1, [true].as_ptr())
+    };
+    assert_eq!(status, ERROR);
+    assert!(last_message(&raw).contains("fmi3ActivateModelPartition"));
+    unsafe { raw.lib.fmi3FreeInstance(c) };
+    let c = in_state(&raw, S::ClockActivation);
+    let mut active = [false];
+    let status = unsafe {
+        raw.lib
+            .fmi3GetClock(c, [CLOCK].as_ptr(), 1, active.as_mut_ptr())
+    };
+    assert_eq!(status, ERROR);
+    assert!(last_message(&raw).contains("sample is an input clock"));
+    unsafe { raw.lib.fmi3FreeInstance(c) };
     // A Co-Simulation instance of the same binary has no clocks.
     let cs = Raw3::load("tsmcspo");
     let c = cs.instantiate();

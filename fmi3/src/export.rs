@@ -250,7 +250,6 @@ macro_rules! __fmi3_common {
             $crate::__fmi3_no_variables!(M, fmi3GetUInt64, UInt64, false, _v: *mut u64, _n: usize);
             $crate::__fmi3_no_variables!(M, fmi3GetString, String, false, _v: *mut Fmi3String, _n: usize);
             $crate::__fmi3_no_variables!(M, fmi3GetBinary, Binary, false, _sizes: *mut usize, _v: *mut Fmi3Binary, _n: usize);
-            $crate::__fmi3_no_variables!(M, fmi3GetClock, Clock, false, _v: *mut Fmi3Clock);
             $crate::__fmi3_no_variables!(M, fmi3SetFloat32, Float32, true, _v: *const f32, _n: usize);
             $crate::__fmi3_no_variables!(M, fmi3SetInt8, Int8, true, _v: *const i8, _n: usize);
             $crate::__fmi3_no_variables!(M, fmi3SetUInt8, UInt8, true, _v: *const u8, _n: usize);
@@ -260,7 +259,6 @@ macro_rules! __fmi3_common {
             $crate::__fmi3_no_variables!(M, fmi3SetUInt64, UInt64, true, _v: *const u64, _n: usize);
             $crate::__fmi3_no_variables!(M, fmi3SetString, String, true, _v: *const Fmi3String, _n: usize);
             $crate::__fmi3_no_variables!(M, fmi3SetBinary, Binary, true, _sizes: *const usize, _v: *const Fmi3Binary, _n: usize);
-            $crate::__fmi3_no_variables!(M, fmi3SetClock, Clock, true, _v: *const Fmi3BooleanIn);
 
             /// # Safety
             /// As the FMI 3.0 standard specifies.
@@ -353,7 +351,7 @@ macro_rules! __fmi3_common {
             const NO_DEPENDENCIES: &str = "the dependencies are those of ModelStructure (providesPerElementDependencies=\"false\")";
             const NO_DERIVATIVES: &str = "providesDirectionalDerivatives=\"false\" and providesAdjointDerivatives=\"false\"";
             const NO_EVENT_MODE: &str = "hasEventMode=\"false\": the FMU never enters Event Mode";
-            const NO_CLOCKS: &str = "this FMU has no clocks and no structural parameters";
+            const NO_CLOCKS: &str = "this FMU has no structural parameters (and its Co-Simulation and Model Exchange interfaces no clocks)";
 
             $crate::__fmi3_unsupported!(M, fmi3GetNumberOfVariableDependencies, NO_DEPENDENCIES, _vr: Fmi3ValueReference, _n: *mut usize);
             $crate::__fmi3_unsupported!(M, fmi3GetVariableDependencies, NO_DEPENDENCIES, _vr: Fmi3ValueReference, _e: *mut usize, _i: *mut Fmi3ValueReference, _ei: *mut usize, _k: *mut Fmi3DependencyKind, _n: usize);

@@ -39,6 +39,9 @@ macro_rules! __fmi3_without_scheduled_execution {
 
             const NO_CLOCKS: &str = "this FMU has no clocks and no structural parameters";
 
+            $crate::__fmi3_no_variables!(M, fmi3GetClock, Clock, false, _v: *mut Fmi3Clock);
+            $crate::__fmi3_no_variables!(M, fmi3SetClock, Clock, true, _v: *const Fmi3BooleanIn);
+
             $crate::__fmi3_unsupported!(M, fmi3GetIntervalDecimal, NO_CLOCKS, _vr: *const Fmi3ValueReference, _nvr: usize, _i: *mut f64, _q: *mut Fmi3IntervalQualifier);
             $crate::__fmi3_unsupported!(M, fmi3GetIntervalFraction, NO_CLOCKS, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *mut u64, _r: *mut u64, _q: *mut Fmi3IntervalQualifier);
             $crate::__fmi3_unsupported!(M, fmi3GetShiftDecimal, NO_CLOCKS, _vr: *const Fmi3ValueReference, _nvr: usize, _s: *mut f64);
@@ -149,6 +152,28 @@ macro_rules! __fmi3_scheduled_execution {
                 shifts: *mut f64,
             ) -> Fmi3Status {
                 unsafe { se::get_shift_decimal::<M>(c, vr, nvr, shifts) }
+            }
+            /// # Safety
+            /// As the FMI 3.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi3GetClock(
+                c: Fmi3Instance,
+                vr: *const Fmi3ValueReference,
+                nvr: usize,
+                _values: *mut Fmi3Clock,
+            ) -> Fmi3Status {
+                unsafe { se::clock_value_refused::<M>(c, "fmi3GetClock", false, vr, nvr) }
+            }
+            /// # Safety
+            /// As the FMI 3.0 standard specifies.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi3SetClock(
+                c: Fmi3Instance,
+                vr: *const Fmi3ValueReference,
+                nvr: usize,
+                _values: *const Fmi3BooleanIn,
+            ) -> Fmi3Status {
+                unsafe { se::clock_value_refused::<M>(c, "fmi3SetClock", true, vr, nvr) }
             }
             $crate::__fmi3_clock_refused!(M, fmi3GetIntervalFraction, fraction_refused, _counters: *mut u64, _r: *mut u64, _q: *mut Fmi3IntervalQualifier);
             $crate::__fmi3_clock_refused!(M, fmi3GetShiftFraction, fraction_refused, _counters: *mut u64, _r: *mut u64);

@@ -335,6 +335,55 @@ pub unsafe fn set_refused<M: ScheduledModel>(
     }
 }
 
+/// fmi3GetClock and fmi3SetClock. A Co-Simulation instance of the same binary answers as one
+/// without clocks; a Scheduled Execution instance refuses its input clock with the reason: it is
+/// activated with fmi3ActivateModelPartition, never set, and it is not an output clock.
+///
+/// # Safety
+/// `vr` valid for `nvr` elements.
+pub unsafe fn clock_value_refused<M: ScheduledModel>(
+    c: Fmi3Instance,
+    function: &'static str,
+    setter: bool,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+) -> Fmi3Status {
+    // SAFETY: by the contract of this function.
+    let interface = unsafe { crate::instance::instance_ref::<M>(c) }.map(|i| i.interface);
+    if interface != Some(Interface::ScheduledExecution) {
+        return unsafe {
+            crate::instance::no_variables_of_type::<M>(
+                c,
+                function,
+                crate::instance::Access::Clock,
+                setter,
+                vr,
+                nvr,
+            )
+        };
+    }
+    if nvr == 0 {
+        return unsafe {
+            with_instance::<M>(c, function, mask(&ANY_SCHEDULED), |_| Fmi3Status::Ok)
+        };
+    }
+    unsafe {
+        with_clocks::<M>(c, function, &ANY_SCHEDULED, vr, nvr, false, |inst, _| {
+            let clock = &M::SCHEDULED_EXECUTION.clock;
+            let why = if setter {
+                "fmi3SetClock must not be called in Scheduled Execution: activate its model partition with fmi3ActivateModelPartition"
+            } else {
+                "fmi3GetClock reads output clocks, and this FMU has none"
+            };
+            inst.fail(
+                function,
+                Fmi3Status::Error,
+                &format!("{} is an input clock: {why}", clock.name),
+            )
+        })
+    }
+}
+
 /// The states a clock function may be called in at all (the state checks of each function are
 /// stricter where the standard says so).
 const ANY_SCHEDULED: [State; 4] = [

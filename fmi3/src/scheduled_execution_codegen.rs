@@ -324,3 +324,100 @@ pub fn generate(
     std::fs::write(out_dir.join("fmi3_scheduled.rs"), rust)?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::scheduled_execution::ClockDescription;
+    use fmi2::description::*;
+    use fmi2::units;
+
+    const VARIABLES: &[Variable] = &[
+        Variable::real("x", 0, 1.0, "an input").input().unit("rad"),
+        Variable::real("y", 1, 0.0, "an output")
+            .output()
+            .unit("rad"),
+        Variable::real("T", 2, 0.01, "the period")
+            .parameter()
+            .unit("s"),
+        Variable::real("k", 3, 2.0, "a gain").tunable(),
+        Variable::real("k2", 4, 0.0, "derived").calculated_parameter(),
+    ];
+
+    const TABLE: ModelDescription = ModelDescription {
+        model_name: "t",
+        model_identifier: "t",
+        description: "test",
+        version: "1",
+        author: "a",
+        generation_tool: "test",
+        state_magic: *b"TESTST\0\0",
+        feedthrough: Feedthrough::AllInputs,
+        units: &[units::RAD, units::S],
+        enumerations: &[],
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step_size: 0.01,
+        },
+        variables: VARIABLES,
+    };
+
+    const fn se(
+        vr: u32,
+        interval: &'static str,
+        id: &'static str,
+    ) -> ScheduledExecutionDescription {
+        ScheduledExecutionDescription {
+            model_identifier: id,
+            clock: ClockDescription {
+                name: "tick",
+                value_reference: vr,
+                description: "the ticks",
+                priority: 0,
+                interval_parameter: interval,
+            },
+        }
+    }
+
+    #[test]
+    fn the_clocked_description_is_the_cs_one_with_the_clock() {
+        let xml = model_description_xml(&TABLE, &se(50, "T", "t_clocked")).unwrap();
+        assert!(xml.contains("<ScheduledExecution modelIdentifier=\"t_clocked\""));
+        assert!(!xml.contains("CoSimulation") && !xml.contains("hasEventMode"));
+        assert!(xml.contains("<Clock name=\"tick\" valueReference=\"50\""));
+        assert!(xml.contains("intervalVariability=\"fixed\" priority=\"0\"/>"));
+        assert!(!xml.contains("intervalDecimal"));
+        // Input and output clocked and discrete; parameters not.
+        assert!(xml.contains("name=\"x\" valueReference=\"0\" description=\"an input\" causality=\"input\" variability=\"discrete\""));
+        assert_eq!(xml.matches("clocks=\"50\"").count(), 2);
+        assert!(xml.contains("<Output valueReference=\"1\" dependencies=\"50 0\"/>"));
+        // The clocked output is no initial unknown; the calculated parameter is.
+        assert!(!xml.contains("<InitialUnknown valueReference=\"1\""));
+        assert!(xml.contains("<InitialUnknown valueReference=\"4\""));
+        let token = instantiation_token(&TABLE, &se(50, "T", "t_clocked")).unwrap();
+        assert!(xml.contains(&format!("instantiationToken=\"{token}\"")));
+        assert_ne!(token, crate::codegen::instantiation_token(&TABLE).unwrap());
+    }
+
+    #[test]
+    fn bad_clocks_are_refused_with_the_reason() {
+        for (d, reason) in [
+            (se(1, "T", "t_clocked"), "is used already"),
+            (
+                se(crate::TIME_VALUE_REFERENCE, "T", "t_clocked"),
+                "is used already",
+            ),
+            (se(50, "k", "t_clocked"), "must be a fixed parameter in s"),
+            (
+                se(50, "nothing", "t_clocked"),
+                "must be a fixed parameter in s",
+            ),
+            (se(50, "T", "t"), "modelIdentifier of its own"),
+        ] {
+            let err = check(&TABLE, &d).unwrap_err();
+            assert!(err.0.contains(reason), "{err}");
+        }
+    }
+}
