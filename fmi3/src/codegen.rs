@@ -590,7 +590,7 @@ fn write(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
     use fmi2::units;
@@ -610,7 +610,8 @@ mod tests {
         Variable::boolean("on", 6, true, "a switch").parameter(),
     ];
 
-    const fn table(variables: &'static [Variable]) -> ModelDescription {
+    /// A test table of `variables` (also used by `scheduled_execution_codegen`'s tests).
+    pub(crate) const fn table(variables: &'static [Variable]) -> ModelDescription {
         ModelDescription {
             model_name: "t",
             model_identifier: "t",
@@ -620,7 +621,7 @@ mod tests {
             generation_tool: "test",
             state_magic: *b"TESTST\0\0",
             feedthrough: fmi2::description::Feedthrough::AllInputs,
-            units: &[units::RAD],
+            units: &[units::RAD, units::S],
             enumerations: &[EnumerationType {
                 name: "Mode",
                 items: &[EnumerationItem {

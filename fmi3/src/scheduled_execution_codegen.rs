@@ -331,7 +331,6 @@ mod tests {
     use super::*;
     use crate::scheduled_execution::ClockDescription;
     use fmi2::description::*;
-    use fmi2::units;
 
     const VARIABLES: &[Variable] = &[
         Variable::real("x", 0, 1.0, "an input").input().unit("rad"),
@@ -345,24 +344,7 @@ mod tests {
         Variable::real("k2", 4, 0.0, "derived").calculated_parameter(),
     ];
 
-    const TABLE: ModelDescription = ModelDescription {
-        model_name: "t",
-        model_identifier: "t",
-        description: "test",
-        version: "1",
-        author: "a",
-        generation_tool: "test",
-        state_magic: *b"TESTST\0\0",
-        feedthrough: Feedthrough::AllInputs,
-        units: &[units::RAD, units::S],
-        enumerations: &[],
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 1.0,
-            step_size: 0.01,
-        },
-        variables: VARIABLES,
-    };
+    const TABLE: ModelDescription = crate::codegen::tests::table(VARIABLES);
 
     const fn se(
         vr: u32,
