@@ -20,8 +20,9 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
 /// The states of the FMI 3.0 Co-Simulation state machine this synchronous layer can be in.
-/// The FMUs declare `hasEventMode="false"`, so Event Mode, Configuration Mode and the clock
-/// states never occur. `StepDiscarded` is Step Mode after a step returned fmi3Discard with
+/// The Co-Simulation FMUs declare `hasEventMode="false"`, so Event Mode, Configuration Mode and
+/// Clock Update Mode never occur; Clock Activation Mode is that of a Scheduled Execution instance
+/// (`scheduled_execution`). `StepDiscarded` is Step Mode after a step returned fmi3Discard with
 /// `terminateSimulation = true`: values can be read and the state rolled back, no step is taken.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u8)]

@@ -8,7 +8,10 @@
 //!   instantiation token, generated from the table;
 //! - [`instance`]: the FMI 3.0 state machine, the get/set rules, logging, FMU state and reset;
 //! - [`export_fmi3!`]: every `extern "C"` entry point an FMI 3.0 FMU exports, each catching
-//!   panics.
+//!   panics;
+//! - [`scheduled_execution`] (with [`scheduled_execution_codegen`] at build time): a sampled
+//!   model's separate Scheduled Execution FMU, one periodic input clock whose ticks run the
+//!   model's samples, served by the same binary and instance type.
 //!
 //! The symbols are `fmi3*`, disjoint from the FMI 2.0 `fmi2*` ones, so one shared library can
 //! carry both: the FMI 2.0 and the FMI 3.0 FMU then run the very same machine code.
