@@ -33,7 +33,7 @@ pub struct ClockDescription {
     pub description: &'static str,
     /// The `priority` attribute, mandatory for input clocks in Scheduled Execution.
     pub priority: u32,
-    /// The fixed parameter of the table whose value is the clock's interval [s].
+    /// The fixed parameter of the table whose value is the clock's interval, in s.
     pub interval_parameter: &'static str,
 }
 
@@ -49,10 +49,10 @@ pub struct ScheduledExecutionDescription {
 pub trait ScheduledModel: Fmi3Model {
     const SCHEDULED_EXECUTION: &'static ScheduledExecutionDescription;
 
-    /// The clock's interval [s], from the parameters as they are now.
+    /// The clock's interval in s, from the parameters as they are now.
     fn clock_interval(&self) -> f64;
 
-    /// The delay of the first tick after the start time [s].
+    /// The delay of the first tick after the start time, in s.
     fn clock_shift(&self) -> f64 {
         0.0
     }
