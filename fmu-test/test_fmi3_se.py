@@ -2,7 +2,7 @@
 fmpy's FMU3ScheduledExecution, with the plant in FMI 3.0 Co-Simulation: it validates, its clock's
 interval is the parameter Ts, and the loop activating the clock at every tick gives the
 Co-Simulation loop with h = Ts bit for bit, for all four laws, so Table 2 as test_loop.py checks
-it."""
+it; the native master runs it too (`closed-loop run --controller-interface scheduled-execution`)."""
 import ctypes
 import os
 import shutil
@@ -14,7 +14,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi3 import FMU3ScheduledExecution, fmi3Float64, fmi3IntervalQualifier, fmi3ValueReference
 from fmpy.validation import validate_fmu
 
-from loop_helpers import COLUMNS, LAWS, fmu_path, metrics, script_loop, section4
+from loop_helpers import COLUMNS, LAWS, fmu_path, metrics, native_run, script_loop, section4
 from test_fmi3_cs import Slave3, fmu3_path
 
 CLOCKED = "tsmcspo_clocked"
@@ -212,3 +212,14 @@ def test_scheduled_loop_reproduces_table2(loops):
     assert abs(m["SMC"]["steady_state"] / 0.0432 - 1.0) <= 0.10, m
     for law, paper in [("SMC", 0.134), ("SMCSPO", 0.0372), ("TSMCSPO", 0.0042)]:
         assert paper / 2 <= m[law]["max_error"] <= paper * 2, (law, m[law])
+
+
+@pytest.mark.parametrize("law", list(LAWS))
+def test_native_master_runs_the_clocked_controller_bit_for_bit(law):
+    """`closed-loop run --controller-interface scheduled-execution`: the native master drives the
+    clocked FMU (one tick per step) and writes the CSV of the FMI 2.0 Co-Simulation loop."""
+    cs = native_run("--law", law)
+    se = native_run("--law", law, "--controller-interface", "scheduled-execution")
+    assert len(se["t"]) == 20000
+    for k in cs:
+        assert np.array_equal(se[k], cs[k]), (law, k)

@@ -1,13 +1,16 @@
 //! A thin layer over the `fmi` crate: one packed FMU, its variables by name, and Co-Simulation
-//! slaves of it. Everything goes through the FMI 2.0 C API of the `.fmu` archive.
+//! slaves of it. Everything goes through the FMI 2.0 C API of the `.fmu` archive, except for the
+//! controller's FMI 3.0 Scheduled Execution FMU (`clocked`), which the same slaves can drive.
 
 use crate::Result;
+use crate::clocked::{ClockedFmu, ClockedInstance};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::schema::fmi2::ScalarVariableElement;
 use fmi::traits::FmiImport;
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// A packed FMU, unzipped once; any number of slaves can be instantiated from it.
 pub struct Fmu {
@@ -17,6 +20,8 @@ pub struct Fmu {
     /// The names of the Real variables, and of the Integer and Enumeration ones.
     reals: HashSet<String>,
     integers: HashSet<String>,
+    /// The model's Scheduled Execution FMU (the same variables), which `instantiate` then uses.
+    clocked: Option<Arc<ClockedFmu>>,
 }
 
 impl Fmu {
@@ -53,7 +58,16 @@ impl Fmu {
             vrs,
             reals,
             integers,
+            clocked: None,
         })
+    }
+
+    /// Slaves of this FMU are instances of its Scheduled Execution FMU at `path` (the
+    /// controller's `fmi3/tsmcspo_clocked.fmu`: the same variables and value references, and
+    /// each step one tick of its clock).
+    pub fn with_scheduled_execution(mut self, path: &Path) -> Result<Fmu> {
+        self.clocked = Some(Arc::new(ClockedFmu::load(path)?));
+        Ok(self)
     }
 
     /// `x` as a value of the variable `name`: Real, or Integer/Enumeration when `x` is a whole
@@ -90,16 +104,32 @@ impl Fmu {
 
     /// A new Co-Simulation slave, in the state *instantiated*.
     pub fn instantiate(&self, name: &str) -> Result<Slave> {
+        if let Some(clocked) = &self.clocked {
+            return Ok(Slave {
+                inst: Inner::Clocked(clocked.instantiate(name)?),
+                name: name.to_string(),
+                vrs: self.vrs.clone(),
+            });
+        }
         let inst = self
             .import
             .instantiate_cs(name, false, false)
             .map_err(|e| format!("fmi2Instantiate of {} failed: {e}", self.path.display()))?;
         Ok(Slave {
-            inst,
+            inst: Inner::Cs(inst),
             name: name.to_string(),
             vrs: self.vrs.clone(),
         })
     }
+}
+
+/// The instance behind a slave: FMI 2.0 Co-Simulation, or FMI 3.0 Scheduled Execution. A
+/// loop has two slaves for its whole run, so the size of the larger variant costs nothing, and
+/// boxing it would add a pointer hop to every call of the hot loop.
+#[allow(clippy::large_enum_variant)]
+enum Inner {
+    Cs(InstanceCS),
+    Clocked(ClockedInstance),
 }
 
 /// A value for a parameter: Real, or Integer/Enumeration.
@@ -111,7 +141,7 @@ pub enum Value {
 
 /// One instance of an FMU.
 pub struct Slave {
-    inst: InstanceCS,
+    inst: Inner,
     name: String,
     vrs: HashMap<String, u32>,
 }
@@ -136,12 +166,15 @@ impl Slave {
         let vr = self.vr(var)?;
         match value {
             Value::Real(v) => self.set_reals(&[vr], &[v]),
-            Value::Int(v) => status(
-                &format!("fmi2SetInteger({var})"),
-                &self.name,
-                Common::set_integer(&mut self.inst, &[vr], &[v]),
-            )
-            .map(|_| ()),
+            Value::Int(v) => match &mut self.inst {
+                Inner::Cs(inst) => status(
+                    &format!("fmi2SetInteger({var})"),
+                    &self.name,
+                    Common::set_integer(inst, &[vr], &[v]),
+                )
+                .map(|_| ()),
+                Inner::Clocked(inst) => inst.set_integer(vr, v),
+            },
         }
     }
 
@@ -157,58 +190,80 @@ impl Slave {
     }
 
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result {
-        status(
-            "fmi2SetReal",
-            &self.name,
-            Common::set_real(&mut self.inst, vrs, values),
-        )
-        .map(|_| ())
+        match &mut self.inst {
+            Inner::Cs(inst) => status(
+                "fmi2SetReal",
+                &self.name,
+                Common::set_real(inst, vrs, values),
+            )
+            .map(|_| ()),
+            Inner::Clocked(inst) => inst.set_reals(vrs, values),
+        }
     }
 
     pub fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result {
         if vrs.len() != values.len() {
             return Err("get_reals: value references and values differ in length".into());
         }
-        status(
-            "fmi2GetReal",
-            &self.name,
-            Common::get_real(&mut self.inst, vrs, values),
-        )
-        .map(|_| ())
+        match &mut self.inst {
+            Inner::Cs(inst) => status(
+                "fmi2GetReal",
+                &self.name,
+                Common::get_real(inst, vrs, values),
+            )
+            .map(|_| ()),
+            Inner::Clocked(inst) => inst.get_reals(vrs, values),
+        }
     }
 
     pub fn setup_experiment(&mut self, start: f64, stop: f64) -> Result {
-        status(
-            "fmi2SetupExperiment",
-            &self.name,
-            Common::setup_experiment(&mut self.inst, None, start, Some(stop)),
-        )
-        .map(|_| ())
+        match &mut self.inst {
+            Inner::Cs(inst) => status(
+                "fmi2SetupExperiment",
+                &self.name,
+                Common::setup_experiment(inst, None, start, Some(stop)),
+            )
+            .map(|_| ()),
+            Inner::Clocked(inst) => {
+                inst.setup_experiment(start, stop);
+                Ok(())
+            }
+        }
     }
 
     pub fn enter_initialization_mode(&mut self) -> Result {
-        status(
-            "fmi2EnterInitializationMode",
-            &self.name,
-            Common::enter_initialization_mode(&mut self.inst),
-        )
-        .map(|_| ())
+        match &mut self.inst {
+            Inner::Cs(inst) => status(
+                "fmi2EnterInitializationMode",
+                &self.name,
+                Common::enter_initialization_mode(inst),
+            )
+            .map(|_| ()),
+            Inner::Clocked(inst) => inst.enter_initialization_mode(),
+        }
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result {
-        status(
-            "fmi2ExitInitializationMode",
-            &self.name,
-            Common::exit_initialization_mode(&mut self.inst),
-        )
-        .map(|_| ())
+        match &mut self.inst {
+            Inner::Cs(inst) => status(
+                "fmi2ExitInitializationMode",
+                &self.name,
+                Common::exit_initialization_mode(inst),
+            )
+            .map(|_| ()),
+            Inner::Clocked(inst) => inst.exit_initialization_mode(),
+        }
     }
 
     /// One communication step. The hot path of every loop: the error message is formatted only
     /// when the step fails (formatted on every call, it cost ~1 µs per loop step, three times
     /// the two FMUs' own calls; benches/master_overhead.py).
     pub fn do_step(&mut self, t: f64, h: f64) -> Result {
-        match CoSimulation::do_step(&self.inst, t, h, true) {
+        let inst = match &mut self.inst {
+            Inner::Cs(inst) => inst,
+            Inner::Clocked(inst) => return inst.activate(t, h),
+        };
+        match CoSimulation::do_step(inst, t, h, true) {
             Ok(_) => Ok(()),
             Err(e) => Err(format!(
                 "fmi2DoStep(t = {t}, h = {h}) of `{}` returned {e}",
@@ -219,12 +274,12 @@ impl Slave {
     }
 
     pub fn terminate(&mut self) -> Result {
-        status(
-            "fmi2Terminate",
-            &self.name,
-            Common::terminate(&mut self.inst),
-        )
-        .map(|_| ())
+        match &mut self.inst {
+            Inner::Cs(inst) => {
+                status("fmi2Terminate", &self.name, Common::terminate(inst)).map(|_| ())
+            }
+            Inner::Clocked(inst) => inst.terminate(),
+        }
     }
 }
 

@@ -8,6 +8,7 @@
 //! Rust models: the FMUs are the only way in.
 
 pub mod bode;
+pub mod clocked;
 pub mod coupling;
 pub mod fmu;
 pub mod ident;

@@ -5,11 +5,12 @@
 //! closed-loop identify (--ssd FILE.ssd | --plant PATH.fmu [--input NAME[:GAIN[:OFFSET]] --position NAME[:GAIN] [--velocity NAME[:GAIN]]])
 //!                      [--param NAME=VALUE ...] [--model N] [--amplitude A] [--offset U0] [--out DIR]
 //! closed-loop loop     (the same plant options) [--controller-params FILE.ssv] [--reference-csv FILE.csv] [--law LAW] [--out DIR]
-//! closed-loop run --law LAW [--section 4|5] [--lambda-d X] [--j1 X --d1 X] [--h H] [--t-end T] --out FILE.csv
+//! closed-loop run --law LAW [--section 4|5] [--lambda-d X] [--j1 X --d1 X] [--h H] [--t-end T]
+//!                  [--controller-interface co-simulation|scheduled-execution] --out FILE.csv
 //! closed-loop bench [--repeat N]
 //! ```
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use closed_loop::bode;
 use closed_loop::coupling::{self, ReferenceSamples, transform};
 use closed_loop::ident::{self, Excitation, Identified, Recommendation};
@@ -97,6 +98,10 @@ enum Command {
         t_end: Option<f64>,
         #[arg(long)]
         fmu_dir: Option<PathBuf>,
+        /// The controller FMU: FMI 2.0 Co-Simulation `tsmcspo.fmu`, or the FMI 3.0 Scheduled
+        /// Execution `fmi3/tsmcspo_clocked.fmu`, whose clock ticks once per step (h = Ts).
+        #[arg(long, value_enum, default_value_t = ControllerInterface::CoSimulation)]
+        controller_interface: ControllerInterface,
         #[arg(long)]
         out: PathBuf,
     },
@@ -107,6 +112,13 @@ enum Command {
         #[arg(long)]
         fmu_dir: Option<PathBuf>,
     },
+}
+
+/// Which of the controller's FMUs a loop runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum ControllerInterface {
+    CoSimulation,
+    ScheduledExecution,
 }
 
 /// Which plant FMU and how it maps to the controller.
@@ -298,6 +310,7 @@ fn main() -> ExitCode {
             h,
             t_end,
             fmu_dir: dir,
+            controller_interface,
             out,
         } => run_cmd(
             &fmu_dir(dir),
@@ -307,6 +320,7 @@ fn main() -> ExitCode {
             j1.zip(*d1),
             *h,
             *t_end,
+            *controller_interface,
             out,
         ),
         Command::Bench {
@@ -739,9 +753,21 @@ fn run_cmd(
     j1_d1: Option<(f64, f64)>,
     h: Option<f64>,
     t_end: Option<f64>,
+    interface: ControllerInterface,
     out: &Path,
 ) -> Result {
-    let controller = load(dir, "tsmcspo")?;
+    let mut controller = load(dir, "tsmcspo")?;
+    if interface == ControllerInterface::ScheduledExecution {
+        let clocked = dir.join("fmi3").join("tsmcspo_clocked.fmu");
+        if !clocked.exists() {
+            return Err(format!(
+                "{} is missing: run `cargo xtask fmu` first",
+                clocked.display()
+            )
+            .into());
+        }
+        controller = controller.with_scheduled_execution(&clocked)?;
+    }
     let plant = load(dir, "hydraulic_servo")?;
     let mut cfg = match section {
         4 => scenarios::section4(law)?,

@@ -80,14 +80,7 @@ impl Raw3 {
         let _ = std::fs::remove_dir_all(&dir);
         zip.extract(&dir).unwrap();
         let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap();
-        let library = dir
-            .join("binaries")
-            .join(format!(
-                "{}-{}",
-                std::env::consts::ARCH,
-                std::env::consts::OS
-            ))
-            .join(format!("{name}{}", std::env::consts::DLL_SUFFIX));
+        let library = devtools::paths::fmi3_host_binary(&dir, name);
         let lib =
             unsafe { binding::Fmi3Binding::new(&library) }.expect("loading the shared library");
         let token =
