@@ -553,3 +553,47 @@ fn fmu_state_round_trips_and_does_not_cross_to_the_cs_fmu() {
     }
     let _ = null::<u8>();
 }
+
+/// Bad input is refused by the clocked FMU as by the Co-Simulation FMU (the same rules of the
+/// layer): a non-finite input, a value out of range, a fixed parameter after initialization, a
+/// tunable parameter the model refuses; with the same status and the same message (up to the
+/// state's name), and the refused value leaves the next tick as it was.
+#[test]
+fn bad_input_is_refused_as_by_the_cs_fmu() {
+    let se = clocked();
+    let cs = Raw3::load("tsmcspo");
+    let cases: &[(&str, f64)] = &[
+        ("theta", f64::NAN),
+        ("omega", f64::INFINITY),
+        ("u_max", -1.0),
+        ("Ts", 0.001),
+        ("lambda_d", 1e6),
+        ("J1", 0.0),
+    ];
+    for &(name, value) in cases {
+        let a = in_state(&se, S::ClockActivation);
+        let b = cs.initialized();
+        cs.captured.take();
+        let sa = se.set_f64(a, name, value);
+        let sb = cs.set_f64(b, name, value);
+        let ma = last_message(&se).replace("ClockActivationMode", "StepMode");
+        let mb = last_message(&cs);
+        assert_ne!(sa, OK, "{name} = {value} must be refused");
+        assert_eq!((sa, &ma), (sb, &mb), "{name} = {value}");
+        assert!(ma.contains(name), "{ma}");
+        unsafe {
+            se.lib.fmi3FreeInstance(a);
+            cs.lib.fmi3FreeInstance(b);
+        }
+    }
+    // A refused input changes nothing: the tick gives what it gives without the attempt.
+    let a = in_state(&se, S::ClockActivation);
+    let b = in_state(&se, S::ClockActivation);
+    assert_ne!(se.set_f64(a, "theta", f64::NAN), OK);
+    se.captured.take();
+    assert_eq!(tick(&se, a, 0).to_bits(), tick(&se, b, 0).to_bits());
+    unsafe {
+        se.lib.fmi3FreeInstance(a);
+        se.lib.fmi3FreeInstance(b);
+    }
+}
