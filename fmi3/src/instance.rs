@@ -287,7 +287,7 @@ impl<M: Fmi3Model> Instance<M> {
         (&mut self.model, logger)
     }
 
-    pub(crate) fn model_error(&self, function: &str, e: &ModelError) -> Fmi3Status {
+    fn model_error(&self, function: &str, e: &ModelError) -> Fmi3Status {
         let status = match e.kind {
             ErrorKind::Discard => Fmi3Status::Discard,
             ErrorKind::Error => Fmi3Status::Error,
