@@ -251,7 +251,7 @@ fn documentation_page(
 ) -> Result<String, Box<dyn std::error::Error>> {
     let clock = &se.clock;
     let standard = format!(
-        "FMI 3.0 Scheduled Execution FMU <code>{}</code>, instantiation token <code>{}</code>: the input clock <code>{}</code> ticks every <code>{}</code> from the start time, and every input and output is clocked by it.",
+        "FMI 3.0 Scheduled Execution FMU <code>{}</code>, instantiation token <code>{}</code>: the input clock <code>{}</code> ticks every <code>{}</code> from the start time, and every input and output is clocked by it (so declared <code>discrete</code> in the XML).",
         se.model_identifier,
         token.replace('&', "&amp;").replace('<', "&lt;"),
         clock.name,
