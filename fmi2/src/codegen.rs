@@ -5,11 +5,13 @@
 use crate::description::*;
 use crate::hash::guid_of;
 use crate::model_exchange::ModelExchangeDescription;
-use quick_xml::Writer;
-use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
+use quick_xml::events::{BytesText, Event};
 use std::fmt::Write as _;
 
 pub mod html;
+pub mod xml;
+
+use xml::*;
 
 /// What the generator found wrong with a table.
 #[derive(Debug)]
@@ -98,82 +100,6 @@ pub fn check(md: &ModelDescription) -> Result<(), TableError> {
         }
     }
     Ok(())
-}
-
-/// Shortest text that reads back as the same f64.
-fn real_text(x: f64) -> String {
-    let plain = format!("{x}");
-    let sci = format!("{x:e}");
-    if sci.len() < plain.len() { sci } else { plain }
-}
-
-fn causality_text(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-    }
-}
-
-fn variability_text(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-fn initial_text(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
-}
-
-type XmlResult = Result<(), TableError>;
-
-fn xml_err(e: impl std::fmt::Display) -> TableError {
-    TableError(format!("writing XML: {e}"))
-}
-
-struct Xml {
-    writer: Writer<Vec<u8>>,
-}
-
-impl Xml {
-    fn start(&mut self, name: &str, attrs: &[(&str, String)], empty: bool) -> XmlResult {
-        let mut element = BytesStart::new(name);
-        for (k, v) in attrs {
-            element.push_attribute((*k, v.as_str()));
-        }
-        let event = if empty {
-            Event::Empty(element)
-        } else {
-            Event::Start(element)
-        };
-        self.writer.write_event(event).map_err(xml_err)
-    }
-    fn end(&mut self, name: &str) -> XmlResult {
-        self.writer
-            .write_event(Event::End(BytesEnd::new(name)))
-            .map_err(xml_err)
-    }
-}
-
-fn attrs<'a>(pairs: &[(&'a str, Option<String>)]) -> Vec<(&'a str, String)> {
-    pairs
-        .iter()
-        .filter_map(|(k, v)| v.as_ref().map(|v| (*k, v.clone())))
-        .collect()
-}
-
-fn some(s: impl Into<String>) -> Option<String> {
-    Some(s.into())
 }
 
 /// One `<Unknown>` of ModelStructure: 1-based indices into ModelVariables.
@@ -363,12 +289,7 @@ fn render(
 ) -> Result<String, TableError> {
     let states = me.map_or(&[][..], |me| me.states);
     let indicator_count = me.map_or(0, |me| me.event_indicators.len());
-    let mut x = Xml {
-        writer: Writer::new_with_indent(Vec::new(), b' ', 2),
-    };
-    x.writer
-        .write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
-        .map_err(xml_err)?;
+    let mut x = Xml::new()?;
     x.start(
         "fmiModelDescription",
         &attrs(&[
@@ -384,118 +305,56 @@ fn render(
         ]),
         false,
     )?;
-    if me.is_some() {
-        x.start(
-            "ModelExchange",
-            &attrs(&[
-                ("modelIdentifier", some(md.model_identifier)),
-                ("needsExecutionTool", some("false")),
-                ("completedIntegratorStepNotNeeded", some("true")),
-                ("canBeInstantiatedOnlyOncePerProcess", some("false")),
-                ("canNotUseMemoryManagementFunctions", some("true")),
-                ("canGetAndSetFMUstate", some("true")),
-                ("canSerializeFMUstate", some("true")),
-                ("providesDirectionalDerivative", some("false")),
-            ]),
-            true,
-        )?;
-    }
-    x.start(
-        "CoSimulation",
-        &attrs(&[
+    // Both interface elements begin and end alike; what each adds stands in between.
+    let interface = |specific: &[(&'static str, Option<String>)]| {
+        let mut a = attrs(&[
             ("modelIdentifier", some(md.model_identifier)),
             ("needsExecutionTool", some("false")),
-            ("canHandleVariableCommunicationStepSize", some("true")),
-            ("canInterpolateInputs", some("false")),
-            ("maxOutputDerivativeOrder", some("0")),
-            ("canRunAsynchronuously", some("false")),
+        ]);
+        a.extend(attrs(specific));
+        a.extend(attrs(&[
             ("canBeInstantiatedOnlyOncePerProcess", some("false")),
             ("canNotUseMemoryManagementFunctions", some("true")),
             ("canGetAndSetFMUstate", some("true")),
             ("canSerializeFMUstate", some("true")),
             ("providesDirectionalDerivative", some("false")),
+        ]));
+        a
+    };
+    if me.is_some() {
+        x.start(
+            "ModelExchange",
+            &interface(&[("completedIntegratorStepNotNeeded", some("true"))]),
+            true,
+        )?;
+    }
+    x.start(
+        "CoSimulation",
+        &interface(&[
+            ("canHandleVariableCommunicationStepSize", some("true")),
+            ("canInterpolateInputs", some("false")),
+            ("maxOutputDerivativeOrder", some("0")),
+            ("canRunAsynchronuously", some("false")),
         ]),
         true,
     )?;
 
-    x.start("UnitDefinitions", &[], false)?;
-    for u in md.units {
-        x.start("Unit", &attrs(&[("name", some(u.name))]), false)?;
-        let b = &u.base_unit;
-        let exp = |e: i32| (e != 0).then(|| e.to_string());
-        x.start(
-            "BaseUnit",
-            &attrs(&[
-                ("kg", exp(b.kg)),
-                ("m", exp(b.m)),
-                ("s", exp(b.s)),
-                ("A", exp(b.a)),
-                ("K", exp(b.k)),
-                ("mol", exp(b.mol)),
-                ("cd", exp(b.cd)),
-                ("rad", exp(b.rad)),
-                ("factor", (b.factor != 1.0).then(|| real_text(b.factor))),
-                ("offset", (b.offset != 0.0).then(|| real_text(b.offset))),
-            ]),
-            true,
-        )?;
-        for d in u.display_units {
-            x.start(
-                "DisplayUnit",
-                &attrs(&[
-                    ("name", some(d.name)),
-                    ("factor", some(real_text(d.factor))),
-                    ("offset", (d.offset != 0.0).then(|| real_text(d.offset))),
-                ]),
-                true,
-            )?;
-        }
-        x.end("Unit")?;
-    }
-    x.end("UnitDefinitions")?;
+    unit_definitions(&mut x, md.units)?;
 
     if !md.enumerations.is_empty() {
         x.start("TypeDefinitions", &[], false)?;
         for e in md.enumerations {
             x.start("SimpleType", &attrs(&[("name", some(e.name))]), false)?;
             x.start("Enumeration", &[], false)?;
-            for item in e.items {
-                x.start(
-                    "Item",
-                    &attrs(&[
-                        ("name", some(item.name)),
-                        ("value", some(item.value.to_string())),
-                        ("description", some(item.description)),
-                    ]),
-                    true,
-                )?;
-            }
+            enumeration_items(&mut x, e)?;
             x.end("Enumeration")?;
             x.end("SimpleType")?;
         }
         x.end("TypeDefinitions")?;
     }
 
-    x.start("LogCategories", &[], false)?;
-    for (name, description) in LOG_CATEGORIES {
-        x.start(
-            "Category",
-            &attrs(&[("name", some(*name)), ("description", some(*description))]),
-            true,
-        )?;
-    }
-    x.end("LogCategories")?;
-
-    let de = &md.default_experiment;
-    x.start(
-        "DefaultExperiment",
-        &attrs(&[
-            ("startTime", some(real_text(de.start_time))),
-            ("stopTime", some(real_text(de.stop_time))),
-            ("stepSize", some(real_text(de.step_size))),
-        ]),
-        true,
-    )?;
+    log_categories(&mut x, "fmi2")?;
+    default_experiment(&mut x, &md.default_experiment)?;
 
     x.start("ModelVariables", &[], false)?;
     for (i, v) in md.variables.iter().enumerate() {
@@ -506,52 +365,14 @@ fn render(
                 i + 1
             ))))
             .map_err(xml_err)?;
-        x.start(
-            "ScalarVariable",
-            &attrs(&[
-                ("name", some(v.name)),
-                ("valueReference", some(v.value_reference.to_string())),
-                ("description", some(v.description)),
-                ("causality", some(causality_text(v.causality))),
-                ("variability", some(variability_text(v.variability))),
-                ("initial", v.initial.map(|i| initial_text(i).to_string())),
-            ]),
-            false,
-        )?;
-        let start_text = v.start.map(|s| match s {
-            Value::Real(r) => real_text(r),
-            Value::Integer(i) => i.to_string(),
-            Value::Boolean(b) => b.to_string(),
-        });
-        match v.base_type {
-            BaseType::Real => x.start(
-                "Real",
-                &attrs(&[
-                    ("unit", v.unit.map(String::from)),
-                    ("displayUnit", v.display_unit.map(String::from)),
-                    ("min", v.min.map(real_text)),
-                    ("max", v.max.map(real_text)),
-                    ("nominal", v.nominal.map(real_text)),
-                    ("start", start_text),
-                ]),
-                true,
-            )?,
-            BaseType::Integer => x.start(
-                "Integer",
-                &attrs(&[
-                    ("min", v.min.map(|m| (m as i64).to_string())),
-                    ("max", v.max.map(|m| (m as i64).to_string())),
-                    ("start", start_text),
-                ]),
-                true,
-            )?,
-            BaseType::Boolean => x.start("Boolean", &attrs(&[("start", start_text)]), true)?,
-            BaseType::Enumeration(t) => x.start(
-                "Enumeration",
-                &attrs(&[("declaredType", some(t)), ("start", start_text)]),
-                true,
-            )?,
-        }
+        x.start("ScalarVariable", &variable_attrs(v), false)?;
+        let element = match v.base_type {
+            BaseType::Real => "Real",
+            BaseType::Integer => "Integer",
+            BaseType::Boolean => "Boolean",
+            BaseType::Enumeration(_) => "Enumeration",
+        };
+        x.start(element, &type_attrs(v, true), true)?;
         x.end("ScalarVariable")?;
     }
     // Model Exchange: der(state) for each state, after the table's variables.
@@ -568,23 +389,7 @@ fn render(
                 md.variables.len() + k + 1
             ))))
             .map_err(xml_err)?;
-        x.start(
-            "ScalarVariable",
-            &attrs(&[
-                ("name", some(format!("der({})", st.state))),
-                (
-                    "valueReference",
-                    some(st.derivative_value_reference.to_string()),
-                ),
-                (
-                    "description",
-                    some(format!("time derivative of {}", st.state)),
-                ),
-                ("causality", some("local")),
-                ("variability", some("continuous")),
-            ]),
-            false,
-        )?;
+        x.start("ScalarVariable", &derivative_attrs(st), false)?;
         x.start(
             "Real",
             &attrs(&[("derivative", some(state_index(st.state).to_string()))]),
@@ -649,9 +454,7 @@ fn render(
     x.end("ModelStructure")?;
     x.end("fmiModelDescription")?;
 
-    let mut text = String::from_utf8(x.writer.into_inner()).map_err(xml_err)?;
-    text.push('\n');
-    Ok(text)
+    x.finish()
 }
 
 fn rust_type(t: BaseType) -> &'static str {
@@ -899,31 +702,7 @@ mod tests {
     ];
 
     const fn table(variables: &'static [Variable]) -> ModelDescription {
-        ModelDescription {
-            model_name: "t",
-            model_identifier: "t",
-            description: "test",
-            version: "1",
-            author: "a",
-            generation_tool: "test",
-            state_magic: *b"TESTST\0\0",
-            units: &[units::RAD],
-            enumerations: &[EnumerationType {
-                name: "Mode",
-                items: &[EnumerationItem {
-                    name: "one",
-                    value: 1,
-                    description: "1",
-                }],
-            }],
-            default_experiment: DefaultExperiment {
-                start_time: 0.0,
-                stop_time: 1.0,
-                step_size: 0.002,
-            },
-            feedthrough: Feedthrough::AllInputs,
-            variables,
-        }
+        crate::fixture::table("t", "t", &[units::RAD], variables)
     }
 
     const ME: ModelExchangeDescription = ModelExchangeDescription {

@@ -4,47 +4,12 @@
 
 use crate::TIME_VALUE_REFERENCE;
 use crate::model_exchange::ModelExchangeDescription;
+use crate::scheduled_execution::ScheduledExecutionDescription;
 use fmi2::codegen::TableError;
+use fmi2::codegen::xml::*;
 use fmi2::description::*;
 use fmi2::hash::guid_of;
-use quick_xml::Writer;
-use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use std::fmt::Write as _;
-
-/// Shortest text that reads back as the same f64.
-fn real_text(x: f64) -> String {
-    let plain = format!("{x}");
-    let sci = format!("{x:e}");
-    if sci.len() < plain.len() { sci } else { plain }
-}
-
-fn causality_text(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-    }
-}
-
-fn variability_text(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-fn initial_text(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
-}
 
 /// The FMI 3.0 element of a table base type: Real is Float64, Integer is Int32.
 pub fn element_name(t: BaseType) -> &'static str {
@@ -54,52 +19,6 @@ pub fn element_name(t: BaseType) -> &'static str {
         BaseType::Boolean => "Boolean",
         BaseType::Enumeration(_) => "Enumeration",
     }
-}
-
-type Attrs<'a> = Vec<(&'a str, String)>;
-
-fn attrs<'a>(pairs: &[(&'a str, Option<String>)]) -> Attrs<'a> {
-    pairs
-        .iter()
-        .filter_map(|(k, v)| v.as_ref().map(|v| (*k, v.clone())))
-        .collect()
-}
-
-fn some(s: impl Into<String>) -> Option<String> {
-    Some(s.into())
-}
-
-struct Xml {
-    writer: Writer<Vec<u8>>,
-}
-
-impl Xml {
-    fn element(
-        &mut self,
-        name: &str,
-        attrs: &[(&str, String)],
-        empty: bool,
-    ) -> Result<(), TableError> {
-        let mut element = BytesStart::new(name);
-        for (k, v) in attrs {
-            element.push_attribute((*k, v.as_str()));
-        }
-        let event = if empty {
-            Event::Empty(element)
-        } else {
-            Event::Start(element)
-        };
-        self.writer.write_event(event).map_err(xml_err)
-    }
-    fn end(&mut self, name: &str) -> Result<(), TableError> {
-        self.writer
-            .write_event(Event::End(BytesEnd::new(name)))
-            .map_err(xml_err)
-    }
-}
-
-fn xml_err(e: impl std::fmt::Display) -> TableError {
-    TableError(format!("writing XML: {e}"))
 }
 
 /// What FMI 3.0 asks beyond the table check of the `fmi2` layer.
@@ -151,13 +70,13 @@ pub fn check_model_exchange(
 /// The instantiation token: the FNV-1a 128 hash of the FMI 3.0 description rendered with an
 /// empty token, formatted as a UUID. It follows every change of the XML and nothing else.
 pub fn instantiation_token(md: &ModelDescription) -> Result<String, TableError> {
-    Ok(guid_of(&render(md, None, "")?))
+    Ok(guid_of(&render(md, None, None, "")?))
 }
 
 /// The complete FMI 3.0 modelDescription.xml (Co-Simulation only) with its token.
 pub fn model_description_xml(md: &ModelDescription) -> Result<String, TableError> {
     check(md)?;
-    render(md, None, &instantiation_token(md)?)
+    render(md, None, None, &instantiation_token(md)?)
 }
 
 /// The token of an FMU that also provides Model Exchange.
@@ -165,7 +84,7 @@ pub fn instantiation_token_with_model_exchange(
     md: &ModelDescription,
     me: &ModelExchangeDescription,
 ) -> Result<String, TableError> {
-    Ok(guid_of(&render(md, Some(me), "")?))
+    Ok(guid_of(&render(md, Some(me), None, "")?))
 }
 
 /// The complete FMI 3.0 modelDescription.xml declaring `<ModelExchange>` and `<CoSimulation>`.
@@ -178,22 +97,27 @@ pub fn model_description_xml_with_model_exchange(
     render(
         md,
         Some(me),
+        None,
         &instantiation_token_with_model_exchange(md, me)?,
     )
 }
 
-fn render(
+/// The description of the table's FMU: Co-Simulation, with Model Exchange (`me`), or the
+/// separate Scheduled Execution FMU (`se`, see `scheduled_execution_codegen`), which declares
+/// `<ScheduledExecution>` alone, its clock, every input and output clocked by it and discrete,
+/// the outputs depending on it, and no clocked variable among the initial unknowns (optional
+/// for clocked variables, and checkers such as fmpy's expect them left out).
+pub(crate) fn render(
     md: &ModelDescription,
     me: Option<&ModelExchangeDescription>,
+    se: Option<&ScheduledExecutionDescription>,
     token: &str,
 ) -> Result<String, TableError> {
-    let mut x = Xml {
-        writer: Writer::new_with_indent(Vec::new(), b' ', 2),
-    };
-    x.writer
-        .write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
-        .map_err(xml_err)?;
-    x.element(
+    let clock_vr = se.map(|se| se.clock.value_reference.to_string());
+    let clocked =
+        |v: &Variable| se.is_some() && matches!(v.causality, Causality::Input | Causality::Output);
+    let mut x = Xml::new()?;
+    x.start(
         "fmiModelDescription",
         &attrs(&[
             ("fmiVersion", some("3.0")),
@@ -207,28 +131,13 @@ fn render(
         ]),
         false,
     )?;
-    if me.is_some() {
-        x.element(
-            "ModelExchange",
-            &attrs(&[
-                ("modelIdentifier", some(md.model_identifier)),
-                ("needsExecutionTool", some("false")),
-                ("canBeInstantiatedOnlyOncePerProcess", some("false")),
-                ("canGetAndSetFMUState", some("true")),
-                ("canSerializeFMUState", some("true")),
-                ("providesDirectionalDerivatives", some("false")),
-                ("providesAdjointDerivatives", some("false")),
-                ("providesPerElementDependencies", some("false")),
-                ("needsCompletedIntegratorStep", some("false")),
-                ("providesEvaluateDiscreteStates", some("false")),
-            ]),
-            true,
-        )?;
-    }
-    x.element(
-        "CoSimulation",
-        &attrs(&[
-            ("modelIdentifier", some(md.model_identifier)),
+    // What every interface element of these FMUs declares alike, then what it adds.
+    let interface = |specific: &[(&'static str, Option<String>)]| {
+        let mut a = attrs(&[
+            (
+                "modelIdentifier",
+                some(se.map_or(md.model_identifier, |se| se.model_identifier)),
+            ),
             ("needsExecutionTool", some("false")),
             ("canBeInstantiatedOnlyOncePerProcess", some("false")),
             ("canGetAndSetFMUState", some("true")),
@@ -236,98 +145,56 @@ fn render(
             ("providesDirectionalDerivatives", some("false")),
             ("providesAdjointDerivatives", some("false")),
             ("providesPerElementDependencies", some("false")),
-            ("canHandleVariableCommunicationStepSize", some("true")),
-            ("maxOutputDerivativeOrder", some("0")),
-            ("providesIntermediateUpdate", some("false")),
-            ("mightReturnEarlyFromDoStep", some("false")),
-            ("canReturnEarlyAfterIntermediateUpdate", some("false")),
-            ("hasEventMode", some("false")),
-            ("providesEvaluateDiscreteStates", some("false")),
-        ]),
-        true,
-    )?;
-
-    x.element("UnitDefinitions", &[], false)?;
-    for u in md.units {
-        x.element("Unit", &attrs(&[("name", some(u.name))]), false)?;
-        let b = &u.base_unit;
-        let exp = |e: i32| (e != 0).then(|| e.to_string());
-        x.element(
-            "BaseUnit",
-            &attrs(&[
-                ("kg", exp(b.kg)),
-                ("m", exp(b.m)),
-                ("s", exp(b.s)),
-                ("A", exp(b.a)),
-                ("K", exp(b.k)),
-                ("mol", exp(b.mol)),
-                ("cd", exp(b.cd)),
-                ("rad", exp(b.rad)),
-                ("factor", (b.factor != 1.0).then(|| real_text(b.factor))),
-                ("offset", (b.offset != 0.0).then(|| real_text(b.offset))),
+        ]);
+        a.extend(attrs(specific));
+        a
+    };
+    if me.is_some() {
+        x.start(
+            "ModelExchange",
+            &interface(&[
+                ("needsCompletedIntegratorStep", some("false")),
+                ("providesEvaluateDiscreteStates", some("false")),
             ]),
             true,
         )?;
-        for d in u.display_units {
-            x.element(
-                "DisplayUnit",
-                &attrs(&[
-                    ("name", some(d.name)),
-                    ("factor", some(real_text(d.factor))),
-                    ("offset", (d.offset != 0.0).then(|| real_text(d.offset))),
-                ]),
-                true,
-            )?;
-        }
-        x.end("Unit")?;
     }
-    x.end("UnitDefinitions")?;
+    if se.is_some() {
+        x.start("ScheduledExecution", &interface(&[]), true)?;
+    } else {
+        x.start(
+            "CoSimulation",
+            &interface(&[
+                ("canHandleVariableCommunicationStepSize", some("true")),
+                ("maxOutputDerivativeOrder", some("0")),
+                ("providesIntermediateUpdate", some("false")),
+                ("mightReturnEarlyFromDoStep", some("false")),
+                ("canReturnEarlyAfterIntermediateUpdate", some("false")),
+                ("hasEventMode", some("false")),
+                ("providesEvaluateDiscreteStates", some("false")),
+            ]),
+            true,
+        )?;
+    }
+
+    unit_definitions(&mut x, md.units)?;
 
     if !md.enumerations.is_empty() {
-        x.element("TypeDefinitions", &[], false)?;
+        x.start("TypeDefinitions", &[], false)?;
         for e in md.enumerations {
-            x.element("EnumerationType", &attrs(&[("name", some(e.name))]), false)?;
-            for item in e.items {
-                x.element(
-                    "Item",
-                    &attrs(&[
-                        ("name", some(item.name)),
-                        ("value", some(item.value.to_string())),
-                        ("description", some(item.description)),
-                    ]),
-                    true,
-                )?;
-            }
+            x.start("EnumerationType", &attrs(&[("name", some(e.name))]), false)?;
+            enumeration_items(&mut x, e)?;
             x.end("EnumerationType")?;
         }
         x.end("TypeDefinitions")?;
     }
 
-    x.element("LogCategories", &[], false)?;
-    for (name, description) in LOG_CATEGORIES {
-        // The shared category names; the descriptions speak of FMI 3.0 statuses.
-        let description = description.replace("fmi2", "fmi3");
-        x.element(
-            "Category",
-            &attrs(&[("name", some(*name)), ("description", some(description))]),
-            true,
-        )?;
-    }
-    x.end("LogCategories")?;
+    // The shared category names; the descriptions speak of FMI 3.0 statuses.
+    log_categories(&mut x, "fmi3")?;
+    default_experiment(&mut x, &md.default_experiment)?;
 
-    let de = &md.default_experiment;
-    x.element(
-        "DefaultExperiment",
-        &attrs(&[
-            ("startTime", some(real_text(de.start_time))),
-            ("stopTime", some(real_text(de.stop_time))),
-            ("stepSize", some(real_text(de.step_size))),
-        ]),
-        true,
-    )?;
-
-    x.element("ModelVariables", &[], false)?;
-    x.element(
+    x.start("ModelVariables", &[], false)?;
+    x.start(
         "Float64",
         &attrs(&[
             ("name", some("time")),
@@ -338,65 +205,49 @@ fn render(
         ]),
         true,
     )?;
+    if let (Some(se), Some(vr)) = (se, &clock_vr) {
+        let clock = &se.clock;
+        x.start(
+            "Clock",
+            &attrs(&[
+                ("name", some(clock.name)),
+                ("valueReference", some(vr.as_str())),
+                ("description", some(clock.description)),
+                ("causality", some("input")),
+                ("variability", some("discrete")),
+                ("intervalVariability", some("fixed")),
+                ("priority", some(clock.priority.to_string())),
+            ]),
+            true,
+        )?;
+    }
     for v in md.variables {
-        let start = v.start.map(|s| match s {
-            Value::Real(r) => real_text(r),
-            Value::Integer(i) => i.to_string(),
-            Value::Boolean(b) => b.to_string(),
-        });
-        let mut a = attrs(&[
-            ("name", some(v.name)),
-            ("valueReference", some(v.value_reference.to_string())),
-            ("description", some(v.description)),
-            ("causality", some(causality_text(v.causality))),
-            ("variability", some(variability_text(v.variability))),
-            ("initial", v.initial.map(|i| initial_text(i).to_string())),
-        ]);
-        let integer = |m: f64| (m as i64).to_string();
-        a.extend(match v.base_type {
-            BaseType::Real => attrs(&[
-                ("unit", v.unit.map(String::from)),
-                ("displayUnit", v.display_unit.map(String::from)),
-                ("min", v.min.map(real_text)),
-                ("max", v.max.map(real_text)),
-                ("start", start),
-            ]),
-            BaseType::Integer => attrs(&[
-                ("min", v.min.map(integer)),
-                ("max", v.max.map(integer)),
-                ("start", start),
-            ]),
-            BaseType::Boolean => attrs(&[("start", start)]),
-            BaseType::Enumeration(t) => attrs(&[("declaredType", some(t)), ("start", start)]),
-        });
-        x.element(element_name(v.base_type), &a, true)?;
+        let mut a = variable_attrs(v);
+        // FMI 3.0 writes the type's attributes on the variable's own element.
+        a.extend(type_attrs(v, false));
+        if let Some(vr) = clock_vr.as_ref().filter(|_| clocked(v)) {
+            for (k, value) in a.iter_mut() {
+                if *k == "variability" {
+                    *value = "discrete".into();
+                }
+            }
+            a.push(("clocks", vr.clone()));
+        }
+        x.start(element_name(v.base_type), &a, true)?;
     }
     let states = me.map_or(&[][..], |me| me.states);
     let indicators = me.map_or(&[][..], |me| me.event_indicators);
     for st in states {
         let state_vr = md.variable(st.state).map_or(0, |v| v.value_reference);
-        x.element(
-            "Float64",
-            &attrs(&[
-                ("name", some(format!("der({})", st.state))),
-                (
-                    "valueReference",
-                    some(st.derivative_value_reference.to_string()),
-                ),
-                (
-                    "description",
-                    some(format!("time derivative of {}", st.state)),
-                ),
-                ("causality", some("local")),
-                ("variability", some("continuous")),
-                ("initial", some("calculated")),
-                ("derivative", some(state_vr.to_string())),
-            ]),
-            true,
-        )?;
+        let mut a = derivative_attrs(st);
+        a.extend(attrs(&[
+            ("initial", some("calculated")),
+            ("derivative", some(state_vr.to_string())),
+        ]));
+        x.start("Float64", &a, true)?;
     }
     for z in indicators {
-        x.element(
+        x.start(
             "Float64",
             &attrs(&[
                 ("name", some(z.name)),
@@ -415,23 +266,24 @@ fn render(
     // depend on is the FMI 2.0 layer's `model_structure` of the same table (by index there).
     let structure = fmi2::codegen::model_structure(md);
     let vr_of = |index: usize| md.variables.get(index - 1).map_or(0, |v| v.value_reference);
-    let unknown_attrs = |u: &fmi2::codegen::Unknown| {
-        let deps: Vec<String> = u
-            .dependencies
-            .iter()
-            .map(|&i| vr_of(i).to_string())
+    // An output of the Scheduled Execution FMU depends on its clock besides its inputs.
+    let unknown_attrs = |u: &fmi2::codegen::Unknown, clock: Option<&String>| {
+        let deps: Vec<String> = clock
+            .cloned()
+            .into_iter()
+            .chain(u.dependencies.iter().map(|&i| vr_of(i).to_string()))
             .collect();
         attrs(&[
             ("valueReference", some(vr_of(u.index).to_string())),
             ("dependencies", some(deps.join(" "))),
         ])
     };
-    x.element("ModelStructure", &[], false)?;
+    x.start("ModelStructure", &[], false)?;
     for u in &structure.outputs {
-        x.element("Output", &unknown_attrs(u), true)?;
+        x.start("Output", &unknown_attrs(u, clock_vr.as_ref()), true)?;
     }
     for st in states {
-        x.element(
+        x.start(
             "ContinuousStateDerivative",
             &attrs(&[(
                 "valueReference",
@@ -441,11 +293,14 @@ fn render(
         )?;
     }
     for u in &structure.initial_unknowns {
-        x.element("InitialUnknown", &unknown_attrs(u), true)?;
+        if md.variables.get(u.index - 1).is_some_and(clocked) {
+            continue;
+        }
+        x.start("InitialUnknown", &unknown_attrs(u, None), true)?;
     }
     // The derivatives are initial unknowns too (computed at initialization).
     for st in states {
-        x.element(
+        x.start(
             "InitialUnknown",
             &attrs(&[(
                 "valueReference",
@@ -455,7 +310,7 @@ fn render(
         )?;
     }
     for z in indicators {
-        x.element(
+        x.start(
             "EventIndicator",
             &attrs(&[("valueReference", some(z.value_reference.to_string()))]),
             true,
@@ -464,9 +319,7 @@ fn render(
     x.end("ModelStructure")?;
     x.end("fmiModelDescription")?;
 
-    let mut text = String::from_utf8(x.writer.into_inner()).map_err(xml_err)?;
-    text.push('\n');
-    Ok(text)
+    x.finish()
 }
 
 /// For a build script: writes `fmi3/modelDescription.xml` and `fmi3.rs` (with
@@ -590,7 +443,7 @@ fn write(
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
+mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
     use fmi2::units;
@@ -610,33 +463,8 @@ pub(crate) mod tests {
         Variable::boolean("on", 6, true, "a switch").parameter(),
     ];
 
-    /// A test table of `variables` (also used by `scheduled_execution_codegen`'s tests).
-    pub(crate) const fn table(variables: &'static [Variable]) -> ModelDescription {
-        ModelDescription {
-            model_name: "t",
-            model_identifier: "t",
-            description: "test",
-            version: "1",
-            author: "a",
-            generation_tool: "test",
-            state_magic: *b"TESTST\0\0",
-            feedthrough: fmi2::description::Feedthrough::AllInputs,
-            units: &[units::RAD, units::S],
-            enumerations: &[EnumerationType {
-                name: "Mode",
-                items: &[EnumerationItem {
-                    name: "one",
-                    value: 1,
-                    description: "1",
-                }],
-            }],
-            default_experiment: DefaultExperiment {
-                start_time: 0.0,
-                stop_time: 1.0,
-                step_size: 0.002,
-            },
-            variables,
-        }
+    const fn table(variables: &'static [Variable]) -> ModelDescription {
+        fmi2::fixture::table("t", "t", &[units::RAD], variables)
     }
 
     #[test]

@@ -17,11 +17,9 @@
 
 use crate::Fmi3Model;
 use crate::ffi::*;
-use crate::instance::{
-    Instance, Interface, State, emit, new_instance, slice, slice_mut, text, with_instance,
-};
+use crate::instance::{Instance, Interface, Request, State, emit, instantiate, with_instance};
 use fmi2::model::{Log, ModelError};
-use std::panic::{AssertUnwindSafe, catch_unwind};
+use fmi2::raw::{slice, slice_mut, text};
 
 /// The clock of a Scheduled Execution FMU (part of the model's description, beside its
 /// variable table).
@@ -75,16 +73,27 @@ fn tick_tolerance(interval: f64, t: f64) -> f64 {
     1e-6 * interval + 4.0 * f64::EPSILON * t.abs()
 }
 
+/// The instantiation token of the model's FMU of `interface`: Co-Simulation and Model Exchange
+/// share the model's FMI 3.0 FMU, Scheduled Execution is a separate FMU with its own token.
+pub fn token_of<M: Fmi3Model>(interface: Interface) -> &'static str {
+    match interface {
+        Interface::ScheduledExecution => M::SCHEDULED_EXECUTION_TOKEN.unwrap_or_default(),
+        Interface::CoSimulation | Interface::ModelExchange => M::INSTANTIATION_TOKEN,
+    }
+}
+
 /// For fmi3InstantiateCoSimulation and fmi3InstantiateModelExchange: the message refusing the
-/// token of the model's Scheduled Execution FMU, which is another FMU.
-pub fn token_of_other_interface<M: Fmi3Model>(function: &str, token: &str) -> Option<String> {
-    (M::SCHEDULED_EXECUTION_TOKEN == Some(token)).then(|| {
-        format!(
-            "{function}: instantiationToken {token} is that of the Scheduled Execution FMU of {} (with a clock): instantiate it with fmi3InstantiateScheduledExecution, or load the Co-Simulation FMU (token {})",
-            M::DESCRIPTION.model_identifier,
-            M::INSTANTIATION_TOKEN
-        )
-    })
+/// token of the model's Scheduled Execution FMU, which is another FMU (the other way round,
+/// `instantiate_scheduled_execution` refuses the Co-Simulation token).
+pub fn token_of_other_interface<M: Fmi3Model>(interface: Interface, token: &str) -> Option<String> {
+    (interface != Interface::ScheduledExecution && M::SCHEDULED_EXECUTION_TOKEN == Some(token))
+        .then(|| {
+            format!(
+                "instantiationToken {token} is that of the Scheduled Execution FMU of {} (with a clock): instantiate it with fmi3InstantiateScheduledExecution, or load the {interface:?} FMU (token {})",
+                M::DESCRIPTION.model_identifier,
+                M::INSTANTIATION_TOKEN
+            )
+        })
 }
 
 /// fmi3InstantiateScheduledExecution. The model has a single clock and a single model
@@ -107,47 +116,32 @@ pub unsafe fn instantiate_scheduled_execution<M: ScheduledModel>(
     _unlock_preemption: Fmi3UnlockPreemptionCallback,
 ) -> Fmi3Instance {
     const F: &str = "fmi3InstantiateScheduledExecution";
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        let say = |message: &str| emit(log_message, environment, Fmi3Status::Error, message);
-        let se = M::SCHEDULED_EXECUTION;
-        // SAFETY: strings from the importer are NUL-terminated or null.
-        let Some(name) = unsafe { text(instance_name) }.filter(|n| !n.is_empty()) else {
-            say(&format!("{F}: instanceName is missing or empty"));
-            return core::ptr::null_mut();
-        };
-        // SAFETY: as above.
-        let token = unsafe { text(instantiation_token) }.unwrap_or_default();
-        if token == M::INSTANTIATION_TOKEN {
-            say(&format!(
+    // SAFETY: strings from the importer are NUL-terminated or null.
+    let token = unsafe { text(instantiation_token) }.unwrap_or_default();
+    if token == M::INSTANTIATION_TOKEN {
+        emit(
+            log_message,
+            environment,
+            Fmi3Status::Error,
+            &format!(
                 "{F}: instantiationToken {token} is that of the Co-Simulation FMU {}, which has no clocks: instantiate it with fmi3InstantiateCoSimulation, or load the Scheduled Execution FMU {}",
                 M::DESCRIPTION.model_identifier,
-                se.model_identifier
-            ));
-            return core::ptr::null_mut();
-        }
-        if Some(token.as_str()) != M::SCHEDULED_EXECUTION_TOKEN {
-            say(&format!(
-                "{F}: instantiationToken {token} does not match this FMU's token {} ({}): the modelDescription.xml and the binary disagree",
-                M::SCHEDULED_EXECUTION_TOKEN.unwrap_or_default(),
-                se.model_identifier
-            ));
-            return core::ptr::null_mut();
-        }
-        // SAFETY: as above.
-        let resource_dir = unsafe { text(resource_path) };
-        new_instance::<M>(
-            F,
-            &name,
-            resource_dir,
-            logging_on,
-            environment,
-            log_message,
-            Interface::ScheduledExecution,
-            None,
-            None,
-        )
-    }));
-    result.unwrap_or(core::ptr::null_mut())
+                M::SCHEDULED_EXECUTION.model_identifier
+            ),
+        );
+        return core::ptr::null_mut();
+    }
+    let request = Request {
+        function: F,
+        instance_name,
+        instantiation_token,
+        resource_path,
+        logging_on,
+        environment,
+        log_message,
+    };
+    // SAFETY: the importer's pointers, as this function's contract says.
+    unsafe { instantiate::<M>(&request, Interface::ScheduledExecution, None, || None) }
 }
 
 /// The frame of the clock functions: a Co-Simulation instance of the same binary has no

@@ -1,36 +1,18 @@
 //! Build-time generation of a model's FMI 3.0 Scheduled Execution modelDescription.xml from
 //! the same variable table as its Co-Simulation one (`scheduled_execution`).
 //!
-//! The description is the Co-Simulation description of the table with what Scheduled Execution
-//! changes: `<ScheduledExecution>` with the common capability flags in place of
-//! `<CoSimulation>`, the input `<Clock>`, every input and output clocked by it
-//! (`clocks`, `variability="discrete"`, as the standard requires of clocked variables), each
-//! output depending on the clock besides its inputs, and no clocked variable among the initial
-//! unknowns (optional for them). Deriving it from the rendered
-//! Co-Simulation XML keeps one rendering of the variables for both FMUs.
+//! The description is rendered by `codegen`'s one renderer of the table, with what Scheduled
+//! Execution changes: `<ScheduledExecution>` with the common capability flags in place of
+//! `<CoSimulation>`, the input `<Clock>`, every input and output clocked by it (`clocks`,
+//! `variability="discrete"`, as the standard requires of clocked variables), each output
+//! depending on the clock besides its inputs, and no clocked variable among the initial unknowns
+//! (optional for them).
 
 use crate::TIME_VALUE_REFERENCE;
 use crate::scheduled_execution::ScheduledExecutionDescription;
 use fmi2::codegen::TableError;
 use fmi2::description::{Causality, ModelDescription, Variability};
 use fmi2::hash::guid_of;
-use quick_xml::events::{BytesStart, BytesText, Event};
-use quick_xml::{Reader, Writer};
-
-/// The capability flags common to every interface, kept from `<CoSimulation>`.
-const COMMON_FLAGS: &[&str] = &[
-    "needsExecutionTool",
-    "canBeInstantiatedOnlyOncePerProcess",
-    "canGetAndSetFMUState",
-    "canSerializeFMUState",
-    "providesDirectionalDerivatives",
-    "providesAdjointDerivatives",
-    "providesPerElementDependencies",
-];
-
-fn xml_err(e: impl std::fmt::Display) -> TableError {
-    TableError(format!("writing the Scheduled Execution XML: {e}"))
-}
 
 /// What the clock asks of the table: a free value reference, a fixed parameter as interval.
 pub fn check(md: &ModelDescription, se: &ScheduledExecutionDescription) -> Result<(), TableError> {
@@ -74,162 +56,13 @@ pub fn check(md: &ModelDescription, se: &ScheduledExecutionDescription) -> Resul
     Ok(())
 }
 
-fn attribute(e: &BytesStart, name: &str) -> Option<String> {
-    e.try_get_attribute(name)
-        .ok()
-        .flatten()
-        .and_then(|a| a.unescape_value().ok().map(|v| v.into_owned()))
-}
-
-/// Copies `e` with the attributes `change` gives (None drops one), adding `extra` at the end.
-fn rewrite(
-    e: &BytesStart,
-    name: &str,
-    change: impl Fn(&str, String) -> Option<String>,
-    extra: &[(&str, String)],
-) -> Result<BytesStart<'static>, TableError> {
-    let mut out = BytesStart::new(name.to_string());
-    for a in e.attributes() {
-        let a = a.map_err(xml_err)?;
-        let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
-        let value = a.unescape_value().map_err(xml_err)?.into_owned();
-        if let Some(v) = change(&key, value) {
-            out.push_attribute((key.as_str(), v.as_str()));
-        }
-    }
-    for (k, v) in extra {
-        out.push_attribute((*k, v.as_str()));
-    }
-    Ok(out)
-}
-
-fn render(
-    md: &ModelDescription,
-    se: &ScheduledExecutionDescription,
-    token: &str,
-) -> Result<String, TableError> {
-    let cs = crate::codegen::model_description_xml(md)?;
-    let clock = &se.clock;
-    let clock_vr = clock.value_reference.to_string();
-    let clocked = |vr: &str| {
-        md.variables.iter().any(|v| {
-            v.value_reference.to_string() == vr
-                && matches!(v.causality, Causality::Input | Causality::Output)
-        })
-    };
-    let mut reader = Reader::from_str(&cs);
-    let mut writer = Writer::new(Vec::new());
-    let mut section = String::new();
-    let mut skip_text = false;
-    loop {
-        let event = reader.read_event().map_err(xml_err)?;
-        if std::mem::take(&mut skip_text) && matches!(event, Event::Text(_)) {
-            continue;
-        }
-        let out = match &event {
-            Event::Eof => break,
-            Event::Start(e) => {
-                section = String::from_utf8_lossy(e.name().as_ref()).into_owned();
-                if section == "fmiModelDescription" {
-                    Event::Start(rewrite(
-                        e,
-                        "fmiModelDescription",
-                        |k, v| {
-                            Some(if k == "instantiationToken" {
-                                token.into()
-                            } else {
-                                v
-                            })
-                        },
-                        &[],
-                    )?)
-                } else {
-                    event.clone()
-                }
-            }
-            Event::Empty(e) => {
-                let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
-                let vr = attribute(e, "valueReference").unwrap_or_default();
-                if name == "CoSimulation" {
-                    Event::Empty(rewrite(
-                        e,
-                        "ScheduledExecution",
-                        |k, v| match k {
-                            "modelIdentifier" => Some(se.model_identifier.into()),
-                            _ if COMMON_FLAGS.contains(&k) => Some(v),
-                            _ => None,
-                        },
-                        &[],
-                    )?)
-                } else if section == "ModelVariables" && vr == TIME_VALUE_REFERENCE.to_string() {
-                    // The clock follows the independent variable.
-                    writer.write_event(event.clone()).map_err(xml_err)?;
-                    writer
-                        .write_event(Event::Text(BytesText::new("\n    ")))
-                        .map_err(xml_err)?;
-                    let mut c = BytesStart::new("Clock");
-                    for (k, v) in [
-                        ("name", clock.name.to_string()),
-                        ("valueReference", clock_vr.clone()),
-                        ("description", clock.description.to_string()),
-                        ("causality", "input".into()),
-                        ("variability", "discrete".into()),
-                        ("intervalVariability", "fixed".into()),
-                        ("priority", clock.priority.to_string()),
-                    ] {
-                        c.push_attribute((k, v.as_str()));
-                    }
-                    Event::Empty(c)
-                } else if section == "ModelVariables" && clocked(&vr) {
-                    Event::Empty(rewrite(
-                        e,
-                        &name,
-                        |k, v| {
-                            Some(if k == "variability" {
-                                "discrete".into()
-                            } else {
-                                v
-                            })
-                        },
-                        &[("clocks", clock_vr.clone())],
-                    )?)
-                } else if name == "InitialUnknown" && clocked(&vr) {
-                    // Optional for clocked variables (they are defined at each tick), and
-                    // checkers such as fmpy's expect them left out. The whitespace before the
-                    // element was written already: the next element keeps the indentation.
-                    skip_text = true;
-                    continue;
-                } else if name == "Output" {
-                    Event::Empty(rewrite(
-                        e,
-                        "Output",
-                        |k, v| {
-                            Some(if k == "dependencies" {
-                                format!("{clock_vr} {v}").trim_end().to_string()
-                            } else {
-                                v
-                            })
-                        },
-                        &[],
-                    )?)
-                } else {
-                    event.clone()
-                }
-            }
-            _ => event.clone(),
-        };
-        writer.write_event(out).map_err(xml_err)?;
-    }
-    String::from_utf8(writer.into_inner()).map_err(xml_err)
-}
-
 /// The Scheduled Execution FMU's token: the hash of its description rendered with an empty
 /// token, as for the other FMI 3.0 descriptions.
 pub fn instantiation_token(
     md: &ModelDescription,
     se: &ScheduledExecutionDescription,
 ) -> Result<String, TableError> {
-    Ok(guid_of(&render(md, se, "")?))
+    Ok(guid_of(&crate::codegen::render(md, None, Some(se), "")?))
 }
 
 /// The complete Scheduled Execution modelDescription.xml with its token.
@@ -238,7 +71,7 @@ pub fn model_description_xml(
     se: &ScheduledExecutionDescription,
 ) -> Result<String, TableError> {
     check(md, se)?;
-    render(md, se, &instantiation_token(md, se)?)
+    crate::codegen::render(md, None, Some(se), &instantiation_token(md, se)?)
 }
 
 /// The documentation page of the Scheduled Execution FMU: the table's page around the FMU's
@@ -331,6 +164,7 @@ mod tests {
     use super::*;
     use crate::scheduled_execution::ClockDescription;
     use fmi2::description::*;
+    use fmi2::units;
 
     const VARIABLES: &[Variable] = &[
         Variable::real("x", 0, 1.0, "an input").input().unit("rad"),
@@ -344,7 +178,8 @@ mod tests {
         Variable::real("k2", 4, 0.0, "derived").calculated_parameter(),
     ];
 
-    const TABLE: ModelDescription = crate::codegen::tests::table(VARIABLES);
+    const TABLE: ModelDescription =
+        fmi2::fixture::table("t", "t", &[units::RAD, units::S], VARIABLES);
 
     const fn se(
         vr: u32,

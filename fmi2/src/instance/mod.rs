@@ -15,7 +15,6 @@
 pub mod fmu_state;
 pub mod log;
 pub mod model_exchange;
-mod panics;
 pub mod unsupported;
 pub mod values;
 
@@ -24,10 +23,13 @@ pub use unsupported::*;
 pub use values::*;
 
 use crate::ffi::*;
-use crate::model::{ErrorKind, Model, ModelError};
+use crate::frame::{self, Machine, MachineState, Status};
+use crate::model::{Model, ModelError};
+use crate::panics;
+use crate::raw::{slice, slice_mut, text};
 use crate::resource::file_uri_to_path;
 use crate::text::Num;
-use core::ffi::{CStr, c_char};
+use core::ffi::c_char;
 use log::{LogFilter, Logger, emit};
 use std::ffi::CString;
 use std::path::PathBuf;
@@ -67,6 +69,14 @@ impl State {
             9 => State::ContinuousTimeMode,
             _ => return None,
         })
+    }
+}
+
+impl MachineState for State {
+    const ERROR: State = State::Error;
+    const FATAL: State = State::Fatal;
+    fn bit(self) -> u16 {
+        State::bit(self)
     }
 }
 
@@ -197,11 +207,7 @@ impl<M: Model> Instance<M> {
     }
 
     fn model_error(&self, function: &str, e: &ModelError) -> Fmi2Status {
-        let status = match e.kind {
-            ErrorKind::Discard => Fmi2Status::Discard,
-            ErrorKind::Error => Fmi2Status::Error,
-        };
-        self.fail(function, status, &e.message)
+        self.fail(function, Status::of(e.kind), &e.message)
     }
 
     pub fn state(&self) -> State {
@@ -252,80 +258,29 @@ unsafe fn component<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Instance<M
     unsafe { c.cast::<Instance<M>>().as_mut() }
 }
 
-/// The common frame of every instance function: state check, panic guard, and the transition
-/// to the error states that fmi2Error and fmi2Fatal prescribe.
+/// The common frame of every instance function: a null component is an error, the rest is
+/// the frame both standards share (`frame::run`).
+#[inline]
 fn run<M: Model>(
     instance: Option<&mut Instance<M>>,
     function: &str,
     allowed: u16,
     body: impl FnOnce(&mut Instance<M>) -> Fmi2Status,
 ) -> Fmi2Status {
-    let Some(instance) = instance else {
-        return Fmi2Status::Error;
-    };
-    if instance.state.bit() & allowed == 0 {
-        instance.log(
-            Fmi2Status::Error,
-            &format!(
-                "{function}: illegal call sequence (the instance is in state {:?})",
-                instance.state
-            ),
-        );
-        if instance.state != State::Fatal {
-            instance.state = State::Error;
-        }
-        return Fmi2Status::Error;
-    }
-    match panics::guarded(|| body(&mut *instance)) {
-        Ok(status) => {
-            match status {
-                Fmi2Status::Error => instance.state = State::Error,
-                Fmi2Status::Fatal => instance.state = State::Fatal,
-                _ => {}
-            }
-            status
-        }
-        Err(text) => {
-            instance.state = State::Fatal;
-            instance.log(
-                Fmi2Status::Fatal,
-                &format!("{function}: internal error, the instance is unusable: {text}"),
-            );
-            Fmi2Status::Fatal
-        }
+    match instance {
+        Some(instance) => frame::run(instance, function, allowed, body),
+        None => Fmi2Status::Error,
     }
 }
 
-/// # Safety
-/// `s` is null or a NUL-terminated string.
-unsafe fn text(s: *const c_char) -> Option<String> {
-    if s.is_null() {
-        None
-    } else {
-        // SAFETY: by the contract above.
-        Some(unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
+impl<M: Model> Machine for Instance<M> {
+    type Status = Fmi2Status;
+    type State = State;
+    fn state_mut(&mut self) -> &mut State {
+        &mut self.state
     }
-}
-
-/// # Safety
-/// Valid for `n` elements if `n > 0`; `null` only when `n == 0`.
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
-    if n == 0 || p.is_null() {
-        &[]
-    } else {
-        // SAFETY: by the contract above.
-        unsafe { core::slice::from_raw_parts(p, n) }
-    }
-}
-
-/// # Safety
-/// As `slice`, for writing, and not aliased by any other slice.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
-    if n == 0 || p.is_null() {
-        &mut []
-    } else {
-        // SAFETY: by the contract above.
-        unsafe { core::slice::from_raw_parts_mut(p, n) }
+    fn log(&self, status: Fmi2Status, message: &str) {
+        self.logger().log(status, message);
     }
 }
 
