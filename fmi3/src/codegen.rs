@@ -4,6 +4,7 @@
 
 use crate::TIME_VALUE_REFERENCE;
 use crate::model_exchange::ModelExchangeDescription;
+use crate::scheduled_execution::ScheduledExecutionDescription;
 use fmi2::codegen::TableError;
 use fmi2::codegen::xml::*;
 use fmi2::description::*;
@@ -69,13 +70,13 @@ pub fn check_model_exchange(
 /// The instantiation token: the FNV-1a 128 hash of the FMI 3.0 description rendered with an
 /// empty token, formatted as a UUID. It follows every change of the XML and nothing else.
 pub fn instantiation_token(md: &ModelDescription) -> Result<String, TableError> {
-    Ok(guid_of(&render(md, None, "")?))
+    Ok(guid_of(&render(md, None, None, "")?))
 }
 
 /// The complete FMI 3.0 modelDescription.xml (Co-Simulation only) with its token.
 pub fn model_description_xml(md: &ModelDescription) -> Result<String, TableError> {
     check(md)?;
-    render(md, None, &instantiation_token(md)?)
+    render(md, None, None, &instantiation_token(md)?)
 }
 
 /// The token of an FMU that also provides Model Exchange.
@@ -83,7 +84,7 @@ pub fn instantiation_token_with_model_exchange(
     md: &ModelDescription,
     me: &ModelExchangeDescription,
 ) -> Result<String, TableError> {
-    Ok(guid_of(&render(md, Some(me), "")?))
+    Ok(guid_of(&render(md, Some(me), None, "")?))
 }
 
 /// The complete FMI 3.0 modelDescription.xml declaring `<ModelExchange>` and `<CoSimulation>`.
@@ -96,15 +97,25 @@ pub fn model_description_xml_with_model_exchange(
     render(
         md,
         Some(me),
+        None,
         &instantiation_token_with_model_exchange(md, me)?,
     )
 }
 
-fn render(
+/// The description of the table's FMU: Co-Simulation, with Model Exchange (`me`), or the
+/// separate Scheduled Execution FMU (`se`, see `scheduled_execution_codegen`), which declares
+/// `<ScheduledExecution>` alone, its clock, every input and output clocked by it and discrete,
+/// the outputs depending on it, and no clocked variable among the initial unknowns (optional
+/// for clocked variables, and checkers such as fmpy's expect them left out).
+pub(crate) fn render(
     md: &ModelDescription,
     me: Option<&ModelExchangeDescription>,
+    se: Option<&ScheduledExecutionDescription>,
     token: &str,
 ) -> Result<String, TableError> {
+    let clock_vr = se.map(|se| se.clock.value_reference.to_string());
+    let clocked =
+        |v: &Variable| se.is_some() && matches!(v.causality, Causality::Input | Causality::Output);
     let mut x = Xml::new()?;
     x.start(
         "fmiModelDescription",
@@ -123,7 +134,10 @@ fn render(
     // What every interface element of these FMUs declares alike, then what it adds.
     let interface = |specific: &[(&'static str, Option<String>)]| {
         let mut a = attrs(&[
-            ("modelIdentifier", some(md.model_identifier)),
+            (
+                "modelIdentifier",
+                some(se.map_or(md.model_identifier, |se| se.model_identifier)),
+            ),
             ("needsExecutionTool", some("false")),
             ("canBeInstantiatedOnlyOncePerProcess", some("false")),
             ("canGetAndSetFMUState", some("true")),
@@ -145,19 +159,23 @@ fn render(
             true,
         )?;
     }
-    x.start(
-        "CoSimulation",
-        &interface(&[
-            ("canHandleVariableCommunicationStepSize", some("true")),
-            ("maxOutputDerivativeOrder", some("0")),
-            ("providesIntermediateUpdate", some("false")),
-            ("mightReturnEarlyFromDoStep", some("false")),
-            ("canReturnEarlyAfterIntermediateUpdate", some("false")),
-            ("hasEventMode", some("false")),
-            ("providesEvaluateDiscreteStates", some("false")),
-        ]),
-        true,
-    )?;
+    if se.is_some() {
+        x.start("ScheduledExecution", &interface(&[]), true)?;
+    } else {
+        x.start(
+            "CoSimulation",
+            &interface(&[
+                ("canHandleVariableCommunicationStepSize", some("true")),
+                ("maxOutputDerivativeOrder", some("0")),
+                ("providesIntermediateUpdate", some("false")),
+                ("mightReturnEarlyFromDoStep", some("false")),
+                ("canReturnEarlyAfterIntermediateUpdate", some("false")),
+                ("hasEventMode", some("false")),
+                ("providesEvaluateDiscreteStates", some("false")),
+            ]),
+            true,
+        )?;
+    }
 
     unit_definitions(&mut x, md.units)?;
 
@@ -187,10 +205,34 @@ fn render(
         ]),
         true,
     )?;
+    if let (Some(se), Some(vr)) = (se, &clock_vr) {
+        let clock = &se.clock;
+        x.start(
+            "Clock",
+            &attrs(&[
+                ("name", some(clock.name)),
+                ("valueReference", some(vr.as_str())),
+                ("description", some(clock.description)),
+                ("causality", some("input")),
+                ("variability", some("discrete")),
+                ("intervalVariability", some("fixed")),
+                ("priority", some(clock.priority.to_string())),
+            ]),
+            true,
+        )?;
+    }
     for v in md.variables {
         let mut a = variable_attrs(v);
         // FMI 3.0 writes the type's attributes on the variable's own element.
         a.extend(type_attrs(v, false));
+        if let Some(vr) = clock_vr.as_ref().filter(|_| clocked(v)) {
+            for (k, value) in a.iter_mut() {
+                if *k == "variability" {
+                    *value = "discrete".into();
+                }
+            }
+            a.push(("clocks", vr.clone()));
+        }
         x.start(element_name(v.base_type), &a, true)?;
     }
     let states = me.map_or(&[][..], |me| me.states);
@@ -224,11 +266,12 @@ fn render(
     // depend on is the FMI 2.0 layer's `model_structure` of the same table (by index there).
     let structure = fmi2::codegen::model_structure(md);
     let vr_of = |index: usize| md.variables.get(index - 1).map_or(0, |v| v.value_reference);
-    let unknown_attrs = |u: &fmi2::codegen::Unknown| {
-        let deps: Vec<String> = u
-            .dependencies
-            .iter()
-            .map(|&i| vr_of(i).to_string())
+    // An output of the Scheduled Execution FMU depends on its clock besides its inputs.
+    let unknown_attrs = |u: &fmi2::codegen::Unknown, clock: Option<&String>| {
+        let deps: Vec<String> = clock
+            .cloned()
+            .into_iter()
+            .chain(u.dependencies.iter().map(|&i| vr_of(i).to_string()))
             .collect();
         attrs(&[
             ("valueReference", some(vr_of(u.index).to_string())),
@@ -237,7 +280,7 @@ fn render(
     };
     x.start("ModelStructure", &[], false)?;
     for u in &structure.outputs {
-        x.start("Output", &unknown_attrs(u), true)?;
+        x.start("Output", &unknown_attrs(u, clock_vr.as_ref()), true)?;
     }
     for st in states {
         x.start(
@@ -250,7 +293,10 @@ fn render(
         )?;
     }
     for u in &structure.initial_unknowns {
-        x.start("InitialUnknown", &unknown_attrs(u), true)?;
+        if md.variables.get(u.index - 1).is_some_and(clocked) {
+            continue;
+        }
+        x.start("InitialUnknown", &unknown_attrs(u, None), true)?;
     }
     // The derivatives are initial unknowns too (computed at initialization).
     for st in states {

@@ -17,7 +17,8 @@ pub const FATAL: fmi3Status = binding::fmi3Status_fmi3Fatal;
 
 /// The FMI 3.0 archive beside the FMI 2.0 one (both packed by `cargo xtask fmu`).
 pub fn fmu3_path(name: &str) -> PathBuf {
-    let fmi2 = crate::common::fmu_path(name);
+    // Packs every archive once; the Scheduled Execution FMU tsmcspo_clocked has no FMI 2.0 twin.
+    let fmi2 = crate::common::fmu_path("tsmcspo");
     let path = fmi2
         .parent()
         .unwrap()
@@ -79,14 +80,7 @@ impl Raw3 {
         let _ = std::fs::remove_dir_all(&dir);
         zip.extract(&dir).unwrap();
         let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap();
-        let library = dir
-            .join("binaries")
-            .join(format!(
-                "{}-{}",
-                std::env::consts::ARCH,
-                std::env::consts::OS
-            ))
-            .join(format!("{name}{}", std::env::consts::DLL_SUFFIX));
+        let library = devtools::paths::fmi3_host_binary(&dir, name);
         let lib =
             unsafe { binding::Fmi3Binding::new(&library) }.expect("loading the shared library");
         let token =
@@ -126,6 +120,24 @@ impl Raw3 {
                 0,
                 self.env(),
                 Some(capture_logger),
+                None,
+            )
+        }
+    }
+
+    /// fmi3InstantiateScheduledExecution with `token`.
+    pub fn instantiate_scheduled_with(&self, name: &CStr, token: &CStr) -> fmi3Instance {
+        unsafe {
+            self.lib.fmi3InstantiateScheduledExecution(
+                name.as_ptr(),
+                token.as_ptr(),
+                self.resources.as_ptr(),
+                false,
+                false,
+                self.env(),
+                Some(capture_logger),
+                None,
+                None,
                 None,
             )
         }

@@ -20,7 +20,7 @@ pub(super) struct Snapshot<M: Fmi3Model> {
 impl<M: Fmi3Model> Instance<M> {
     fn snapshot(&self) -> Snapshot<M> {
         Snapshot {
-            token: M::INSTANTIATION_TOKEN,
+            token: self.token(),
             state: self.state,
             start_time: self.start_time,
             time: self.time,
@@ -39,14 +39,14 @@ fn serialize<M: Fmi3Model>(s: &Snapshot<M>) -> Vec<u8> {
         time: s.time,
         model: &s.model,
     };
-    state::serialize(M::INSTANTIATION_TOKEN, &saved)
+    state::serialize(s.token, &saved)
 }
 
-fn deserialize<M: Fmi3Model>(bytes: &[u8]) -> Result<Snapshot<M>, StateError> {
-    let s = state::deserialize::<M>(M::INSTANTIATION_TOKEN, bytes)?;
+fn deserialize<M: Fmi3Model>(bytes: &[u8], token: &'static str) -> Result<Snapshot<M>, StateError> {
+    let s = state::deserialize::<M>(token, bytes)?;
     let machine = State::from_u8(s.machine).ok_or(StateError::InvalidValue("the FMI state"))?;
     Ok(Snapshot {
-        token: M::INSTANTIATION_TOKEN,
+        token,
         state: machine,
         start_time: s.start_time,
         time: s.time,
@@ -57,13 +57,16 @@ fn deserialize<M: Fmi3Model>(bytes: &[u8]) -> Result<Snapshot<M>, StateError> {
 /// # Safety
 /// `state` is null or a pointer from `get_fmu_state::<M>`/`deserialize_fmu_state::<M>`, not yet
 /// freed.
-unsafe fn snapshot_ref<'a, M: Fmi3Model>(state: Fmi3FmuState) -> Option<&'a mut Snapshot<M>> {
+unsafe fn snapshot_ref<'a, M: Fmi3Model>(
+    state: Fmi3FmuState,
+    token: &str,
+) -> Option<&'a mut Snapshot<M>> {
     if state.is_null() {
         return None;
     }
     // SAFETY: by the contract above; the token is read first to refuse another FMU's state.
     let snapshot = unsafe { &mut *(state as *mut Snapshot<M>) };
-    (snapshot.token == M::INSTANTIATION_TOKEN).then_some(snapshot)
+    (snapshot.token == token).then_some(snapshot)
 }
 
 /// Stores `snapshot` in `*slot`: over the existing one if `*slot` is a state of this FMU, else
@@ -73,27 +76,35 @@ unsafe fn snapshot_ref<'a, M: Fmi3Model>(state: Fmi3FmuState) -> Option<&'a mut 
 /// `*slot` as `state` for `snapshot_ref`.
 unsafe fn store<M: Fmi3Model>(slot: &mut Fmi3FmuState, snapshot: Snapshot<M>) {
     // SAFETY: by the contract above.
-    match unsafe { snapshot_ref::<M>(*slot) } {
+    match unsafe { snapshot_ref::<M>(*slot, snapshot.token) } {
         Some(existing) => *existing = snapshot,
         None => *slot = Box::into_raw(Box::new(snapshot)).cast(),
     }
 }
 
 /// The frame of the functions that take an FMU state: the instance frame, and the state must
-/// be one of this FMU's (`snapshot` is what `snapshot_ref` found).
-fn with_snapshot<M: Fmi3Model>(
-    instance: Option<&mut Instance<M>>,
+/// be one of this FMU's.
+///
+/// # Safety
+/// `c` as for `instance_mut`; `state` as for `snapshot_ref`.
+unsafe fn with_snapshot<M: Fmi3Model>(
+    c: Fmi3Instance,
     function: &'static str,
-    snapshot: Option<&Snapshot<M>>,
+    state: Fmi3FmuState,
     body: impl FnOnce(&mut Instance<M>, &Snapshot<M>) -> Fmi3Status,
 ) -> Fmi3Status {
-    with_instance(instance, function, mask::ANY, |inst| match snapshot {
-        Some(s) => body(inst, s),
-        None => inst.fail(
-            function,
-            Fmi3Status::Error,
-            "FMUState is NULL or not a state of this FMU",
-        ),
+    // SAFETY: `c` as the standard specifies (the caller's contract).
+    let instance = unsafe { instance_mut::<M>(c) };
+    with_instance(instance, function, mask::ANY, |inst| {
+        // SAFETY: `state` is null or a state this FMU handed out (the caller's contract).
+        match unsafe { snapshot_ref::<M>(state, inst.token()) } {
+            Some(s) => body(inst, s),
+            None => inst.fail(
+                function,
+                Fmi3Status::Error,
+                "FMUState is NULL or not a state of this FMU",
+            ),
+        }
     })
 }
 
@@ -118,22 +129,17 @@ pub unsafe fn get_fmu_state<M: Fmi3Model>(c: Fmi3Instance, state: *mut Fmi3FmuSt
 /// # Safety
 /// As the standard specifies.
 pub unsafe fn set_fmu_state<M: Fmi3Model>(c: Fmi3Instance, state: Fmi3FmuState) -> Fmi3Status {
+    let restore = |inst: &mut Instance<M>, s: &Snapshot<M>| {
+        inst.state = s.state;
+        inst.start_time = s.start_time;
+        inst.time = s.time;
+        inst.model = s.model.clone();
+        inst.dirty = true;
+        inst.outputs_stale = true;
+        Fmi3Status::Ok
+    };
     // SAFETY: `c` and `state` as the standard specifies (this function's contract).
-    let (instance, snapshot) = unsafe { (instance_mut::<M>(c), snapshot_ref::<M>(state)) };
-    with_snapshot(
-        instance,
-        "fmi3SetFMUState",
-        snapshot.as_deref(),
-        |inst, s| {
-            inst.state = s.state;
-            inst.start_time = s.start_time;
-            inst.time = s.time;
-            inst.model = s.model.clone();
-            inst.dirty = true;
-            inst.outputs_stale = true;
-            Fmi3Status::Ok
-        },
-    )
+    unsafe { with_snapshot::<M>(c, "fmi3SetFMUState", state, restore) }
 }
 
 /// # Safety
@@ -155,7 +161,7 @@ pub unsafe fn free_fmu_state<M: Fmi3Model>(
             return Fmi3Status::Ok;
         }
         // SAFETY: `*slot` is a state this FMU handed out (the contract).
-        if unsafe { snapshot_ref::<M>(*slot) }.is_none() {
+        if unsafe { snapshot_ref::<M>(*slot, inst.token()) }.is_none() {
             return inst.fail(F, Fmi3Status::Error, "FMUState is not a state of this FMU");
         }
         // SAFETY: `*slot` is a snapshot of this FMU (checked just above), allocated by `store`
@@ -174,16 +180,16 @@ pub unsafe fn serialized_fmu_state_size<M: Fmi3Model>(
     size: *mut usize,
 ) -> Fmi3Status {
     const F: &str = "fmi3SerializedFMUStateSize";
-    // SAFETY: `c` and `state` as the standard specifies (this function's contract).
-    let (instance, snapshot) = unsafe { (instance_mut::<M>(c), snapshot_ref::<M>(state)) };
-    with_snapshot(instance, F, snapshot.as_deref(), |inst, s| {
+    let measure = |inst: &mut Instance<M>, s: &Snapshot<M>| {
         // SAFETY: `size` is null or points to a size the importer owns (the contract).
         let Some(size) = (unsafe { size.as_mut() }) else {
             return inst.fail(F, Fmi3Status::Error, "size is NULL");
         };
         *size = serialize(s).len();
         Fmi3Status::Ok
-    })
+    };
+    // SAFETY: `c` and `state` as the standard specifies (this function's contract).
+    unsafe { with_snapshot::<M>(c, F, state, measure) }
 }
 
 /// # Safety
@@ -195,9 +201,7 @@ pub unsafe fn serialize_fmu_state<M: Fmi3Model>(
     size: usize,
 ) -> Fmi3Status {
     const F: &str = "fmi3SerializeFMUState";
-    // SAFETY: `c` and `state` as the standard specifies (this function's contract).
-    let (instance, snapshot) = unsafe { (instance_mut::<M>(c), snapshot_ref::<M>(state)) };
-    with_snapshot(instance, F, snapshot.as_deref(), |inst, s| {
+    let write = |inst: &mut Instance<M>, s: &Snapshot<M>| {
         let bytes = serialize(s);
         if buffer.is_null() || size < bytes.len() {
             return inst.fail(
@@ -214,7 +218,9 @@ pub unsafe fn serialize_fmu_state<M: Fmi3Model>(
         // cannot overlap.
         unsafe { core::ptr::copy_nonoverlapping(bytes.as_ptr(), buffer, bytes.len()) };
         Fmi3Status::Ok
-    })
+    };
+    // SAFETY: `c` and `state` as the standard specifies (this function's contract).
+    unsafe { with_snapshot::<M>(c, F, state, write) }
 }
 
 /// # Safety
@@ -234,7 +240,7 @@ pub unsafe fn deserialize_fmu_state<M: Fmi3Model>(
         }
         // SAFETY: `buffer` holds `size` bytes (the contract), checked non-null if `size > 0`.
         let bytes = unsafe { slice(buffer, size) };
-        match deserialize::<M>(bytes) {
+        match deserialize::<M>(bytes, inst.token()) {
             Err(e) => inst.fail(
                 F,
                 Fmi3Status::Error,

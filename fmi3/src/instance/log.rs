@@ -17,7 +17,7 @@ pub(super) fn category_name(status: Fmi3Status) -> &'static CStr {
 
 /// Calls the importer's logger, if any. FMI 3.0 messages are plain text (no printf format);
 /// interior NULs are dropped. Allocates nothing (the shared stack-buffer message of `fmi2`).
-pub(super) fn emit(
+pub(crate) fn emit(
     log_message: Fmi3LogMessageCallback,
     environment: Fmi3InstanceEnvironment,
     status: Fmi3Status,
@@ -35,7 +35,7 @@ pub(super) fn emit(
 }
 
 /// A `Log` over the importer's logger.
-pub(super) struct Logger {
+pub(crate) struct Logger {
     pub(super) log_message: Fmi3LogMessageCallback,
     pub(super) environment: Fmi3InstanceEnvironment,
     pub(super) events: bool,

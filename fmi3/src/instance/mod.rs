@@ -31,11 +31,12 @@ pub use model_exchange::*;
 pub use unsupported::*;
 pub use values::*;
 
-use log::{Logger, emit};
+pub(crate) use log::{Logger, emit};
 
 /// The states of the FMI 3.0 Co-Simulation state machine this synchronous layer can be in.
-/// The FMUs declare `hasEventMode="false"`, so Event Mode, Configuration Mode and the clock
-/// states never occur. `StepDiscarded` is Step Mode after a step returned fmi3Discard with
+/// The Co-Simulation FMUs declare `hasEventMode="false"`, so Event Mode, Configuration Mode and
+/// Clock Update Mode never occur; Clock Activation Mode is that of a Scheduled Execution instance
+/// (`scheduled_execution`). `StepDiscarded` is Step Mode after a step returned fmi3Discard with
 /// `terminateSimulation = true`: values can be read and the state rolled back, no step is taken.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u8)]
@@ -51,6 +52,8 @@ pub enum State {
     EventMode = 8,
     /// Model Exchange: the importer's solver integrates the continuous states.
     ContinuousTimeMode = 9,
+    /// Scheduled Execution: the importer activates model partitions (`scheduled_execution`).
+    ClockActivationMode = 10,
 }
 
 /// The interface an instance was created for.
@@ -58,10 +61,11 @@ pub enum State {
 pub enum Interface {
     CoSimulation,
     ModelExchange,
+    ScheduledExecution,
 }
 
 impl State {
-    const fn bit(self) -> u16 {
+    pub(crate) const fn bit(self) -> u16 {
         1 << (self as u8)
     }
     fn from_u8(v: u8) -> Option<State> {
@@ -75,6 +79,7 @@ impl State {
             7 => State::Fatal,
             8 => State::EventMode,
             9 => State::ContinuousTimeMode,
+            10 => State::ClockActivationMode,
             _ => return None,
         })
     }
@@ -102,21 +107,27 @@ pub mod mask {
         | Terminated.bit()
         | Error.bit()
         | EventMode.bit()
-        | ContinuousTimeMode.bit();
-    pub const TERMINATE: u16 =
-        StepMode.bit() | StepDiscarded.bit() | EventMode.bit() | ContinuousTimeMode.bit();
+        | ContinuousTimeMode.bit()
+        | ClockActivationMode.bit();
+    pub const TERMINATE: u16 = StepMode.bit()
+        | StepDiscarded.bit()
+        | EventMode.bit()
+        | ContinuousTimeMode.bit()
+        | ClockActivationMode.bit();
     pub const GET: u16 = InitializationMode.bit()
         | StepMode.bit()
         | StepDiscarded.bit()
         | Terminated.bit()
         | Error.bit()
         | EventMode.bit()
-        | ContinuousTimeMode.bit();
+        | ContinuousTimeMode.bit()
+        | ClockActivationMode.bit();
     pub const SET: u16 = Instantiated.bit()
         | InitializationMode.bit()
         | StepMode.bit()
         | EventMode.bit()
-        | ContinuousTimeMode.bit();
+        | ContinuousTimeMode.bit()
+        | ClockActivationMode.bit();
     pub const EVENT_MODE: u16 = EventMode.bit();
     pub const CONTINUOUS_TIME_MODE: u16 = ContinuousTimeMode.bit();
     pub const SET_TIME: u16 = EventMode.bit() | ContinuousTimeMode.bit();
@@ -144,15 +155,15 @@ pub struct Instance<M: Fmi3Model> {
     logging_on: bool,
     /// Enabled debug categories, in the order of `LOG_CATEGORIES`.
     categories: [bool; LOG_CATEGORIES.len()],
-    state: State,
-    model: M,
+    pub(crate) state: State,
+    pub(crate) model: M,
     start_time: f64,
     /// The independent variable: the start time, then the end of the last successful step.
-    time: f64,
+    pub(crate) time: f64,
     resource_dir: Option<PathBuf>,
     /// Values were set in initialization mode since the model last updated its outputs.
     dirty: bool,
-    interface: Interface,
+    pub(crate) interface: Interface,
     /// Model Exchange: time, states or inputs changed since the outputs were last updated.
     outputs_stale: bool,
     /// Model Exchange: brings the outputs up to date with time, states and inputs (the
@@ -176,12 +187,12 @@ impl<M: Fmi3Model> Instance<M> {
     }
 
     /// Logs `function: message` and returns `status`.
-    fn fail(&self, function: &str, status: Fmi3Status, message: &str) -> Fmi3Status {
+    pub(crate) fn fail(&self, function: &str, status: Fmi3Status, message: &str) -> Fmi3Status {
         self.log(status, &format!("{function}: {message}"));
         status
     }
 
-    fn split(&mut self) -> (&mut M, Logger) {
+    pub(crate) fn split(&mut self) -> (&mut M, Logger) {
         let logger = Logger {
             log_message: self.log_message,
             environment: self.environment,
@@ -206,6 +217,12 @@ impl<M: Fmi3Model> Instance<M> {
         self.resource_dir.as_deref()
     }
 
+    /// The instantiation token of the FMU this instance is: a Scheduled Execution instance is
+    /// a separate FMU of the same model, so neither accepts the other's FMU states.
+    pub(crate) fn token(&self) -> &'static str {
+        crate::scheduled_execution::token_of::<M>(self.interface)
+    }
+
     fn refresh(&mut self) {
         if self.state == State::InitializationMode && self.dirty {
             self.model.update_initial_values(self.start_time);
@@ -224,10 +241,12 @@ impl<M: Fmi3Model> Instance<M> {
 /// The instance behind an `fmi3Instance`, or `None` for null.
 ///
 /// # Safety
-/// `c` is null or a pointer returned by `instantiate_co_simulation::<M>` or
-/// `instantiate_model_exchange::<M>`, not yet freed, and not used by another call at the same
-/// time (the standard's rule for one instance).
-unsafe fn instance_mut<'a, M: Fmi3Model>(c: Fmi3Instance) -> Option<&'a mut Instance<M>> {
+/// `c` is null or a pointer returned by one of the fmi3Instantiate functions of `M` (`instantiate`),
+/// not yet freed, and not used by another call at the same time (the standard's rule for one
+/// instance).
+pub(crate) unsafe fn instance_mut<'a, M: Fmi3Model>(
+    c: Fmi3Instance,
+) -> Option<&'a mut Instance<M>> {
     // SAFETY: by the contract above; `as_mut` handles null.
     unsafe { c.cast::<Instance<M>>().as_mut() }
 }
@@ -235,7 +254,7 @@ unsafe fn instance_mut<'a, M: Fmi3Model>(c: Fmi3Instance) -> Option<&'a mut Inst
 /// The common frame of every instance function: a null instance (`None` from `instance_mut`)
 /// is an error, the rest is the frame both standards share (`fmi2::frame::run`).
 #[inline]
-fn with_instance<M: Fmi3Model>(
+pub(crate) fn with_instance<M: Fmi3Model>(
     instance: Option<&mut Instance<M>>,
     function: &str,
     allowed: u16,
@@ -314,23 +333,23 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
     unsafe { instantiate::<M>(&request, Interface::CoSimulation, None, refusal) }
 }
 
-/// The arguments both fmi3Instantiate functions take alike.
-struct Request {
-    function: &'static str,
-    instance_name: Fmi3String,
-    instantiation_token: Fmi3String,
-    resource_path: Fmi3String,
-    logging_on: Fmi3BooleanIn,
-    environment: Fmi3InstanceEnvironment,
-    log_message: Fmi3LogMessageCallback,
+/// The arguments every fmi3Instantiate function takes alike.
+pub(crate) struct Request {
+    pub(crate) function: &'static str,
+    pub(crate) instance_name: Fmi3String,
+    pub(crate) instantiation_token: Fmi3String,
+    pub(crate) resource_path: Fmi3String,
+    pub(crate) logging_on: Fmi3BooleanIn,
+    pub(crate) environment: Fmi3InstanceEnvironment,
+    pub(crate) log_message: Fmi3LogMessageCallback,
 }
 
-/// The body of both fmi3Instantiate functions: the name and the token checked, then what the
-/// interface refuses (`refusal`), then a new instance, all under the panic guard.
+/// The body of every fmi3Instantiate function: the name and the interface's token checked, then
+/// what the interface refuses (`refusal`), then a new instance, all under the panic guard.
 ///
 /// # Safety
 /// The strings of `request` are NUL-terminated or null.
-unsafe fn instantiate<M: Fmi3Model>(
+pub(crate) unsafe fn instantiate<M: Fmi3Model>(
     request: &Request,
     interface: Interface,
     model_exchange: Option<ModelExchangeHooks<M>>,
@@ -348,10 +367,17 @@ unsafe fn instantiate<M: Fmi3Model>(
         };
         // SAFETY: as above.
         let token = unsafe { text(r.instantiation_token) }.unwrap_or_default();
-        if token != M::INSTANTIATION_TOKEN {
+        // The token of the model's other FMU (Co-Simulation or Scheduled Execution).
+        if let Some(why) =
+            crate::scheduled_execution::token_of_other_interface::<M>(interface, &token)
+        {
+            say(&format!("{f}: {why}"));
+            return core::ptr::null_mut();
+        }
+        let own = crate::scheduled_execution::token_of::<M>(interface);
+        if token != own {
             say(&format!(
-                "{f}: instantiationToken {token} does not match this FMU's token {} ({}): the modelDescription.xml and the binary disagree",
-                M::INSTANTIATION_TOKEN,
+                "{f}: instantiationToken {token} does not match this FMU's token {own} ({}, {interface:?}): the modelDescription.xml and the binary disagree",
                 M::DESCRIPTION.model_identifier
             ));
             return core::ptr::null_mut();
@@ -547,6 +573,7 @@ pub unsafe fn exit_initialization_mode<M: Fmi3Model>(c: Fmi3Instance) -> Fmi3Sta
         inst.time = start_time;
         inst.state = match inst.interface {
             Interface::CoSimulation => State::StepMode,
+            Interface::ScheduledExecution => State::ClockActivationMode,
             Interface::ModelExchange => {
                 if let Some(check) = inst.check_model_exchange
                     && let Err(e) = check(&inst.model)

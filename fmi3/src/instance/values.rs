@@ -86,7 +86,7 @@ impl<M: Fmi3Model> Instance<M> {
     fn settable(&self, v: &Variable) -> bool {
         let phase = match self.state {
             State::Instantiated | State::InitializationMode => SetPhase::Configuring,
-            State::StepMode | State::EventMode => SetPhase::Stepping,
+            State::StepMode | State::EventMode | State::ClockActivationMode => SetPhase::Stepping,
             State::ContinuousTimeMode => SetPhase::ContinuousTime,
             _ => SetPhase::Closed,
         };
@@ -115,8 +115,10 @@ impl<M: Fmi3Model> Instance<M> {
             self.dirty = true;
         }
         self.outputs_stale = true;
-        if matches!(self.state, State::StepMode | State::EventMode)
-            && v.causality == Causality::Parameter
+        if matches!(
+            self.state,
+            State::StepMode | State::EventMode | State::ClockActivationMode
+        ) && v.causality == Causality::Parameter
         {
             if let Err(e) = self.model.check_parameters() {
                 undo(&mut self.model);

@@ -1,0 +1,240 @@
+//! Build-time generation of a model's FMI 3.0 Scheduled Execution modelDescription.xml from
+//! the same variable table as its Co-Simulation one (`scheduled_execution`).
+//!
+//! The description is rendered by `codegen`'s one renderer of the table, with what Scheduled
+//! Execution changes: `<ScheduledExecution>` with the common capability flags in place of
+//! `<CoSimulation>`, the input `<Clock>`, every input and output clocked by it (`clocks`,
+//! `variability="discrete"`, as the standard requires of clocked variables), each output
+//! depending on the clock besides its inputs, and no clocked variable among the initial unknowns
+//! (optional for them).
+
+use crate::TIME_VALUE_REFERENCE;
+use crate::scheduled_execution::ScheduledExecutionDescription;
+use fmi2::codegen::TableError;
+use fmi2::description::{Causality, ModelDescription, Variability};
+use fmi2::hash::guid_of;
+
+/// What the clock asks of the table: a free value reference, a fixed parameter as interval.
+pub fn check(md: &ModelDescription, se: &ScheduledExecutionDescription) -> Result<(), TableError> {
+    crate::codegen::check(md)?;
+    let clock = &se.clock;
+    if clock.value_reference == TIME_VALUE_REFERENCE
+        || md
+            .variables
+            .iter()
+            .any(|v| v.value_reference == clock.value_reference)
+    {
+        return Err(TableError(format!(
+            "clock {}: value reference {} is used already",
+            clock.name, clock.value_reference
+        )));
+    }
+    if md.variable(clock.name).is_some() || clock.name == "time" {
+        return Err(TableError(format!(
+            "clock {}: the name is used already",
+            clock.name
+        )));
+    }
+    match md.variable(clock.interval_parameter) {
+        Some(v)
+            if v.causality == Causality::Parameter
+                && v.variability == Variability::Fixed
+                && v.unit == Some("s") => {}
+        _ => {
+            return Err(TableError(format!(
+                "clock {}: its interval {} must be a fixed parameter in s",
+                clock.name, clock.interval_parameter
+            )));
+        }
+    }
+    if se.model_identifier == md.model_identifier {
+        return Err(TableError(format!(
+            "the Scheduled Execution FMU needs a modelIdentifier of its own, not {}",
+            md.model_identifier
+        )));
+    }
+    Ok(())
+}
+
+/// The Scheduled Execution FMU's token: the hash of its description rendered with an empty
+/// token, as for the other FMI 3.0 descriptions.
+pub fn instantiation_token(
+    md: &ModelDescription,
+    se: &ScheduledExecutionDescription,
+) -> Result<String, TableError> {
+    Ok(guid_of(&crate::codegen::render(md, None, Some(se), "")?))
+}
+
+/// The complete Scheduled Execution modelDescription.xml with its token.
+pub fn model_description_xml(
+    md: &ModelDescription,
+    se: &ScheduledExecutionDescription,
+) -> Result<String, TableError> {
+    check(md, se)?;
+    crate::codegen::render(md, None, Some(se), &instantiation_token(md, se)?)
+}
+
+/// The documentation page of the Scheduled Execution FMU: the table's page around the FMU's
+/// `fragment`, with FMI 3.0 type names, `time` and the clock.
+fn documentation_page(
+    md: &ModelDescription,
+    se: &ScheduledExecutionDescription,
+    fragment: &std::path::Path,
+    token: &str,
+) -> Result<String, Box<dyn std::error::Error>> {
+    let clock = &se.clock;
+    let standard = format!(
+        "FMI 3.0 Scheduled Execution FMU <code>{}</code>, instantiation token <code>{}</code>: the input clock <code>{}</code> ticks every <code>{}</code> from the start time, and every input and output is clocked by it (so declared <code>discrete</code> in the XML).",
+        se.model_identifier,
+        token.replace('&', "&amp;").replace('<', "&lt;"),
+        clock.name,
+        clock.interval_parameter
+    );
+    let row = |name: &str, vr: u32, t: &str, causality: &str, variability: &str, d: &str| {
+        [
+            name.to_string(),
+            vr.to_string(),
+            t.to_string(),
+            causality.to_string(),
+            variability.to_string(),
+            String::new(),
+            String::new(),
+            d.to_string(),
+        ]
+    };
+    let added = [
+        row(
+            "time",
+            TIME_VALUE_REFERENCE,
+            "Float64",
+            "independent",
+            "continuous",
+            "Simulation time",
+        ),
+        row(
+            clock.name,
+            clock.value_reference,
+            "Clock",
+            "input",
+            "discrete",
+            clock.description,
+        ),
+    ];
+    Ok(fmi2::codegen::html::documentation_page(
+        md,
+        &standard,
+        &|t| crate::codegen::element_name(t).to_string(),
+        &added,
+        &fmi2::codegen::html::read_fragment(md, fragment)?,
+    ))
+}
+
+/// For a build script: writes `fmi3_scheduled/modelDescription.xml`,
+/// `fmi3_scheduled/documentation.html` (around the FMU's `fragment`) and `fmi3_scheduled.rs`
+/// (`INSTANTIATION_TOKEN`, `MODEL_DESCRIPTION_XML`) into `out_dir`.
+pub fn generate(
+    md: &ModelDescription,
+    se: &ScheduledExecutionDescription,
+    fragment: &std::path::Path,
+    out_dir: &std::path::Path,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let xml = model_description_xml(md, se)?;
+    let token = instantiation_token(md, se)?;
+    let dir = out_dir.join("fmi3_scheduled");
+    std::fs::create_dir_all(&dir)?;
+    std::fs::write(dir.join("modelDescription.xml"), &xml)?;
+    std::fs::write(
+        dir.join(fmi2::codegen::html::FILE_NAME),
+        documentation_page(md, se, fragment, &token)?,
+    )?;
+    let rust = format!(
+        "// Generated by fmi3::scheduled_execution_codegen from the variable table. Do not edit.\n\
+         /// Hash of the generated FMI 3.0 Scheduled Execution modelDescription.xml.\n\
+         pub const INSTANTIATION_TOKEN: &str = {token:?};\n\
+         /// The generated Scheduled Execution modelDescription.xml, as packed into its .fmu.\n\
+         pub const MODEL_DESCRIPTION_XML: &str = include_str!(concat!(env!(\"OUT_DIR\"), \"/fmi3_scheduled/modelDescription.xml\"));\n"
+    );
+    std::fs::write(out_dir.join("fmi3_scheduled.rs"), rust)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::scheduled_execution::ClockDescription;
+    use fmi2::description::*;
+    use fmi2::units;
+
+    const VARIABLES: &[Variable] = &[
+        Variable::real("x", 0, 1.0, "an input").input().unit("rad"),
+        Variable::real("y", 1, 0.0, "an output")
+            .output()
+            .unit("rad"),
+        Variable::real("T", 2, 0.01, "the period")
+            .parameter()
+            .unit("s"),
+        Variable::real("k", 3, 2.0, "a gain").tunable(),
+        Variable::real("k2", 4, 0.0, "derived").calculated_parameter(),
+    ];
+
+    const TABLE: ModelDescription =
+        fmi2::fixture::table("t", "t", &[units::RAD, units::S], VARIABLES);
+
+    const fn se(
+        vr: u32,
+        interval: &'static str,
+        id: &'static str,
+    ) -> ScheduledExecutionDescription {
+        ScheduledExecutionDescription {
+            model_identifier: id,
+            clock: ClockDescription {
+                name: "tick",
+                value_reference: vr,
+                description: "the ticks",
+                priority: 0,
+                interval_parameter: interval,
+            },
+        }
+    }
+
+    #[test]
+    fn the_clocked_description_is_the_cs_one_with_the_clock() {
+        let xml = model_description_xml(&TABLE, &se(50, "T", "t_clocked")).unwrap();
+        assert!(xml.contains("<ScheduledExecution modelIdentifier=\"t_clocked\""));
+        assert!(!xml.contains("CoSimulation") && !xml.contains("hasEventMode"));
+        assert!(xml.contains("<Clock name=\"tick\" valueReference=\"50\""));
+        assert!(xml.contains("intervalVariability=\"fixed\" priority=\"0\"/>"));
+        assert!(!xml.contains("intervalDecimal"));
+        // Input and output clocked and discrete; parameters not.
+        assert!(xml.contains("name=\"x\" valueReference=\"0\" description=\"an input\" causality=\"input\" variability=\"discrete\""));
+        assert_eq!(xml.matches("clocks=\"50\"").count(), 2);
+        assert!(xml.contains("<Output valueReference=\"1\" dependencies=\"50 0\"/>"));
+        // The clocked output is no initial unknown; the calculated parameter is.
+        assert!(!xml.contains("<InitialUnknown valueReference=\"1\""));
+        assert!(xml.contains("<InitialUnknown valueReference=\"4\""));
+        let token = instantiation_token(&TABLE, &se(50, "T", "t_clocked")).unwrap();
+        assert!(xml.contains(&format!("instantiationToken=\"{token}\"")));
+        assert_ne!(token, crate::codegen::instantiation_token(&TABLE).unwrap());
+    }
+
+    #[test]
+    fn bad_clocks_are_refused_with_the_reason() {
+        for (d, reason) in [
+            (se(1, "T", "t_clocked"), "is used already"),
+            (
+                se(crate::TIME_VALUE_REFERENCE, "T", "t_clocked"),
+                "is used already",
+            ),
+            (se(50, "k", "t_clocked"), "must be a fixed parameter in s"),
+            (
+                se(50, "nothing", "t_clocked"),
+                "must be a fixed parameter in s",
+            ),
+            (se(50, "T", "t"), "modelIdentifier of its own"),
+        ] {
+            let err = check(&TABLE, &d).unwrap_err();
+            assert!(err.0.contains(reason), "{err}");
+        }
+    }
+}
