@@ -1,8 +1,11 @@
-//! Both FMUs as a Windows or Linux FMI tool sees them: the C master `tests/c_master/c_master.c`
-//! runs the closed loop (20000 steps of 2 ms, built-in reference) through the FMI 2.0 C API,
-//! compiled with gcc and loading `binaries/linux64`, and compiled with mingw-w64 and run under
-//! Wine loading `binaries/win64`. Both print every output with `%.17g`: the texts must be equal,
-//! bit for bit, for all four laws on the reduced and the nonlinear plant.
+//! The FMUs as a Windows or Linux FMI tool sees them: the C master `tests/c_master/` (master.c
+//! with its FMI 2.0 and FMI 3.0 slaves) runs the closed loop (20000 steps of 2 ms, built-in
+//! reference) for all four laws on the reduced and the nonlinear plant, compiled with gcc and
+//! loading the Linux binaries, and compiled with mingw-w64 and run under Wine loading the Windows
+//! ones, in three modes: both FMUs in FMI 2.0 Co-Simulation, both in FMI 3.0 Co-Simulation, and
+//! the controller in FMI 3.0 Scheduled Execution (one activation of its clock per step) with the
+//! plant in FMI 3.0 Co-Simulation. Every run prints every output with `%.17g`: the texts must be
+//! equal, byte for byte, across the platforms and across the modes.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
@@ -10,10 +13,18 @@ mod common;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use std::sync::OnceLock;
 
 const SOURCES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/c_master");
+/// The master's translation units (beside them master.h and the FMI 3.0 headers in fmi3/).
+const MASTER: [&str; 3] = ["master.c", "fmi2.c", "fmi3.c"];
 const PAIRS: [&str; 8] = ["1:1", "2:1", "3:1", "4:1", "1:2", "2:2", "3:2", "4:2"];
 const STEPS: usize = 20000;
+
+/// The master's modes, with the folders (below the work folder) of the controller and the plant.
+const FMI2: (&str, &str, &str) = ("fmi2", "fmi2/controller", "fmi2/plant");
+const FMI3: (&str, &str, &str) = ("fmi3", "fmi3/controller", "fmi3/plant");
+const FMI3_SE: (&str, &str, &str) = ("fmi3-se", "fmi3/controller_clocked", "fmi3/plant");
 
 fn succeed(command: &mut Command) -> Output {
     let shown = format!("{command:?}");
@@ -42,7 +53,7 @@ fn extract(fmu: &Path, into: &Path) {
     std::fs::create_dir_all(into.join("resources")).unwrap();
 }
 
-/// A work folder below target/ holding both FMUs extracted, the masters and the stand-in DLL.
+/// A work folder below target/ holding the FMUs extracted, the masters and the stand-in DLL.
 fn work_dir() -> PathBuf {
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
@@ -50,9 +61,94 @@ fn work_dir() -> PathBuf {
     let dir = target.join("c-master-test");
     let run = dir.join(format!("run-{}", std::process::id()));
     std::fs::create_dir_all(&run).unwrap();
-    extract(&common::fmu_path("tsmcspo"), &run.join("controller"));
-    extract(&common::fmu_path("hydraulic_servo"), &run.join("plant"));
+    for (fmu, folder) in [
+        ("tsmcspo", FMI2.1),
+        ("hydraulic_servo", FMI2.2),
+        ("fmi3/tsmcspo", FMI3.1),
+        ("fmi3/hydraulic_servo", FMI3.2),
+        ("fmi3/tsmcspo_clocked", FMI3_SE.1),
+    ] {
+        extract(&common::fmu_path(fmu), &run.join(folder));
+    }
     run
+}
+
+/// Builds the master for Linux (gcc) and for Windows (mingw-w64, static: the executable needs
+/// no mingw runtime DLL either), and the stand-in bcryptprimitives.dll.
+fn build(run: &Path) {
+    let sources: Vec<PathBuf> = MASTER.iter().map(|f| Path::new(SOURCES).join(f)).collect();
+    succeed(
+        Command::new("gcc")
+            .args(["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-o"])
+            .arg(run.join("c_master"))
+            .args(&sources)
+            .arg("-ldl"),
+    );
+    succeed(
+        Command::new("x86_64-w64-mingw32-gcc")
+            .args(["-O2", "-Wall", "-Wextra", "-Werror", "-static", "-o"])
+            .arg(run.join("c_master.exe"))
+            .args(&sources),
+    );
+    // Wine 8 lacks bcryptprimitives.dll; Windows loads the one beside the executable first.
+    succeed(
+        Command::new("x86_64-w64-mingw32-gcc")
+            .args(["-O2", "-Wall", "-Werror", "-shared", "-o"])
+            .arg(run.join("bcryptprimitives.dll"))
+            .arg(Path::new(SOURCES).join("bcryptprimitives.c"))
+            .arg("-ladvapi32"),
+    );
+}
+
+/// The stdout of one mode on Linux and under Wine. The cost of a step on each platform is
+/// printed (a benchmark, not asserted).
+fn run_mode(run: &Path, (mode, controller, plant): (&str, &str, &str)) -> [String; 2] {
+    let linux = succeed(
+        Command::new(run.join("c_master"))
+            .current_dir(run)
+            .args([mode, controller, plant])
+            .args(PAIRS),
+    );
+    let windows = succeed(
+        Command::new("wine")
+            .current_dir(run)
+            .env("WINEPREFIX", run.parent().unwrap().join("wineprefix"))
+            .env("WINEDEBUG", "-all")
+            // No Mono or Gecko installer dialogs when the prefix is made; no display needed.
+            .env("WINEDLLOVERRIDES", "mscoree,mshtml=")
+            .env_remove("DISPLAY")
+            .args(["c_master.exe", mode, controller, plant])
+            .args(PAIRS),
+    );
+    eprint!("{}", String::from_utf8_lossy(&linux.stderr));
+    for line in String::from_utf8_lossy(&windows.stderr).lines() {
+        if line.starts_with("timing") {
+            eprintln!("{line} (under Wine)");
+        }
+    }
+    [linux.stdout, windows.stdout].map(|text| String::from_utf8(text).unwrap())
+}
+
+/// The outputs of every mode, [Linux, Windows] each; computed once for the tests below.
+struct Runs {
+    fmi2: [String; 2],
+    fmi3: [String; 2],
+    fmi3_se: [String; 2],
+}
+
+fn runs() -> &'static Runs {
+    static RUNS: OnceLock<Runs> = OnceLock::new();
+    RUNS.get_or_init(|| {
+        let run = work_dir();
+        build(&run);
+        let runs = Runs {
+            fmi2: run_mode(&run, FMI2),
+            fmi3: run_mode(&run, FMI3),
+            fmi3_se: run_mode(&run, FMI3_SE),
+        };
+        std::fs::remove_dir_all(&run).ok();
+        runs
+    })
 }
 
 /// The master's stdout: per pair a heading and STEPS rows of four numbers.
@@ -69,62 +165,24 @@ fn sections(text: &str) -> Vec<(String, Vec<[f64; 4]>)> {
     out
 }
 
-#[test]
-fn linux64_and_win64_give_the_same_bits_in_a_c_master() {
-    let run = work_dir();
-    let source = Path::new(SOURCES).join("c_master.c");
-    succeed(
-        Command::new("gcc")
-            .args(["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-o"])
-            .arg(run.join("c_master"))
-            .arg(&source)
-            .arg("-ldl"),
-    );
-    // Static: the test's executable needs no mingw runtime DLL either.
-    succeed(
-        Command::new("x86_64-w64-mingw32-gcc")
-            .args(["-O2", "-Wall", "-Wextra", "-Werror", "-static", "-o"])
-            .arg(run.join("c_master.exe"))
-            .arg(&source),
-    );
-    // Wine 8 lacks bcryptprimitives.dll; Windows loads the one beside the executable first.
-    succeed(
-        Command::new("x86_64-w64-mingw32-gcc")
-            .args(["-O2", "-Wall", "-Werror", "-shared", "-o"])
-            .arg(run.join("bcryptprimitives.dll"))
-            .arg(Path::new(SOURCES).join("bcryptprimitives.c"))
-            .arg("-ladvapi32"),
-    );
-
-    let linux = succeed(
-        Command::new(run.join("c_master"))
-            .current_dir(&run)
-            .args(["controller", "plant"])
-            .args(PAIRS),
-    );
-    let windows = succeed(
-        Command::new("wine")
-            .current_dir(&run)
-            .env("WINEPREFIX", run.parent().unwrap().join("wineprefix"))
-            .env("WINEDEBUG", "-all")
-            // No Mono or Gecko installer dialogs when the prefix is made; no display needed.
-            .env("WINEDLLOVERRIDES", "mscoree,mshtml=")
-            .env_remove("DISPLAY")
-            .args(["c_master.exe", "controller", "plant"])
-            .args(PAIRS),
-    );
-    // The cost of a step on each platform (a benchmark, printed, not asserted).
-    eprint!("{}", String::from_utf8_lossy(&linux.stderr));
-    for line in String::from_utf8_lossy(&windows.stderr).lines() {
-        if line.starts_with("timing") {
-            eprintln!("{line} (under Wine)");
+/// `actual` is `expected`, loop by loop (naming the first row that differs) and byte for byte.
+fn assert_same_bits(expected: &str, actual: &str, what: &str) {
+    let (expected_runs, actual_runs) = (sections(expected), sections(actual));
+    assert_eq!(expected_runs.len(), actual_runs.len(), "{what}");
+    for (e, a) in expected_runs.iter().zip(&actual_runs) {
+        assert_eq!(e.0, a.0, "{what}");
+        if e != a {
+            let first = e.1.iter().zip(&a.1).position(|(x, y)| x != y);
+            panic!("{}: {what} differs from row {first:?} on", e.0);
         }
     }
+    assert_eq!(expected, actual, "{what}");
+}
 
-    let linux_text = String::from_utf8(linux.stdout).unwrap();
-    let windows_text = String::from_utf8(windows.stdout).unwrap();
-    let linux_runs = sections(&linux_text);
-    let windows_runs = sections(&windows_text);
+#[test]
+fn linux64_and_win64_give_the_same_bits_in_a_c_master() {
+    let [linux_text, windows_text] = &runs().fmi2;
+    let linux_runs = sections(linux_text);
     assert_eq!(linux_runs.len(), PAIRS.len());
     for ((heading, rows), pair) in linux_runs.iter().zip(PAIRS) {
         let (law, model) = pair.split_once(':').unwrap();
@@ -143,7 +201,7 @@ fn linux64_and_win64_give_the_same_bits_in_a_c_master() {
             "{heading}: θ(40 s) = {theta_end}"
         );
     }
-    // The laws and plants differ, so the comparison below compares eight different loops.
+    // The laws and plants differ, so the comparisons compare eight different loops.
     for i in 0..PAIRS.len() {
         for j in 0..i {
             assert_ne!(
@@ -153,13 +211,32 @@ fn linux64_and_win64_give_the_same_bits_in_a_c_master() {
             );
         }
     }
-    for (l, w) in linux_runs.iter().zip(&windows_runs) {
-        if l != w {
-            let first = l.1.iter().zip(&w.1).position(|(a, b)| a != b);
-            panic!("{}: win64 differs from linux64 from row {first:?} on", l.0);
-        }
-    }
-    // And as text, byte for byte.
-    assert_eq!(linux_text, windows_text);
-    std::fs::remove_dir_all(&run).ok();
+    assert_same_bits(linux_text, windows_text, "FMI 2.0: win64 against linux64");
+}
+
+/// Both platforms' outputs of an FMI 3.0 mode are the FMI 2.0 ones, and each other's.
+fn assert_fmi2_bits(mode: &str, [linux, windows]: &[String; 2]) {
+    let fmi2 = &runs().fmi2;
+    assert_same_bits(
+        &fmi2[0],
+        linux,
+        &format!("{mode} against FMI 2.0 CS, on Linux"),
+    );
+    assert_same_bits(
+        &fmi2[1],
+        windows,
+        &format!("{mode} against FMI 2.0 CS, under Wine"),
+    );
+    let platforms = "x86_64-windows against x86_64-linux";
+    assert_same_bits(linux, windows, &format!("{mode}: {platforms}"));
+}
+
+#[test]
+fn fmi3_co_simulation_gives_the_fmi2_bits_natively_and_under_wine() {
+    assert_fmi2_bits("FMI 3.0 CS", &runs().fmi3);
+}
+
+#[test]
+fn fmi3_scheduled_execution_gives_the_fmi2_bits_natively_and_under_wine() {
+    assert_fmi2_bits("FMI 3.0 SE", &runs().fmi3_se);
 }
