@@ -39,7 +39,7 @@ typedef struct {
 static void logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category,
                    fmi3String message) {
     (void)env;
-    fprintf(stderr, "[%d %s] %s\n", (int)status, category ? category : "", message);
+    fprintf(stderr, "[%d %s] %s\n", (int)status, category ? category : "", message ? message : "");
 }
 
 /* OK or Warning (which the logger has shown). */

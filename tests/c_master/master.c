@@ -58,8 +58,8 @@ void fail(const char *what, const char *detail) {
     exit(1);
 }
 
-void check(int ok, const char *call) {
-    if (!ok) fail("failed:", call);
+void check(int success, const char *call) {
+    if (!success) fail("failed:", call);
 }
 
 static char *read_file(const char *path) {

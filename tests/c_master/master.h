@@ -21,8 +21,8 @@
 typedef void *library;
 
 void fail(const char *what, const char *detail);
-/* Exits naming `call` unless ok is true. */
-void check(int ok, const char *call);
+/* Exits naming `call` unless success is true. */
+void check(int success, const char *call);
 double now_seconds(void);
 
 /* An extracted FMU: its folder, modelDescription.xml and the library of <interface_element>'s
