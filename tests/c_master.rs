@@ -137,18 +137,29 @@ struct Runs {
 }
 
 fn runs() -> &'static Runs {
-    static RUNS: OnceLock<Runs> = OnceLock::new();
-    RUNS.get_or_init(|| {
-        let run = work_dir();
-        build(&run);
-        let runs = Runs {
-            fmi2: run_mode(&run, FMI2),
-            fmi3: run_mode(&run, FMI3),
-            fmi3_se: run_mode(&run, FMI3_SE),
-        };
-        std::fs::remove_dir_all(&run).ok();
-        runs
-    })
+    // A failure is kept, so that the other tests report it instead of building and running
+    // everything again.
+    static RUNS: OnceLock<Result<Runs, String>> = OnceLock::new();
+    let runs = RUNS.get_or_init(|| {
+        std::panic::catch_unwind(|| {
+            let run = work_dir();
+            build(&run);
+            let runs = Runs {
+                fmi2: run_mode(&run, FMI2),
+                fmi3: run_mode(&run, FMI3),
+                fmi3_se: run_mode(&run, FMI3_SE),
+            };
+            std::fs::remove_dir_all(&run).ok();
+            runs
+        })
+        .map_err(|panic| {
+            let text = panic.downcast_ref::<String>().cloned();
+            text.or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_default()
+        })
+    });
+    runs.as_ref()
+        .unwrap_or_else(|e| panic!("building or running the C master failed: {e}"))
 }
 
 /// The master's stdout: per pair a heading and STEPS rows of four numbers.
