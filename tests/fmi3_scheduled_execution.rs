@@ -9,7 +9,7 @@ mod common;
 mod fmi3_common;
 
 use fmi::fmi3::binding::{fmi3Instance, fmi3IntervalQualifier, fmi3Status};
-use fmi3_common::{ERROR, OK, Raw3};
+use fmi3_common::{DISCARD, ERROR, OK, Raw3};
 use std::ptr::{null, null_mut};
 
 const CLOCKED: &str = "tsmcspo_clocked";
@@ -556,8 +556,9 @@ fn fmu_state_round_trips_and_does_not_cross_to_the_cs_fmu() {
 
 /// Bad input is refused by the clocked FMU as by the Co-Simulation FMU (the same rules of the
 /// layer): a non-finite input, a value out of range, a fixed parameter after initialization, a
-/// tunable parameter the model refuses; with the same status and the same message (up to the
-/// state's name), and the refused value leaves the next tick as it was.
+/// tunable parameter the model refuses; with the same message (up to the state's name) and the
+/// same status, except that a Discard of the Co-Simulation FMU is an Error here (Scheduled
+/// Execution treats fmi3Discard as fmi3Error); the refused value is not written.
 #[test]
 fn bad_input_is_refused_as_by_the_cs_fmu() {
     let se = clocked();
@@ -574,26 +575,63 @@ fn bad_input_is_refused_as_by_the_cs_fmu() {
         let a = in_state(&se, S::ClockActivation);
         let b = cs.initialized();
         cs.captured.take();
+        let before = se.get_f64(a, name);
         let sa = se.set_f64(a, name, value);
         let sb = cs.set_f64(b, name, value);
         let ma = last_message(&se).replace("ClockActivationMode", "StepMode");
         let mb = last_message(&cs);
-        assert_ne!(sa, OK, "{name} = {value} must be refused");
-        assert_eq!((sa, &ma), (sb, &mb), "{name} = {value}");
+        assert_ne!(sb, OK, "{name} = {value} must be refused");
+        let expected = if sb == DISCARD { ERROR } else { sb };
+        assert_eq!((sa, &ma), (expected, &mb), "{name} = {value}");
         assert!(ma.contains(name), "{ma}");
+        assert_eq!(se.get_f64(a, name).to_bits(), before.to_bits(), "{name}");
         unsafe {
             se.lib.fmi3FreeInstance(a);
             cs.lib.fmi3FreeInstance(b);
         }
     }
-    // A refused input changes nothing: the tick gives what it gives without the attempt.
+}
+
+/// FMI 3.0 (the Scheduled Execution state machine): fmi3Discard is treated like fmi3Error, and
+/// after it every other call returns fmi3Error. A non-finite input, which the Co-Simulation FMU
+/// discards and then steps on, is an error logged as one here, and the instance is in the error
+/// state: no partition is activated and no value set until it is restored or reset; values
+/// can still be read for diagnosis.
+#[test]
+fn a_refusal_the_cs_fmu_discards_is_an_error_that_stops_the_clocked_instance() {
+    let cs = Raw3::load("tsmcspo");
+    let b = cs.initialized();
+    assert_eq!(cs.set_f64(b, "theta", f64::NAN), DISCARD);
+    assert_eq!(cs.step(b, 0.0, TS).0, OK, "{:?}", cs.captured.take());
+    unsafe { cs.lib.fmi3FreeInstance(b) };
+
+    let se = clocked();
     let a = in_state(&se, S::ClockActivation);
-    let b = in_state(&se, S::ClockActivation);
-    assert_ne!(se.set_f64(a, "theta", f64::NAN), OK);
-    se.captured.take();
-    assert_eq!(tick(&se, a, 0).to_bits(), tick(&se, b, 0).to_bits());
+    let mut saved = null_mut();
+    assert_eq!(unsafe { se.lib.fmi3GetFMUState(a, &mut saved) }, OK);
+    assert_eq!(se.set_f64(a, "theta", f64::NAN), ERROR);
+    let messages = se.captured.take();
+    let (status, category, message) = messages.last().cloned().unwrap_or_default();
+    assert_eq!(
+        (status, category.as_str()),
+        (ERROR as i32, "logStatusError")
+    );
+    assert!(message.contains("theta = NaN"), "{message}");
+    assert_eq!(activate(&se, a, 0.0), ERROR);
+    assert!(last_message(&se).contains("illegal call sequence"));
+    assert_eq!(se.set_f64(a, "theta", 0.01), ERROR);
+    assert!(last_message(&se).contains("illegal call sequence"));
+    assert_eq!(se.get_f64(a, "theta"), 0.0);
+    // Restored, the instance runs its ticks again.
+    assert_eq!(unsafe { se.lib.fmi3SetFMUState(a, saved) }, OK);
+    assert_eq!(tick(&se, a, 0).to_bits(), {
+        let fresh = in_state(&se, S::ClockActivation);
+        let u = tick(&se, fresh, 0);
+        unsafe { se.lib.fmi3FreeInstance(fresh) };
+        u.to_bits()
+    });
     unsafe {
+        assert_eq!(se.lib.fmi3FreeFMUState(a, &mut saved), OK);
         se.lib.fmi3FreeInstance(a);
-        se.lib.fmi3FreeInstance(b);
     }
 }

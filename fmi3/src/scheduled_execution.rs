@@ -389,7 +389,7 @@ const ANY_SCHEDULED: [State; 4] = [
 
 /// fmi3ActivateModelPartition: runs the model's next tick if `activation_time` is it.
 /// Allocation-free and lock-free on the success path. In Scheduled Execution fmi3Discard is
-/// treated as fmi3Error, so a tick the model refuses is fmi3Error.
+/// treated as fmi3Error (`Instance::fail`), so a tick the model refuses is fmi3Error.
 ///
 /// # Safety
 /// `c` as for `instance_mut`.

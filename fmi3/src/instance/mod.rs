@@ -186,8 +186,17 @@ impl<M: Fmi3Model> Instance<M> {
         emit(self.log_message, self.environment, status, message);
     }
 
-    /// Logs `function: message` and returns `status`.
+    /// Logs `function: message` and returns `status`. Every refusal of the layer goes through
+    /// here, so this is where Scheduled Execution's rule holds: fmi3Discard is treated as
+    /// fmi3Error (FMI 3.0, the Scheduled Execution state machine), and the frame
+    /// (`fmi2::frame::run`) then moves the instance to the error state, in which every call but
+    /// the reads, the FMU-state functions, reset and free returns fmi3Error. Co-Simulation and
+    /// Model Exchange keep their Discard.
     pub(crate) fn fail(&self, function: &str, status: Fmi3Status, message: &str) -> Fmi3Status {
+        let status = match (self.interface, status) {
+            (Interface::ScheduledExecution, Fmi3Status::Discard) => Fmi3Status::Error,
+            _ => status,
+        };
         self.log(status, &format!("{function}: {message}"));
         status
     }
