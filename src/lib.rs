@@ -5,7 +5,7 @@
 //! The source is a picture of the design:
 //! - [`spo`]: the observer (eq. 4-6, 13-16), its pole placement (eq. 15) and R_max (eq. 18);
 //! - [`laws`]: SMC, SMCSPO, TSMC, TSMCSPO and the singularity rule (eq. 19-22, 34);
-//! - [`reference`]: the built-in Figure 6 trajectory;
+//! - [`reference`](mod@reference): the built-in Figure 6 trajectory;
 //! - [`sampler`]: the sample instants k·Ts from the start time;
 //! - this file: the FMI model gluing them together.
 //!

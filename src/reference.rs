@@ -19,13 +19,13 @@
 pub struct Figure6 {
     /// ramp slope v [rad/s]
     pub v: f64,
-    /// sinusoid amplitude A [rad]
+    /// sinusoid amplitude A \[rad\]
     pub a: f64,
     /// cubic on [19.7, 25): θd = c0 + c1 τ + c2 τ² + c3 τ³, τ = t − 19.7
     c: [f64; 4],
 }
 
-/// Breakpoints of the trajectory [s].
+/// Breakpoints of the trajectory \[s\].
 pub const T_SINE: f64 = 5.0;
 pub const T_PEAK: f64 = 19.7;
 pub const T_STEP: f64 = 25.0;

@@ -10,9 +10,9 @@
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sampler {
-    /// start time t0 [s]
+    /// start time t0 \[s\]
     pub t0: f64,
-    /// sample period Ts [s]
+    /// sample period Ts \[s\]
     pub ts: f64,
     /// index of the next sample instant not yet run
     pub next: u64,

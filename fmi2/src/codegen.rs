@@ -496,11 +496,12 @@ pub fn rust_values(md: &ModelDescription) -> Result<String, TableError> {
         "#[allow(non_snake_case)]\n#[derive(Clone, Debug, PartialEq)]\npub struct Values {{"
     );
     for v in md.variables {
-        let unit = v.unit.map(|u| format!(" [{u}]")).unwrap_or_default();
+        // Brackets escaped: rustdoc would read `[V]` as a link.
+        let unit = v.unit.map(|u| format!(" \\[{u}\\]")).unwrap_or_default();
         let _ = writeln!(
             w,
             "    /// {}{unit}\n    pub {}: {},",
-            v.description,
+            v.description.replace('[', "\\[").replace(']', "\\]"),
             v.name,
             rust_type(v.base_type)
         );
@@ -892,5 +893,17 @@ mod tests {
         }
         assert!(rust.contains("4 => Some(&mut self.mode),"));
         assert!(rust.contains("x: 1.0,") && rust.contains("k: 2.0,"));
+    }
+
+    #[test]
+    fn generated_docs_show_units_and_brackets_as_text_not_as_rustdoc_links() {
+        const BRACKETS: &[Variable] = &[Variable::real("x", 0, 1.0, "a list [a, b]")
+            .input()
+            .unit("rad")];
+        let rust = rust_values(&table(BRACKETS)).unwrap();
+        assert!(
+            rust.contains("    /// a list \\[a, b\\] \\[rad\\]\n    pub x: f64,"),
+            "{rust}"
+        );
     }
 }

@@ -58,7 +58,7 @@ use crate::mapping::Mapping;
 pub struct Excitation {
     pub h: f64,
     pub duration: f64,
-    /// PRBS amplitude [V].
+    /// PRBS amplitude \[V\].
     pub amplitude: f64,
     /// Mean of the PRBS and of the step levels, in V (a plant that needs a holding command).
     pub offset: f64,
@@ -101,7 +101,7 @@ pub struct Identified {
     pub d1: f64,
     pub d1_extending: f64,
     pub d1_retracting: f64,
-    /// Load stiffness γ expressed in V/rad (the reduced plant's h) and constant load [V].
+    /// Load stiffness γ expressed in V/rad (the reduced plant's h) and constant load \[V\].
     pub stiffness: f64,
     pub offset: f64,
     pub j1_source: J1Source,
@@ -149,14 +149,14 @@ pub struct Identified {
 pub struct Steady {
     pub d1_extend: f64,
     pub d1_retract: f64,
-    /// The constant load c [V] and the fit's rms residual [V].
+    /// The constant load c \[V\] and the fit's rms residual \[V\].
     pub offset: f64,
     pub rms_residual: f64,
     /// How long each step was held, in s.
     pub hold: f64,
 }
 
-/// Hold time of each step and the settled window at its end [s].
+/// Hold time of each step and the settled window at its end \[s\].
 pub const STEP_HOLD: f64 = 0.6;
 pub const STEP_WINDOW: f64 = 0.25;
 

@@ -28,7 +28,7 @@ impl Default for StepControl {
     }
 }
 
-/// Tolerances: a component's error is measured against atol[i] + rtol·|y_i|.
+/// Tolerances: a component's error is measured against `atol[i] + rtol·|y_i|`.
 #[derive(Clone, Copy, Debug)]
 pub struct Tolerance<const N: usize> {
     pub rtol: f64,

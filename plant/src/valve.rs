@@ -19,7 +19,7 @@ pub fn saturate(u: f64, u_sat: f64) -> f64 {
     u.clamp(-u_sat, u_sat)
 }
 
-/// Flows into chamber 1 and chamber 2 [m³/s] for spool position `xv` [V] and chamber pressures.
+/// Flows into chamber 1 and chamber 2 \[m³/s\] for spool position `xv` \[V\] and chamber pressures.
 ///
 /// x_v ≥ 0 opens P→A and B→T, x_v < 0 opens A→T and P→B (critically lapped: no overlap, no
 /// underlap, no flow at x_v = 0):

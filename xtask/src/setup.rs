@@ -361,6 +361,11 @@ pub fn run_all_tests() -> Result {
         "warnings",
     ]))?;
     run(cargo().args(["fmt", "--all", "--", "--check"]))?;
+    // The API docs build without a warning (broken intra-doc links, unclosed HTML tags): a few
+    // seconds once the tests have built everything.
+    run(cargo()
+        .args(["doc", "--workspace", "--no-deps", "--all-features"])
+        .env("RUSTDOCFLAGS", "-D warnings"))?;
     let status = Command::new(&python)
         .args(["-m", "pytest", "-q", "fmu-test"])
         .current_dir(workspace_root())

@@ -6,7 +6,7 @@
 //! - [`log`]: the master's logger, categories and the `Log` a model writes to;
 //! - [`values`]: get and set of Real, Integer and Boolean values against the variable table;
 //! - [`fmu_state`]: FMU state snapshots and their serialized form;
-//! - [`unsupported`]: the functions whose capability flags say false.
+//! - [`unsupported`](mod@unsupported): the functions whose capability flags say false.
 //!
 //! Every entry point is an `unsafe fn` because the master passes raw pointers; `unsafe` blocks
 //! cover only the pointer operations. Each body runs under `catch_unwind`, so a panic becomes

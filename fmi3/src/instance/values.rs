@@ -196,9 +196,9 @@ pub unsafe fn no_variables_of_type<M: Fmi3Model>(
 
 /// One FMI 3.0 type these FMUs have variables of, as its get and set functions pass it.
 pub trait Typed {
-    /// What fmi3Get<Type> writes.
+    /// What `fmi3Get<Type>` writes.
     type Out: Copy;
-    /// What fmi3Set<Type> reads.
+    /// What `fmi3Set<Type>` reads.
     type In: Copy + core::fmt::Display;
     const ACCESS: Access;
     const GET: &'static str;
@@ -454,7 +454,7 @@ unsafe fn set_values<M: Fmi3Model, T: Typed>(
     )
 }
 
-/// A typed fmi3Get<Type> or fmi3Set<Type>: the shared body for one type.
+/// A typed `fmi3Get<Type>` or `fmi3Set<Type>`: the shared body for one type.
 macro_rules! typed {
     ($(#[$doc:meta])* $name:ident = $body:ident::<$t:ty>($values:ty)) => {
         $(#[$doc])*
