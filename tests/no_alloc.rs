@@ -4,6 +4,8 @@
 
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;
+#[path = "support/saturation.rs"]
+mod saturation;
 
 use counting_alloc::{CountingAllocator, count_allocations};
 
@@ -73,19 +75,16 @@ fn do_step_allocates_nothing_for_any_law_and_reference() {
     }
 }
 
-static WARNINGS_LOGGED: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-
-/// Counts warnings and allocates nothing itself, so that only the FMU's allocations are counted.
+/// Counts the warnings of the instance whose environment is a `Warnings`; allocates nothing.
 unsafe extern "C" fn counting_logger(
-    _env: *mut std::ffi::c_void,
+    environment: *mut std::ffi::c_void,
     _name: *const std::ffi::c_char,
     status: Fmi2Status,
     _category: *const std::ffi::c_char,
     _message: *const std::ffi::c_char,
 ) {
-    if status == Fmi2Status::Warning {
-        WARNINGS_LOGGED.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-    }
+    // SAFETY: the test registers this logger with `Warnings::environment` of a live `Warnings`.
+    unsafe { saturation::Warnings::note(environment, status == Fmi2Status::Warning) };
 }
 
 /// With a logger registered, the saturation warning (u at u_max for over a second) reaches the
@@ -107,7 +106,9 @@ fn a_warning_logged_from_do_step_allocates_nothing() {
         *const std::ffi::c_char,
         *const std::ffi::c_char,
     );
+    let warnings = saturation::Warnings::default();
     let mut callbacks = Fmi2CallbackFunctions::without_logger();
+    callbacks.component_environment = warnings.environment();
     // SAFETY (test): the FMU passes no variadic arguments (it escapes `%`), so a logger that
     // reads only the fixed ones is called soundly on the platforms we build for.
     callbacks.logger = Some(unsafe { std::mem::transmute::<Fixed, Variadic>(counting_logger) });
@@ -123,9 +124,7 @@ fn a_warning_logged_from_do_step_allocates_nothing() {
             0,
         );
         assert!(!c.is_null());
-        // A tiny command limit against a 1 rad reference: u sits at u_max from the first sample.
-        let vr = [tsmcspo::vr::u_max, tsmcspo::vr::theta_ref];
-        let v = [1e-3, 1.0];
+        let (vr, v) = (saturation::VALUE_REFERENCES, saturation::VALUES);
         assert_eq!(
             tsmcspo::fmi2SetReal(c, vr.as_ptr(), 2, v.as_ptr()),
             Fmi2Status::Ok
@@ -133,14 +132,13 @@ fn a_warning_logged_from_do_step_allocates_nothing() {
         assert_eq!(tsmcspo::fmi2EnterInitializationMode(c), Fmi2Status::Ok);
         assert_eq!(tsmcspo::fmi2ExitInitializationMode(c), Fmi2Status::Ok);
         let (allocations, ()) = count_allocations(|| {
-            let mut t = 0.0_f64;
-            for _ in 0..1000 {
-                assert_eq!(tsmcspo::fmi2DoStep(c, t, 0.002, 1), Fmi2Status::Ok);
-                t += 0.002;
+            for k in 0..saturation::SAMPLES {
+                let t = saturation::TS * k as f64;
+                assert_eq!(tsmcspo::fmi2DoStep(c, t, saturation::TS, 1), Fmi2Status::Ok);
             }
         });
         tsmcspo::fmi2FreeInstance(c);
-        assert_eq!(WARNINGS_LOGGED.load(std::sync::atomic::Ordering::SeqCst), 1);
+        assert_eq!(warnings.count(), 1);
         assert_eq!(allocations, 0);
     }
 }
