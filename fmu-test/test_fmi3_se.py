@@ -5,6 +5,7 @@ Co-Simulation loop with h = Ts bit for bit, for all four laws, so Table 2 as tes
 it; the native master runs it too (`closed-loop run --controller-interface scheduled-execution`)."""
 import ctypes
 import os
+import re
 import shutil
 import zipfile
 
@@ -134,8 +135,13 @@ def test_clocked_fmu_validates_and_declares_its_clock():
             assert z.read(f"binaries/{tup}/{CLOCKED}.{suffix}") == zc.read(f"binaries/{tup}/tsmcspo.{suffix}")
         html = z.read("documentation/index.html").decode()
         assert "FMI 3.0 Scheduled Execution FMU" in html and md.instantiationToken in html
+        # Each variable as the XML declares it: its variability, and its clocks in the clock column.
+        rows = {m.group(1): m.group(2).split("</td><td>")
+                for m in re.finditer(r"<tr><td><code>([^<]*)</code></td><td>(.*)</td></tr>", html)}
         for v in md.modelVariables:
-            assert f"<code>{v.name}</code>" in html, v.name
+            cells = rows[v.name]
+            assert cells[3] == v.variability, (v.name, cells)
+            assert cells[4] == " ".join(c.name for c in v.clocks or []), (v.name, cells)
 
 
 def test_interval_is_the_parameter_ts():

@@ -114,8 +114,11 @@ pub(crate) fn render(
     token: &str,
 ) -> Result<String, TableError> {
     let clock_vr = se.map(|se| se.clock.value_reference.to_string());
-    let clocked =
-        |v: &Variable| se.is_some() && matches!(v.causality, Causality::Input | Causality::Output);
+    let clocked = |v: &Variable| {
+        crate::scheduled_execution_codegen::declared(v, se)
+            .clock
+            .is_some()
+    };
     let mut x = Xml::new()?;
     x.start(
         "fmiModelDescription",
@@ -225,13 +228,14 @@ pub(crate) fn render(
         let mut a = variable_attrs(v);
         // FMI 3.0 writes the type's attributes on the variable's own element.
         a.extend(type_attrs(v, false));
-        if let Some(vr) = clock_vr.as_ref().filter(|_| clocked(v)) {
+        let declared = crate::scheduled_execution_codegen::declared(v, se);
+        if let Some(clock) = declared.clock {
             for (k, value) in a.iter_mut() {
                 if *k == "variability" {
-                    *value = "discrete".into();
+                    *value = variability_text(declared.variability).into();
                 }
             }
-            a.push(("clocks", vr.clone()));
+            a.push(("clocks", clock.value_reference.to_string()));
         }
         x.start(element_name(v.base_type), &a, true)?;
     }
@@ -361,18 +365,16 @@ pub fn generate_with_model_exchange(
 /// variable `time` and, with Model Exchange, one `der(state)` per continuous state and the
 /// event indicators (as the XML declares them).
 fn added_variables(me: Option<&ModelExchangeDescription>) -> Vec<fmi2::codegen::html::Row> {
-    let row = |name: String, vr: u32, causality: &str, description: String| {
-        [
+    let row =
+        |name: String, vr: u32, causality: &str, description: String| fmi2::codegen::html::Row {
             name,
-            vr.to_string(),
-            "Float64".to_string(),
-            causality.to_string(),
-            "continuous".to_string(),
-            String::new(),
-            String::new(),
+            value_reference: vr,
+            type_name: "Float64".to_string(),
+            causality: causality.to_string(),
+            variability: "continuous".to_string(),
             description,
-        ]
-    };
+            ..Default::default()
+        };
     let mut rows = vec![row(
         "time".into(),
         TIME_VALUE_REFERENCE,
@@ -427,11 +429,12 @@ fn write(
         "FMI 3.0 {interfaces}, instantiation token <code>{}</code>.",
         token.replace('&', "&amp;").replace('<', "&lt;")
     );
+    let mut rows = fmi2::codegen::html::rows(md, &|t| element_name(t).to_string());
+    rows.extend(added_variables(me));
     let page = fmi2::codegen::html::documentation_page(
         md,
         &standard,
-        &|t| element_name(t).to_string(),
-        &added_variables(me),
+        &rows,
         &fmi2::codegen::html::read_fragment(md, fragment)?,
     );
     let dir = out_dir.join("fmi3");

@@ -9,10 +9,37 @@
 //! (optional for them).
 
 use crate::TIME_VALUE_REFERENCE;
-use crate::scheduled_execution::ScheduledExecutionDescription;
+use crate::scheduled_execution::{ClockDescription, ScheduledExecutionDescription};
 use fmi2::codegen::TableError;
-use fmi2::description::{Causality, ModelDescription, Variability};
+use fmi2::codegen::html::Row;
+use fmi2::codegen::xml::variability_text;
+use fmi2::description::{Causality, ModelDescription, Variability, Variable};
 use fmi2::hash::guid_of;
+
+/// How the FMU of a table variable declares it: in the Scheduled Execution FMU (`se`) every
+/// input and output is clocked by the clock, and so discrete (the standard requires it of
+/// clocked variables); anything else, and every variable of the other FMUs, as the table says.
+/// The XML (`codegen::render`) and the documentation page both declare the variables with it.
+pub(crate) struct Declared<'a> {
+    pub(crate) variability: Variability,
+    pub(crate) clock: Option<&'a ClockDescription>,
+}
+
+pub(crate) fn declared<'a>(
+    v: &Variable,
+    se: Option<&'a ScheduledExecutionDescription>,
+) -> Declared<'a> {
+    match se {
+        Some(se) if matches!(v.causality, Causality::Input | Causality::Output) => Declared {
+            variability: Variability::Discrete,
+            clock: Some(&se.clock),
+        },
+        _ => Declared {
+            variability: v.variability,
+            clock: None,
+        },
+    }
+}
 
 /// What the clock asks of the table: a free value reference, a fixed parameter as interval.
 pub fn check(md: &ModelDescription, se: &ScheduledExecutionDescription) -> Result<(), TableError> {
@@ -75,7 +102,8 @@ pub fn model_description_xml(
 }
 
 /// The documentation page of the Scheduled Execution FMU: the table's page around the FMU's
-/// `fragment`, with FMI 3.0 type names, `time` and the clock.
+/// `fragment`, with FMI 3.0 type names, each variable declared as in the XML (`declared`: the
+/// inputs and outputs discrete, with their clock), then `time` and the clock.
 fn documentation_page(
     md: &ModelDescription,
     se: &ScheduledExecutionDescription,
@@ -84,47 +112,51 @@ fn documentation_page(
 ) -> Result<String, Box<dyn std::error::Error>> {
     let clock = &se.clock;
     let standard = format!(
-        "FMI 3.0 Scheduled Execution FMU <code>{}</code>, instantiation token <code>{}</code>: the input clock <code>{}</code> ticks every <code>{}</code> from the start time, and every input and output is clocked by it (so declared <code>discrete</code> in the XML).",
+        "FMI 3.0 Scheduled Execution FMU <code>{}</code>, instantiation token <code>{}</code>: the input clock <code>{}</code> ticks every <code>{}</code> from the start time.",
         se.model_identifier,
         token.replace('&', "&amp;").replace('<', "&lt;"),
         clock.name,
         clock.interval_parameter
     );
-    let row = |name: &str, vr: u32, t: &str, causality: &str, variability: &str, d: &str| {
-        [
-            name.to_string(),
-            vr.to_string(),
-            t.to_string(),
-            causality.to_string(),
-            variability.to_string(),
-            String::new(),
-            String::new(),
-            d.to_string(),
-        ]
-    };
-    let added = [
-        row(
-            "time",
-            TIME_VALUE_REFERENCE,
-            "Float64",
-            "independent",
-            "continuous",
-            "Simulation time",
+    let type_name = |t| crate::codegen::element_name(t).to_string();
+    let mut rows: Vec<Row> = md
+        .variables
+        .iter()
+        .map(|v| {
+            let mut row = Row::of(v, &type_name);
+            let declared = declared(v, Some(se));
+            row.variability = variability_text(declared.variability).to_string();
+            row.clocks = declared
+                .clock
+                .map_or_else(String::new, |c| c.name.to_string());
+            row
+        })
+        .collect();
+    rows.push(Row {
+        name: "time".into(),
+        value_reference: TIME_VALUE_REFERENCE,
+        type_name: "Float64".into(),
+        causality: "independent".into(),
+        variability: "continuous".into(),
+        description: "Simulation time".into(),
+        ..Row::default()
+    });
+    rows.push(Row {
+        name: clock.name.into(),
+        value_reference: clock.value_reference,
+        type_name: "Clock".into(),
+        causality: "input".into(),
+        variability: "discrete".into(),
+        description: format!(
+            "{}. Periodic, intervalVariability fixed, interval {}, priority {}.",
+            clock.description, clock.interval_parameter, clock.priority
         ),
-        row(
-            clock.name,
-            clock.value_reference,
-            "Clock",
-            "input",
-            "discrete",
-            clock.description,
-        ),
-    ];
+        ..Row::default()
+    });
     Ok(fmi2::codegen::html::documentation_page(
         md,
         &standard,
-        &|t| crate::codegen::element_name(t).to_string(),
-        &added,
+        &rows,
         &fmi2::codegen::html::read_fragment(md, fragment)?,
     ))
 }
@@ -160,10 +192,9 @@ pub fn generate(
 
 #[cfg(test)]
 mod tests {
-    #![allow(clippy::unwrap_used)]
+    #![allow(clippy::unwrap_used, clippy::indexing_slicing)]
     use super::*;
     use crate::scheduled_execution::ClockDescription;
-    use fmi2::description::*;
     use fmi2::units;
 
     const VARIABLES: &[Variable] = &[
@@ -216,6 +247,56 @@ mod tests {
         let token = instantiation_token(&TABLE, &se(50, "T", "t_clocked")).unwrap();
         assert!(xml.contains(&format!("instantiationToken=\"{token}\"")));
         assert_ne!(token, crate::codegen::instantiation_token(&TABLE).unwrap());
+    }
+
+    /// The cells of the page's row of `name`.
+    fn row_cells(page: &str, name: &str) -> Vec<String> {
+        let start = format!("<tr><td><code>{name}</code></td>");
+        let row = page.lines().find(|l| l.starts_with(&start)).unwrap();
+        row.trim_end_matches("</td></tr>")
+            .split("</td><td>")
+            .map(str::to_string)
+            .collect()
+    }
+
+    /// The value of `attribute` in the XML element of `name`.
+    fn xml_attribute(xml: &str, name: &str, attribute: &str) -> Option<String> {
+        let element = xml
+            .lines()
+            .find(|l| l.contains(&format!(" name=\"{name}\"")))
+            .unwrap();
+        let rest = element.split(&format!(" {attribute}=\"")).nth(1)?;
+        rest.split('"').next().map(str::to_string)
+    }
+
+    #[test]
+    fn the_page_declares_every_variable_and_the_clock_as_the_xml_does() {
+        let d = se(50, "T", "t_clocked");
+        let dir = std::env::temp_dir().join(format!("fmi3-se-page-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let fragment = dir.join("fragment.html");
+        std::fs::write(&fragment, "<p>f</p>").unwrap();
+        let token = instantiation_token(&TABLE, &d).unwrap();
+        let page = documentation_page(&TABLE, &d, &fragment, &token).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        let xml = model_description_xml(&TABLE, &d).unwrap();
+        assert!(page.contains("<th>variability</th><th>clocks</th><th>unit</th>"));
+        // name, vr, type, causality, variability, clocks, ...: as the XML declares them.
+        for name in ["x", "y", "T", "k", "k2", "tick"] {
+            let cells = row_cells(&page, name);
+            let variability = xml_attribute(&xml, name, "variability").unwrap();
+            assert_eq!(cells[4], variability, "{name}");
+            let clocks = xml_attribute(&xml, name, "clocks").map(|vr| {
+                assert_eq!(vr, "50");
+                "tick".to_string()
+            });
+            assert_eq!(cells[5], clocks.unwrap_or_default(), "{name}");
+        }
+        assert_eq!(row_cells(&page, "x")[4], "discrete");
+        assert_eq!(row_cells(&page, "T")[4], "fixed");
+        let clock = row_cells(&page, "tick");
+        assert_eq!(clock[1..4], ["50", "Clock", "input"]);
+        assert!(clock[8].contains("interval T, priority 0"), "{clock:?}");
     }
 
     #[test]

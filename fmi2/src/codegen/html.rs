@@ -56,7 +56,12 @@ pub fn documentation_html(md: &ModelDescription, fragment: &str) -> Result<Strin
         "FMI 2.0 Co-Simulation FMU, GUID <code>{}</code>.",
         escape(&guid(md)?)
     );
-    Ok(documentation_page(md, &standard, &type_text, &[], fragment))
+    Ok(documentation_page(
+        md,
+        &standard,
+        &rows(md, &type_text),
+        fragment,
+    ))
 }
 
 /// As `documentation_html`, for an FMU that declares Model Exchange too: its GUID, and the
@@ -70,86 +75,97 @@ pub fn documentation_html_with_model_exchange(
         "FMI 2.0 Co-Simulation and Model Exchange FMU, GUID <code>{}</code>.",
         escape(&guid_with_model_exchange(md, me)?)
     );
-    let derivatives: Vec<Row> = me
-        .states
-        .iter()
-        .map(|st| {
-            [
-                format!("der({})", st.state),
-                st.derivative_value_reference.to_string(),
-                type_text(BaseType::Real),
-                "local".into(),
-                "continuous".into(),
-                String::new(),
-                String::new(),
-                format!("time derivative of {}", st.state),
-            ]
-        })
+    let derivatives = me.states.iter().map(|st| Row {
+        name: format!("der({})", st.state),
+        value_reference: st.derivative_value_reference,
+        type_name: type_text(BaseType::Real),
+        causality: "local".into(),
+        variability: "continuous".into(),
+        description: format!("time derivative of {}", st.state),
+        ..Row::default()
+    });
+    let all: Vec<Row> = rows(md, &type_text)
+        .into_iter()
+        .chain(derivatives)
         .collect();
-    Ok(documentation_page(
-        md,
-        &standard,
-        &type_text,
-        &derivatives,
-        fragment,
-    ))
+    Ok(documentation_page(md, &standard, &all, fragment))
 }
 
-/// The cells of one row of the variable table: name, value reference, type, causality,
-/// variability, unit, start, description (plain text; the page escapes them).
-pub type Row = [String; 8];
+/// One row of the variable table, in plain text (the page escapes it).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Row {
+    pub name: String,
+    pub value_reference: u32,
+    pub type_name: String,
+    pub causality: String,
+    pub variability: String,
+    pub unit: String,
+    pub start: String,
+    pub description: String,
+    /// The clocks the variable is clocked by, by name (FMI 3.0 `clocks`); the page has a
+    /// clock column only when some row has one.
+    pub clocks: String,
+}
+
+impl Row {
+    /// The row of a table variable as the table declares it, with the standard's type names.
+    pub fn of(v: &Variable, type_name: &dyn Fn(BaseType) -> String) -> Row {
+        Row {
+            name: v.name.to_string(),
+            value_reference: v.value_reference,
+            type_name: type_name(v.base_type),
+            causality: causality_text(v.causality).to_string(),
+            variability: variability_text(v.variability).to_string(),
+            unit: unit_text(v),
+            start: start_text(v),
+            description: v.description.to_string(),
+            clocks: String::new(),
+        }
+    }
+}
+
+/// The rows of the table's variables, as the table declares them (`Row::of`).
+pub fn rows(md: &ModelDescription, type_name: &dyn Fn(BaseType) -> String) -> Vec<Row> {
+    md.variables.iter().map(|v| Row::of(v, type_name)).collect()
+}
 
 /// The page of any FMI standard: title, `standard` (an HTML sentence naming the standard and
-/// the description's identity), `fragment`, and the variable table with the standard's type
-/// names (`type_name`), followed by `extra_rows` (variables the standard adds to the table's). Another standard's layer calls this with its own sentence and names.
+/// the description's identity), `fragment`, and the variable table of `rows` (the layer's
+/// rows of the table's variables, `rows`, adapted to what its XML declares, and the variables
+/// the standard adds).
 pub fn documentation_page(
     md: &ModelDescription,
     standard: &str,
-    type_name: &dyn Fn(BaseType) -> String,
-    extra_rows: &[Row],
+    rows: &[Row],
     fragment: &str,
 ) -> String {
-    let table_rows = md.variables.iter().map(|v| {
-        [
-            v.name.to_string(),
-            v.value_reference.to_string(),
-            type_name(v.base_type),
-            causality_text(v.causality).to_string(),
-            variability_text(v.variability).to_string(),
-            unit_text(v),
-            start_text(v),
-            v.description.to_string(),
-        ]
-    });
-    let mut rows = String::new();
-    for [
-        name,
-        vr,
-        ty,
-        causality,
-        variability,
-        unit,
-        start,
-        description,
-    ] in table_rows.chain(extra_rows.iter().cloned())
-    {
+    let clocked = rows.iter().any(|r| !r.clocks.is_empty());
+    let mut cells = String::new();
+    for r in rows {
+        let clock = if clocked {
+            format!("<td>{}</td>", escape(&r.clocks))
+        } else {
+            String::new()
+        };
         let _ = writeln!(
-            rows,
-            "<tr><td><code>{}</code></td><td>{vr}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            escape(&name),
-            escape(&ty),
-            escape(&causality),
-            escape(&variability),
-            escape(&unit),
-            escape(&start),
-            escape(&description),
+            cells,
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>{clock}<td>{}</td><td>{}</td><td>{}</td></tr>",
+            escape(&r.name),
+            r.value_reference,
+            escape(&r.type_name),
+            escape(&r.causality),
+            escape(&r.variability),
+            escape(&r.unit),
+            escape(&r.start),
+            escape(&r.description),
         );
     }
+    let clock_header = if clocked { "<th>clocks</th>" } else { "" };
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\"><title>{name}</title>\n\
 <style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:2px 6px;font-size:90%}}</style>\n\
 </head>\n<body>\n<h1>{name}</h1>\n<p>{standard}</p>\n{fragment}\n\
-<h2>Variables</h2>\n<table>\n<tr><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n</body>\n</html>\n",
+<h2>Variables</h2>\n<table>\n<tr><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th>{clock_header}<th>unit</th><th>start</th><th>description</th></tr>\n{cells}</table>\n</body>\n</html>\n",
         name = escape(md.model_name),
     )
 }
