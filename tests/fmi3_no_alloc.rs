@@ -22,12 +22,14 @@ const CLOCK: u32 = tsmcspo::variables::SCHEDULED_EXECUTION
     .value_reference;
 
 /// An instance of the controller, Co-Simulation or Scheduled Execution (tsmcspo_clocked), with
-/// `logger` and its `environment`.
+/// `logger` and its `environment`; logging is on when there is a logger (loggingOn, every
+/// category), as a master that wants the messages asks.
 fn instance(
     scheduled: bool,
     environment: Fmi3InstanceEnvironment,
     logger: Fmi3LogMessageCallback,
 ) -> Fmi3Instance {
+    let logging_on = logger.is_some().into();
     let c = unsafe {
         if scheduled {
             let token =
@@ -37,7 +39,7 @@ fn instance(
                 token.as_ptr(),
                 null(),
                 0,
-                0,
+                logging_on,
                 environment,
                 logger,
                 None,
@@ -51,7 +53,7 @@ fn instance(
                 token.as_ptr(),
                 null(),
                 0,
-                0,
+                logging_on,
                 0,
                 0,
                 null(),

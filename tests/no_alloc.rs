@@ -87,8 +87,8 @@ unsafe extern "C" fn counting_logger(
     unsafe { saturation::Warnings::note(environment, status == Fmi2Status::Warning) };
 }
 
-/// With a logger registered, the saturation warning (u at u_max for over a second) reaches the
-/// master from inside fmi2DoStep, and still nothing is allocated.
+/// With a logger registered and logging on, the saturation warning (u at u_max for over a
+/// second) reaches the master from inside fmi2DoStep, and still nothing is allocated.
 #[test]
 fn a_warning_logged_from_do_step_allocates_nothing() {
     type Variadic = unsafe extern "C" fn(
@@ -121,7 +121,7 @@ fn a_warning_logged_from_do_step_allocates_nothing() {
             std::ptr::null(),
             &callbacks,
             0,
-            0,
+            1,
         );
         assert!(!c.is_null());
         let (vr, v) = (saturation::VALUE_REFERENCES, saturation::VALUES);

@@ -2,9 +2,10 @@
 //! loop's controller slave: the loop's `do_step(t, h)` becomes `fmi3ActivateModelPartition`
 //! of the clock at t, with h the clock's interval.
 //!
-//! The `fmi` crate's FMI 3.0 import (0.8) refuses the standard's `BaseUnit` attribute `A` in its
-//! schema, so the archive is unpacked here and its library driven through the crate's raw FMI 3.0
-//! binding. The variables are those of the Co-Simulation controller (the same table); only the
+//! The `fmi` crate's FMI 3.0 import (0.8) refuses the standard's `BaseUnit` attribute `A` and
+//! `Float64` attributes `unit`/`displayUnit` in its schema (the README's known importer
+//! limitation), so the archive is unpacked here and its library driven through the crate's raw
+//! FMI 3.0 binding. The variables are those of the Co-Simulation controller (the same table); only the
 //! clock, the token and the Int32 variables are read from the clocked description.
 
 use crate::Result;

@@ -1,7 +1,8 @@
 //! The raw FMI 3.0 C API of one packed FMI 3.0 FMU (`target/fmu/fmi3/<name>.fmu`), through the
 //! `fmi` crate's FMI 3.0 binding, with a logger that captures every message. The archive is
 //! unpacked here because the `fmi` crate's FMI 3.0 schema reader (0.8) refuses the standard's
-//! `BaseUnit` attribute `A`, which fmpy's schema check accepts.
+//! `BaseUnit` attribute `A` and `Float64` attributes `unit`/`displayUnit`, which fmpy's schema
+//! check accepts (see the README's known importer limitation).
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use crate::common::Captured;
