@@ -261,7 +261,10 @@ fn debug_logging_names_unknown_categories_and_events_need_it() {
             raw.lib.fmi3SetDebugLogging(c, true, 2, names.as_ptr()),
             WARNING
         );
-        assert!(raw.captured.contains("unknown log category \"logNoSuch\""));
+        assert!(
+            raw.captured
+                .contains("unknown log categories [\"logNoSuch\"]")
+        );
         assert_eq!(
             raw.lib
                 .fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
@@ -278,10 +281,63 @@ fn debug_logging_names_unknown_categories_and_events_need_it() {
         );
         raw.lib.fmi3FreeInstance(c);
     }
-    // Without fmi3SetDebugLogging the same initialization logs nothing.
-    let c = raw.initialized();
-    assert!(raw.captured.take().is_empty());
-    unsafe { raw.lib.fmi3FreeInstance(c) };
+}
+
+/// FMI 3.0: with loggingOn = false the logger is called for errors only, until
+/// fmi3SetDebugLogging enables a category.
+#[test]
+fn without_logging_on_only_errors_reach_the_logger() {
+    let raw = Raw3::load("tsmcspo");
+    let c = raw.instantiate_quiet();
+    let (theta, nan) = ([raw.vr("theta")], [f64::NAN]);
+    unsafe {
+        assert_eq!(
+            raw.lib
+                .fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+            OK
+        );
+        assert_eq!(raw.lib.fmi3ExitInitializationMode(c), OK);
+        assert_eq!(
+            raw.lib
+                .fmi3SetFloat64(c, theta.as_ptr(), 1, nan.as_ptr(), 1),
+            DISCARD
+        );
+        let names = [c"logNoSuch".as_ptr()];
+        assert_eq!(
+            raw.lib.fmi3SetDebugLogging(c, false, 1, names.as_ptr()),
+            WARNING
+        );
+        assert!(
+            raw.captured.take().is_empty(),
+            "no events, warnings or discards"
+        );
+
+        let names = [c"logStatusDiscard".as_ptr()];
+        assert_eq!(raw.lib.fmi3SetDebugLogging(c, true, 1, names.as_ptr()), OK);
+        assert_eq!(
+            raw.lib
+                .fmi3SetFloat64(c, theta.as_ptr(), 1, nan.as_ptr(), 1),
+            DISCARD
+        );
+        let logged = raw.captured.take();
+        assert!(
+            logged.len() == 1
+                && logged
+                    .iter()
+                    .all(|(s, cat, _)| *s == DISCARD as i32 && cat == "logStatusDiscard"),
+            "{logged:?}"
+        );
+
+        assert_eq!(raw.lib.fmi3EnterConfigurationMode(c), ERROR);
+        let logged = raw.captured.take();
+        assert!(
+            logged
+                .iter()
+                .any(|(s, cat, _)| *s == ERROR as i32 && cat == "logStatusError"),
+            "errors are logged whatever the categories: {logged:?}"
+        );
+        raw.lib.fmi3FreeInstance(c);
+    }
 }
 
 #[test]

@@ -21,7 +21,8 @@ fn instantiate_me(raw: &Raw3) -> fmi3Instance {
             raw.token.as_ptr(),
             raw.resources.as_ptr(),
             false,
-            false,
+            // loggingOn, so that the discards' messages are logged too
+            true,
             raw.env(),
             Some(fmi3_common_logger()),
         )

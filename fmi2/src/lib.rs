@@ -15,7 +15,8 @@
 //!
 //! What the `fmi3` layer uses of this crate names nothing of FMI 2.0: [`frame`] (the state
 //! check, panic guard and error transitions of every call), [`panics`], [`raw`] (the pointer
-//! operations), [`message`] (logger messages on a stack buffer), [`rules`] (who may set what,
+//! operations), [`message`] (logger messages on a stack buffer), [`log_filter`] (which log
+//! categories pass), [`rules`] (who may set what,
 //! refusals, range checks), [`model_exchange`], [`state`] (the FMU-state format) and, at build
 //! time, `codegen::xml`. One copy of each, so both standards behave alike.
 //!
@@ -33,6 +34,7 @@ pub mod fixture;
 pub mod frame;
 pub mod hash;
 pub mod instance;
+pub mod log_filter;
 pub mod message;
 pub mod model;
 pub mod model_exchange;

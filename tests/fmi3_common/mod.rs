@@ -101,12 +101,30 @@ impl Raw3 {
         &*self.captured as *const Captured as *mut c_void
     }
 
-    /// fmi3InstantiateCoSimulation with this FMU's token, or `token` if given.
+    /// fmi3InstantiateCoSimulation with this FMU's token, or `token` if given, with loggingOn:
+    /// without it an FMI 3.0 FMU logs only errors, and the tests read warnings and discards too.
     pub fn instantiate_with(
         &self,
         name: &CStr,
         token: &CStr,
         event_mode_used: bool,
+    ) -> fmi3Instance {
+        self.instantiate_co_simulation(name, token, event_mode_used, true)
+    }
+
+    /// fmi3InstantiateCoSimulation with this FMU's token and loggingOn = false.
+    pub fn instantiate_quiet(&self) -> fmi3Instance {
+        let c = self.instantiate_co_simulation(c"quiet", &self.token, false, false);
+        assert!(!c.is_null(), "{:?}", self.captured.take());
+        c
+    }
+
+    fn instantiate_co_simulation(
+        &self,
+        name: &CStr,
+        token: &CStr,
+        event_mode_used: bool,
+        logging_on: bool,
     ) -> fmi3Instance {
         unsafe {
             self.lib.fmi3InstantiateCoSimulation(
@@ -114,7 +132,7 @@ impl Raw3 {
                 token.as_ptr(),
                 self.resources.as_ptr(),
                 false,
-                false,
+                logging_on,
                 event_mode_used,
                 false,
                 std::ptr::null(),
@@ -134,7 +152,7 @@ impl Raw3 {
                 token.as_ptr(),
                 self.resources.as_ptr(),
                 false,
-                false,
+                true,
                 self.env(),
                 Some(capture_logger),
                 None,

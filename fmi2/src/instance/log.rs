@@ -1,8 +1,8 @@
 //! Logging through the master's `fmi2CallbackLogger`: categories, `%` escaping, and the `Log`
 //! a model writes to. Nothing here depends on the state machine.
 
-use crate::description::LOG_CATEGORIES;
 use crate::ffi::{Fmi2CallbackFunctions, Fmi2Status};
+use crate::log_filter::Severity;
 use crate::message::{Format, MESSAGE_CAPACITY, c_message};
 use crate::model::Log;
 use core::ffi::CStr;
@@ -18,73 +18,35 @@ pub fn category_name(status: Fmi2Status) -> &'static CStr {
     }
 }
 
-/// Which categories reach the master, in the order of `LOG_CATEGORIES`: a message passes if
-/// its own category (`logEvents` for events, `logStatusX` for status X) or `logAll` is on.
-#[derive(Clone, Copy, Debug)]
-pub struct LogFilter {
-    pub categories: [bool; LOG_CATEGORIES.len()],
-}
+pub use crate::log_filter::LogFilter;
 
-const EVENTS: usize = 0;
-const ALL: usize = LOG_CATEGORIES.len() - 1;
-
-fn category_index(status: Fmi2Status) -> usize {
+/// The severity, and so the log category, of a message with this status.
+pub fn severity(status: Fmi2Status) -> Severity {
     match status {
-        Fmi2Status::Ok | Fmi2Status::Pending => EVENTS,
-        Fmi2Status::Warning => 1,
-        Fmi2Status::Discard => 2,
-        Fmi2Status::Error => 3,
-        Fmi2Status::Fatal => 4,
+        Fmi2Status::Ok | Fmi2Status::Pending => Severity::Event,
+        Fmi2Status::Warning => Severity::Warning,
+        Fmi2Status::Discard => Severity::Discard,
+        Fmi2Status::Error => Severity::Error,
+        Fmi2Status::Fatal => Severity::Fatal,
     }
 }
 
-impl LogFilter {
-    /// At fmi2Instantiate: events (and `logAll`) as `loggingOn` says; warnings, discards,
-    /// errors and fatal errors on, as in the Reference FMUs, so that a failure is never silent
-    /// before the master chose its categories.
-    pub const fn new(logging_on: bool) -> Self {
-        let mut categories = [true; LOG_CATEGORIES.len()];
-        categories[EVENTS] = logging_on;
-        categories[ALL] = logging_on;
-        LogFilter { categories }
-    }
+/// At fmi2Instantiate: events (and `logAll`) as `loggingOn` says; warnings, discards, errors
+/// and fatal errors on, as in the Reference FMUs, so that a failure is never silent before the
+/// master chose its categories.
+pub const fn initial_filter(logging_on: bool) -> LogFilter {
+    LogFilter::statuses_on(logging_on)
+}
 
-    pub fn events_enabled(&self) -> bool {
-        self.passes(Fmi2Status::Ok)
+/// fmi2SetDebugLogging: an unknown name is refused with the list of the declared ones, and
+/// nothing changes.
+pub fn set_filter(filter: &mut LogFilter, on: bool, names: &[String]) -> Result<(), String> {
+    let unknown = LogFilter::unknown(names);
+    if !unknown.is_empty() {
+        return Err(LogFilter::unknown_message(&unknown));
     }
-
-    /// Whether a message with this status is passed to the master.
-    pub fn passes(&self, status: Fmi2Status) -> bool {
-        let on = |i: usize| self.categories.get(i).copied().unwrap_or(false);
-        on(category_index(status)) || on(ALL)
-    }
-
-    /// fmi2SetDebugLogging: `on` for every category (`names` empty) or for the named ones.
-    /// An unknown name is refused with the list of them, and nothing changes.
-    pub fn set(&mut self, on: bool, names: &[String]) -> Result<(), String> {
-        if names.is_empty() {
-            self.categories = [on; LOG_CATEGORIES.len()];
-            return Ok(());
-        }
-        let unknown: Vec<&str> = names
-            .iter()
-            .filter(|n| !LOG_CATEGORIES.iter().any(|(c, _)| c == n))
-            .map(String::as_str)
-            .collect();
-        if !unknown.is_empty() {
-            let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(c, _)| *c).collect();
-            return Err(format!(
-                "unknown log categories {unknown:?}: this FMU declares {}",
-                known.join(", ")
-            ));
-        }
-        for (category, (name, _)) in self.categories.iter_mut().zip(LOG_CATEGORIES) {
-            if names.iter().any(|n| n == name) {
-                *category = on;
-            }
-        }
-        Ok(())
-    }
+    filter.set(on, names);
+    Ok(())
 }
 
 /// Calls the master's logger, if any. `%` is doubled because masters format the message with
@@ -117,7 +79,7 @@ pub struct Logger<'a> {
 
 impl Logger<'_> {
     pub fn log(&self, status: Fmi2Status, message: &str) {
-        if self.filter.passes(status) {
+        if self.filter.passes(severity(status)) {
             emit(self.callbacks, self.name, status, message);
         }
     }

@@ -30,7 +30,7 @@ use crate::raw::{slice, slice_mut, text};
 use crate::resource::file_uri_to_path;
 use crate::text::Num;
 use core::ffi::c_char;
-use log::{LogFilter, Logger, emit};
+use log::{LogFilter, Logger, emit, initial_filter, set_filter, severity};
 use std::ffi::CString;
 use std::path::PathBuf;
 
@@ -188,7 +188,7 @@ impl<M: Model> Instance<M> {
     /// Logs `function: message` and returns `status` (only on failure paths).
     #[cold]
     fn fail(&self, function: &str, status: Fmi2Status, message: &str) -> Fmi2Status {
-        if self.filter.passes(status) {
+        if self.filter.passes(severity(status)) {
             self.log(status, &format!("{function}: {message}"));
         }
         status
@@ -422,7 +422,7 @@ unsafe fn instantiate_with<M: Model>(
         let instance = Instance::<M> {
             name: CString::new(name.replace('\0', "")).unwrap_or_default(),
             callbacks,
-            filter: LogFilter::new(logging_on != FMI2_FALSE),
+            filter: initial_filter(logging_on != FMI2_FALSE),
             state: State::Instantiated,
             model: M::new(),
             start_time: 0.0,
@@ -486,7 +486,7 @@ pub unsafe fn set_debug_logging<M: Model>(
                 }
             }
         }
-        match inst.filter.set(logging_on != FMI2_FALSE, &names) {
+        match set_filter(&mut inst.filter, logging_on != FMI2_FALSE, &names) {
             Ok(()) => Fmi2Status::Ok,
             Err(message) => inst.fail(F, Fmi2Status::Error, &message),
         }

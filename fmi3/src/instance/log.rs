@@ -2,6 +2,7 @@
 
 use crate::ffi::*;
 use core::ffi::CStr;
+use fmi2::log_filter::{LogFilter, Severity};
 use fmi2::message::{Format, MESSAGE_CAPACITY, c_message};
 use fmi2::model::Log;
 
@@ -34,28 +35,41 @@ pub(crate) fn emit(
     unsafe { logger(environment, status, category.as_ptr(), text.as_ptr()) };
 }
 
+/// Whether a message with this status reaches the importer. FMI 3.0: the logger is called
+/// only for enabled categories, except for errors, which are always logged.
+pub(crate) fn passes(filter: &LogFilter, status: Fmi3Status) -> bool {
+    let severity = match status {
+        Fmi3Status::Ok => Severity::Event,
+        Fmi3Status::Warning => Severity::Warning,
+        Fmi3Status::Discard => Severity::Discard,
+        Fmi3Status::Error | Fmi3Status::Fatal => return true,
+    };
+    filter.passes(severity)
+}
+
 /// A `Log` over the importer's logger.
 pub(crate) struct Logger {
     pub(super) log_message: Fmi3LogMessageCallback,
     pub(super) environment: Fmi3InstanceEnvironment,
-    pub(super) events: bool,
+    pub(super) filter: LogFilter,
+}
+
+impl Logger {
+    fn log(&self, status: Fmi3Status, message: &str) {
+        if passes(&self.filter, status) {
+            emit(self.log_message, self.environment, status, message);
+        }
+    }
 }
 
 impl Log for Logger {
     fn events_enabled(&self) -> bool {
-        self.events
+        self.filter.events_enabled()
     }
     fn event(&mut self, message: &str) {
-        if self.events {
-            emit(self.log_message, self.environment, Fmi3Status::Ok, message);
-        }
+        self.log(Fmi3Status::Ok, message);
     }
     fn warning(&mut self, message: &str) {
-        emit(
-            self.log_message,
-            self.environment,
-            Fmi3Status::Warning,
-            message,
-        );
+        self.log(Fmi3Status::Warning, message);
     }
 }

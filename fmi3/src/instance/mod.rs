@@ -12,8 +12,8 @@ use crate::Fmi3Model;
 use crate::ffi::*;
 use crate::model_exchange::ContinuousModel;
 use core::ffi::c_char;
-use fmi2::description::LOG_CATEGORIES;
 use fmi2::frame::{self, Machine, MachineState, Status};
+use fmi2::log_filter::LogFilter;
 use fmi2::model::ModelError;
 use fmi2::panics;
 use fmi2::raw::{slice, slice_mut, text};
@@ -31,7 +31,7 @@ pub use model_exchange::*;
 pub use unsupported::*;
 pub use values::*;
 
-pub(crate) use log::{Logger, emit};
+pub(crate) use log::{Logger, emit, passes};
 
 /// The states of the FMI 3.0 Co-Simulation state machine this synchronous layer can be in.
 /// The Co-Simulation FMUs declare `hasEventMode="false"`, so Event Mode, Configuration Mode and
@@ -152,9 +152,9 @@ pub struct Instance<M: Fmi3Model> {
     name: CString,
     environment: Fmi3InstanceEnvironment,
     log_message: Fmi3LogMessageCallback,
-    logging_on: bool,
-    /// Enabled debug categories, in the order of `LOG_CATEGORIES`.
-    categories: [bool; LOG_CATEGORIES.len()],
+    /// The enabled log categories: all of them with `loggingOn`, none without (FMI 3.0: then
+    /// only errors are logged), changed by fmi3SetDebugLogging.
+    filter: LogFilter,
     pub(crate) state: State,
     pub(crate) model: M,
     start_time: f64,
@@ -173,17 +173,10 @@ pub struct Instance<M: Fmi3Model> {
 }
 
 impl<M: Fmi3Model> Instance<M> {
-    fn events_enabled(&self) -> bool {
-        // The first category is logEvents, the last logAll.
-        let on = |enabled: Option<&bool>| enabled.copied().unwrap_or(false);
-        self.logging_on && (on(self.categories.first()) || on(self.categories.last()))
-    }
-
     fn log(&self, status: Fmi3Status, message: &str) {
-        if status == Fmi3Status::Ok && !self.events_enabled() {
-            return;
+        if passes(&self.filter, status) {
+            emit(self.log_message, self.environment, status, message);
         }
-        emit(self.log_message, self.environment, status, message);
     }
 
     /// Logs `function: message` and returns `status`. Every refusal of the layer goes through
@@ -205,7 +198,7 @@ impl<M: Fmi3Model> Instance<M> {
         let logger = Logger {
             log_message: self.log_message,
             environment: self.environment,
-            events: self.events_enabled(),
+            filter: self.filter,
         };
         (&mut self.model, logger)
     }
@@ -401,8 +394,7 @@ pub(crate) unsafe fn instantiate<M: Fmi3Model>(
             name: CString::new(name.replace('\0', "")).unwrap_or_default(),
             environment: r.environment,
             log_message: r.log_message,
-            logging_on: r.logging_on != 0,
-            categories: [true; LOG_CATEGORIES.len()],
+            filter: LogFilter::uniform(r.logging_on != 0),
             state: State::Instantiated,
             model: M::new(),
             start_time: 0.0,
@@ -502,31 +494,23 @@ pub unsafe fn set_debug_logging<M: Fmi3Model>(
             return inst.fail(F, Fmi3Status::Error, "categories[] is NULL");
         }
         let on = logging_on != 0;
-        inst.logging_on = on;
         // SAFETY: the importer passes `n_categories` strings (checked non-null above if any).
-        let names = unsafe { slice(categories, n_categories) };
-        if names.is_empty() {
-            inst.categories = [on; LOG_CATEGORIES.len()];
+        let pointers = unsafe { slice(categories, n_categories) };
+        let names: Vec<String> = pointers
+            .iter()
+            // SAFETY: each category is null or a NUL-terminated string (the standard).
+            .map(|&p| unsafe { text(p) }.unwrap_or_default())
+            .collect();
+        inst.filter.set(on, &names);
+        let unknown = LogFilter::unknown(&names);
+        if unknown.is_empty() {
             return Fmi3Status::Ok;
         }
-        let mut status = Fmi3Status::Ok;
-        for &p in names {
-            // SAFETY: each category is null or a NUL-terminated string (the standard).
-            let name = unsafe { text(p) }.unwrap_or_default();
-            let category =
-                (inst.categories.iter_mut().zip(LOG_CATEGORIES)).find(|(_, (n, _))| *n == name);
-            match category {
-                Some((enabled, _)) => *enabled = on,
-                None => {
-                    status = inst.fail(
-                        F,
-                        Fmi3Status::Warning,
-                        &format!("unknown log category {name:?} is ignored"),
-                    )
-                }
-            }
-        }
-        status
+        inst.fail(
+            F,
+            Fmi3Status::Warning,
+            &format!("{}; they are ignored", LogFilter::unknown_message(&unknown)),
+        )
     })
 }
 
