@@ -54,6 +54,8 @@ fn normalize(message: &str) -> String {
         .replace("fmi3", "fmi2")
         .replace("StepMode", "StepComplete")
         .replace("StepDiscarded", "StepFailed")
+        // FMI 3.0's logger has no instance-name argument, so the message names the instance.
+        .replace("instantiated test", "instantiated")
 }
 
 trait Layer {
@@ -99,7 +101,8 @@ impl Layer for Two {
         let status = unsafe {
             match op {
                 Op::Instantiate => {
-                    self.c = self.raw.instantiate();
+                    // loggingOn, as the FMI 3.0 side: both then log every category.
+                    self.c = self.raw.instantiate_logging(true);
                     0
                 }
                 Op::EnterInitialization => {

@@ -133,6 +133,11 @@ impl Raw {
     }
 
     pub fn instantiate(&self) -> binding::fmi2Component {
+        self.instantiate_logging(false)
+    }
+
+    /// fmi2Instantiate as a Co-Simulation slave with this `loggingOn`.
+    pub fn instantiate_logging(&self, logging_on: bool) -> binding::fmi2Component {
         let c = unsafe {
             self.lib.fmi2Instantiate(
                 c"test".as_ptr(),
@@ -141,7 +146,7 @@ impl Raw {
                 self.resources.as_ptr(),
                 &*self.callbacks,
                 0,
-                0,
+                logging_on.into(),
             )
         };
         assert!(
