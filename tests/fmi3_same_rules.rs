@@ -392,6 +392,82 @@ fn illegal_call_sequences_are_refused_alike() {
     assert_eq!(o[12].0, OK);
 }
 
+/// A step must start where the last one ended: a gap, a step back in time and a non-finite or
+/// empty step are refused alike, with both times named.
+#[test]
+fn steps_start_where_the_last_one_ended_in_both_standards() {
+    use Op::*;
+    for fmu in ["tsmcspo", "hydraulic_servo"] {
+        let o = both(
+            fmu,
+            &[
+                Instantiate,
+                EnterInitialization,
+                ExitInitialization,
+                Step(0.002, 0.002),
+                Step(0.0, 0.002),
+                Step(0.0, 0.0),
+                Step(0.0, f64::NAN),
+                Reset,
+                EnterInitialization,
+                ExitInitialization,
+                Step(0.0, 0.002),
+                Step(0.003, 0.002),
+                Step(0.0, 0.002),
+            ],
+        );
+        assert_eq!(
+            o[3].0, ERROR,
+            "{fmu}: a first step away from the start time"
+        );
+        assert!(
+            said(&o[3], "leaves a gap: the last step ended at 0"),
+            "{:?}",
+            o[3]
+        );
+        for i in [4, 5, 6] {
+            assert_eq!(o[i].0, ERROR, "{fmu}: call {i} after an error");
+        }
+        assert_eq!(o[10].0, OK, "{fmu}");
+        assert_eq!(o[11].0, ERROR, "{fmu}");
+        assert!(
+            said(
+                &o[11],
+                "currentCommunicationPoint = 0.003 leaves a gap: the last step ended at 0.002"
+            ),
+            "{:?}",
+            o[11]
+        );
+    }
+    let o = both(
+        "tsmcspo",
+        &[
+            Instantiate,
+            EnterInitialization,
+            ExitInitialization,
+            Step(0.0, 0.002),
+            Step(0.002, 0.002),
+            SaveSerialized,
+            Step(0.004, 0.002),
+            RestoreSerialized,
+            Step(0.006, 0.002),
+            Reset,
+            EnterInitialization,
+            ExitInitialization,
+            Step(0.0, 0.002),
+            Step(0.0, 0.002),
+        ],
+    );
+    assert_eq!(
+        o[8].0, ERROR,
+        "after restoring the state of t = 0.004, t = 0.006 leaves a gap"
+    );
+    assert!(said(&o[8], "the last step ended at 0.004"), "{:?}", o[8]);
+    assert_eq!(o[12].0, OK);
+    assert_eq!(o[13].0, ERROR, "a repeated step goes back in time");
+    assert!(said(&o[13], "goes back in time"), "{:?}", o[13]);
+}
+
 #[test]
 fn serialized_states_continue_bit_for_bit_and_bad_buffers_are_refused_alike() {
     use Op::*;

@@ -17,7 +17,7 @@
 //! check, panic guard and error transitions of every call), [`panics`], [`raw`] (the pointer
 //! operations), [`message`] (logger messages on a stack buffer), [`log_filter`] (which log
 //! categories pass), [`rules`] (who may set what,
-//! refusals, range checks), [`model_exchange`], [`state`] (the FMU-state format) and, at build
+//! refusals, range checks), [`step`] (where a Co-Simulation step may start), [`model_exchange`], [`state`] (the FMU-state format) and, at build
 //! time, `codegen::xml`. One copy of each, so both standards behave alike.
 //!
 //! Every `unsafe` block says why it is sound, and no slice is indexed (a panic there would be
@@ -43,6 +43,7 @@ pub mod raw;
 pub mod resource;
 pub mod rules;
 pub mod state;
+pub mod step;
 pub mod text;
 pub mod units;
 

@@ -28,6 +28,7 @@ use crate::model::{Model, ModelError};
 use crate::panics;
 use crate::raw::{slice, slice_mut, text};
 use crate::resource::file_uri_to_path;
+use crate::step::refuse_step;
 use crate::text::Num;
 use core::ffi::c_char;
 use log::{LogFilter, Logger, emit, initial_filter, set_filter, severity};
@@ -610,36 +611,8 @@ pub unsafe fn do_step<M: Model>(
     // SAFETY: `c` as the standard specifies (this function's contract).
     let instance = unsafe { component::<M>(c) };
     run(instance, F, mask::DO_STEP, |inst| {
-        if !(t.is_finite() && h.is_finite() && h > 0.0) {
-            return inst.fail(
-                F,
-                Fmi2Status::Error,
-                &format!(
-                    "currentCommunicationPoint = {} and communicationStepSize = {}: both must be finite and the step > 0",
-                    Num(t),
-                    Num(h)
-                ),
-            );
-        }
-        // The step must start where the last one ended (or at the start time, or at the
-        // restored time after fmi2SetFMUstate), within the rounding of a master's t += h.
-        let expected = inst.last_successful_time;
-        let tolerance = 1e-9 * expected.abs().max(h).max(1.0);
-        if (t - expected).abs() > tolerance {
-            let what = if t < expected {
-                "goes back in time"
-            } else {
-                "leaves a gap"
-            };
-            return inst.fail(
-                F,
-                Fmi2Status::Error,
-                &format!(
-                    "currentCommunicationPoint = {} {what}: the last step ended at {} (the FMU cannot skip or repeat time; use fmi2SetFMUstate to go back)",
-                    Num(t),
-                    Num(expected)
-                ),
-            );
+        if let Some(why) = refuse_step(t, h, inst.last_successful_time, "fmi2SetFMUstate") {
+            return inst.fail(F, Fmi2Status::Error, &why);
         }
         let (model, mut log) = inst.split();
         match model.do_step(t, h, &mut log) {

@@ -17,6 +17,7 @@ use fmi2::log_filter::LogFilter;
 use fmi2::model::ModelError;
 use fmi2::panics;
 use fmi2::raw::{slice, slice_mut, text};
+use fmi2::step::refuse_step;
 use std::ffi::CString;
 use std::path::PathBuf;
 
@@ -652,12 +653,8 @@ pub unsafe fn do_step<M: Fmi3Model>(
         // The three flags were set to false above.
         // SAFETY: checked non-null just above; the importer's out pointer is valid for writing.
         unsafe { *last_successful_time = inst.time };
-        if !(t.is_finite() && h.is_finite() && h > 0.0) {
-            return inst.fail(
-                F,
-                Fmi3Status::Error,
-                &format!("currentCommunicationPoint = {t} and communicationStepSize = {h}: both must be finite and the step > 0"),
-            );
+        if let Some(why) = refuse_step(t, h, inst.time, "fmi3SetFMUState") {
+            return inst.fail(F, Fmi3Status::Error, &why);
         }
         let (model, mut log) = inst.split();
         match model.do_step(t, h, &mut log) {
