@@ -102,9 +102,9 @@ fn fmi3_do_step_allocates_nothing_for_any_law() {
             initialize(c);
             let (mut e, mut t, mut r, mut last) = (false, false, false, 0.0);
             let mut u = [0.0];
+            let mut time = 0.0f64;
             let (allocations, ()) = count_allocations(|| {
                 for k in 0..5000 {
-                    let time = 0.002 * k as f64;
                     let x = [0.01 * time.sin(), 0.01 * time.cos(), 0.02 * time];
                     assert_eq!(
                         tsmcspo::fmi3SetFloat64(c, inputs.as_ptr(), 3, x.as_ptr(), 3),
@@ -114,6 +114,8 @@ fn fmi3_do_step_allocates_nothing_for_any_law() {
                     let status =
                         tsmcspo::fmi3DoStep(c, time, h, 1, &mut e, &mut t, &mut r, &mut last);
                     assert_eq!(status, Fmi3Status::Ok);
+                    // Each step starts where the last one ended.
+                    time = last;
                     let vr = [tsmcspo::vr::u];
                     assert_eq!(
                         tsmcspo::fmi3GetFloat64(c, vr.as_ptr(), 1, u.as_mut_ptr(), 1),
