@@ -746,22 +746,6 @@ mod tests {
     #[test]
     fn bad_state_tables_are_refused_with_the_reason() {
         use crate::model_exchange::ContinuousState;
-        const NOT_A_STATE: ModelExchangeDescription = ModelExchangeDescription {
-            states: &[ContinuousState {
-                state: "k",
-                derivative_value_reference: 10,
-                nominal: 1.0,
-            }],
-            event_indicators: &[],
-        };
-        const TAKEN: ModelExchangeDescription = ModelExchangeDescription {
-            states: &[ContinuousState {
-                state: "y",
-                derivative_value_reference: 2,
-                nominal: 1.0,
-            }],
-            event_indicators: &[],
-        };
         const NOMINAL: ModelExchangeDescription = ModelExchangeDescription {
             states: &[ContinuousState {
                 state: "y",
@@ -770,11 +754,8 @@ mod tests {
             }],
             event_indicators: &[],
         };
-        for (me, reason) in [
-            (NOT_A_STATE, "must be a continuous"),
-            (TAKEN, "used twice"),
-            (NOMINAL, "must be > 0"),
-        ] {
+        let bad = crate::fixture::BAD_STATE_TABLES;
+        for (me, reason) in bad.into_iter().chain([(NOMINAL, "must be > 0")]) {
             let err = check_model_exchange(&table(VARIABLES), &me).unwrap_err();
             assert!(err.0.contains(reason), "{err}");
         }

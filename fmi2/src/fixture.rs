@@ -5,6 +5,7 @@ use crate::description::{
     DefaultExperiment, EnumerationItem, EnumerationType, Feedthrough, ModelDescription, Unit,
     Variable,
 };
+use crate::model_exchange::{ContinuousState, ModelExchangeDescription};
 
 /// A table named `name` (identifier `identifier`) over `units` and `variables`, with the
 /// enumeration type "Mode" (one item, 1).
@@ -40,3 +41,30 @@ pub const fn table(
         variables,
     }
 }
+
+/// State tables over a fixture table with the variables `k` (a parameter) and `y` (value
+/// reference 2 taken), that both standards' generators must refuse, with a word of the reason.
+pub const BAD_STATE_TABLES: [(ModelExchangeDescription, &str); 2] = [
+    (
+        ModelExchangeDescription {
+            states: &[ContinuousState {
+                state: "k",
+                derivative_value_reference: 10,
+                nominal: 1.0,
+            }],
+            event_indicators: &[],
+        },
+        "must be a continuous",
+    ),
+    (
+        ModelExchangeDescription {
+            states: &[ContinuousState {
+                state: "y",
+                derivative_value_reference: 2,
+                nominal: 1.0,
+            }],
+            event_indicators: &[],
+        },
+        "used twice",
+    ),
+];

@@ -540,24 +540,7 @@ mod tests {
 
     #[test]
     fn bad_state_tables_are_refused_with_the_reason() {
-        use crate::model_exchange::ContinuousState;
-        const NOT_A_STATE: ModelExchangeDescription = ModelExchangeDescription {
-            states: &[ContinuousState {
-                state: "k",
-                derivative_value_reference: 10,
-                nominal: 1.0,
-            }],
-            event_indicators: &[],
-        };
-        const TAKEN: ModelExchangeDescription = ModelExchangeDescription {
-            states: &[ContinuousState {
-                state: "y",
-                derivative_value_reference: 2,
-                nominal: 1.0,
-            }],
-            event_indicators: &[],
-        };
-        for (me, reason) in [(NOT_A_STATE, "must be a continuous"), (TAKEN, "used twice")] {
+        for (me, reason) in fmi2::fixture::BAD_STATE_TABLES {
             let err = check_model_exchange(&table(VARIABLES), &me).unwrap_err();
             assert!(err.0.contains(reason), "{err}");
         }
