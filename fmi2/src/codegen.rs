@@ -226,6 +226,14 @@ pub fn check_model_exchange(
 ) -> Result<(), TableError> {
     let mut used: std::collections::HashSet<u32> =
         md.variables.iter().map(|v| v.value_reference).collect();
+    let most = crate::model_exchange::MAX_STATES;
+    if me.states.len() > most || me.event_indicators.len() > most {
+        return fail(format!(
+            "{} states and {} event indicators: at most {most} of each (model_exchange::MAX_STATES)",
+            me.states.len(),
+            me.event_indicators.len()
+        ));
+    }
     for s in me.states {
         let Some(v) = md.variable(s.state) else {
             return fail(format!("state {} is not in the variable table", s.state));

@@ -108,6 +108,22 @@ pub trait Model: Clone + Send + 'static {
     /// so that values derived from it are refreshed once, not in every step.
     fn parameters_changed(&mut self) {}
 
+    /// A Real variable the modelDescription declares beside the table, at time `t`: for a
+    /// [`ContinuousModel`](crate::model_exchange::ContinuousModel) the derivatives `der(x)` and,
+    /// where the standard declares them as variables (`event_indicators`: FMI 3.0), the event
+    /// indicators; implement it with [`declared_real`](crate::model_exchange::declared_real).
+    /// A master may read every declared variable through every interface (libcosim's observer
+    /// does), so the Co-Simulation instance answers these too. `None`: `vr` is none of them;
+    /// `Err`: the value is not finite (the message names it).
+    fn declared_real(
+        &self,
+        _t: f64,
+        _vr: u32,
+        _event_indicators: bool,
+    ) -> Option<Result<f64, String>> {
+        None
+    }
+
     /// fmi2ExitInitializationMode, after `check_parameters` passed: start time is `start_time`.
     fn exit_initialization(&mut self, start_time: f64, log: &mut dyn Log)
     -> Result<(), ModelError>;

@@ -145,6 +145,55 @@ impl Array {
     }
 }
 
+/// The most continuous states (and event indicators) a [`ContinuousModel`] may have: a get of
+/// one derivative or event indicator by value reference evaluates the model into a buffer of
+/// this size on the stack (no heap in a get); the generators refuse larger tables.
+pub const MAX_STATES: usize = 64;
+
+/// The value of the derivative `der(x)` or, with `event_indicators` (FMI 3.0 declares them as
+/// local variables), the event indicator whose value reference is `vr`, at time `t` and the
+/// model's current states and inputs; `None` if `vr` is neither. A non-finite value is an
+/// `Err` naming the variable. The body of [`Model::declared_real`] for a `ContinuousModel`.
+pub fn declared_real<M: ContinuousModel>(
+    model: &M,
+    t: f64,
+    vr: u32,
+    event_indicators: bool,
+) -> Option<Result<f64, String>> {
+    let me = M::MODEL_EXCHANGE;
+    let (array, i) = match me
+        .states
+        .iter()
+        .position(|s| s.derivative_value_reference == vr)
+    {
+        Some(i) => (Array::Derivatives, i),
+        None if event_indicators => (
+            Array::EventIndicators,
+            me.event_indicators
+                .iter()
+                .position(|z| z.value_reference == vr)?,
+        ),
+        None => return None,
+    };
+    let mut buffer = [0.0; MAX_STATES];
+    let out = buffer.get_mut(..array.count::<M>())?;
+    match array {
+        Array::EventIndicators => model.event_indicators(t, out),
+        _ => model.derivatives(t, out),
+    }
+    let x = *out.get(i)?;
+    Some(if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(format!(
+            "{} = {} at t = {}: the model is not finite there",
+            array.element_name::<M>(i),
+            Num(x),
+            Num(t)
+        ))
+    })
+}
+
 /// Why states from the importer are refused (a non-finite one), if they are.
 pub fn refuse_states<M: ContinuousModel>(x: &[f64]) -> Option<String> {
     let (s, v) = M::MODEL_EXCHANGE

@@ -250,6 +250,15 @@ impl Model for HydraulicServo {
         self.initialize();
     }
 
+    fn declared_real(
+        &self,
+        t: f64,
+        vr: u32,
+        event_indicators: bool,
+    ) -> Option<Result<f64, String>> {
+        fmi2::model_exchange::declared_real(self, t, vr, event_indicators)
+    }
+
     fn exit_initialization(
         &mut self,
         _start_time: f64,

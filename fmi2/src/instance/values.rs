@@ -22,6 +22,10 @@ pub trait ValueType {
     /// Writes `x`, returning the previous value, or `None` if `vr` has no slot of this type.
     fn write<V: VariableValues>(values: &mut V, vr: u32, x: Self::C) -> Option<Self::C>;
     fn value(x: Self::C) -> Value;
+    /// A Real declared beside the table (`Model::declared_real`) as this type, if it is Real.
+    fn declared(_x: f64) -> Option<Self::C> {
+        None
+    }
 }
 
 /// fmi2Real.
@@ -68,6 +72,9 @@ impl ValueType for Real {
     }
     fn value(x: f64) -> Value {
         Value::Real(x)
+    }
+    fn declared(x: f64) -> Option<f64> {
+        Some(x)
     }
 }
 
@@ -199,8 +206,20 @@ pub unsafe fn get<M: Model, T: ValueType>(
         for (r, slot) in refs.iter().zip(out.iter_mut()) {
             // The generated accessor answers only value references of its type: the table
             // lookup is needed only to say why one is refused.
-            match T::read(inst.model.values(), *r) {
-                Some(x) => *slot = x,
+            let value = T::read(inst.model.values(), *r).map(Ok).or_else(|| {
+                // The derivatives, declared beside the table.
+                let declared = inst
+                    .model
+                    .declared_real(inst.last_successful_time, *r, false)?;
+                Some(declared.and_then(|x| {
+                    T::declared(x).ok_or_else(|| {
+                        format!("value reference {r} is a Real variable, not {}", T::NAME)
+                    })
+                }))
+            });
+            match value {
+                Some(Ok(x)) => *slot = x,
+                Some(Err(message)) => return inst.fail(function, Fmi2Status::Error, &message),
                 None => {
                     if let Err(status) = inst.variable::<T>(function, *r) {
                         return status;

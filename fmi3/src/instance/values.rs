@@ -211,6 +211,11 @@ pub trait Typed {
     fn time(_t: f64) -> Option<Self::Out> {
         None
     }
+    /// A Float64 declared beside the table (`Model::declared_real`), for the one type that
+    /// reads it.
+    fn declared(_x: f64) -> Option<Self::Out> {
+        None
+    }
 }
 
 /// fmi3Float64.
@@ -236,6 +241,9 @@ impl Typed for Float64 {
     }
     fn time(t: f64) -> Option<f64> {
         Some(t)
+    }
+    fn declared(x: f64) -> Option<f64> {
+        Some(x)
     }
 }
 
@@ -353,6 +361,26 @@ unsafe fn get_values<M: Fmi3Model, T: Typed>(
                 } else {
                     None
                 };
+                // The derivatives and event indicators, declared beside the table.
+                let declared = match time {
+                    None if M::Values::index_of(*r).is_none() => {
+                        inst.model.declared_real(inst.time, *r, true)
+                    }
+                    _ => None,
+                };
+                let declared = match declared.map(|x| x.map(T::declared)) {
+                    None => None,
+                    Some(Ok(Some(x))) => Some(x),
+                    Some(Ok(None)) => {
+                        return inst.fail(
+                            function,
+                            Fmi3Status::Error,
+                            &format!("value reference {r} is of type Float64, not {access:?}"),
+                        );
+                    }
+                    Some(Err(message)) => return inst.fail(function, Fmi3Status::Error, &message),
+                };
+                let time = time.or(declared);
                 if time.is_none()
                     && let Err(status) = inst.variable(function, *r, access)
                 {
