@@ -15,13 +15,13 @@ const TS: f64 = 0.002;
 const BATCH: usize = 20_000; // 40 s of the paper's scenario
 const ROUNDS: usize = 15;
 
-unsafe fn initialized(c: Fmi3Instance, controller: i64) {
+unsafe fn initialized(c: Fmi3Instance, controller: i32) {
     let vr = [tsmcspo::vr::controller, tsmcspo::vr::reference];
     let v = [controller, 1];
     unsafe {
         assert_eq!(tsmcspo::fmi3Reset(c), Fmi3Status::Ok);
         assert_eq!(
-            tsmcspo::fmi3SetInt64(c, vr.as_ptr(), 2, v.as_ptr(), 2),
+            tsmcspo::fmi3SetInt32(c, vr.as_ptr(), 2, v.as_ptr(), 2),
             Fmi3Status::Ok
         );
         assert_eq!(
@@ -35,7 +35,7 @@ unsafe fn initialized(c: Fmi3Instance, controller: i64) {
 /// ns per sample: (median, min) over ROUNDS batches of `sample(c, t)`.
 unsafe fn measure(
     c: Fmi3Instance,
-    controller: i64,
+    controller: i32,
     sample: unsafe fn(Fmi3Instance, f64) -> Fmi3Status,
 ) -> (f64, f64) {
     let input = [tsmcspo::vr::theta];

@@ -92,7 +92,7 @@ class Slave:
 
     def set(self, name, value):
         v = self.vars[name]
-        if v.type in ("Integer", "Enumeration"):
+        if v.type in ("Integer", "Enumeration", "Int32", "Int64"):
             self.fmu.setInteger([v.valueReference], [int(value)])
         else:
             self.fmu.setReal([v.valueReference], [float(value)])
@@ -109,17 +109,23 @@ class Slave:
         shutil.rmtree(self.unzip, ignore_errors=True)
 
 
-def enumeration(name, xml=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "modelDescription",
-                                        "modelDescription.xml")):
-    """The items of an enumeration type of the controller, from its (reviewed) modelDescription.xml:
-    the variable table's values, never repeated here."""
-    for t in ElementTree.parse(xml).getroot().iter("SimpleType"):
-        if t.get("name") == name:
-            return {item.get("name"): int(item.get("value")) for item in t.iter("Item")}
-    raise KeyError(f"no enumeration type {name} in {xml}")
+def selector(name, xml=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "modelDescription",
+                                     "modelDescription.xml")):
+    """The values of a selector of the controller (an Integer parameter whose description names
+    them, "control law: 1 SMC, 2 SMCSPO, ..."), from its (reviewed) modelDescription.xml, checked
+    against its min and max: the variable table's values, never repeated here."""
+    for v in ElementTree.parse(xml).getroot().iter("ScalarVariable"):
+        if v.get("name") == name:
+            integer = v.find("Integer")
+            named = v.get("description").rsplit(": ", 1)[1].split(", ")
+            values = {item.split(" ", 1)[1]: int(item.split(" ", 1)[0]) for item in named}
+            assert (min(values.values()), max(values.values())) == \
+                   (int(integer.get("min")), int(integer.get("max"))), name
+            return values
+    raise KeyError(f"no variable {name} in {xml}")
 
 
-LAWS = enumeration("Controller")
+LAWS = selector("controller")
 COLUMNS = ["t", "theta_d", "omega_d", "theta", "theta_meas", "omega", "u", "theta_hat", "omega_hat",
            "psi_hat", "s_hat", "e"]
 

@@ -125,7 +125,8 @@ class Fmi3AsFmi2:
         self.fmu.setFloat64(vrs, values)
 
     def setInteger(self, vrs, values):
-        # Enumerations go through fmi3SetInt64, Integers through fmi3SetInt32.
+        # Enumerations go through fmi3SetInt64, Integers (the selectors among them) through
+        # fmi3SetInt32.
         by_vr = {v.valueReference: v for v in self.vars.values()}
         for vr, x in zip(vrs, values):
             if by_vr[vr].type == "Enumeration":

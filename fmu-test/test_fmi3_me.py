@@ -95,7 +95,7 @@ class Plant:
                              modelIdentifier=self.md.modelExchange.modelIdentifier, instanceName="plant")
         self.fmu.instantiate()
         for name, value in params.items():
-            self.fmu.setInt64([self.vr[name]], [int(value)])
+            self.fmu.setInt32([self.vr[name]], [int(value)])
         self.fmu.enterInitializationMode(startTime=0.0)
         self.fmu.exitInitializationMode()
         self.event_iteration()

@@ -52,8 +52,8 @@ class Clocked:
 
     def set(self, name, value):
         v = self.vars[name]
-        if v.type == "Enumeration":
-            self.fmu.setInt64([v.valueReference], [int(value)])
+        if v.type == "Int32":
+            self.fmu.setInt32([v.valueReference], [int(value)])
         else:
             self.fmu.setFloat64([v.valueReference], [float(value)])
 

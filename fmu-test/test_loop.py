@@ -2,8 +2,10 @@
 SSP of `cargo xtask fmu` in fmpy.ssp against the script loop, and the paper's result targets.
 
 fmpy.ssp (0.3.x) workarounds, see docs/loop.md:
-- `simulate_ssp` ignores the SSD's ParameterBindings: the test reads them back with `read_ssd`
-  and hands them to `simulate_ssp(parameter_set=...)`;
+- `simulate_ssp` ignores the SSD's ParameterBindings (one on each component, named without the
+  component prefix, where OSP libcosim and Ecos apply them): the test reads them back with
+  `read_ssd`, prefixes each name with its component and hands them to
+  `simulate_ssp(parameter_set=...)`;
 - it starts every connector at 0 instead of the FMUs' initial outputs, and steps the
   components in parallel (Jacobi: each FMU sees the others' outputs of the previous step, so
   the plant gets u one step late) with t accumulated as `time += step_size`; the script loop
@@ -13,7 +15,7 @@ fmpy.ssp (0.3.x) workarounds, see docs/loop.md:
 import numpy as np
 import pytest
 from fmpy.ssp.simulation import simulate_ssp
-from fmpy.ssp.ssd import read_ssd
+from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
 
 from loop_helpers import (Slave, fmu_path, metrics, native_identify, native_run, script_loop, section4,
                           section5, theta_start)
@@ -76,10 +78,14 @@ def jacobi_loop(params, h, t_end):
 
 def test_ssp_in_fmpy_matches_the_script_loop():
     path = fmu_path(SSP)
-    ssd = read_ssd(path)
-    bindings = ssd.system.parameterBindings
-    assert bindings, "the SSD carries the Section 4 parameters as a ParameterBinding"
-    pset = bindings[0].parameterValues[0]
+    ssd = read_ssd(path)  # validates it against fmpy's copy of the SSP 1.0 XSD
+    assert not ssd.system.parameterBindings, "no system-level binding: libcosim and Ecos ignore those"
+    prefixed = []
+    for component in ssd.system.elements:
+        for binding in component.parameterBindings:
+            for q in binding.parameterValues[0].parameters:
+                prefixed.append(Parameter(name=f"{component.name}.{q.name}", type=q.type, value=q.value))
+    pset = ParameterSet(name="section4_tsmcspo", parameters=prefixed)
     params = {q.name: q.value for q in pset.parameters}
     assert params == {"controller.controller": "4", "controller.reference": "1", "plant.model": "1"}
     h, t_end = 0.002, 10.0

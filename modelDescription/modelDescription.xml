@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="tsmcspo" guid="{73057e21-81cd-22a4-6c7a-d55521f2bf3b}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="tsmcspo" guid="{650f7df7-fa13-c1bf-66ca-fc334c14b801}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="tsmcspo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -30,34 +30,6 @@
       <BaseUnit kg="1" m="2" s="-2" A="-1" rad="-1"/>
     </Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <SimpleType name="Controller">
-      <Enumeration>
-        <Item name="SMC" value="1" description="sliding mode control, full state feedback (Section 4 (a))"/>
-        <Item name="SMCSPO" value="2" description="SMC with the sliding perturbation observer"/>
-        <Item name="TSMC" value="3" description="terminal sliding mode control, full state feedback (Section 4 (c))"/>
-        <Item name="TSMCSPO" value="4" description="terminal SMC with the sliding perturbation observer (eq. 34)"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="Reference">
-      <Enumeration>
-        <Item name="inputs" value="0" description="use the inputs theta_ref, omega_ref, alpha_ref"/>
-        <Item name="figure6" value="1" description="the built-in trajectory of the paper&apos;s Figure 6"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="Switching">
-      <Enumeration>
-        <Item name="sign" value="1" description="sign(ŝ), as in the paper&apos;s simulation (eq. 21, 34)"/>
-        <Item name="sat" value="2" description="sat(ŝ/eps_c), as in the paper&apos;s experiment (Section 5)"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="Asymmetry">
-      <Enumeration>
-        <Item name="off" value="0" description="one damping D1 for both directions, u = J1·α3·ū + D1·x̂2 (eq. 34, the paper)"/>
-        <Item name="direction" value="1" description="beyond the paper: D1 while extending (x̂2 ≥ 0), D1_retract while retracting (x̂2 &lt; 0), in the law and in the SPO&apos;s ū (single-rod cylinder)"/>
-      </Enumeration>
-    </SimpleType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Sample instants, mode changes and other events"/>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
@@ -129,12 +101,12 @@
       <Real/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="controller" valueReference="100" description="control law" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Controller" start="4"/>
+    <ScalarVariable name="controller" valueReference="100" description="control law: 1 SMC, 2 SMCSPO, 3 TSMC, 4 TSMCSPO" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="4" start="4"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="reference" valueReference="101" description="reference source" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Reference" start="0"/>
+    <ScalarVariable name="reference" valueReference="101" description="reference source: 0 inputs, 1 figure6" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="Ts" valueReference="102" description="controller sample period (Remark 3)" causality="parameter" variability="fixed" initial="exact">
@@ -201,16 +173,16 @@
       <Real min="0" start="10"/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="switching" valueReference="118" description="switching function of TSMCSPO: 1 sign(ŝ) (simulation), 2 sat(ŝ/eps_c) (experiment)" causality="parameter" variability="tunable" initial="exact">
-      <Enumeration declaredType="Switching" start="1"/>
+    <ScalarVariable name="switching" valueReference="118" description="switching function of TSMCSPO: 1 sign, 2 sat" causality="parameter" variability="tunable" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="theta_d0" valueReference="119" description="offset added to the built-in Figure 6 reference (reference = 1), e.g. the plant&apos;s start angle" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="asymmetry" valueReference="120" description="velocity term of the laws: 0 off, one D1 (the paper); 1 direction, D1 extending and D1_retract retracting (single-rod cylinder)" causality="parameter" variability="tunable" initial="exact">
-      <Enumeration declaredType="Asymmetry" start="0"/>
+    <ScalarVariable name="asymmetry" valueReference="120" description="velocity term of the laws: 0 off, 1 direction" causality="parameter" variability="tunable" initial="exact">
+      <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="D1_retract" valueReference="121" description="damping of eq. 32 while retracting (velocity &lt; 0), used when asymmetry = 1; D1 is then the extending one" causality="parameter" variability="tunable" initial="exact">

@@ -31,7 +31,7 @@ use reference::Figure6;
 use sampler::Sampler;
 use spo::{Discrete, Spo, SpoGains};
 
-/// The `controller` enumeration's values (from the table, see [`enums::Controller`]).
+/// The `controller` selector's values (from the table, see [`enums::Controller`]).
 pub const SMC: i32 = enums::Controller::SMC.value();
 pub const SMCSPO: i32 = enums::Controller::SMCSPO.value();
 pub const TSMC: i32 = enums::Controller::TSMC.value();
@@ -373,7 +373,7 @@ impl Model for Controller {
     }
 
     /// What the table's ranges cannot say (`check_parameters` checks every row against its
-    /// `min`/`max` and enumeration before this).
+    /// `min`/`max` and a selector's values before this).
     fn check_relations(&self) -> Result<(), ModelError> {
         let v = &self.values;
         let lt = v.lambda_d * v.Ts;

@@ -208,8 +208,10 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
         )
         .output()
         .discrete(),
-        Variable::enumeration("controller", 100, "Controller", 4, "control law").parameter(),
-        Variable::enumeration("reference", 101, "Reference", 0, "reference source").parameter(),
+        // The selectors are Integers (min/max, items named in the description): masters
+        // without Enumeration types (OSP libcosim, Ecos) set them like any Integer.
+        Variable::selector("controller", 100, &CONTROLLER, 4, "control law").parameter(),
+        Variable::selector("reference", 101, &REFERENCE, 0, "reference source").parameter(),
         Variable::real("Ts", 102, 0.002, "controller sample period (Remark 3)")
             .parameter().min(1e-6)
             .unit("s"),
@@ -320,12 +322,12 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "η3, terminal reaching gain of TSMC (Section 4 (c))",
         )
         .tunable().non_negative(),
-        Variable::enumeration(
+        Variable::selector(
             "switching",
             118,
-            "Switching",
+            &SWITCHING,
             1,
-            "switching function of TSMCSPO: 1 sign(ŝ) (simulation), 2 sat(ŝ/eps_c) (experiment)",
+            "switching function of TSMCSPO",
         )
         .tunable(),
         Variable::real(
@@ -338,12 +340,12 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
         .unit("rad")
         .display_unit("deg"),
         // --- beyond the paper: direction-dependent damping (docs/controller.md, eq. 34a-34c) ---
-        Variable::enumeration(
+        Variable::selector(
             "asymmetry",
             120,
-            "Asymmetry",
+            &ASYMMETRY,
             0,
-            "velocity term of the laws: 0 off, one D1 (the paper); 1 direction, D1 extending and D1_retract retracting (single-rod cylinder)",
+            "velocity term of the laws",
         )
         .tunable(),
         Variable::real(

@@ -80,21 +80,17 @@ fn each_variable_is_reached_through_its_fmi3_type_only() {
     let theta = [raw.vr("theta")];
     let controller = [raw.vr("controller")];
     unsafe {
-        // An enumeration goes through Int64, not Int32.
-        assert_eq!(
-            raw.lib
-                .fmi3SetInt32(c, controller.as_ptr(), 1, [1].as_ptr(), 1),
-            ERROR
-        );
-        assert!(raw.captured.contains(
-            "(controller) is of type Enumeration (read and written as Int64), not Int32"
-        ));
-        raw.lib.fmi3Reset(c);
-        assert_eq!(raw.set_i64(c, "controller", 2), OK);
-        assert_eq!(raw.set_i64(c, "controller", 1 << 40), ERROR);
+        // A selector is an Int32, as in FMI 2.0 (an Integer): not reached through Int64.
+        assert_eq!(raw.set_i64(c, "controller", 2), ERROR);
         assert!(
             raw.captured
-                .contains("controller = 1099511627776 is out of the range of a 32-bit integer")
+                .contains("(controller) is of type Int32, not Int64")
+        );
+        raw.lib.fmi3Reset(c);
+        assert_eq!(
+            raw.lib
+                .fmi3SetInt32(c, controller.as_ptr(), 1, [2].as_ptr(), 1),
+            OK
         );
         raw.lib.fmi3Reset(c);
         assert_eq!(
@@ -119,10 +115,10 @@ fn each_variable_is_reached_through_its_fmi3_type_only() {
                 .fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
             OK
         );
-        let mut e = [0i64];
+        let mut e = [0i32];
         assert_eq!(
             raw.lib
-                .fmi3GetInt64(c, controller.as_ptr(), 1, e.as_mut_ptr(), 1),
+                .fmi3GetInt32(c, controller.as_ptr(), 1, e.as_mut_ptr(), 1),
             OK
         );
         assert_eq!(e[0], 4, "the start value after reset");

@@ -91,12 +91,12 @@ fn fmi3_do_step_allocates_nothing_for_any_law() {
         tsmcspo::vr::theta_ref,
     ];
     let laws = [tsmcspo::vr::controller, tsmcspo::vr::reference];
-    for controller in 1..=4i64 {
+    for controller in 1..=4i32 {
         unsafe {
             let c = instance(false, null_mut(), None);
             let v = [controller, 1];
             assert_eq!(
-                tsmcspo::fmi3SetInt64(c, laws.as_ptr(), 2, v.as_ptr(), 2),
+                tsmcspo::fmi3SetInt32(c, laws.as_ptr(), 2, v.as_ptr(), 2),
                 Fmi3Status::Ok
             );
             initialize(c);
@@ -140,12 +140,12 @@ fn fmi3_activate_model_partition_allocates_nothing_for_any_law() {
         tsmcspo::vr::theta_ref,
     ];
     let laws = [tsmcspo::vr::controller, tsmcspo::vr::reference];
-    for controller in 1..=4i64 {
+    for controller in 1..=4i32 {
         unsafe {
             let c = instance(true, null_mut(), None);
             let v = [controller, 1];
             assert_eq!(
-                tsmcspo::fmi3SetInt64(c, laws.as_ptr(), 2, v.as_ptr(), 2),
+                tsmcspo::fmi3SetInt32(c, laws.as_ptr(), 2, v.as_ptr(), 2),
                 Fmi3Status::Ok
             );
             initialize(c);

@@ -20,8 +20,6 @@ enum Op {
     EnterInitialization,
     ExitInitialization,
     SetReal(&'static str, f64),
-    /// An enumeration: fmi2SetInteger / fmi3SetInt64.
-    SetEnum(&'static str, i32),
     /// An Integer: fmi2SetInteger / fmi3SetInt32.
     SetInteger(&'static str, i32),
     GetReal(&'static str),
@@ -111,9 +109,7 @@ impl Layer for Two {
                 }
                 Op::ExitInitialization => lib.fmi2ExitInitializationMode(c),
                 Op::SetReal(name, x) => lib.fmi2SetReal(c, &self.raw.vr(name), 1, &x),
-                Op::SetEnum(name, x) | Op::SetInteger(name, x) => {
-                    lib.fmi2SetInteger(c, &self.raw.vr(name), 1, &x)
-                }
+                Op::SetInteger(name, x) => lib.fmi2SetInteger(c, &self.raw.vr(name), 1, &x),
                 Op::GetReal(name) => {
                     let mut x = f64::NAN;
                     let status = lib.fmi2GetReal(c, &self.raw.vr(name), 1, &mut x);
@@ -193,7 +189,6 @@ impl Layer for Three {
                 }
                 Op::ExitInitialization => lib.fmi3ExitInitializationMode(c),
                 Op::SetReal(name, x) => self.raw.set_f64(c, name, x),
-                Op::SetEnum(name, x) => self.raw.set_i64(c, name, i64::from(x)),
                 Op::SetInteger(name, x) => lib.fmi3SetInt32(c, &self.raw.vr(name), 1, &x, 1),
                 Op::GetReal(name) => {
                     let mut x = f64::NAN;
@@ -308,9 +303,9 @@ fn bad_values_are_refused_alike_with_the_variable_and_the_value_named() {
         "tsmcspo",
         &[
             Instantiate,
-            SetEnum("controller", 0),
+            SetInteger("controller", 0),
             Reset,
-            SetEnum("controller", 5),
+            SetInteger("controller", 5),
             Reset,
             EnterInitialization,
             ExitInitialization,
@@ -323,8 +318,8 @@ fn bad_values_are_refused_alike_with_the_variable_and_the_value_named() {
             Step(0.002, 0.0),
         ],
     );
-    assert!(said(&o[1], "controller = 0 is not an item"));
-    assert!(said(&o[3], "controller = 5 is not an item"));
+    assert!(said(&o[1], "controller = 0 is not one of its values"));
+    assert!(said(&o[3], "controller = 5 is not one of its values"));
     assert_eq!(o[8].0, DISCARD);
     assert!(said(&o[8], "theta = NaN"));
     assert!(said(&o[9], "theta = inf"));

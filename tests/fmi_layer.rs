@@ -256,7 +256,7 @@ fn set_rules_follow_causality_variability_and_state() {
 }
 
 #[test]
-fn enumerations_outside_their_items_are_refused() {
+fn selectors_outside_their_values_are_refused() {
     let raw = Raw::load("tsmcspo");
     let c = raw.instantiate();
     let vr = [raw.vr("controller")];
@@ -268,7 +268,7 @@ fn enumerations_outside_their_items_are_refused() {
         );
         assert!(
             raw.captured
-                .contains(&format!("controller = {bad} is not an item"))
+                .contains(&format!("controller = {bad} is not one of its values: it must be 1 (SMC), 2 (SMCSPO), 3 (TSMC), 4 (TSMCSPO)"))
         );
         unsafe { raw.lib.fmi2Reset(c) };
     }

@@ -82,6 +82,22 @@ pub fn check(md: &ModelDescription) -> Result<(), TableError> {
                 return fail(format!("{}: start {s} is not an item of {t}", v.name));
             }
         }
+        if let Some(e) = v.items {
+            if e.items.is_empty() || !md.enumerations.iter().any(|d| d.name == e.name) {
+                return fail(format!(
+                    "{}: selector items {} must be one of the description's enumerations, with items",
+                    v.name, e.name
+                ));
+            }
+            if let Some(Value::Integer(s)) = v.start
+                && !e.contains(s)
+            {
+                return fail(format!(
+                    "{}: start {s} is not one of the values of {}",
+                    v.name, e.name
+                ));
+            }
+        }
         if v.is_calculated() == v.start.is_some() {
             return fail(format!(
                 "{}: a calculated variable has no start value, every other one has",
@@ -349,9 +365,9 @@ fn render(
 
     unit_definitions(&mut x, md.units)?;
 
-    if !md.enumerations.is_empty() {
+    if md.declared_enumerations().next().is_some() {
         x.start("TypeDefinitions", &[], false)?;
-        for e in md.enumerations {
+        for e in md.declared_enumerations() {
             x.start("SimpleType", &attrs(&[("name", some(e.name))]), false)?;
             x.start("Enumeration", &[], false)?;
             enumeration_items(&mut x, e)?;
@@ -509,7 +525,7 @@ pub fn rust_values(md: &ModelDescription) -> Result<String, TableError> {
         let _ = writeln!(
             w,
             "    /// {}{unit}\n    pub {}: {},",
-            v.description.replace('[', "\\[").replace(']', "\\]"),
+            v.described(false).replace('[', "\\[").replace(']', "\\]"),
             v.name,
             rust_type(v.base_type)
         );
@@ -832,6 +848,68 @@ mod tests {
         plant.feedthrough = Feedthrough::None;
         let s = model_structure(&plant);
         assert!(s.outputs.iter().all(|u| u.dependencies.is_empty()));
+    }
+
+    const GEAR: EnumerationType = EnumerationType {
+        name: "Gear",
+        items: &[
+            EnumerationItem {
+                name: "low",
+                value: 1,
+                description: "slow",
+            },
+            EnumerationItem {
+                name: "high",
+                value: 3,
+                description: "fast",
+            },
+        ],
+    };
+
+    #[test]
+    fn selectors_are_integers_with_their_range_and_values_named() {
+        const VARS: &[Variable] = &[Variable::selector("gear", 0, &GEAR, 3, "gear").parameter()];
+        let md = ModelDescription {
+            enumerations: &[GEAR],
+            ..table(VARS)
+        };
+        let xml = model_description_xml(&md).unwrap();
+        assert!(
+            xml.contains(r#"description="gear: 1 low, 3 high""#),
+            "{xml}"
+        );
+        assert!(
+            xml.contains(r#"<Integer min="1" max="3" start="3"/>"#),
+            "{xml}"
+        );
+        assert!(!xml.contains("TypeDefinitions"), "{xml}");
+        let v = md.variable("gear").unwrap();
+        let row = html::Row::of(v, &|_| String::new());
+        assert_eq!(row.description, "gear: 1 low (slow), 3 high (fast)");
+        // 2 lies in [1, 3] but is none of the values.
+        assert_eq!(
+            md.check_value(v, Value::Integer(2)),
+            Err("gear = 2 is not one of its values: it must be 1 (low), 3 (high)".into())
+        );
+        assert_eq!(md.check_value(v, Value::Integer(3)), Ok(()));
+        assert!(rust_values(&md).unwrap().contains("pub enum Gear {"));
+        const BAD_START: &[Variable] =
+            &[Variable::selector("gear", 0, &GEAR, 2, "gear").parameter()];
+        let bad = ModelDescription {
+            enumerations: &[GEAR],
+            ..table(BAD_START)
+        };
+        let error = model_description_xml(&bad).unwrap_err().0;
+        assert!(
+            error.contains("start 2 is not one of the values of Gear"),
+            "{error}"
+        );
+        // Its values must be one of the description's enumerations (the Rust enum).
+        let error = check(&table(VARS)).unwrap_err().0;
+        assert!(
+            error.contains("must be one of the description's enumerations"),
+            "{error}"
+        );
     }
 
     #[test]

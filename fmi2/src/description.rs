@@ -71,6 +71,9 @@ pub struct Variable {
     pub max_exclusive: bool,
     /// The `nominal` attribute: the magnitude a solver scales this variable by.
     pub nominal: Option<f64>,
+    /// A selector ([`Variable::selector`]): an Integer whose values are the items of this
+    /// enumeration type, named in its description.
+    pub items: Option<&'static EnumerationType>,
 }
 
 impl Variable {
@@ -97,6 +100,7 @@ impl Variable {
             min_exclusive: false,
             max_exclusive: false,
             nominal: None,
+            items: None,
         }
     }
 
@@ -149,6 +153,53 @@ impl Variable {
             Value::Integer(start),
             description,
         )
+    }
+
+    /// A selector: an Integer variable whose values are the items of `items`, with `min` and
+    /// `max` their smallest and largest value and the items named in its description (and in
+    /// the documentation page, with their descriptions). Masters that know no Enumeration type
+    /// (OSP libcosim, Ecos) set it as the Integer it is; the layer refuses any value that is
+    /// not an item. `items` must be one of the description's `enumerations`.
+    pub const fn selector(
+        name: &'static str,
+        vr: u32,
+        items: &'static EnumerationType,
+        start: i32,
+        description: &'static str,
+    ) -> Self {
+        let mut v = Self::new(
+            name,
+            vr,
+            BaseType::Integer,
+            Value::Integer(start),
+            description,
+        );
+        let (min, max) = item_bounds(items.items, i32::MAX, i32::MIN);
+        v.min = Some(min as f64);
+        v.max = Some(max as f64);
+        v.items = Some(items);
+        v
+    }
+
+    /// The description as the XML and the documentation give it: a selector's values named
+    /// after it ("control law: 1 SMC, 2 SMCSPO"), with `item_descriptions` each item's
+    /// description too.
+    pub fn described(&self, item_descriptions: bool) -> String {
+        let Some(items) = self.items else {
+            return self.description.to_string();
+        };
+        let named: Vec<String> = items
+            .items
+            .iter()
+            .map(|item| {
+                if item_descriptions {
+                    format!("{} {} ({})", item.value, item.name, item.description)
+                } else {
+                    format!("{} {}", item.value, item.name)
+                }
+            })
+            .collect();
+        format!("{}: {}", self.description, named.join(", "))
     }
 
     /// A continuous input; its start value is the value used until the master sets it.
@@ -311,6 +362,18 @@ impl Variable {
     }
 }
 
+/// The smallest and largest item value, starting from `lo` and `hi`.
+const fn item_bounds(items: &[EnumerationItem], lo: i32, hi: i32) -> (i32, i32) {
+    match items {
+        [first, rest @ ..] => item_bounds(
+            rest,
+            if first.value < lo { first.value } else { lo },
+            if first.value > hi { first.value } else { hi },
+        ),
+        [] => (lo, hi),
+    }
+}
+
 /// A unit in terms of the SI base units: value_in_SI = factor * value + offset.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BaseUnit {
@@ -453,6 +516,16 @@ impl ModelDescription {
         self.variables.iter().find(|v| v.name == name)
     }
 
+    /// The enumeration types that Enumeration variables declare, the `<TypeDefinitions>` of
+    /// the XML (a selector's items are named in its description instead).
+    pub fn declared_enumerations(&self) -> impl Iterator<Item = &EnumerationType> {
+        self.enumerations.iter().filter(|e| {
+            self.variables
+                .iter()
+                .any(|v| v.base_type == BaseType::Enumeration(e.name))
+        })
+    }
+
     /// Checks one value of `v` against the table: finite (Reals), in range, an item of its
     /// enumeration. The error names the variable, the value and what it must be.
     pub fn check_value(&self, v: &Variable, value: Value) -> Result<(), String> {
@@ -470,28 +543,35 @@ impl ModelDescription {
                 v.range_text()
             ));
         }
+        let items = match v.base_type {
+            BaseType::Enumeration(t) => self.enumeration(t),
+            _ => v.items,
+        };
+        if let Value::Integer(i) = value
+            && let Some(e) = items
+            && !e.contains(i)
+        {
+            let named: Vec<String> = e
+                .items
+                .iter()
+                .map(|item| format!("{} ({})", item.value, item.name))
+                .collect();
+            let what = match v.base_type {
+                BaseType::Enumeration(t) => format!("an item of the enumeration {t}"),
+                _ => "one of its values".to_string(),
+            };
+            return Err(format!(
+                "{} = {i} is not {what}: it must be {}",
+                v.name,
+                named.join(", ")
+            ));
+        }
         if !v.in_range(x) {
             return Err(format!(
                 "{} = {} is out of range: it must be {}",
                 v.name,
                 Num(x),
                 v.range_text()
-            ));
-        }
-        if let BaseType::Enumeration(t) = v.base_type
-            && let Value::Integer(i) = value
-            && let Some(e) = self.enumeration(t)
-            && !e.contains(i)
-        {
-            let items: Vec<String> = e
-                .items
-                .iter()
-                .map(|item| format!("{} ({})", item.value, item.name))
-                .collect();
-            return Err(format!(
-                "{} = {i} is not an item of the enumeration {t}: it must be {}",
-                v.name,
-                items.join(", ")
             ));
         }
         Ok(())

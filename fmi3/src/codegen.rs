@@ -182,9 +182,9 @@ pub(crate) fn render(
 
     unit_definitions(&mut x, md.units)?;
 
-    if !md.enumerations.is_empty() {
+    if md.declared_enumerations().next().is_some() {
         x.start("TypeDefinitions", &[], false)?;
-        for e in md.enumerations {
+        for e in md.declared_enumerations() {
             x.start("EnumerationType", &attrs(&[("name", some(e.name))]), false)?;
             enumeration_items(&mut x, e)?;
             x.end("EnumerationType")?;

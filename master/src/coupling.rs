@@ -8,6 +8,11 @@
 //!     fmi2DoStep(plant, t_k, h)            (integrates with the new u over [t_k, t_k + h))
 //! ```
 //!
+//! That is the sequential (Gauss-Seidel) order, the default. [`Coupling::Jacobi`] is the order
+//! of SSP masters such as OSP libcosim, Ecos and fmpy.ssp, which step every component and then
+//! exchange: the plant integrates [t_k, t_k + h) with the u the controller computed at t_(k-1)
+//! (at k = 0, its output after initialization), one step late.
+//!
 //! Time is `k as f64 * h`, never a running sum. One row of the trace per communication point,
 //! holding the plant's state at t_k and the controller's output computed at t_k.
 
@@ -16,6 +21,17 @@ use crate::fmu::{Fmu, Slave, Value};
 use crate::mapping::{Mapping, Port, VELOCITY_FILTER};
 use std::io::Write;
 use std::path::Path;
+
+/// The order in which the two FMUs step and exchange values.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Coupling {
+    /// Controller first, its new u to the plant, then the plant: no delay in the loop.
+    #[default]
+    GaussSeidel,
+    /// Both step with the values of the previous communication point, then exchange: u reaches
+    /// the plant one step late.
+    Jacobi,
+}
 
 /// What one closed-loop run is: the two FMUs' parameters, the step and the horizon.
 #[derive(Clone, Debug)]
@@ -34,6 +50,7 @@ pub struct LoopConfig {
     pub plant_mapping: Option<Mapping>,
     /// A reference from samples (the controller's `reference` = 0), else the controller's own.
     pub reference: Option<ReferenceSamples>,
+    pub coupling: Coupling,
 }
 
 impl LoopConfig {
@@ -47,6 +64,7 @@ impl LoopConfig {
             encoder: false,
             plant_mapping: None,
             reference: None,
+            coupling: Coupling::GaussSeidel,
         }
     }
     /// The mapping the loop uses: the given one, or the own plant's.
@@ -375,6 +393,11 @@ pub fn run_loop(controller_fmu: &Fmu, plant_fmu: &Fmu, cfg: &LoopConfig) -> Resu
     }
     c.controller.exit_initialization_mode()?;
     let mut out = [0.0; 7];
+    // Jacobi: the u the plant integrates with, the controller's output one step earlier.
+    let mut u_late = [0.0];
+    if cfg.coupling == Coupling::Jacobi {
+        c.controller.get_reals(&c.ctrl_out[..1], &mut u_late)?;
+    }
     for k in 0..n {
         let t = k as f64 * cfg.h;
         c.plant.get_reals(&c.plant_out, &mut y)?;
@@ -398,8 +421,12 @@ pub fn run_loop(controller_fmu: &Fmu, plant_fmu: &Fmu, cfg: &LoopConfig) -> Resu
                 *o = f64::NAN;
             }
         }
+        let u = match cfg.coupling {
+            Coupling::GaussSeidel => out[0],
+            Coupling::Jacobi => core::mem::replace(&mut u_late[0], out[0]),
+        };
         c.plant
-            .set_reals(&[c.plant_u], &[transform(&c.mapping.input, out[0])])?;
+            .set_reals(&[c.plant_u], &[transform(&c.mapping.input, u)])?;
         c.plant.do_step(t, cfg.h)?;
         trace.rows.push([
             t,

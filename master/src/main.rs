@@ -12,7 +12,7 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use closed_loop::bode;
-use closed_loop::coupling::{self, ReferenceSamples, transform};
+use closed_loop::coupling::{self, Coupling, ReferenceSamples, transform};
 use closed_loop::ident::{self, Excitation, Identified, Recommendation};
 use closed_loop::mapping::{self, Mapping, VarInfo};
 use closed_loop::metrics::{self, DEG, Metrics};
@@ -102,6 +102,10 @@ enum Command {
         /// Execution `fmi3/tsmcspo_clocked.fmu`, whose clock ticks once per step (h = Ts).
         #[arg(long, value_enum, default_value_t = ControllerInterface::CoSimulation)]
         controller_interface: ControllerInterface,
+        /// The coupling order: gauss-seidel (controller, then plant with the new u), or jacobi
+        /// (both step, then exchange, as OSP libcosim, Ecos and fmpy.ssp do: u one step late).
+        #[arg(long, value_enum, default_value_t = CouplingArg::GaussSeidel)]
+        coupling: CouplingArg,
         #[arg(long)]
         out: PathBuf,
     },
@@ -112,6 +116,13 @@ enum Command {
         #[arg(long)]
         fmu_dir: Option<PathBuf>,
     },
+}
+
+/// `closed_loop::coupling::Coupling` on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum CouplingArg {
+    GaussSeidel,
+    Jacobi,
 }
 
 /// Which of the controller's FMUs a loop runs.
@@ -311,6 +322,7 @@ fn main() -> ExitCode {
             t_end,
             fmu_dir: dir,
             controller_interface,
+            coupling,
             out,
         } => run_cmd(
             &fmu_dir(dir),
@@ -321,6 +333,10 @@ fn main() -> ExitCode {
             *h,
             *t_end,
             *controller_interface,
+            match coupling {
+                CouplingArg::GaussSeidel => Coupling::GaussSeidel,
+                CouplingArg::Jacobi => Coupling::Jacobi,
+            },
             out,
         ),
         Command::Bench {
@@ -754,6 +770,7 @@ fn run_cmd(
     h: Option<f64>,
     t_end: Option<f64>,
     interface: ControllerInterface,
+    coupling: Coupling,
     out: &Path,
 ) -> Result {
     let mut controller = load(dir, "tsmcspo")?;
@@ -791,6 +808,7 @@ fn run_cmd(
     if let Some(t) = t_end {
         cfg.t_end = t;
     }
+    cfg.coupling = coupling;
     let trace = timed_run(&controller, &plant, &cfg)?;
     trace.write_csv(out)?;
     let m = metrics_of(&trace);

@@ -4,7 +4,7 @@ use crate::Result;
 use crate::coupling::LoopConfig;
 use crate::fmu::{Fmu, Value};
 
-/// The four laws of Table 2 and their `controller` enumeration values.
+/// The four laws of Table 2 and their `controller` selector values.
 pub const LAWS: [(&str, i32); 4] = [("SMC", 1), ("SMCSPO", 2), ("TSMC", 3), ("TSMCSPO", 4)];
 
 pub fn law_value(name: &str) -> Result<i32> {

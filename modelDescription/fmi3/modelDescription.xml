@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="tsmcspo" instantiationToken="{601b6d64-dd05-b486-231c-5f6f53685e74}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="tsmcspo" instantiationToken="{7017bc58-1e13-3650-17ab-06c50e5f046a}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="tsmcspo" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -30,26 +30,6 @@
       <BaseUnit kg="1" m="2" s="-2" A="-1" rad="-1"/>
     </Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <EnumerationType name="Controller">
-      <Item name="SMC" value="1" description="sliding mode control, full state feedback (Section 4 (a))"/>
-      <Item name="SMCSPO" value="2" description="SMC with the sliding perturbation observer"/>
-      <Item name="TSMC" value="3" description="terminal sliding mode control, full state feedback (Section 4 (c))"/>
-      <Item name="TSMCSPO" value="4" description="terminal SMC with the sliding perturbation observer (eq. 34)"/>
-    </EnumerationType>
-    <EnumerationType name="Reference">
-      <Item name="inputs" value="0" description="use the inputs theta_ref, omega_ref, alpha_ref"/>
-      <Item name="figure6" value="1" description="the built-in trajectory of the paper&apos;s Figure 6"/>
-    </EnumerationType>
-    <EnumerationType name="Switching">
-      <Item name="sign" value="1" description="sign(ŝ), as in the paper&apos;s simulation (eq. 21, 34)"/>
-      <Item name="sat" value="2" description="sat(ŝ/eps_c), as in the paper&apos;s experiment (Section 5)"/>
-    </EnumerationType>
-    <EnumerationType name="Asymmetry">
-      <Item name="off" value="0" description="one damping D1 for both directions, u = J1·α3·ū + D1·x̂2 (eq. 34, the paper)"/>
-      <Item name="direction" value="1" description="beyond the paper: D1 while extending (x̂2 ≥ 0), D1_retract while retracting (x̂2 &lt; 0), in the law and in the SPO&apos;s ū (single-rod cylinder)"/>
-    </EnumerationType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Sample instants, mode changes and other events"/>
     <Category name="logStatusWarning" description="Messages with status fmi3Warning"/>
@@ -76,8 +56,8 @@
     <Float64 name="s_hat" valueReference="17" description="sliding variable of the active law (ŝ for SMCSPO/TSMCSPO, s for SMC/TSMC)" causality="output" variability="discrete" initial="calculated" unit="rad/s"/>
     <Float64 name="e" valueReference="18" description="measured tracking error θ − θd at the last sample" causality="output" variability="discrete" initial="calculated" unit="rad" displayUnit="deg"/>
     <Float64 name="u_bar" valueReference="19" description="normalized SPO input ū = (u − D1·x̂2)/(J1·α3) applied over the sample period (eq. 34)" causality="output" variability="discrete" initial="calculated"/>
-    <Enumeration name="controller" valueReference="100" description="control law" causality="parameter" variability="fixed" initial="exact" declaredType="Controller" start="4"/>
-    <Enumeration name="reference" valueReference="101" description="reference source" causality="parameter" variability="fixed" initial="exact" declaredType="Reference" start="0"/>
+    <Int32 name="controller" valueReference="100" description="control law: 1 SMC, 2 SMCSPO, 3 TSMC, 4 TSMCSPO" causality="parameter" variability="fixed" initial="exact" min="1" max="4" start="4"/>
+    <Int32 name="reference" valueReference="101" description="reference source: 0 inputs, 1 figure6" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0"/>
     <Float64 name="Ts" valueReference="102" description="controller sample period (Remark 3)" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-6" start="2e-3"/>
     <Float64 name="J1" valueReference="103" description="identified inertia of eq. 32" causality="parameter" variability="tunable" initial="exact" unit="V.s2/rad" min="0" start="3.47"/>
     <Float64 name="D1" valueReference="104" description="identified damping of eq. 32" causality="parameter" variability="tunable" initial="exact" unit="V.s/rad" min="0" start="45.35"/>
@@ -94,9 +74,9 @@
     <Float64 name="c" valueReference="115" description="c, slope of the linear surface s = ė + c·e of SMC and SMCSPO (Section 4)" causality="parameter" variability="tunable" initial="exact" unit="1/s" min="0" start="10"/>
     <Float64 name="eta2" valueReference="116" description="η2, switching gain of TSMC (Section 4 (c))" causality="parameter" variability="tunable" initial="exact" unit="rad/s2" min="0" start="0.6"/>
     <Float64 name="eta3" valueReference="117" description="η3, terminal reaching gain of TSMC (Section 4 (c))" causality="parameter" variability="tunable" initial="exact" min="0" start="10"/>
-    <Enumeration name="switching" valueReference="118" description="switching function of TSMCSPO: 1 sign(ŝ) (simulation), 2 sat(ŝ/eps_c) (experiment)" causality="parameter" variability="tunable" initial="exact" declaredType="Switching" start="1"/>
+    <Int32 name="switching" valueReference="118" description="switching function of TSMCSPO: 1 sign, 2 sat" causality="parameter" variability="tunable" initial="exact" min="1" max="2" start="1"/>
     <Float64 name="theta_d0" valueReference="119" description="offset added to the built-in Figure 6 reference (reference = 1), e.g. the plant&apos;s start angle" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0"/>
-    <Enumeration name="asymmetry" valueReference="120" description="velocity term of the laws: 0 off, one D1 (the paper); 1 direction, D1 extending and D1_retract retracting (single-rod cylinder)" causality="parameter" variability="tunable" initial="exact" declaredType="Asymmetry" start="0"/>
+    <Int32 name="asymmetry" valueReference="120" description="velocity term of the laws: 0 off, 1 direction" causality="parameter" variability="tunable" initial="exact" min="0" max="1" start="0"/>
     <Float64 name="D1_retract" valueReference="121" description="damping of eq. 32 while retracting (velocity &lt; 0), used when asymmetry = 1; D1 is then the extending one" causality="parameter" variability="tunable" initial="exact" unit="V.s/rad" min="0" start="45.35"/>
     <Float64 name="k1" valueReference="130" description="SPO gain k1 = 3·λd·ε0 (eq. 15: k1/ε0 = 3λd)" causality="calculatedParameter" variability="fixed" initial="calculated" unit="rad/s"/>
     <Float64 name="k2" valueReference="131" description="SPO gain k2 = 3·λd²·ε0 (eq. 15: k2/ε0 = 3λd²)" causality="calculatedParameter" variability="fixed" initial="calculated" unit="rad/s2"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hydraulic_servo" guid="{faac22c6-3ff2-1d9c-24dc-6a1ef21e818d}" description="Hydraulic servo of the TSMCSPO paper (Wang et al. 2019): valve-controlled single-rod cylinder driving a link (eq. 25-28, nonlinear) or the identified 2nd-order model (eq. 32, 35)" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="4">
+<fmiModelDescription fmiVersion="2.0" modelName="hydraulic_servo" guid="{221bd0bb-808c-e2f2-32ba-04834ddc832c}" description="Hydraulic servo of the TSMCSPO paper (Wang et al. 2019): valve-controlled single-rod cylinder driving a link (eq. 25-28, nonlinear) or the identified 2nd-order model (eq. 32, 35)" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="4">
   <ModelExchange modelIdentifier="hydraulic_servo" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="hydraulic_servo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -75,14 +75,6 @@
       <DisplayUnit name="l/min" factor="6e4"/>
     </Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <SimpleType name="PlantModel">
-      <Enumeration>
-        <Item name="reduced" value="1" description="reduced model J1·θ̈ = u − D1·θ̇ − h·θ − F_ext/F_gain (eq. 32 with Ψ of eq. 35)"/>
-        <Item name="nonlinear" value="2" description="nonlinear single-rod cylinder, 4/3 servo valve, link (eq. 25-28)"/>
-      </Enumeration>
-    </SimpleType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Sample instants, mode changes and other events"/>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
@@ -150,8 +142,8 @@
       <Integer/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="model" valueReference="100" description="1 reduced (eq. 32, 35), 2 nonlinear (eq. 25-28)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="PlantModel" start="2"/>
+    <ScalarVariable name="model" valueReference="100" description="plant model: 1 reduced, 2 nonlinear" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="2"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="theta_start" valueReference="101" description="initial link angle" causality="parameter" variability="fixed" initial="exact">

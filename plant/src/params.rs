@@ -111,7 +111,7 @@ impl Params {
 }
 
 /// What the table's ranges cannot say: relations between parameters. The layer has checked
-/// every row (finite, `min`/`max`, the `model` enumeration) before this runs.
+/// every row (finite, `min`/`max`, the `model` selector's values) before this runs.
 pub fn check(v: &Values) -> Result<(), ModelError> {
     // geometry: areas come from the diameters, so this is the "non-positive area" check.
     require(

@@ -198,14 +198,9 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
         )
         .output(),
         // ---- interface parameters
-        Variable::enumeration(
-            "model",
-            100,
-            "PlantModel",
-            2,
-            "1 reduced (eq. 32, 35), 2 nonlinear (eq. 25-28)",
-        )
-        .parameter(),
+        // An Integer selector (min/max, items named in the description), settable by
+        // masters without Enumeration types (OSP libcosim, Ecos).
+        Variable::selector("model", 100, &MODEL, 2, "plant model").parameter(),
         Variable::real("theta_start", 101, 0.0, "initial link angle")
             .parameter()
             .unit("rad")

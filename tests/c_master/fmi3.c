@@ -24,7 +24,7 @@ typedef struct {
     fmi3TerminateTYPE *terminate;
     fmi3SetFloat64TYPE *set_float64;
     fmi3GetFloat64TYPE *get_float64;
-    fmi3SetInt64TYPE *set_int64;
+    fmi3SetInt32TYPE *set_int32;
     fmi3DoStepTYPE *do_step;
     fmi3GetIntervalDecimalTYPE *get_interval;
     fmi3GetShiftDecimalTYPE *get_shift;
@@ -60,7 +60,7 @@ static fmu3 *load(const char *dir, int scheduled) {
     f->terminate = required(&f->files, "fmi3Terminate");
     f->set_float64 = required(&f->files, "fmi3SetFloat64");
     f->get_float64 = required(&f->files, "fmi3GetFloat64");
-    f->set_int64 = required(&f->files, "fmi3SetInt64");
+    f->set_int32 = required(&f->files, "fmi3SetInt32");
     if (scheduled) {
         char clock[32];
         /* The controller's only clock. */
@@ -146,11 +146,11 @@ static slave start(void *fmu, const char *name, const setting *settings, size_t 
                                                    NULL, logger, NULL);
     }
     if (!i->instance) fail("fmi3Instantiate failed for", name);
-    /* The settings are enumerations, set with fmi3SetInt64 before initialization. */
+    /* The settings are selectors (Int32), set with fmi3SetInt32 before initialization. */
     for (k = 0; k < n; k++) {
         const fmi3ValueReference vr = value_reference(f->files.xml, settings[k].name);
-        const fmi3Int64 v = settings[k].value;
-        check(ok(f->set_int64(i->instance, &vr, 1, &v, 1)), "fmi3SetInt64");
+        const fmi3Int32 v = settings[k].value;
+        check(ok(f->set_int32(i->instance, &vr, 1, &v, 1)), "fmi3SetInt32");
     }
     check(ok(f->enter_init(i->instance, fmi3False, 0.0, 0.0, fmi3True, stop)),
           "fmi3EnterInitializationMode");

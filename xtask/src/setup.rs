@@ -9,7 +9,9 @@
 //! - linux64 for glibc 2.17: `cargo-zigbuild` (`cargo install`), with zig from the venv;
 //! - win64: the `x86_64-pc-windows-gnu` standard library (rustup's target when installed, else
 //!   Debian's `rustc-web` + `rust-web-src`, built with `-Z build-std`) and the mingw-w64 linker;
-//! - for the tests of the win64 binaries: Wine.
+//! - for the tests of the win64 binaries: Wine;
+//! - for the tests in the SSP masters OSP libcosim and Ecos (`libcosimpy`, `ecospy` in the venv):
+//!   Debian's `libtbb12`, which Ecos's library links against.
 //!
 //! Debian packages are installed with apt-get when running as root, else named in a clear error.
 
@@ -313,6 +315,15 @@ fn wine_packages() -> Vec<&'static str> {
     }
 }
 
+/// Ecos (`ecospy`) loads Intel TBB's runtime, which its wheel does not carry.
+fn ssp_master_packages() -> Vec<&'static str> {
+    if runs("dpkg", &["-s", "libtbb12"]) {
+        Vec::new()
+    } else {
+        vec!["libtbb12"]
+    }
+}
+
 fn ensure_cargo_zigbuild() -> Result {
     if runs("cargo-zigbuild", &["--version"]) {
         return Ok(());
@@ -339,7 +350,11 @@ pub fn ensure_cross_toolchains() -> Result {
 pub fn setup() -> Result {
     let mut packages = cross_packages();
     packages.extend(wine_packages());
-    apt_install(&packages, "building and testing binaries/win64")?;
+    packages.extend(ssp_master_packages());
+    apt_install(
+        &packages,
+        "building and testing binaries/win64, running the SSP masters",
+    )?;
     ensure_cross_toolchains()?;
     ensure_libclang()?;
     println!("xtask: set-up complete");

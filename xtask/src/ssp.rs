@@ -4,23 +4,27 @@
 //! ```text
 //! hydraulic_servo_tsmcspo.ssp
 //! ├── SystemStructure.ssd           system `loop`: components, connectors, connections,
-//! │                                 the Section 4 parameters as an inline ParameterBinding
+//! │                                 each component's Section 4 parameters as its inline
+//! │                                 ParameterBinding
 //! └── resources/
 //!     ├── tsmcspo.fmu               component `controller`
 //!     └── hydraulic_servo.fmu       component `plant`
 //! ```
 //!
 //! Connections (INTERFACE.md): plant.theta → controller.theta, plant.omega → controller.omega,
-//! controller.u → plant.u. The parameter set is the paper's Section 4 with TSMCSPO: the reduced
-//! plant (`plant.model` = 1) and the built-in Figure 6 reference (`controller.reference` = 1).
-//! Enumeration parameters are given as `ssv:Integer` with the item's value, which is what tools
-//! that set them through fmi2SetInteger (fmpy among them) understand.
+//! controller.u → plant.u. The parameter set `section4_tsmcspo` is the paper's Section 4 with
+//! TSMCSPO: the reduced plant (`model` = 1) and the built-in Figure 6 reference
+//! (`reference` = 1). Each component carries its own part as a ParameterBinding on the
+//! component, named without the component prefix: the placement OSP libcosim and Ecos apply
+//! (both ignore system-level bindings named `controller.reference`; SSP allows either). The
+//! selectors are Integer variables, given as `ssv:Integer`.
 //!
-//! What a user of fmpy.ssp must know (fmpy 0.3.x; see docs/loop.md): `simulate_ssp` ignores
-//! the ParameterBindings (pass them as its `parameter_set` argument, read back with
-//! `fmpy.ssp.ssd.read_ssd`), starts every connector at 0 instead of the FMUs' initial outputs,
-//! and steps the components in parallel (Jacobi: the plant gets the controller's u of the
-//! previous step, one step of delay compared with the native master's sequential coupling).
+//! What a user of each master does (docs/loop.md): libcosim applies the bindings by itself;
+//! Ecos applies them when `init(parameter_set="section4_tsmcspo")` names the set; fmpy.ssp
+//! 0.3.x ignores them (pass them, prefixed with the component name, as `simulate_ssp`'s
+//! `parameter_set`), starts every connector at 0 instead of the FMUs' initial outputs. All three
+//! step the components in parallel (Jacobi: the plant gets the controller's u of the previous
+//! step, one step of delay compared with the native master's sequential coupling).
 
 use crate::Result;
 use crate::pack::fmu_dir;
@@ -69,11 +73,14 @@ const CONNECTIONS: &[(&str, &str, &str, &str)] = &[
     ("controller", "u", "plant", "u"),
 ];
 
-/// Integer-valued parameters of the Section 4 run (name, value).
-const PARAMETERS: &[(&str, i32)] = &[
-    ("controller.controller", 4),
-    ("controller.reference", 1),
-    ("plant.model", 1),
+/// The name of the parameter set, which Ecos's `init(parameter_set=...)` names.
+pub const PARAMETER_SET: &str = "section4_tsmcspo";
+
+/// Integer-valued parameters of the Section 4 run: (component, variable, value).
+const PARAMETERS: &[(&str, &str, i32)] = &[
+    ("controller", "controller", 4),
+    ("controller", "reference", 1),
+    ("plant", "model", 1),
 ];
 
 /// An element with attributes, as quick-xml events (quick-xml escapes the attribute values).
@@ -119,33 +126,6 @@ pub fn system_structure() -> Result<String> {
             ),
         ],
     )))?;
-    for tag in [
-        "ssd:ParameterBindings",
-        "ssd:ParameterBinding",
-        "ssd:ParameterValues",
-    ] {
-        w.write_event(Event::Start(BytesStart::new(tag)))?;
-    }
-    w.write_event(Event::Start(start(
-        "ssv:ParameterSet",
-        &[("version", "1.0"), ("name", "section4_tsmcspo")],
-    )))?;
-    w.write_event(Event::Start(BytesStart::new("ssv:Parameters")))?;
-    for (name, v) in PARAMETERS {
-        w.write_event(Event::Start(start("ssv:Parameter", &[("name", name)])))?;
-        let value = v.to_string();
-        w.write_event(Event::Empty(start("ssv:Integer", &[("value", &value)])))?;
-        w.write_event(Event::End(BytesEnd::new("ssv:Parameter")))?;
-    }
-    for tag in [
-        "ssv:Parameters",
-        "ssv:ParameterSet",
-        "ssd:ParameterValues",
-        "ssd:ParameterBinding",
-        "ssd:ParameterBindings",
-    ] {
-        w.write_event(Event::End(BytesEnd::new(tag)))?;
-    }
     w.write_event(Event::Start(BytesStart::new("ssd:Elements")))?;
     for (name, fmu, connectors) in COMPONENTS {
         let source = format!("resources/{fmu}");
@@ -167,6 +147,7 @@ pub fn system_structure() -> Result<String> {
             w.write_event(Event::End(BytesEnd::new("ssd:Connector")))?;
         }
         w.write_event(Event::End(BytesEnd::new("ssd:Connectors")))?;
+        parameter_binding(&mut w, name)?;
         w.write_event(Event::End(BytesEnd::new("ssd:Component")))?;
     }
     w.write_event(Event::End(BytesEnd::new("ssd:Elements")))?;
@@ -192,6 +173,46 @@ pub fn system_structure() -> Result<String> {
     let mut bytes = w.into_inner();
     bytes.push(b'\n');
     Ok(String::from_utf8(bytes)?)
+}
+
+/// The component's part of the parameter set, as its inline ParameterBinding (after its
+/// Connectors, as SSP 1.0 orders them), the names without the component prefix.
+fn parameter_binding(w: &mut Writer<Vec<u8>>, component: &str) -> Result {
+    let own: Vec<_> = PARAMETERS
+        .iter()
+        .filter(|(c, ..)| *c == component)
+        .collect();
+    if own.is_empty() {
+        return Ok(());
+    }
+    for tag in [
+        "ssd:ParameterBindings",
+        "ssd:ParameterBinding",
+        "ssd:ParameterValues",
+    ] {
+        w.write_event(Event::Start(BytesStart::new(tag)))?;
+    }
+    w.write_event(Event::Start(start(
+        "ssv:ParameterSet",
+        &[("version", "1.0"), ("name", PARAMETER_SET)],
+    )))?;
+    w.write_event(Event::Start(BytesStart::new("ssv:Parameters")))?;
+    for (_, name, v) in own {
+        w.write_event(Event::Start(start("ssv:Parameter", &[("name", name)])))?;
+        let value = v.to_string();
+        w.write_event(Event::Empty(start("ssv:Integer", &[("value", &value)])))?;
+        w.write_event(Event::End(BytesEnd::new("ssv:Parameter")))?;
+    }
+    for tag in [
+        "ssv:Parameters",
+        "ssv:ParameterSet",
+        "ssd:ParameterValues",
+        "ssd:ParameterBinding",
+        "ssd:ParameterBindings",
+    ] {
+        w.write_event(Event::End(BytesEnd::new(tag)))?;
+    }
+    Ok(())
 }
 
 /// Writes the SSP next to the packed FMUs (`fmus` as returned by `pack::build_and_pack`).
@@ -226,7 +247,7 @@ pub fn write_ssp_to(path: &Path, fmus: &[PathBuf]) -> Result {
 
 #[cfg(test)]
 mod tests {
-    #![allow(clippy::unwrap_used)]
+    #![allow(clippy::unwrap_used, clippy::expect_used)]
     use super::*;
 
     #[test]
@@ -264,5 +285,36 @@ mod tests {
         assert_eq!(depth, 0);
         assert_eq!(connections, CONNECTIONS.len());
         assert_eq!(parameters, PARAMETERS.len());
+    }
+
+    #[test]
+    fn parameters_are_bound_on_their_component_without_its_prefix() {
+        let xml = system_structure().unwrap();
+        let mut reader = quick_xml::Reader::from_str(&xml);
+        let (mut component, mut bound) = (None, Vec::new());
+        loop {
+            match reader.read_event().unwrap() {
+                Event::Start(e) if e.name().as_ref() == b"ssd:Component" => {
+                    let name = e.try_get_attribute("name").unwrap().unwrap();
+                    component = Some(String::from_utf8(name.value.to_vec()).unwrap());
+                }
+                Event::End(e) if e.name().as_ref() == b"ssd:Component" => component = None,
+                Event::Start(e) if e.name().as_ref() == b"ssv:Parameter" => {
+                    let name = e.try_get_attribute("name").unwrap().unwrap();
+                    let name = String::from_utf8(name.value.to_vec()).unwrap();
+                    bound.push((
+                        component.clone().expect("a binding outside a component"),
+                        name,
+                    ));
+                }
+                Event::Eof => break,
+                _ => {}
+            }
+        }
+        let expected: Vec<_> = PARAMETERS
+            .iter()
+            .map(|(c, n, _)| (c.to_string(), n.to_string()))
+            .collect();
+        assert_eq!(bound, expected);
     }
 }

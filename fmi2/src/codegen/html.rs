@@ -118,7 +118,7 @@ impl Row {
             variability: variability_text(v.variability).to_string(),
             unit: unit_text(v),
             start: start_text(v),
-            description: v.description.to_string(),
+            description: v.described(true),
             clocks: String::new(),
         }
     }

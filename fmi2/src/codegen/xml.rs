@@ -194,7 +194,7 @@ pub fn variable_attrs(v: &Variable) -> Vec<(&'static str, String)> {
     attrs(&[
         ("name", some(v.name)),
         ("valueReference", some(v.value_reference.to_string())),
-        ("description", some(v.description)),
+        ("description", some(v.described(false))),
         ("causality", some(causality_text(v.causality))),
         ("variability", some(variability_text(v.variability))),
         ("initial", v.initial.map(|i| initial_text(i).to_string())),

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="hydraulic_servo" instantiationToken="{26a4e8ab-28d2-05d4-a974-45fab4b6bfcc}" description="Hydraulic servo of the TSMCSPO paper (Wang et al. 2019): valve-controlled single-rod cylinder driving a link (eq. 25-28, nonlinear) or the identified 2nd-order model (eq. 32, 35)" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="hydraulic_servo" instantiationToken="{e01e4346-86e7-4ee1-42e3-1ebe78ba0358}" description="Hydraulic servo of the TSMCSPO paper (Wang et al. 2019): valve-controlled single-rod cylinder driving a link (eq. 25-28, nonlinear) or the identified 2nd-order model (eq. 32, 35)" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="hydraulic_servo" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="hydraulic_servo" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -75,12 +75,6 @@
       <DisplayUnit name="l/min" factor="6e4"/>
     </Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <EnumerationType name="PlantModel">
-      <Item name="reduced" value="1" description="reduced model J1·θ̈ = u − D1·θ̇ − h·θ − F_ext/F_gain (eq. 32 with Ψ of eq. 35)"/>
-      <Item name="nonlinear" value="2" description="nonlinear single-rod cylinder, 4/3 servo valve, link (eq. 25-28)"/>
-    </EnumerationType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Sample instants, mode changes and other events"/>
     <Category name="logStatusWarning" description="Messages with status fmi3Warning"/>
@@ -106,7 +100,7 @@
     <Float64 name="F_stop" valueReference="19" description="end-stop force on the piston" causality="output" variability="continuous" initial="calculated" unit="N"/>
     <Int32 name="n_steps" valueReference="20" description="accepted internal integrator steps since initialization" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="n_rejected" valueReference="21" description="rejected internal integrator steps since initialization" causality="output" variability="discrete" initial="calculated"/>
-    <Enumeration name="model" valueReference="100" description="1 reduced (eq. 32, 35), 2 nonlinear (eq. 25-28)" causality="parameter" variability="fixed" initial="exact" declaredType="PlantModel" start="2"/>
+    <Int32 name="model" valueReference="100" description="plant model: 1 reduced, 2 nonlinear" causality="parameter" variability="fixed" initial="exact" min="1" max="2" start="2"/>
     <Float64 name="theta_start" valueReference="101" description="initial link angle" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0"/>
     <Float64 name="encoder_resolution" valueReference="102" description="encoder quantum (0.018°, Section 5); 0 turns quantization off" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" min="0" start="3.1415926535897925e-4"/>
     <Float64 name="d_bore" valueReference="103" description="piston (bore) diameter; A1 = π/4·d_bore²" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.04"/>
