@@ -9,7 +9,7 @@ import pytest
 from test_fmi_calls import Captured, slave
 
 CONTROLLER_BAD = [
-    ("lambda_d", 0.0), ("lambda_d", -10.0), ("r", 0.0), ("r", 1.0), ("r", 1.5), ("delta", 0.0),
+    ("lambda_d", 0.0), ("lambda_d", -10.0), ("r", 0.0), ("r", 1.01), ("r", 1.5), ("delta", 0.0),
     ("eps_c", 0.0), ("eps_0", 0.0), ("J1", 0.0), ("J1", -3.47), ("D1", -1.0), ("Ts", 0.0),
     ("Ts", -0.002), ("u_max", 0.0), ("beta", 0.0), ("D1_retract", -1.0),
 ]

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="tsmcspo" guid="{73057e21-81cd-22a4-6c7a-d55521f2bf3b}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="tsmcspo" guid="{55b9ce00-c1ca-9b8d-4425-d098e15efbf4}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="tsmcspo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -138,67 +138,67 @@
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="Ts" valueReference="102" description="controller sample period (Remark 3)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1e-6" start="2e-3"/>
+      <Real unit="s" min="1e-6" max="1" start="2e-3"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="J1" valueReference="103" description="identified inertia of eq. 32" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="V.s2/rad" min="0" start="3.47"/>
+      <Real unit="V.s2/rad" min="1e-3" max="1e3" start="3.47"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="D1" valueReference="104" description="identified damping of eq. 32" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="V.s/rad" min="0" start="45.35"/>
+      <Real unit="V.s/rad" min="0" max="1e4" start="45.35"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="lambda_d" valueReference="105" description="SPO design pole λd (eq. 15, Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0" start="10"/>
+      <Real unit="1/s" min="0.01" max="1e6" start="10"/>
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="u_max" valueReference="106" description="command limit; the default never binds: the paper&apos;s simulation needs at most 29 V (TSMCSPO)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="V" min="0" start="1e3"/>
+      <Real unit="V" min="1e-3" max="1e4" start="1e3"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="beta" valueReference="107" description="β of the terminal surface s = ė + β|e|^r sign(e) (eq. 19, Table 1) [rad^(1-r)/s]" causality="parameter" variability="tunable" initial="exact">
-      <Real min="0" start="10"/>
+      <Real min="1e-3" max="1e3" start="10"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="eta" valueReference="108" description="η1 of the terminal reaching term η|ŝ|^r sign(ŝ) of TSMCSPO (eq. 21, 34, Table 1)" causality="parameter" variability="tunable" initial="exact">
-      <Real min="0" start="10"/>
+      <Real min="0" max="1e3" start="10"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="r" valueReference="109" description="fractional power r of TSMC and TSMCSPO, 0 &lt; r &lt; 1 (Table 1)" causality="parameter" variability="tunable" initial="exact">
-      <Real min="0" max="1" start="0.7"/>
+      <Real min="0.01" max="1" start="0.7"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="delta" valueReference="110" description="Δ of the singularity rule (eq. 22): |e| &lt; Δ counts as e = 0 (Table 1)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="rad" min="0" start="0.01"/>
+      <Real unit="rad" min="1e-9" max="1" start="0.01"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="eps_c" valueReference="111" description="εc, boundary layer of sat(s/εc) in SMC, SMCSPO and TSMCSPO with switching = sat (Table 1; 0.2 in the experiment)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="rad/s" min="0" start="1"/>
+      <Real unit="rad/s" min="1e-6" max="1e3" start="1"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="eps_0" valueReference="112" description="ε0, boundary layer of the SPO&apos;s sat(x̃1/ε0) (eq. 6)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" min="0" start="1"/>
+      <Real unit="rad" min="1e-6" max="1e3" start="1"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="gamma" valueReference="113" description="Γ, assumed bound of the perturbation |Ψ| (Assumption 1); TSMCSPO switching gain Γ·R_max·k1/ε0" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="rad/s2" min="0" start="1"/>
+      <Real unit="rad/s2" min="0" max="1e3" start="1"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="K1" valueReference="114" description="K1, reaching gain of SMC and SMCSPO (Section 4)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="rad/s2" min="0" start="10"/>
+      <Real unit="rad/s2" min="0" max="1e4" start="10"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="c" valueReference="115" description="c, slope of the linear surface s = ė + c·e of SMC and SMCSPO (Section 4)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1/s" min="0" start="10"/>
+      <Real unit="1/s" min="1e-3" max="1e3" start="10"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="eta2" valueReference="116" description="η2, switching gain of TSMC (Section 4 (c))" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="rad/s2" min="0" start="0.6"/>
+      <Real unit="rad/s2" min="0" max="1e3" start="0.6"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="eta3" valueReference="117" description="η3, terminal reaching gain of TSMC (Section 4 (c))" causality="parameter" variability="tunable" initial="exact">
-      <Real min="0" start="10"/>
+      <Real min="0" max="1e3" start="10"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="switching" valueReference="118" description="switching function of TSMCSPO: 1 sign(ŝ) (simulation), 2 sat(ŝ/eps_c) (experiment)" causality="parameter" variability="tunable" initial="exact">
@@ -206,7 +206,7 @@
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="theta_d0" valueReference="119" description="offset added to the built-in Figure 6 reference (reference = 1), e.g. the plant&apos;s start angle" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0"/>
+      <Real unit="rad" displayUnit="deg" min="-1e3" max="1e3" start="0"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="asymmetry" valueReference="120" description="velocity term of the laws: 0 off, one D1 (the paper); 1 direction, D1 extending and D1_retract retracting (single-rod cylinder)" causality="parameter" variability="tunable" initial="exact">
@@ -214,7 +214,7 @@
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="D1_retract" valueReference="121" description="damping of eq. 32 while retracting (velocity &lt; 0), used when asymmetry = 1; D1 is then the extending one" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="V.s/rad" min="0" start="45.35"/>
+      <Real unit="V.s/rad" min="0" max="1e4" start="45.35"/>
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="k1" valueReference="130" description="SPO gain k1 = 3·λd·ε0 (eq. 15: k1/ε0 = 3λd)" causality="calculatedParameter" variability="fixed" initial="calculated">
@@ -234,11 +234,11 @@
     </ScalarVariable>
     <!-- index 42 -->
     <ScalarVariable name="u_db" valueReference="134" description="dead-band compensation: u is offset by ±u_db outside ±u_db_band (the inverse of an overlapped valve spool&apos;s dead band); 0 turns it off" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="V" min="0" start="0"/>
+      <Real unit="V" min="0" max="1e3" start="0"/>
     </ScalarVariable>
     <!-- index 43 -->
     <ScalarVariable name="u_db_band" valueReference="135" description="half-width of the band around u = 0 in which the dead-band compensation ramps linearly from 0 to ±(u_db_band + u_db)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="V" min="0" start="0.05"/>
+      <Real unit="V" min="1e-6" max="1e3" start="0.05"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

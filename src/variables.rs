@@ -211,13 +211,13 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
         Variable::enumeration("controller", 100, "Controller", 4, "control law").parameter(),
         Variable::enumeration("reference", 101, "Reference", 0, "reference source").parameter(),
         Variable::real("Ts", 102, 0.002, "controller sample period (Remark 3)")
-            .parameter().min(1e-6)
+            .parameter().range(1e-6, 1.0)
             .unit("s"),
         Variable::real("J1", 103, 3.47, "identified inertia of eq. 32")
-            .tunable().positive()
+            .tunable().range(1e-3, 1e3)
             .unit("V.s2/rad"),
         Variable::real("D1", 104, 45.35, "identified damping of eq. 32")
-            .tunable().non_negative()
+            .tunable().range(0.0, 1e4)
             .unit("V.s/rad"),
         Variable::real(
             "lambda_d",
@@ -225,7 +225,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             10.0,
             "SPO design pole λd (eq. 15, Table 1)",
         )
-        .parameter().positive()
+        .parameter().range(1e-2, 1e6)
         .unit("1/s"),
         Variable::real(
             "u_max",
@@ -233,7 +233,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             1000.0,
             "command limit; the default never binds: the paper's simulation needs at most 29 V (TSMCSPO)",
         )
-        .tunable().positive()
+        .tunable().range(1e-3, 1e4)
         .unit("V"),
         // --- gains of the laws (Table 1, Section 4), tunable online ---
         Variable::real(
@@ -242,28 +242,28 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             10.0,
             "β of the terminal surface s = ė + β|e|^r sign(e) (eq. 19, Table 1) [rad^(1-r)/s]",
         )
-        .tunable().positive(),
+        .tunable().range(1e-3, 1e3),
         Variable::real(
             "eta",
             108,
             10.0,
             "η1 of the terminal reaching term η|ŝ|^r sign(ŝ) of TSMCSPO (eq. 21, 34, Table 1)",
         )
-        .tunable().non_negative(),
+        .tunable().range(0.0, 1e3),
         Variable::real(
             "r",
             109,
             0.7,
             "fractional power r of TSMC and TSMCSPO, 0 < r < 1 (Table 1)",
         )
-        .tunable().above(0.0).below(1.0),
+        .tunable().range(0.01, 1.0),
         Variable::real(
             "delta",
             110,
             0.01,
             "Δ of the singularity rule (eq. 22): |e| < Δ counts as e = 0 (Table 1)",
         )
-        .tunable().positive()
+        .tunable().range(1e-9, 1.0)
         .unit("rad"),
         Variable::real(
             "eps_c",
@@ -271,7 +271,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             1.0,
             "εc, boundary layer of sat(s/εc) in SMC, SMCSPO and TSMCSPO with switching = sat (Table 1; 0.2 in the experiment)",
         )
-        .tunable().positive()
+        .tunable().range(1e-6, 1e3)
         .unit("rad/s"),
         Variable::real(
             "eps_0",
@@ -279,7 +279,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             1.0,
             "ε0, boundary layer of the SPO's sat(x̃1/ε0) (eq. 6)",
         )
-        .parameter().positive()
+        .parameter().range(1e-6, 1e3)
         .unit("rad"),
         Variable::real(
             "gamma",
@@ -287,7 +287,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             1.0,
             "Γ, assumed bound of the perturbation |Ψ| (Assumption 1); TSMCSPO switching gain Γ·R_max·k1/ε0",
         )
-        .tunable().non_negative()
+        .tunable().range(0.0, 1e3)
         .unit("rad/s2"),
         Variable::real(
             "K1",
@@ -295,7 +295,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             10.0,
             "K1, reaching gain of SMC and SMCSPO (Section 4)",
         )
-        .tunable().non_negative()
+        .tunable().range(0.0, 1e4)
         .unit("rad/s2"),
         Variable::real(
             "c",
@@ -303,7 +303,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             10.0,
             "c, slope of the linear surface s = ė + c·e of SMC and SMCSPO (Section 4)",
         )
-        .tunable().positive()
+        .tunable().range(1e-3, 1e3)
         .unit("1/s"),
         Variable::real(
             "eta2",
@@ -311,7 +311,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             0.6,
             "η2, switching gain of TSMC (Section 4 (c))",
         )
-        .tunable().non_negative()
+        .tunable().range(0.0, 1e3)
         .unit("rad/s2"),
         Variable::real(
             "eta3",
@@ -319,7 +319,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             10.0,
             "η3, terminal reaching gain of TSMC (Section 4 (c))",
         )
-        .tunable().non_negative(),
+        .tunable().range(0.0, 1e3),
         Variable::enumeration(
             "switching",
             118,
@@ -334,7 +334,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             0.0,
             "offset added to the built-in Figure 6 reference (reference = 1), e.g. the plant's start angle",
         )
-        .parameter()
+        .parameter().range(-1e3, 1e3)
         .unit("rad")
         .display_unit("deg"),
         // --- beyond the paper: direction-dependent damping (docs/controller.md, eq. 34a-34c) ---
@@ -352,7 +352,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             45.35,
             "damping of eq. 32 while retracting (velocity < 0), used when asymmetry = 1; D1 is then the extending one",
         )
-        .tunable().non_negative()
+        .tunable().range(0.0, 1e4)
         .unit("V.s/rad"),
         // --- SPO design values derived from lambda_d and eps_0 (eq. 15, 18) ---
         Variable::real(
@@ -388,8 +388,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             0.0,
             "dead-band compensation: u is offset by ±u_db outside ±u_db_band (the inverse of an overlapped valve spool's dead band); 0 turns it off",
         )
-        .tunable()
-        .min(0.0)
+        .tunable().range(0.0, 1e3)
         .unit("V"),
         Variable::real(
             "u_db_band",
@@ -397,8 +396,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             0.05,
             "half-width of the band around u = 0 in which the dead-band compensation ramps linearly from 0 to ±(u_db_band + u_db)",
         )
-        .tunable()
-        .positive()
+        .tunable().range(1e-6, 1e3)
         .unit("V"),
     ],
 };

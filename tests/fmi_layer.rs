@@ -581,14 +581,20 @@ fn work_per_call_is_bounded_by_the_ts_range_and_the_sample_cap() {
         assert!(
             log.iter()
                 .any(|(_, _, m)| m.contains(&format!("Ts = {}", fmi2::Num(tiny)))
-                    && m.contains(">= 1e-6")),
+                    && m.contains("in [1e-6, 1]")),
             "{log:?}"
         );
         unsafe { raw.lib.fmi2Reset(c) };
     }
     unsafe { raw.lib.fmi2FreeInstance(c) };
-    // A huge step is discarded above the cap (returns at once); the master splits it.
+    // A huge step is discarded above the cap (returns at once); the master splits it. The
+    // reason is debug logging: logStatusDiscard on.
     let c = initialized(&raw);
+    let discards = [c"logStatusDiscard".as_ptr()];
+    assert_eq!(
+        unsafe { raw.lib.fmi2SetDebugLogging(c, 1, 1, discards.as_ptr()) },
+        OK
+    );
     assert_eq!(step(&raw, c, 0.0, 1e9), DISCARD);
     assert!(raw.captured.contains("more than 100000 samples"));
     unsafe { raw.lib.fmi2FreeInstance(c) };
@@ -606,7 +612,7 @@ fn a_refused_multi_value_set_changes_nothing() {
     );
     assert!(
         raw.captured
-            .contains("delta = -1 is out of range: it must be > 0")
+            .contains("delta = -1 is out of range: it must be in [1e-9, 1]")
     );
     assert_eq!(get_real(&raw, c, "r"), 0.7);
     unsafe { raw.lib.fmi2FreeInstance(c) };

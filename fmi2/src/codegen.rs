@@ -798,7 +798,9 @@ mod tests {
                 start: Some(Value::Real(4.0)),
                 ..Variable::real("c", 2, 4.0, "a constant output").output()
             },
-            Variable::real("k", 3, 2.0, "a gain").tunable().positive(),
+            Variable::real("k", 3, 2.0, "a gain")
+                .tunable()
+                .non_negative(),
         ];
         let xml = model_description_xml(&table(WITH_CONSTANT)).unwrap();
         let outputs = xml.split("<Outputs>").nth(1).unwrap();

@@ -62,13 +62,11 @@ pub struct Variable {
     pub start: Option<Value>,
     pub unit: Option<&'static str>,
     pub display_unit: Option<&'static str>,
-    /// Allowed range. FMI's `min` and `max` are inclusive; `min_exclusive` (`max_exclusive`)
-    /// also refuses the bound itself, for quantities that must be > 0: the XML shows the bound,
-    /// the layer's check and its message say "> 0".
+    /// Allowed range, inclusive as FMI's `min` and `max` are: the layer accepts exactly what the
+    /// XML declares. A quantity that must be > 0 declares the smallest value its numerics
+    /// can compute with, not 0.
     pub min: Option<f64>,
     pub max: Option<f64>,
-    pub min_exclusive: bool,
-    pub max_exclusive: bool,
     /// The `nominal` attribute: the magnitude a solver scales this variable by.
     pub nominal: Option<f64>,
 }
@@ -94,8 +92,6 @@ impl Variable {
             display_unit: None,
             min: None,
             max: None,
-            min_exclusive: false,
-            max_exclusive: false,
             nominal: None,
         }
     }
@@ -224,23 +220,9 @@ impl Variable {
         self
     }
 
-    /// Greater than `bound` (the XML's `min` is the bound; the bound itself is refused).
-    pub const fn above(mut self, bound: f64) -> Self {
-        self.min = Some(bound);
-        self.min_exclusive = true;
-        self
-    }
-
-    /// Less than `bound` (the XML's `max` is the bound; the bound itself is refused).
-    pub const fn below(mut self, bound: f64) -> Self {
-        self.max = Some(bound);
-        self.max_exclusive = true;
-        self
-    }
-
-    /// > 0.
-    pub const fn positive(self) -> Self {
-        self.above(0.0)
+    /// `min <= x <= max`.
+    pub const fn range(self, min: f64, max: f64) -> Self {
+        self.min(min).max(max)
     }
 
     /// >= 0.
@@ -257,40 +239,24 @@ impl Variable {
     #[inline]
     pub fn in_range(&self, x: f64) -> bool {
         let above_min = match self.min {
-            Some(min) if self.min_exclusive => x > min,
             Some(min) => x >= min,
             None => !x.is_nan(),
         };
         let below_max = match self.max {
-            Some(max) if self.max_exclusive => x < max,
             Some(max) => x <= max,
             None => !x.is_nan(),
         };
         above_min && below_max
     }
 
-    /// The range in words: "> 0", ">= 0", "<= 1", "in [a, b]", "in (0, 1)".
+    /// The range in words, as the XML declares it: ">= 0", "<= 1", "in [a, b]".
     pub fn range_text(&self) -> String {
         use crate::text::Num;
         match (self.min, self.max) {
             (None, None) => "finite".to_string(),
-            (Some(min), None) => format!(
-                "{} {}",
-                if self.min_exclusive { ">" } else { ">=" },
-                Num(min)
-            ),
-            (None, Some(max)) => format!(
-                "{} {}",
-                if self.max_exclusive { "<" } else { "<=" },
-                Num(max)
-            ),
-            (Some(min), Some(max)) => format!(
-                "in {}{}, {}{}",
-                if self.min_exclusive { "(" } else { "[" },
-                Num(min),
-                Num(max),
-                if self.max_exclusive { ")" } else { "]" }
-            ),
+            (Some(min), None) => format!(">= {}", Num(min)),
+            (None, Some(max)) => format!("<= {}", Num(max)),
+            (Some(min), Some(max)) => format!("in [{}, {}]", Num(min), Num(max)),
         }
     }
 

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hydraulic_servo" guid="{faac22c6-3ff2-1d9c-24dc-6a1ef21e818d}" description="Hydraulic servo of the TSMCSPO paper (Wang et al. 2019): valve-controlled single-rod cylinder driving a link (eq. 25-28, nonlinear) or the identified 2nd-order model (eq. 32, 35)" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="4">
+<fmiModelDescription fmiVersion="2.0" modelName="hydraulic_servo" guid="{784e876c-ae01-10d8-3829-c4528cd75617}" description="Hydraulic servo of the TSMCSPO paper (Wang et al. 2019): valve-controlled single-rod cylinder driving a link (eq. 25-28, nonlinear) or the identified 2nd-order model (eq. 32, 35)" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="4">
   <ModelExchange modelIdentifier="hydraulic_servo" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="hydraulic_servo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -99,7 +99,7 @@
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="F_ext" valueReference="1" description="external load on the piston, positive against extension (adds to F_d of eq. 27)" causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+      <Real unit="N" min="-1e6" max="1e6" start="0"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="theta" valueReference="10" description="link angle θ1 (eq. 25: x_p = x_p0 + R·θ1)" causality="output" variability="continuous" initial="calculated">
@@ -163,131 +163,131 @@
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="d_bore" valueReference="103" description="piston (bore) diameter; A1 = π/4·d_bore²" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.04"/>
+      <Real unit="m" min="1e-3" max="1" start="0.04"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="d_rod" valueReference="104" description="rod diameter; A2 = π/4·(d_bore² − d_rod²)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.02"/>
+      <Real unit="m" min="0" max="1" start="0.02"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="stroke" valueReference="105" description="stroke L: end stops at x_p = 0 and x_p = L" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.2"/>
+      <Real unit="m" min="1e-3" max="10" start="0.2"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="V01" valueReference="106" description="dead volume of chamber 1 (at x_p = 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3" min="0" start="4e-5"/>
+      <Real unit="m3" min="1e-9" max="1" start="4e-5"/>
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="V02" valueReference="107" description="dead volume of chamber 2 (at x_p = L)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3" min="0" start="4e-5"/>
+      <Real unit="m3" min="1e-9" max="1" start="4e-5"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="R" valueReference="108" description="link radius of eq. 25 (x_p = x_p0 + R·θ)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.2"/>
+      <Real unit="m" min="1e-3" max="10" start="0.2"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="x_p0" valueReference="109" description="piston position at θ = 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.02"/>
+      <Real unit="m" min="0" max="10" start="0.02"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="Ps" valueReference="110" description="supply pressure" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" start="2e7"/>
+      <Real unit="Pa" displayUnit="MPa" min="0" max="1e9" start="2e7"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="Pt" valueReference="111" description="tank pressure" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" start="0"/>
+      <Real unit="Pa" displayUnit="MPa" min="-1e5" max="1e8" start="0"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="beta_e" valueReference="112" description="effective bulk modulus βe" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" min="0" start="1e9"/>
+      <Real unit="Pa" displayUnit="MPa" min="1e6" max="1e11" start="1e9"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="Ct" valueReference="113" description="internal (cross-piston) leakage coefficient" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3/(s.Pa)" min="0" start="2e-13"/>
+      <Real unit="m3/(s.Pa)" min="0" max="1e-9" start="2e-13"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="Q_nom" valueReference="120" description="valve nominal flow per metering edge at dp_nom and u_nom (10 l/min)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3/s" displayUnit="l/min" min="0" start="1.6666666666666666e-4"/>
+      <Real unit="m3/s" displayUnit="l/min" min="1e-9" max="1" start="1.6666666666666666e-4"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="dp_nom" valueReference="121" description="pressure drop per edge of the rating" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" min="0" start="3.5e6"/>
+      <Real unit="Pa" displayUnit="MPa" min="1e3" max="1e9" start="3.5e6"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="u_nom" valueReference="122" description="command of the rating" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V" min="0" start="10"/>
+      <Real unit="V" min="1e-3" max="1e3" start="10"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="u_sat" valueReference="123" description="spool saturation: |x_v| ≤ u_sat" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V" min="0" start="10"/>
+      <Real unit="V" min="1e-3" max="1e3" start="10"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="tau_v" valueReference="124" description="spool time constant τv; 0: the spool follows u at once" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0"/>
+    <ScalarVariable name="tau_v" valueReference="124" description="spool time constant τv; 0 (and any value below 1e-6 s): the spool follows u at once" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="10" start="0"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="dp_reg" valueReference="125" description="regularisation pressure of √|Δp| near Δp = 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" min="0" start="1e5"/>
+      <Real unit="Pa" displayUnit="MPa" min="1" max="1e8" start="1e5"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="b" valueReference="130" description="viscous friction on the piston" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" min="0" start="2e3"/>
+      <Real unit="N.s/m" min="0" max="1e7" start="2e3"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="m_piston" valueReference="131" description="mass of piston and rod" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" start="3"/>
+      <Real unit="kg" min="1e-3" max="1e4" start="3"/>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="J_link" valueReference="132" description="inertia of the link (with its load) about the joint" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" start="6"/>
+      <Real unit="kg.m2" min="0" max="1e4" start="6"/>
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="m_load" valueReference="133" description="mass of link and load, for gravity" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" start="20"/>
+      <Real unit="kg" min="0" max="1e4" start="20"/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="r_load" valueReference="134" description="distance joint to centre of gravity (horizontal at θ = 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.45"/>
+      <Real unit="m" min="0" max="10" start="0.45"/>
     </ScalarVariable>
     <!-- index 40 -->
     <ScalarVariable name="g" valueReference="135" description="gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="9.81"/>
+      <Real unit="m/s2" min="-100" max="100" start="9.81"/>
     </ScalarVariable>
     <!-- index 41 -->
     <ScalarVariable name="k_stop" valueReference="140" description="end-stop stiffness" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" min="0" start="1e8"/>
+      <Real unit="N/m" min="1" max="1e10" start="1e8"/>
     </ScalarVariable>
     <!-- index 42 -->
     <ScalarVariable name="d_stop" valueReference="141" description="end-stop damping (full at delta_stop)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" min="0" start="2e5"/>
+      <Real unit="N.s/m" min="0" max="1e8" start="2e5"/>
     </ScalarVariable>
     <!-- index 43 -->
     <ScalarVariable name="delta_stop" valueReference="142" description="penetration over which the end-stop damping ramps up from 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="1e-4"/>
+      <Real unit="m" min="1e-9" max="1" start="1e-4"/>
     </ScalarVariable>
     <!-- index 44 -->
     <ScalarVariable name="p_vap" valueReference="150" description="vapour bound (gauge, like Ps and Pt): pressures stay above it" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" start="-95000"/>
+      <Real unit="Pa" displayUnit="MPa" min="-1e6" max="1e8" start="-95000"/>
     </ScalarVariable>
     <!-- index 45 -->
     <ScalarVariable name="p_cav" valueReference="151" description="band above p_vap in which the bulk modulus falls to 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" min="0" start="5e4"/>
+      <Real unit="Pa" displayUnit="MPa" min="1" max="1e7" start="5e4"/>
     </ScalarVariable>
     <!-- index 46 -->
     <ScalarVariable name="J1" valueReference="160" description="identified inertia of eq. 32" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s2/rad" min="0" start="3.47"/>
+      <Real unit="V.s2/rad" min="1e-3" max="1e3" start="3.47"/>
     </ScalarVariable>
     <!-- index 47 -->
     <ScalarVariable name="D1" valueReference="161" description="identified damping of eq. 32" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s/rad" min="0" start="45.35"/>
+      <Real unit="V.s/rad" min="0" max="1e4" start="45.35"/>
     </ScalarVariable>
     <!-- index 48 -->
     <ScalarVariable name="h" valueReference="162" description="load gain of eq. 35, Ψ = h·θ, in volts" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/rad" start="1"/>
+      <Real unit="V/rad" min="-1e4" max="1e4" start="1"/>
     </ScalarVariable>
     <!-- index 49 -->
     <ScalarVariable name="F_gain" valueReference="163" description="force per volt by which F_ext enters eq. 32 (Section 5: 1 V ≈ 2500 N)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/V" min="0" start="2500"/>
+      <Real unit="N/V" min="1e-3" max="1e9" start="2500"/>
     </ScalarVariable>
     <!-- index 50 -->
     <ScalarVariable name="rtol" valueReference="170" description="relative tolerance of the embedded Runge-Kutta pair (absolute ones scale with it)" causality="parameter" variability="fixed" initial="exact">
@@ -295,7 +295,7 @@
     </ScalarVariable>
     <!-- index 51 -->
     <ScalarVariable name="h_max" valueReference="171" description="largest internal step" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0.01"/>
+      <Real unit="s" min="1e-6" max="1e3" start="0.01"/>
     </ScalarVariable>
     <!-- index 52 -->
     <ScalarVariable name="A1" valueReference="200" description="cap-side piston area" causality="calculatedParameter" variability="fixed" initial="calculated">

@@ -4,6 +4,11 @@
 use crate::Values;
 use fmi2::{ModelError, Num, require};
 
+/// The shortest spool time constant the explicit integrator resolves: it needs steps of about
+/// 3·tau_v, so 1 µs costs some 700 internal steps per 2 ms. A faster spool is instantaneous at
+/// the hydraulics' time scale (1/omega_h, milliseconds) and is run as tau_v = 0.
+pub const TAU_V_INSTANT: f64 = 1e-6;
+
 /// Plain copy of everything the right-hand sides read, with A1, A2, kv, m_eq precomputed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
@@ -71,7 +76,11 @@ impl Params {
             ct: v.Ct,
             kv: v.Q_nom / (v.u_nom * v.dp_nom.sqrt()),
             u_sat: v.u_sat,
-            tau_v: v.tau_v,
+            tau_v: if v.tau_v < TAU_V_INSTANT {
+                0.0
+            } else {
+                v.tau_v
+            },
             dp_reg2: v.dp_reg * v.dp_reg,
             b: v.b,
             m_eq,

@@ -126,6 +126,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "external load on the piston, positive against extension (adds to F_d of eq. 27)",
         )
         .input()
+        .range(-1e6, 1e6)
         .unit("N"),
         // ---- outputs
         Variable::real(
@@ -217,7 +218,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "encoder quantum (0.018°, Section 5); 0 turns quantization off",
         )
         .parameter()
-        .non_negative()
+        .min(0.0)
         .unit("rad")
         .display_unit("deg"),
         // ---- geometry
@@ -228,7 +229,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "piston (bore) diameter; A1 = π/4·d_bore²",
         )
         .parameter()
-        .positive()
+        .range(1e-3, 1.0)
         .unit("m"),
         Variable::real(
             "d_rod",
@@ -237,7 +238,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "rod diameter; A2 = π/4·(d_bore² − d_rod²)",
         )
         .parameter()
-        .positive()
+        .range(0.0, 1.0)
         .unit("m"),
         Variable::real(
             "stroke",
@@ -246,36 +247,38 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "stroke L: end stops at x_p = 0 and x_p = L",
         )
         .parameter()
-        .positive()
+        .range(1e-3, 10.0)
         .unit("m"),
         Variable::real("V01", 106, 4e-5, "dead volume of chamber 1 (at x_p = 0)")
             .parameter()
-            .positive()
+            .range(1e-9, 1.0)
             .unit("m3"),
         Variable::real("V02", 107, 4e-5, "dead volume of chamber 2 (at x_p = L)")
             .parameter()
-            .positive()
+            .range(1e-9, 1.0)
             .unit("m3"),
         Variable::real("R", 108, 0.2, "link radius of eq. 25 (x_p = x_p0 + R·θ)")
             .parameter()
-            .positive()
+            .range(1e-3, 10.0)
             .unit("m"),
         Variable::real("x_p0", 109, 0.02, "piston position at θ = 0")
             .parameter()
-            .non_negative()
+            .range(0.0, 10.0)
             .unit("m"),
         // ---- hydraulics
         Variable::real("Ps", 110, 20e6, "supply pressure")
             .parameter()
+            .range(0.0, 1e9)
             .unit("Pa")
             .display_unit("MPa"),
         Variable::real("Pt", 111, 0.0, "tank pressure")
             .parameter()
+            .range(-1e5, 1e8)
             .unit("Pa")
             .display_unit("MPa"),
         Variable::real("beta_e", 112, 1.0e9, "effective bulk modulus βe")
             .parameter()
-            .positive()
+            .range(1e6, 1e11)
             .unit("Pa")
             .display_unit("MPa"),
         Variable::real(
@@ -285,7 +288,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "internal (cross-piston) leakage coefficient",
         )
         .parameter()
-        .non_negative()
+        .range(0.0, 1e-9)
         .unit("m3/(s.Pa)"),
         // ---- valve
         Variable::real(
@@ -295,30 +298,30 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "valve nominal flow per metering edge at dp_nom and u_nom (10 l/min)",
         )
         .parameter()
-        .positive()
+        .range(1e-9, 1.0)
         .unit("m3/s")
         .display_unit("l/min"),
         Variable::real("dp_nom", 121, 35e5, "pressure drop per edge of the rating")
             .parameter()
-            .positive()
+            .range(1e3, 1e9)
             .unit("Pa")
             .display_unit("MPa"),
         Variable::real("u_nom", 122, 10.0, "command of the rating")
             .parameter()
-            .positive()
+            .range(1e-3, 1e3)
             .unit("V"),
         Variable::real("u_sat", 123, 10.0, "spool saturation: |x_v| ≤ u_sat")
             .parameter()
-            .positive()
+            .range(1e-3, 1e3)
             .unit("V"),
         Variable::real(
             "tau_v",
             124,
             0.0,
-            "spool time constant τv; 0: the spool follows u at once",
+            "spool time constant τv; 0 (and any value below 1e-6 s): the spool follows u at once",
         )
         .parameter()
-        .non_negative()
+        .range(0.0, 10.0)
         .unit("s"),
         Variable::real(
             "dp_reg",
@@ -327,17 +330,17 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "regularisation pressure of √|Δp| near Δp = 0",
         )
         .parameter()
-        .positive()
+        .range(1.0, 1e8)
         .unit("Pa")
         .display_unit("MPa"),
         // ---- mechanics
         Variable::real("b", 130, 2000.0, "viscous friction on the piston")
             .parameter()
-            .non_negative()
+            .range(0.0, 1e7)
             .unit("N.s/m"),
         Variable::real("m_piston", 131, 3.0, "mass of piston and rod")
             .parameter()
-            .positive()
+            .range(1e-3, 1e4)
             .unit("kg"),
         Variable::real(
             "J_link",
@@ -346,11 +349,11 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "inertia of the link (with its load) about the joint",
         )
         .parameter()
-        .positive()
+        .range(0.0, 1e4)
         .unit("kg.m2"),
         Variable::real("m_load", 133, 20.0, "mass of link and load, for gravity")
             .parameter()
-            .non_negative()
+            .range(0.0, 1e4)
             .unit("kg"),
         Variable::real(
             "r_load",
@@ -359,19 +362,20 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "distance joint to centre of gravity (horizontal at θ = 0)",
         )
         .parameter()
-        .non_negative()
+        .range(0.0, 10.0)
         .unit("m"),
         Variable::real("g", 135, 9.81, "gravitational acceleration")
             .parameter()
+            .range(-100.0, 100.0)
             .unit("m/s2"),
         // ---- end stops
         Variable::real("k_stop", 140, 1e8, "end-stop stiffness")
             .parameter()
-            .positive()
+            .range(1.0, 1e10)
             .unit("N/m"),
         Variable::real("d_stop", 141, 2e5, "end-stop damping (full at delta_stop)")
             .parameter()
-            .non_negative()
+            .range(0.0, 1e8)
             .unit("N.s/m"),
         Variable::real(
             "delta_stop",
@@ -380,7 +384,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "penetration over which the end-stop damping ramps up from 0",
         )
         .parameter()
-        .positive()
+        .range(1e-9, 1.0)
         .unit("m"),
         // ---- cavitation
         Variable::real(
@@ -390,6 +394,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "vapour bound (gauge, like Ps and Pt): pressures stay above it",
         )
         .parameter()
+        .range(-1e6, 1e8)
         .unit("Pa")
         .display_unit("MPa"),
         Variable::real(
@@ -399,20 +404,21 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "band above p_vap in which the bulk modulus falls to 0",
         )
         .parameter()
-        .positive()
+        .range(1.0, 1e7)
         .unit("Pa")
         .display_unit("MPa"),
         // ---- reduced model
         Variable::real("J1", 160, 3.47, "identified inertia of eq. 32")
             .parameter()
-            .positive()
+            .range(1e-3, 1e3)
             .unit("V.s2/rad"),
         Variable::real("D1", 161, 45.35, "identified damping of eq. 32")
             .parameter()
-            .non_negative()
+            .range(0.0, 1e4)
             .unit("V.s/rad"),
         Variable::real("h", 162, 1.0, "load gain of eq. 35, Ψ = h·θ, in volts")
             .parameter()
+            .range(-1e4, 1e4)
             .unit("V/rad"),
         Variable::real(
             "F_gain",
@@ -421,7 +427,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "force per volt by which F_ext enters eq. 32 (Section 5: 1 V ≈ 2500 N)",
         )
         .parameter()
-        .positive()
+        .range(1e-3, 1e9)
         .unit("N/V"),
         // ---- integrator
         Variable::real(
@@ -431,11 +437,10 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "relative tolerance of the embedded Runge-Kutta pair (absolute ones scale with it)",
         )
         .parameter()
-        .min(1e-13)
-        .max(1e-2),
+        .range(1e-13, 1e-2),
         Variable::real("h_max", 171, 1e-2, "largest internal step")
             .parameter()
-            .positive()
+            .range(1e-6, 1e3)
             .unit("s"),
         // ---- calculated parameters
         Variable::real("A1", 200, 0.0, "cap-side piston area")

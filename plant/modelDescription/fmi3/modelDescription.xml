@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="hydraulic_servo" instantiationToken="{26a4e8ab-28d2-05d4-a974-45fab4b6bfcc}" description="Hydraulic servo of the TSMCSPO paper (Wang et al. 2019): valve-controlled single-rod cylinder driving a link (eq. 25-28, nonlinear) or the identified 2nd-order model (eq. 32, 35)" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="hydraulic_servo" instantiationToken="{b8d24d74-5d03-2558-9b1f-6bdc04eef370}" description="Hydraulic servo of the TSMCSPO paper (Wang et al. 2019): valve-controlled single-rod cylinder driving a link (eq. 25-28, nonlinear) or the identified 2nd-order model (eq. 32, 35)" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="hydraulic_servo" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="hydraulic_servo" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -93,7 +93,7 @@
   <ModelVariables>
     <Float64 name="time" valueReference="2147483647" description="Simulation time" causality="independent" variability="continuous"/>
     <Float64 name="u" valueReference="0" description="servo-valve command (saturated at ±u_sat)" causality="input" variability="continuous" unit="V" start="0"/>
-    <Float64 name="F_ext" valueReference="1" description="external load on the piston, positive against extension (adds to F_d of eq. 27)" causality="input" variability="continuous" unit="N" start="0"/>
+    <Float64 name="F_ext" valueReference="1" description="external load on the piston, positive against extension (adds to F_d of eq. 27)" causality="input" variability="continuous" unit="N" min="-1e6" max="1e6" start="0"/>
     <Float64 name="theta" valueReference="10" description="link angle θ1 (eq. 25: x_p = x_p0 + R·θ1)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
     <Float64 name="omega" valueReference="11" description="link angular velocity θ̇1" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s"/>
     <Float64 name="theta_meas" valueReference="12" description="encoder reading: theta quantized to encoder_resolution" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
@@ -109,40 +109,40 @@
     <Enumeration name="model" valueReference="100" description="1 reduced (eq. 32, 35), 2 nonlinear (eq. 25-28)" causality="parameter" variability="fixed" initial="exact" declaredType="PlantModel" start="2"/>
     <Float64 name="theta_start" valueReference="101" description="initial link angle" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0"/>
     <Float64 name="encoder_resolution" valueReference="102" description="encoder quantum (0.018°, Section 5); 0 turns quantization off" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" min="0" start="3.1415926535897925e-4"/>
-    <Float64 name="d_bore" valueReference="103" description="piston (bore) diameter; A1 = π/4·d_bore²" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.04"/>
-    <Float64 name="d_rod" valueReference="104" description="rod diameter; A2 = π/4·(d_bore² − d_rod²)" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.02"/>
-    <Float64 name="stroke" valueReference="105" description="stroke L: end stops at x_p = 0 and x_p = L" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.2"/>
-    <Float64 name="V01" valueReference="106" description="dead volume of chamber 1 (at x_p = 0)" causality="parameter" variability="fixed" initial="exact" unit="m3" min="0" start="4e-5"/>
-    <Float64 name="V02" valueReference="107" description="dead volume of chamber 2 (at x_p = L)" causality="parameter" variability="fixed" initial="exact" unit="m3" min="0" start="4e-5"/>
-    <Float64 name="R" valueReference="108" description="link radius of eq. 25 (x_p = x_p0 + R·θ)" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.2"/>
-    <Float64 name="x_p0" valueReference="109" description="piston position at θ = 0" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.02"/>
-    <Float64 name="Ps" valueReference="110" description="supply pressure" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" start="2e7"/>
-    <Float64 name="Pt" valueReference="111" description="tank pressure" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" start="0"/>
-    <Float64 name="beta_e" valueReference="112" description="effective bulk modulus βe" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="0" start="1e9"/>
-    <Float64 name="Ct" valueReference="113" description="internal (cross-piston) leakage coefficient" causality="parameter" variability="fixed" initial="exact" unit="m3/(s.Pa)" min="0" start="2e-13"/>
-    <Float64 name="Q_nom" valueReference="120" description="valve nominal flow per metering edge at dp_nom and u_nom (10 l/min)" causality="parameter" variability="fixed" initial="exact" unit="m3/s" displayUnit="l/min" min="0" start="1.6666666666666666e-4"/>
-    <Float64 name="dp_nom" valueReference="121" description="pressure drop per edge of the rating" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="0" start="3.5e6"/>
-    <Float64 name="u_nom" valueReference="122" description="command of the rating" causality="parameter" variability="fixed" initial="exact" unit="V" min="0" start="10"/>
-    <Float64 name="u_sat" valueReference="123" description="spool saturation: |x_v| ≤ u_sat" causality="parameter" variability="fixed" initial="exact" unit="V" min="0" start="10"/>
-    <Float64 name="tau_v" valueReference="124" description="spool time constant τv; 0: the spool follows u at once" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" start="0"/>
-    <Float64 name="dp_reg" valueReference="125" description="regularisation pressure of √|Δp| near Δp = 0" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="0" start="1e5"/>
-    <Float64 name="b" valueReference="130" description="viscous friction on the piston" causality="parameter" variability="fixed" initial="exact" unit="N.s/m" min="0" start="2e3"/>
-    <Float64 name="m_piston" valueReference="131" description="mass of piston and rod" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0" start="3"/>
-    <Float64 name="J_link" valueReference="132" description="inertia of the link (with its load) about the joint" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="0" start="6"/>
-    <Float64 name="m_load" valueReference="133" description="mass of link and load, for gravity" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0" start="20"/>
-    <Float64 name="r_load" valueReference="134" description="distance joint to centre of gravity (horizontal at θ = 0)" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.45"/>
-    <Float64 name="g" valueReference="135" description="gravitational acceleration" causality="parameter" variability="fixed" initial="exact" unit="m/s2" start="9.81"/>
-    <Float64 name="k_stop" valueReference="140" description="end-stop stiffness" causality="parameter" variability="fixed" initial="exact" unit="N/m" min="0" start="1e8"/>
-    <Float64 name="d_stop" valueReference="141" description="end-stop damping (full at delta_stop)" causality="parameter" variability="fixed" initial="exact" unit="N.s/m" min="0" start="2e5"/>
-    <Float64 name="delta_stop" valueReference="142" description="penetration over which the end-stop damping ramps up from 0" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="1e-4"/>
-    <Float64 name="p_vap" valueReference="150" description="vapour bound (gauge, like Ps and Pt): pressures stay above it" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" start="-95000"/>
-    <Float64 name="p_cav" valueReference="151" description="band above p_vap in which the bulk modulus falls to 0" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="0" start="5e4"/>
-    <Float64 name="J1" valueReference="160" description="identified inertia of eq. 32" causality="parameter" variability="fixed" initial="exact" unit="V.s2/rad" min="0" start="3.47"/>
-    <Float64 name="D1" valueReference="161" description="identified damping of eq. 32" causality="parameter" variability="fixed" initial="exact" unit="V.s/rad" min="0" start="45.35"/>
-    <Float64 name="h" valueReference="162" description="load gain of eq. 35, Ψ = h·θ, in volts" causality="parameter" variability="fixed" initial="exact" unit="V/rad" start="1"/>
-    <Float64 name="F_gain" valueReference="163" description="force per volt by which F_ext enters eq. 32 (Section 5: 1 V ≈ 2500 N)" causality="parameter" variability="fixed" initial="exact" unit="N/V" min="0" start="2500"/>
+    <Float64 name="d_bore" valueReference="103" description="piston (bore) diameter; A1 = π/4·d_bore²" causality="parameter" variability="fixed" initial="exact" unit="m" min="1e-3" max="1" start="0.04"/>
+    <Float64 name="d_rod" valueReference="104" description="rod diameter; A2 = π/4·(d_bore² − d_rod²)" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="1" start="0.02"/>
+    <Float64 name="stroke" valueReference="105" description="stroke L: end stops at x_p = 0 and x_p = L" causality="parameter" variability="fixed" initial="exact" unit="m" min="1e-3" max="10" start="0.2"/>
+    <Float64 name="V01" valueReference="106" description="dead volume of chamber 1 (at x_p = 0)" causality="parameter" variability="fixed" initial="exact" unit="m3" min="1e-9" max="1" start="4e-5"/>
+    <Float64 name="V02" valueReference="107" description="dead volume of chamber 2 (at x_p = L)" causality="parameter" variability="fixed" initial="exact" unit="m3" min="1e-9" max="1" start="4e-5"/>
+    <Float64 name="R" valueReference="108" description="link radius of eq. 25 (x_p = x_p0 + R·θ)" causality="parameter" variability="fixed" initial="exact" unit="m" min="1e-3" max="10" start="0.2"/>
+    <Float64 name="x_p0" valueReference="109" description="piston position at θ = 0" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="10" start="0.02"/>
+    <Float64 name="Ps" valueReference="110" description="supply pressure" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="0" max="1e9" start="2e7"/>
+    <Float64 name="Pt" valueReference="111" description="tank pressure" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="-1e5" max="1e8" start="0"/>
+    <Float64 name="beta_e" valueReference="112" description="effective bulk modulus βe" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="1e6" max="1e11" start="1e9"/>
+    <Float64 name="Ct" valueReference="113" description="internal (cross-piston) leakage coefficient" causality="parameter" variability="fixed" initial="exact" unit="m3/(s.Pa)" min="0" max="1e-9" start="2e-13"/>
+    <Float64 name="Q_nom" valueReference="120" description="valve nominal flow per metering edge at dp_nom and u_nom (10 l/min)" causality="parameter" variability="fixed" initial="exact" unit="m3/s" displayUnit="l/min" min="1e-9" max="1" start="1.6666666666666666e-4"/>
+    <Float64 name="dp_nom" valueReference="121" description="pressure drop per edge of the rating" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="1e3" max="1e9" start="3.5e6"/>
+    <Float64 name="u_nom" valueReference="122" description="command of the rating" causality="parameter" variability="fixed" initial="exact" unit="V" min="1e-3" max="1e3" start="10"/>
+    <Float64 name="u_sat" valueReference="123" description="spool saturation: |x_v| ≤ u_sat" causality="parameter" variability="fixed" initial="exact" unit="V" min="1e-3" max="1e3" start="10"/>
+    <Float64 name="tau_v" valueReference="124" description="spool time constant τv; 0 (and any value below 1e-6 s): the spool follows u at once" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="10" start="0"/>
+    <Float64 name="dp_reg" valueReference="125" description="regularisation pressure of √|Δp| near Δp = 0" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="1" max="1e8" start="1e5"/>
+    <Float64 name="b" valueReference="130" description="viscous friction on the piston" causality="parameter" variability="fixed" initial="exact" unit="N.s/m" min="0" max="1e7" start="2e3"/>
+    <Float64 name="m_piston" valueReference="131" description="mass of piston and rod" causality="parameter" variability="fixed" initial="exact" unit="kg" min="1e-3" max="1e4" start="3"/>
+    <Float64 name="J_link" valueReference="132" description="inertia of the link (with its load) about the joint" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="0" max="1e4" start="6"/>
+    <Float64 name="m_load" valueReference="133" description="mass of link and load, for gravity" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0" max="1e4" start="20"/>
+    <Float64 name="r_load" valueReference="134" description="distance joint to centre of gravity (horizontal at θ = 0)" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="10" start="0.45"/>
+    <Float64 name="g" valueReference="135" description="gravitational acceleration" causality="parameter" variability="fixed" initial="exact" unit="m/s2" min="-100" max="100" start="9.81"/>
+    <Float64 name="k_stop" valueReference="140" description="end-stop stiffness" causality="parameter" variability="fixed" initial="exact" unit="N/m" min="1" max="1e10" start="1e8"/>
+    <Float64 name="d_stop" valueReference="141" description="end-stop damping (full at delta_stop)" causality="parameter" variability="fixed" initial="exact" unit="N.s/m" min="0" max="1e8" start="2e5"/>
+    <Float64 name="delta_stop" valueReference="142" description="penetration over which the end-stop damping ramps up from 0" causality="parameter" variability="fixed" initial="exact" unit="m" min="1e-9" max="1" start="1e-4"/>
+    <Float64 name="p_vap" valueReference="150" description="vapour bound (gauge, like Ps and Pt): pressures stay above it" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="-1e6" max="1e8" start="-95000"/>
+    <Float64 name="p_cav" valueReference="151" description="band above p_vap in which the bulk modulus falls to 0" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="1" max="1e7" start="5e4"/>
+    <Float64 name="J1" valueReference="160" description="identified inertia of eq. 32" causality="parameter" variability="fixed" initial="exact" unit="V.s2/rad" min="1e-3" max="1e3" start="3.47"/>
+    <Float64 name="D1" valueReference="161" description="identified damping of eq. 32" causality="parameter" variability="fixed" initial="exact" unit="V.s/rad" min="0" max="1e4" start="45.35"/>
+    <Float64 name="h" valueReference="162" description="load gain of eq. 35, Ψ = h·θ, in volts" causality="parameter" variability="fixed" initial="exact" unit="V/rad" min="-1e4" max="1e4" start="1"/>
+    <Float64 name="F_gain" valueReference="163" description="force per volt by which F_ext enters eq. 32 (Section 5: 1 V ≈ 2500 N)" causality="parameter" variability="fixed" initial="exact" unit="N/V" min="1e-3" max="1e9" start="2500"/>
     <Float64 name="rtol" valueReference="170" description="relative tolerance of the embedded Runge-Kutta pair (absolute ones scale with it)" causality="parameter" variability="fixed" initial="exact" min="1e-13" max="0.01" start="1e-6"/>
-    <Float64 name="h_max" valueReference="171" description="largest internal step" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" start="0.01"/>
+    <Float64 name="h_max" valueReference="171" description="largest internal step" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-6" max="1e3" start="0.01"/>
     <Float64 name="A1" valueReference="200" description="cap-side piston area" causality="calculatedParameter" variability="fixed" initial="calculated" unit="m2"/>
     <Float64 name="A2" valueReference="201" description="rod-side (annulus) piston area" causality="calculatedParameter" variability="fixed" initial="calculated" unit="m2"/>
     <Float64 name="kv" valueReference="202" description="valve flow gain = Q_nom/(u_nom·√dp_nom)" causality="calculatedParameter" variability="fixed" initial="calculated"/>
