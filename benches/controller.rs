@@ -5,7 +5,7 @@
 //! (the plant's few flops included; they are measured alone and subtracted too).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use fmi2::{Model, NoLog};
+use fmi_core::{Model, NoLog};
 use std::hint::black_box;
 use std::time::Instant;
 use tsmcspo::Controller;

@@ -25,7 +25,7 @@ mod generated {
 }
 pub use generated::{GUID, MODEL_DESCRIPTION_XML, Values, enums, vr};
 
-use fmi2::{Log, Model, ModelError, StateError, StateReader, StateWriter, require};
+use fmi_core::{Log, Model, ModelError, StateError, StateReader, StateWriter, require};
 use laws::{Asymmetry, Desired, Gains, Switching};
 use reference::Figure6;
 use sampler::Sampler;
@@ -293,7 +293,7 @@ impl Controller {
         if let Some((name, x)) = o.first_non_finite() {
             return Err(ModelError::discard(format!(
                 "at the sample instant t = {} the output {name} = {x} is not finite: the step is refused and the outputs keep their last values",
-                fmi2::Num(tk)
+                fmi_core::Num(tk)
             )));
         }
         st.sampler.done();
@@ -348,7 +348,7 @@ fn limit(u: f64, u_max: f64) -> f64 {
 
 impl Model for Controller {
     type Values = Values;
-    const DESCRIPTION: &'static fmi2::ModelDescription = &variables::DESCRIPTION;
+    const DESCRIPTION: &'static fmi_core::ModelDescription = &variables::DESCRIPTION;
     const GUID: &'static str = GUID;
 
     fn new() -> Self {
@@ -383,7 +383,7 @@ impl Model for Controller {
             lt <= 1.0,
             &format!(
                 "<= 1/Ts = {} (the sampled observer needs lambda_d·Ts <= 1; eq. 17 advises <= 1/15)",
-                fmi2::Num(1.0 / v.Ts)
+                fmi_core::Num(1.0 / v.Ts)
             ),
         )
     }
@@ -429,8 +429,8 @@ impl Model for Controller {
             if samples > MAX_SAMPLES_PER_STEP {
                 return Err(ModelError::discard(format!(
                     "the step of {} s needs more than {MAX_SAMPLES_PER_STEP} samples of Ts = {} s: it is refused (split it into shorter steps)",
-                    fmi2::Num(h),
-                    fmi2::Num(st.sampler.ts)
+                    fmi_core::Num(h),
+                    fmi_core::Num(st.sampler.ts)
                 )));
             }
             last = Some(self.sample(&mut st, tk, log)?);

@@ -2,7 +2,7 @@
 //! and a closed-loop sanity check against the reduced plant of the paper's simulation.
 
 use super::*;
-use fmi2::NoLog;
+use fmi_core::NoLog;
 
 fn deg(x: f64) -> f64 {
     x.to_degrees()
@@ -67,7 +67,7 @@ fn parameter_checks_name_parameter_value_and_range() {
         let mut c = Controller::new();
         set(c.values_mut());
         let e = c.check_parameters().unwrap_err();
-        assert_eq!(e.kind, fmi2::ErrorKind::Error);
+        assert_eq!(e.kind, fmi_core::ErrorKind::Error);
         assert!(
             e.message.starts_with(&format!("parameter {name} = ")),
             "{name}: {}",
@@ -91,7 +91,7 @@ fn non_finite_input_is_refused_and_outputs_kept() {
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         c.values_mut().theta = bad;
         let e = c.do_step(0.002, 0.002, &mut NoLog).unwrap_err();
-        assert_eq!(e.kind, fmi2::ErrorKind::Discard);
+        assert_eq!(e.kind, fmi_core::ErrorKind::Discard);
         assert!(e.message.contains("theta"), "{}", e.message);
         assert_eq!(c.values().u, before.u);
         assert_eq!(c.state, state);
@@ -520,7 +520,7 @@ fn dead_band_compensation_is_continuous_through_zero() {
 /// Collects the warnings a model logs.
 struct Warnings(Vec<String>);
 
-impl fmi2::Log for Warnings {
+impl fmi_core::Log for Warnings {
     fn events_enabled(&self) -> bool {
         false
     }

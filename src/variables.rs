@@ -4,8 +4,8 @@
 //! based on Sliding Perturbation Observer", Applied Sciences 9(7), 1455 (2019),
 //! doi:10.3390/app9071455 (errata: docs/errata.md).
 
-use fmi2::description::*;
-use fmi2::units;
+use fmi_core::description::*;
+use fmi_core::units;
 
 /// V·s²/rad, the unit of J1 in eq. 32.
 const V_S2_PER_RAD: Unit = Unit::new("V.s2/rad", BaseUnit::si(1, 2, -1, -1, -1));

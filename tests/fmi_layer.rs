@@ -579,9 +579,10 @@ fn work_per_call_is_bounded_by_the_ts_range_and_the_sample_cap() {
         assert_eq!(set_real(&raw, c, "Ts", tiny), ERROR);
         let log = raw.captured.take();
         assert!(
-            log.iter()
-                .any(|(_, _, m)| m.contains(&format!("Ts = {}", fmi2::Num(tiny)))
-                    && m.contains(">= 1e-6")),
+            log.iter().any(
+                |(_, _, m)| m.contains(&format!("Ts = {}", fmi_core::Num(tiny)))
+                    && m.contains(">= 1e-6")
+            ),
             "{log:?}"
         );
         unsafe { raw.lib.fmi2Reset(c) };
@@ -681,7 +682,7 @@ fn forge(bytes: &[i8], now: f64, bad: f64) -> Vec<i8> {
     assert_eq!(at.len(), 1, "{now} is not unique in the state");
     forged[at[0]..at[0] + 8].copy_from_slice(&bad.to_le_bytes());
     let body = forged.len() - 8;
-    let sum = fmi2::hash::fnv1a64(&forged[..body]);
+    let sum = fmi_core::hash::fnv1a64(&forged[..body]);
     forged[body..].copy_from_slice(&sum.to_le_bytes());
     forged.iter().map(|&b| b as i8).collect()
 }
@@ -705,7 +706,7 @@ fn a_restored_state_with_out_of_range_values_is_refused_naming_the_field() {
             assert!(s.is_null());
             assert!(
                 raw.captured
-                    .contains(&format!("{name} = {}", fmi2::Num(bad))),
+                    .contains(&format!("{name} = {}", fmi_core::Num(bad))),
                 "{fmu}: {name} = {bad}"
             );
             unsafe { raw.lib.fmi2Reset(c) };

@@ -11,7 +11,7 @@ fn reviewed_model_description_is_current() {
         &path,
         tsmcspo::MODEL_DESCRIPTION_XML,
         tsmcspo::GUID,
-        fmi2::hash::guid_of,
+        fmi_core::hash::guid_of,
     );
     assert_eq!(result, Ok(()));
 }

@@ -3,7 +3,7 @@
 //!   cargo bench -p hydraulic_servo --bench step   (the plant crate's bench, kept in benches/)
 #![allow(clippy::unwrap_used)]
 
-use fmi2::{Model, NoLog};
+use fmi_core::{Model, NoLog};
 use hydraulic_servo::HydraulicServo;
 use std::hint::black_box;
 use std::time::Instant;

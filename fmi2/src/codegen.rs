@@ -2,9 +2,9 @@
 //! struct that holds the values with its value-reference dispatch. Used by the FMUs' build
 //! scripts (which write only into OUT_DIR) and by xtask.
 
-use crate::description::*;
-use crate::hash::guid_of;
-use crate::model_exchange::ModelExchangeDescription;
+use fmi_core::description::*;
+use fmi_core::hash::guid_of;
+use fmi_core::model_exchange::ModelExchangeDescription;
 use quick_xml::events::{BytesText, Event};
 use std::fmt::Write as _;
 
@@ -528,7 +528,7 @@ pub fn rust_values(md: &ModelDescription) -> Result<String, TableError> {
     }
     let _ = writeln!(w, "}}\n");
     rust_enumerations(w, md);
-    let _ = writeln!(w, "impl fmi2::VariableValues for Values {{");
+    let _ = writeln!(w, "impl fmi_core::VariableValues for Values {{");
     let _ = writeln!(
         w,
         "    fn index_of(vr: u32) -> Option<usize> {{\n        match vr {{"
@@ -687,7 +687,7 @@ fn write(
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-    use crate::units;
+    use fmi_core::units;
 
     const VARIABLES: &[Variable] = &[
         Variable::real("x", 0, 1.0, "an input")
@@ -703,16 +703,16 @@ mod tests {
     ];
 
     const fn table(variables: &'static [Variable]) -> ModelDescription {
-        crate::fixture::table("t", "t", &[units::RAD], variables)
+        fmi_core::fixture::table("t", "t", &[units::RAD], variables)
     }
 
     const ME: ModelExchangeDescription = ModelExchangeDescription {
-        states: &[crate::model_exchange::ContinuousState {
+        states: &[fmi_core::model_exchange::ContinuousState {
             state: "y",
             derivative_value_reference: 10,
             nominal: 1.0,
         }],
-        event_indicators: &[crate::model_exchange::EventIndicator {
+        event_indicators: &[fmi_core::model_exchange::EventIndicator {
             name: "z",
             value_reference: 11,
             description: "a crossing",
@@ -745,7 +745,7 @@ mod tests {
 
     #[test]
     fn bad_state_tables_are_refused_with_the_reason() {
-        use crate::model_exchange::ContinuousState;
+        use fmi_core::model_exchange::ContinuousState;
         const NOMINAL: ModelExchangeDescription = ModelExchangeDescription {
             states: &[ContinuousState {
                 state: "y",
@@ -754,7 +754,7 @@ mod tests {
             }],
             event_indicators: &[],
         };
-        let bad = crate::fixture::BAD_STATE_TABLES;
+        let bad = fmi_core::fixture::BAD_STATE_TABLES;
         for (me, reason) in bad.into_iter().chain([(NOMINAL, "must be > 0")]) {
             let err = check_model_exchange(&table(VARIABLES), &me).unwrap_err();
             assert!(err.0.contains(reason), "{err}");

@@ -94,8 +94,14 @@ pub struct Fmi2EventInfo {
     pub next_event_time: Fmi2Real,
 }
 
-impl crate::frame::Status for Fmi2Status {
-    const DISCARD: Self = Fmi2Status::Discard;
-    const ERROR: Self = Fmi2Status::Error;
-    const FATAL: Self = Fmi2Status::Fatal;
+impl From<fmi_core::Status> for Fmi2Status {
+    fn from(status: fmi_core::Status) -> Self {
+        match status {
+            fmi_core::Status::Ok => Fmi2Status::Ok,
+            fmi_core::Status::Warning => Fmi2Status::Warning,
+            fmi_core::Status::Discard => Fmi2Status::Discard,
+            fmi_core::Status::Error => Fmi2Status::Error,
+            fmi_core::Status::Fatal => Fmi2Status::Fatal,
+        }
+    }
 }

@@ -3,10 +3,10 @@
 //! fails the model's check is refused and restored.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use fmi2::description::*;
+use fmi_core::description::*;
+use fmi_core::{Log, Model, ModelError, StateError, StateReader, StateWriter, VariableValues};
 use fmi2::ffi::*;
 use fmi2::instance::{self, State};
-use fmi2::{Log, Model, ModelError, StateError, StateReader, StateWriter, VariableValues};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::ffi::CString;
@@ -120,7 +120,7 @@ impl Model for Probe {
         &mut self.values
     }
     fn check_parameters(&self) -> Result<(), ModelError> {
-        fmi2::require("gain", self.values.gain, self.values.gain < 10.0, "< 10")
+        fmi_core::require("gain", self.values.gain, self.values.gain < 10.0, "< 10")
     }
     fn exit_initialization(&mut self, _: f64, _: &mut dyn Log) -> Result<(), ModelError> {
         Ok(())

@@ -5,10 +5,10 @@
 use crate::TIME_VALUE_REFERENCE;
 use crate::model_exchange::ModelExchangeDescription;
 use crate::scheduled_execution::ScheduledExecutionDescription;
+use fmi_core::description::*;
+use fmi_core::hash::guid_of;
 use fmi2::codegen::TableError;
 use fmi2::codegen::xml::*;
-use fmi2::description::*;
-use fmi2::hash::guid_of;
 use std::fmt::Write as _;
 
 /// The FMI 3.0 element of a table base type: Real is Float64, Integer is Int32.
@@ -449,7 +449,7 @@ fn write(
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-    use fmi2::units;
+    use fmi_core::units;
 
     const VARIABLES: &[Variable] = &[
         Variable::real("x", 0, 1.0, "an input")
@@ -467,7 +467,7 @@ mod tests {
     ];
 
     const fn table(variables: &'static [Variable]) -> ModelDescription {
-        fmi2::fixture::table("t", "t", &[units::RAD], variables)
+        fmi_core::fixture::table("t", "t", &[units::RAD], variables)
     }
 
     #[test]
@@ -540,7 +540,7 @@ mod tests {
 
     #[test]
     fn bad_state_tables_are_refused_with_the_reason() {
-        for (me, reason) in fmi2::fixture::BAD_STATE_TABLES {
+        for (me, reason) in fmi_core::fixture::BAD_STATE_TABLES {
             let err = check_model_exchange(&table(VARIABLES), &me).unwrap_err();
             assert!(err.0.contains(reason), "{err}");
         }

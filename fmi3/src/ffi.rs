@@ -63,8 +63,14 @@ pub type Fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
 
 pub const VERSION: &core::ffi::CStr = c"3.0";
 
-impl fmi2::frame::Status for Fmi3Status {
-    const DISCARD: Self = Fmi3Status::Discard;
-    const ERROR: Self = Fmi3Status::Error;
-    const FATAL: Self = Fmi3Status::Fatal;
+impl From<fmi_core::Status> for Fmi3Status {
+    fn from(status: fmi_core::Status) -> Self {
+        match status {
+            fmi_core::Status::Ok => Fmi3Status::Ok,
+            fmi_core::Status::Warning => Fmi3Status::Warning,
+            fmi_core::Status::Discard => Fmi3Status::Discard,
+            fmi_core::Status::Error => Fmi3Status::Error,
+            fmi_core::Status::Fatal => Fmi3Status::Fatal,
+        }
+    }
 }

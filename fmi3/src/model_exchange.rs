@@ -1,4 +1,4 @@
-//! The Model Exchange side of a model, shared with the FMI 2.0 layer: one trait and one state
-//! table serve both standards.
+//! The Model Exchange side of a model, the same for both standards: one trait and one state
+//! table in `fmi_core`.
 
-pub use fmi2::model_exchange::*;
+pub use fmi_core::model_exchange::*;

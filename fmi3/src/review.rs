@@ -1,7 +1,7 @@
 //! The reviewed copy of a generated FMI 3.0 modelDescription.xml, kept beside the FMI 2.0 one
 //! (`modelDescription/fmi3/`), so that interface changes of either standard show in review.
 
-use fmi2::hash::guid_of;
+use fmi_core::hash::guid_of;
 use std::path::Path;
 
 /// Checks that `path` holds exactly `generated` and that `token` is the hash of it. With the

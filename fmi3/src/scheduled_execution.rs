@@ -17,11 +17,10 @@
 
 use crate::Fmi3Model;
 use crate::ffi::*;
-use crate::instance::{
-    Instance, Interface, Request, State, emit, instance_mut, instantiate, with_instance,
-};
-use fmi2::model::{Log, ModelError};
-use fmi2::raw::{slice, slice_mut, text};
+use crate::instance::{Instance, Request, emit, instance_mut, instantiate, with_instance};
+use fmi_core::model::{Log, ModelError};
+use fmi_core::raw::{slice, slice_mut, text};
+use fmi_core::{Interface, State, Status};
 
 /// The clock of a Scheduled Execution FMU (part of the model's description, beside its
 /// variable table).
@@ -158,25 +157,25 @@ unsafe fn with_clocks<M: ScheduledModel>(
     vr: *const Fmi3ValueReference,
     nvr: usize,
     out_null: bool,
-    body: impl FnOnce(&mut Instance<M>, usize) -> Fmi3Status,
+    body: impl FnOnce(&mut Instance<M>, usize) -> Status,
 ) -> Fmi3Status {
     // SAFETY: `c` as the standard specifies (the caller's contract).
     let instance = unsafe { instance_mut::<M>(c) };
     with_instance(instance, function, mask(allowed), |inst| {
-        if inst.interface != Interface::ScheduledExecution {
+        if inst.interface() != Interface::ScheduledExecution {
             return inst.fail(
                 function,
-                Fmi3Status::Error,
+                Status::Error,
                 &format!(
                     "not supported: this is a {:?} instance and its FMU has no clocks",
-                    inst.interface
+                    inst.interface()
                 ),
             );
         }
         if nvr > 0 && (vr.is_null() || out_null) {
             return inst.fail(
                 function,
-                Fmi3Status::Error,
+                Status::Error,
                 "valueReferences[] or an array of values is NULL",
             );
         }
@@ -186,7 +185,7 @@ unsafe fn with_clocks<M: ScheduledModel>(
         if let Some(r) = refs.iter().find(|r| **r != clock.value_reference) {
             return inst.fail(
                 function,
-                Fmi3Status::Error,
+                Status::Error,
                 &format!(
                     "value reference {r} is not a clock: the only clock is {} (value reference {})",
                     clock.name, clock.value_reference
@@ -198,15 +197,15 @@ unsafe fn with_clocks<M: ScheduledModel>(
 }
 
 /// The clock's interval, checked: a positive finite number.
-fn interval<M: ScheduledModel>(inst: &Instance<M>, function: &str) -> Result<f64, Fmi3Status> {
-    let interval = inst.model.clock_interval();
+fn interval<M: ScheduledModel>(inst: &Instance<M>, function: &str) -> Result<f64, Status> {
+    let interval = inst.model().clock_interval();
     if interval.is_finite() && interval > 0.0 {
         Ok(interval)
     } else {
         let clock = &M::SCHEDULED_EXECUTION.clock;
         Err(inst.fail(
             function,
-            Fmi3Status::Error,
+            Status::Error,
             &format!(
                 "the interval of clock {} is {} = {interval}: it must be a positive finite number",
                 clock.name, clock.interval_parameter
@@ -235,7 +234,7 @@ pub unsafe fn get_interval_decimal<M: ScheduledModel>(
             Ok(i) => i,
             Err(status) => return status,
         };
-        let qualifier = if inst.state == State::InitializationMode {
+        let qualifier = if inst.state() == State::InitializationMode {
             INTERVAL_CHANGED
         } else {
             INTERVAL_UNCHANGED
@@ -246,7 +245,7 @@ pub unsafe fn get_interval_decimal<M: ScheduledModel>(
             unsafe { (slice_mut(intervals, n), slice_mut(qualifiers, n)) };
         interval_slots.fill(interval);
         qualifier_slots.fill(qualifier);
-        Fmi3Status::Ok
+        Status::Ok
     };
     let out_null = intervals.is_null() || qualifiers.is_null();
     let allowed = [State::InitializationMode, State::ClockActivationMode];
@@ -268,8 +267,8 @@ pub unsafe fn get_shift_decimal<M: ScheduledModel>(
         // SAFETY: `shifts` holds `n` = `nvr` elements (this function's contract), checked
         // non-null by `with_clocks`.
         let slots = unsafe { slice_mut(shifts, n) };
-        slots.fill(inst.model.clock_shift());
-        Fmi3Status::Ok
+        slots.fill(inst.model().clock_shift());
+        Status::Ok
     };
     let allowed = [State::InitializationMode, State::ClockActivationMode];
     let f = "fmi3GetShiftDecimal";
@@ -291,7 +290,7 @@ pub unsafe fn fraction_refused<M: ScheduledModel>(
         let clock = &M::SCHEDULED_EXECUTION.clock;
         inst.fail(
             function,
-            Fmi3Status::Error,
+            Status::Error,
             &format!(
                 "clock {} declares supportsFraction=\"false\": read its interval and shift with fmi3GetIntervalDecimal and fmi3GetShiftDecimal",
                 clock.name
@@ -317,7 +316,7 @@ pub unsafe fn set_refused<M: ScheduledModel>(
         let clock = &M::SCHEDULED_EXECUTION.clock;
         inst.fail(
             function,
-            Fmi3Status::Error,
+            Status::Error,
             &format!(
                 "clock {} has intervalVariability=\"fixed\" without intervalDecimal: its interval is the parameter {}, so set {} (before fmi3ExitInitializationMode) and read the interval with fmi3GetIntervalDecimal",
                 clock.name, clock.interval_parameter, clock.interval_parameter
@@ -342,7 +341,7 @@ pub unsafe fn clock_value_refused<M: ScheduledModel>(
     nvr: usize,
 ) -> Fmi3Status {
     // SAFETY: by the contract of this function.
-    let interface = unsafe { crate::instance::instance_ref::<M>(c) }.map(|i| i.interface);
+    let interface = unsafe { crate::instance::instance_ref::<M>(c) }.map(|i| i.interface());
     if interface != Some(Interface::ScheduledExecution) {
         // SAFETY: `c` and `vr` as this function's contract says.
         return unsafe {
@@ -359,7 +358,7 @@ pub unsafe fn clock_value_refused<M: ScheduledModel>(
     if nvr == 0 {
         // SAFETY: `c` as the standard specifies (this function's contract).
         let instance = unsafe { instance_mut::<M>(c) };
-        return with_instance(instance, function, mask(&ANY_SCHEDULED), |_| Fmi3Status::Ok);
+        return with_instance(instance, function, mask(&ANY_SCHEDULED), |_| Status::Ok);
     }
     let refuse = |inst: &mut Instance<M>, _: usize| {
         let clock = &M::SCHEDULED_EXECUTION.clock;
@@ -370,7 +369,7 @@ pub unsafe fn clock_value_refused<M: ScheduledModel>(
         };
         inst.fail(
             function,
-            Fmi3Status::Error,
+            Status::Error,
             &format!("{} is an input clock: {why}", clock.name),
         )
     };
@@ -406,18 +405,18 @@ pub unsafe fn activate_model_partition<M: ScheduledModel>(
         if clock_reference != clock.value_reference {
             return inst.fail(
                 F,
-                Fmi3Status::Error,
+                Status::Error,
                 &format!(
                     "clockReference {clock_reference} is not an input clock: the only clock is {} (value reference {})",
                     clock.name, clock.value_reference
                 ),
             );
         }
-        let tick = inst.model.next_tick();
+        let tick = inst.model().next_tick();
         if !activation_time.is_finite() {
             return inst.fail(
                 F,
-                Fmi3Status::Error,
+                Status::Error,
                 &format!(
                     "clock {} activated at activationTime = {activation_time}, which is not a finite number (its next tick is t = {tick})",
                     clock.name
@@ -430,7 +429,7 @@ pub unsafe fn activate_model_partition<M: ScheduledModel>(
         };
         let tol = tick_tolerance(interval, tick);
         if (activation_time - tick).abs() > tol {
-            let what = if activation_time < inst.time - tol {
+            let what = if activation_time < inst.time() - tol {
                 "back in time"
             } else if (activation_time - (tick - interval)).abs() <= tol {
                 "a tick that has run already"
@@ -443,7 +442,7 @@ pub unsafe fn activate_model_partition<M: ScheduledModel>(
             };
             return inst.fail(
                 F,
-                Fmi3Status::Error,
+                Status::Error,
                 &format!(
                     "clock {} activated at t = {activation_time}, but its next tick is t = {tick} (interval {} = {interval} s): the activation is {what}; activate every tick once, in order",
                     clock.name, clock.interval_parameter
@@ -453,10 +452,10 @@ pub unsafe fn activate_model_partition<M: ScheduledModel>(
         let (model, mut log) = inst.split();
         match model.activate(&mut log) {
             Ok(()) => {
-                inst.time = activation_time;
-                Fmi3Status::Ok
+                inst.set_time(activation_time);
+                Status::Ok
             }
-            Err(e) => inst.fail(F, Fmi3Status::Error, &e.message),
+            Err(e) => inst.fail(F, Status::Error, &e.message),
         }
     })
 }

@@ -10,11 +10,11 @@
 
 use crate::TIME_VALUE_REFERENCE;
 use crate::scheduled_execution::{ClockDescription, ScheduledExecutionDescription};
+use fmi_core::description::{Causality, ModelDescription, Variability, Variable};
+use fmi_core::hash::guid_of;
 use fmi2::codegen::TableError;
 use fmi2::codegen::html::Row;
 use fmi2::codegen::xml::variability_text;
-use fmi2::description::{Causality, ModelDescription, Variability, Variable};
-use fmi2::hash::guid_of;
 
 /// How the FMU of a table variable declares it: in the Scheduled Execution FMU (`se`) every
 /// input and output is clocked by the clock, and so discrete (the standard requires it of
@@ -195,7 +195,7 @@ mod tests {
     #![allow(clippy::unwrap_used, clippy::indexing_slicing)]
     use super::*;
     use crate::scheduled_execution::ClockDescription;
-    use fmi2::units;
+    use fmi_core::units;
 
     const VARIABLES: &[Variable] = &[
         Variable::real("x", 0, 1.0, "an input").input().unit("rad"),
@@ -210,7 +210,7 @@ mod tests {
     ];
 
     const TABLE: ModelDescription =
-        fmi2::fixture::table("t", "t", &[units::RAD, units::S], VARIABLES);
+        fmi_core::fixture::table("t", "t", &[units::RAD, units::S], VARIABLES);
 
     const fn se(
         vr: u32,

@@ -9,8 +9,8 @@
 
 use crate::nonlinear::{self, P1, P2, V, X, XV};
 use crate::{HydraulicServo, MODEL_REDUCED, reduced, valve};
-use fmi2::ModelError;
-use fmi2::model_exchange::{ContinuousModel, ModelExchangeDescription};
+use fmi_core::ModelError;
+use fmi_core::model_exchange::{ContinuousModel, ModelExchangeDescription};
 
 impl HydraulicServo {
     fn is_reduced(&self) -> bool {

@@ -7,7 +7,7 @@
 //! - `reduced`: model 1, the identified 2nd-order model (eq. 32, 35);
 //! - `integrator`: the DOPRI5 embedded pair with step control;
 //! - `continuous`, `state_table`: the same model as a continuous-time model (Model Exchange);
-//! - this file: the glue to the FMI layer (`fmi2::Model`).
+//! - this file: the glue to the FMI layer (`fmi_core::Model`).
 
 pub mod continuous;
 pub mod integrator;
@@ -23,7 +23,7 @@ mod generated {
 }
 pub use generated::{GUID, MODEL_DESCRIPTION_XML, Values, enums, vr};
 
-use fmi2::{Log, Model, ModelError, StateError, StateReader, StateWriter};
+use fmi_core::{Log, Model, ModelError, StateError, StateReader, StateWriter};
 use integrator::{Failure, Stats, StepControl, Tolerance};
 use nonlinear::Inputs;
 use params::Params;
@@ -194,7 +194,7 @@ impl HydraulicServo {
 }
 
 fn failure_message(f: Failure, t: f64, h: f64) -> String {
-    use fmi2::Num;
+    use fmi_core::Num;
     let span = format!("integration over [{}, {}] failed", Num(t), Num(t + h));
     match f {
         Failure::StepTooSmall { t: tf, h: hs } => format!(
@@ -216,7 +216,7 @@ fn failure_message(f: Failure, t: f64, h: f64) -> String {
 
 impl Model for HydraulicServo {
     type Values = Values;
-    const DESCRIPTION: &'static fmi2::ModelDescription = &variables::DESCRIPTION;
+    const DESCRIPTION: &'static fmi_core::ModelDescription = &variables::DESCRIPTION;
     const GUID: &'static str = GUID;
 
     fn new() -> Self {

@@ -2,7 +2,7 @@
 //! and the parameter checks of fmi2ExitInitializationMode.
 
 use crate::Values;
-use fmi2::{ModelError, Num, require};
+use fmi_core::{ModelError, Num, require};
 
 /// Plain copy of everything the right-hand sides read, with A1, A2, kv, m_eq precomputed.
 #[derive(Clone, Copy, Debug, PartialEq)]

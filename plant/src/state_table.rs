@@ -2,7 +2,7 @@
 //! lag), their nominal magnitudes, and its event indicators. Read by the build script for the
 //! FMI 2.0 and FMI 3.0 modelDescription.xml and by `continuous` at run time.
 
-use fmi2::model_exchange::{ContinuousState, EventIndicator, ModelExchangeDescription};
+use fmi_core::model_exchange::{ContinuousState, EventIndicator, ModelExchangeDescription};
 
 /// The state vector [x_p, v_p, P1, P2, x_v] of `nonlinear`, in that order.
 pub const MODEL_EXCHANGE: ModelExchangeDescription = ModelExchangeDescription {

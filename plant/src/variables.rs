@@ -7,8 +7,8 @@
 //! valve 120, mechanics 130, end stops 140, cavitation 150, reduced model 160, integrator 170),
 //! calculated parameters 200...
 
-use fmi2::description::*;
-use fmi2::units;
+use fmi_core::description::*;
+use fmi_core::units;
 
 /// V·s²/rad, the unit of J1 in eq. 32.
 const V_S2_PER_RAD: Unit = Unit::new("V.s2/rad", BaseUnit::si(1, 2, -1, -1, -1));

@@ -2,7 +2,7 @@
 //! thread's allocations only).
 #![allow(clippy::unwrap_used)]
 
-use fmi2::{Model, NoLog};
+use fmi_core::{Model, NoLog};
 use hydraulic_servo::HydraulicServo;
 #[path = "../../tests/support/counting_alloc.rs"]
 mod counting_alloc;

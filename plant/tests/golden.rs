@@ -6,7 +6,7 @@
 //!   UPDATE_GOLDEN=1 cargo test -p hydraulic_servo --test golden
 #![allow(clippy::unwrap_used)]
 
-use fmi2::{Model, NoLog};
+use fmi_core::{Model, NoLog};
 use hydraulic_servo::HydraulicServo;
 use std::fmt::Write as _;
 use std::path::PathBuf;

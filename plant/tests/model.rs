@@ -4,7 +4,7 @@
 
 mod common;
 use common::*;
-use fmi2::{Model, NoLog, StateReader, StateWriter};
+use fmi_core::{Model, NoLog, StateReader, StateWriter};
 use hydraulic_servo::{HydraulicServo, Values, quantize};
 
 fn check_error(setup: impl FnOnce(&mut Values), name: &str, value: &str) {
@@ -12,7 +12,7 @@ fn check_error(setup: impl FnOnce(&mut Values), name: &str, value: &str) {
     setup(m.values_mut());
     m.update_initial_values(0.0);
     let e = m.check_parameters().unwrap_err();
-    assert_eq!(e.kind, fmi2::ErrorKind::Error);
+    assert_eq!(e.kind, fmi_core::ErrorKind::Error);
     let msg = e.message;
     assert!(
         msg.contains(&format!("parameter {name} = {value}")) && msg.contains("must be"),

@@ -11,7 +11,7 @@ fn reviewed_model_description_is_current() {
         &path,
         hydraulic_servo::MODEL_DESCRIPTION_XML,
         hydraulic_servo::GUID,
-        fmi2::hash::guid_of,
+        fmi_core::hash::guid_of,
     );
     assert_eq!(result, Ok(()));
 }

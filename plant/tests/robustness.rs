@@ -4,7 +4,7 @@
 
 mod common;
 use common::*;
-use fmi2::{Model, NoLog};
+use fmi_core::{Model, NoLog};
 use hydraulic_servo::HydraulicServo;
 
 const BETAS: [f64; 4] = [2e8, 5e8, 1e9, 2e9];

@@ -7,8 +7,8 @@
 use super::{
     TableError, causality_text, guid, guid_with_model_exchange, real_text, variability_text,
 };
-use crate::description::{BaseType, ModelDescription, Value, Variable};
-use crate::model_exchange::ModelExchangeDescription;
+use fmi_core::description::{BaseType, ModelDescription, Value, Variable};
+use fmi_core::model_exchange::ModelExchangeDescription;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -236,7 +236,7 @@ mod tests {
         Variable::enumeration("mode", 9, "Mode", 1, "a mode").parameter(),
     ];
 
-    const TABLE: ModelDescription = crate::fixture::table("m<1>", "m", &[], VARIABLES);
+    const TABLE: ModelDescription = fmi_core::fixture::table("m<1>", "m", &[], VARIABLES);
 
     #[test]
     fn every_variable_is_a_row_as_the_xml_describes_it() {
@@ -261,7 +261,7 @@ mod tests {
     #[test]
     fn model_exchange_adds_the_derivatives_and_its_own_guid() {
         const ME: ModelExchangeDescription = ModelExchangeDescription {
-            states: &[crate::model_exchange::ContinuousState {
+            states: &[fmi_core::model_exchange::ContinuousState {
                 state: "x",
                 derivative_value_reference: 20,
                 nominal: 1.0,

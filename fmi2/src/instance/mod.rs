@@ -1,15 +1,10 @@
-//! One FMU instance behind an `fmi2Component`, and the generic body of every FMI 2.0 CS
-//! function. The state machine is enforced here, in one place: each function names the states
-//! it is allowed in (the masks follow the standard's table, as the Reference FMUs encode it).
-//!
-//! The seams, each reusable without the FMI 2.0 state machine:
-//! - [`log`]: the master's logger, categories and the `Log` a model writes to;
-//! - [`values`]: get and set of Real, Integer and Boolean values against the variable table;
-//! - [`fmu_state`]: FMU state snapshots and their serialized form;
-//! - [`unsupported`](mod@unsupported): the functions whose capability flags say false.
+//! The FMI 2.0 side of the one instance of `fmi_core::instance`: the standard's description
+//! ([`Fmi2`]), its table of the states each function is allowed in ([`mask`]), and the body of
+//! each FMI 2.0 function over the core's, with what FMI 2.0 alone has (fmi2Instantiate's one
+//! entry for both interfaces, fmi2SetupExperiment, the status inquiries).
 //!
 //! Every entry point is an `unsafe fn` because the master passes raw pointers; `unsafe` blocks
-//! cover only the pointer operations. Each body runs under `catch_unwind`, so a panic becomes
+//! cover only the pointer operations. Each body runs in the core's frame, so a panic becomes
 //! fmi2Fatal with a log message instead of unwinding into C.
 
 pub mod fmu_state;
@@ -23,74 +18,81 @@ pub use unsupported::*;
 pub use values::*;
 
 use crate::ffi::*;
-use crate::frame::{self, Machine, MachineState, Status};
-use crate::model::{Model, ModelError};
-use crate::panics;
-use crate::raw::{slice, slice_mut, text};
-use crate::resource::file_uri_to_path;
-use crate::step::refuse_step;
-use crate::text::Num;
-use core::ffi::c_char;
-use log::{LogFilter, Logger, emit, initial_filter, set_filter, severity};
+use core::ffi::{CStr, c_char};
+use fmi_core::description::BaseType;
+use fmi_core::instance::{self as core_instance, Instantiation, ModelExchangeHooks, Standard};
+use fmi_core::log_filter::LogFilter;
+use fmi_core::model::Model;
+use fmi_core::panics;
+use fmi_core::raw::{slice, text};
+use fmi_core::resource::file_uri_to_path;
+use fmi_core::{Interface, Status};
+use log::{emit, initial_filter, severity};
 use std::ffi::CString;
-use std::path::PathBuf;
 
-/// The states of the FMI 2.0 CS state machine that this synchronous layer can be in
-/// (fmi2DoStep never returns fmi2Pending, so StepInProgress and StepCanceled never occur).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[repr(u8)]
-pub enum State {
-    Instantiated = 1,
-    InitializationMode = 2,
-    StepComplete = 3,
-    StepFailed = 4,
-    Terminated = 5,
-    Error = 6,
-    Fatal = 7,
-    /// Model Exchange only.
-    EventMode = 8,
-    /// Model Exchange only.
-    ContinuousTimeMode = 9,
+pub use fmi_core::State;
+
+/// FMI 2.0, as the core's instance sees it.
+pub enum Fmi2 {}
+
+impl Standard for Fmi2 {
+    type Callbacks = Fmi2CallbackFunctions;
+    const STATES: u16 = mask::ANY;
+    const FMU_STATE: &'static str = "FMUstate";
+    const SET_FMU_STATE: &'static str = "fmi2SetFMUstate";
+    const NULL_ARRAYS: &'static str = "vr[] or value[] is NULL";
+
+    fn state_name(state: State) -> &'static str {
+        match state {
+            State::Instantiated => "Instantiated",
+            State::InitializationMode => "InitializationMode",
+            State::StepMode => "StepComplete",
+            State::StepFailed => "StepFailed",
+            State::Terminated => "Terminated",
+            State::Error => "Error",
+            State::Fatal => "Fatal",
+            State::EventMode => "EventMode",
+            State::ContinuousTimeMode => "ContinuousTimeMode",
+            State::ClockActivationMode => "ClockActivationMode",
+        }
+    }
+
+    fn type_name(t: BaseType) -> &'static str {
+        match t {
+            BaseType::Real => "Real",
+            BaseType::Integer => "Integer",
+            BaseType::Enumeration(_) => "Enumeration (read and written as Integer)",
+            BaseType::Boolean => "Boolean",
+        }
+    }
+
+    fn initial_filter(logging_on: bool) -> LogFilter {
+        initial_filter(logging_on)
+    }
+
+    fn passes(filter: &LogFilter, status: Status) -> bool {
+        filter.passes(severity(status))
+    }
+
+    fn emit(callbacks: &Fmi2CallbackFunctions, name: &CStr, status: Status, message: &str) {
+        emit(callbacks, name, status.into(), message);
+    }
 }
 
-impl State {
-    const fn bit(self) -> u16 {
-        1 << (self as u8)
-    }
-    pub fn from_u8(v: u8) -> Option<State> {
-        Some(match v {
-            1 => State::Instantiated,
-            2 => State::InitializationMode,
-            3 => State::StepComplete,
-            4 => State::StepFailed,
-            5 => State::Terminated,
-            6 => State::Error,
-            7 => State::Fatal,
-            8 => State::EventMode,
-            9 => State::ContinuousTimeMode,
-            _ => return None,
-        })
-    }
-}
+/// The instance behind an `fmi2Component`.
+pub type Instance<M> = core_instance::Instance<Fmi2, M>;
 
-impl MachineState for State {
-    const ERROR: State = State::Error;
-    const FATAL: State = State::Fatal;
-    fn bit(self) -> u16 {
-        State::bit(self)
-    }
-}
-
-/// Sets of states in which a function may be called.
+/// Sets of states in which a function may be called (the standard's table, as the Reference
+/// FMUs encode it).
 pub mod mask {
     use super::State::*;
     pub const INSTANTIATED: u16 = Instantiated.bit();
     pub const INITIALIZATION_MODE: u16 = InitializationMode.bit();
-    pub const STEP_COMPLETE: u16 = StepComplete.bit();
+    pub const STEP_COMPLETE: u16 = StepMode.bit();
     /// Everything but Fatal.
     pub const SET_DEBUG_LOGGING: u16 = Instantiated.bit()
         | InitializationMode.bit()
-        | StepComplete.bit()
+        | StepMode.bit()
         | StepFailed.bit()
         | Terminated.bit()
         | Error.bit()
@@ -101,9 +103,9 @@ pub mod mask {
     /// Every state: fmi2FreeFMUstate, so that a state can be freed after fmi2Fatal too.
     pub const ANY: u16 = SET_DEBUG_LOGGING | Fatal.bit();
     pub const TERMINATE: u16 =
-        StepComplete.bit() | StepFailed.bit() | EventMode.bit() | ContinuousTimeMode.bit();
+        StepMode.bit() | StepFailed.bit() | EventMode.bit() | ContinuousTimeMode.bit();
     pub const GET: u16 = InitializationMode.bit()
-        | StepComplete.bit()
+        | StepMode.bit()
         | StepFailed.bit()
         | Terminated.bit()
         | Error.bit()
@@ -111,16 +113,16 @@ pub mod mask {
         | ContinuousTimeMode.bit();
     pub const SET: u16 = Instantiated.bit()
         | InitializationMode.bit()
-        | StepComplete.bit()
+        | StepMode.bit()
         | EventMode.bit()
         | ContinuousTimeMode.bit();
     pub const SET_REAL_INPUT_DERIVATIVES: u16 = SET;
     pub const GET_REAL_OUTPUT_DERIVATIVES: u16 =
-        StepComplete.bit() | StepFailed.bit() | Terminated.bit() | Error.bit();
-    pub const DO_STEP: u16 = StepComplete.bit();
+        StepMode.bit() | StepFailed.bit() | Terminated.bit() | Error.bit();
+    pub const DO_STEP: u16 = StepMode.bit();
     /// StepInProgress only, which this synchronous layer never enters.
     pub const CANCEL_STEP: u16 = 0;
-    pub const GET_STATUS: u16 = StepComplete.bit() | StepFailed.bit() | Terminated.bit();
+    pub const GET_STATUS: u16 = StepMode.bit() | StepFailed.bit() | Terminated.bit();
     // Model Exchange (the FMI 2.0 ME state machine).
     pub const EVENT_MODE: u16 = EventMode.bit();
     pub const CONTINUOUS_TIME_MODE: u16 = ContinuousTimeMode.bit();
@@ -135,154 +137,25 @@ pub mod mask {
     pub const GET_NOMINALS: u16 = Instantiated.bit() | GET_CONTINUOUS;
 }
 
-/// The instance behind an `fmi2Component`.
-pub struct Instance<M: Model> {
-    name: CString,
-    callbacks: Fmi2CallbackFunctions,
-    filter: LogFilter,
-    state: State,
-    model: M,
-    start_time: f64,
-    last_successful_time: f64,
-    resource_dir: Option<PathBuf>,
-    /// Values (or, in Model Exchange, time or states) were set in initialization mode or a
-    /// Model Exchange mode since the model last updated its outputs.
-    dirty: bool,
-    /// Model Exchange: the model's hooks, None for a Co-Simulation instance. In Model Exchange
-    /// `last_successful_time` holds the time the importer set (fmi2SetTime).
-    model_exchange: Option<ModelExchangeHooks<M>>,
-    /// The FMU states this instance allocated and the master has not freed: fmi2FreeInstance
-    /// frees them, as the standard requires of all memory the FMU allocated.
-    states: Vec<Fmi2FmuState>,
-}
-
-/// What the generic instance calls of a Model Exchange model (`ContinuousModel`), as plain
-/// function pointers so that the Co-Simulation code stays generic over `Model` alone.
-pub struct ModelExchangeHooks<M> {
-    pub update_outputs: fn(&mut M, f64),
-    pub check: fn(&M) -> Result<(), ModelError>,
-}
-
-impl<M: Model> Drop for Instance<M> {
-    fn drop(&mut self) {
-        for state in self.states.drain(..) {
-            // SAFETY: every pointer in `states` was made by `fmu_state::store` from a
-            // Box<Snapshot<M>> and removed from the list when the master freed it.
-            drop(unsafe { Box::from_raw(state.cast::<Snapshot<M>>()) });
-        }
-    }
-}
-
-impl<M: Model> Instance<M> {
-    fn logger(&self) -> Logger<'_> {
-        Logger {
-            name: &self.name,
-            callbacks: &self.callbacks,
-            filter: self.filter,
-        }
-    }
-
-    fn log(&self, status: Fmi2Status, message: &str) {
-        self.logger().log(status, message);
-    }
-
-    /// Logs `function: message` and returns `status` (only on failure paths).
-    #[cold]
-    fn fail(&self, function: &str, status: Fmi2Status, message: &str) -> Fmi2Status {
-        if self.filter.passes(severity(status)) {
-            self.log(status, &format!("{function}: {message}"));
-        }
-        status
-    }
-
-    /// The model and a logger at the same time.
-    fn split(&mut self) -> (&mut M, Logger<'_>) {
-        (
-            &mut self.model,
-            Logger {
-                name: &self.name,
-                callbacks: &self.callbacks,
-                filter: self.filter,
-            },
-        )
-    }
-
-    fn model_error(&self, function: &str, e: &ModelError) -> Fmi2Status {
-        self.fail(function, Status::of(e.kind), &e.message)
-    }
-
-    pub fn state(&self) -> State {
-        self.state
-    }
-
-    pub fn model(&self) -> &M {
-        &self.model
-    }
-
-    pub fn resource_dir(&self) -> Option<&std::path::Path> {
-        self.resource_dir.as_deref()
-    }
-
-    /// In initialization mode, lets the model bring its outputs up to date before a get; in
-    /// Model Exchange, with the time, states and inputs the importer set.
-    fn refresh(&mut self) {
-        if self.state == State::InitializationMode && self.dirty {
-            self.model.update_initial_values(self.start_time);
-            self.dirty = false;
-        }
-        if let Some(hooks) = &self.model_exchange
-            && self.dirty
-            && matches!(self.state, State::EventMode | State::ContinuousTimeMode)
-        {
-            (hooks.update_outputs)(&mut self.model, self.last_successful_time);
-            self.dirty = false;
-        }
-    }
-
-    /// Whether values set now change what the model computes (initialization or a Model
-    /// Exchange mode).
-    fn marks_dirty(&self) -> bool {
-        matches!(
-            self.state,
-            State::InitializationMode | State::EventMode | State::ContinuousTimeMode
-        )
-    }
-}
-
 /// The instance behind a component, or `None` for null.
 ///
 /// # Safety
-/// `c` is null or a pointer returned by `instantiate::<M>`, not yet freed, and not used by
+/// `c` is null or a pointer returned by fmi2Instantiate of `M`, not yet freed, and not used by
 /// another call at the same time (the standard's rule for one instance).
 unsafe fn component<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Instance<M>> {
-    // SAFETY: by the contract above; `as_mut` handles null.
-    unsafe { c.cast::<Instance<M>>().as_mut() }
+    // SAFETY: by the contract above.
+    unsafe { core_instance::instance_mut::<Fmi2, M>(c) }
 }
 
-/// The common frame of every instance function: a null component is an error, the rest is
-/// the frame both standards share (`frame::run`).
+/// The core's frame (`fmi_core::instance::run`), answering with the FMI 2.0 status.
 #[inline]
 fn run<M: Model>(
     instance: Option<&mut Instance<M>>,
     function: &str,
     allowed: u16,
-    body: impl FnOnce(&mut Instance<M>) -> Fmi2Status,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> Fmi2Status {
-    match instance {
-        Some(instance) => frame::run(instance, function, allowed, body),
-        None => Fmi2Status::Error,
-    }
-}
-
-impl<M: Model> Machine for Instance<M> {
-    type Status = Fmi2Status;
-    type State = State;
-    fn state_mut(&mut self) -> &mut State {
-        &mut self.state
-    }
-    fn log(&self, status: Fmi2Status, message: &str) {
-        self.logger().log(status, message);
-    }
+    core_instance::run(instance, function, allowed, body).into()
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -330,7 +203,7 @@ pub unsafe fn instantiate<M: Model>(
 ///
 /// # Safety
 /// Pointers as the FMI 2.0 standard specifies them.
-pub unsafe fn instantiate_model_exchange<M: crate::model_exchange::ContinuousModel>(
+pub unsafe fn instantiate_model_exchange<M: fmi_core::model_exchange::ContinuousModel>(
     instance_name: Fmi2String,
     fmu_type: Fmi2Type,
     fmu_guid: Fmi2String,
@@ -394,9 +267,9 @@ unsafe fn instantiate_with<M: Model>(
             say("fmi2Instantiate: instanceName is missing or empty");
             return core::ptr::null_mut();
         };
-        let model_exchange = match (fmu_type, hooks) {
-            (FMI2_CO_SIMULATION, _) => None,
-            (FMI2_MODEL_EXCHANGE, Some(hooks)) => Some(hooks),
+        let (interface, model_exchange) = match (fmu_type, hooks) {
+            (FMI2_CO_SIMULATION, _) => (Interface::CoSimulation, None),
+            (FMI2_MODEL_EXCHANGE, Some(hooks)) => (Interface::ModelExchange, Some(hooks)),
             (FMI2_MODEL_EXCHANGE, None) => {
                 say(&format!(
                     "fmi2Instantiate: fmuType 0 is not supported: {} is a Co-Simulation FMU only (fmi2ModelExchange = 0 is not provided, fmi2CoSimulation = 1 is)",
@@ -420,29 +293,26 @@ unsafe fn instantiate_with<M: Model>(
             return core::ptr::null_mut();
         }
         let resource_dir = location.as_deref().and_then(file_uri_to_path);
-        let instance = Instance::<M> {
-            name: CString::new(name.replace('\0', "")).unwrap_or_default(),
+        let ignored_location = location
+            .as_deref()
+            .filter(|l| !l.is_empty() && resource_dir.is_none());
+        let instance = Instance::<M>::new(Instantiation {
+            name: &name,
             callbacks,
-            filter: initial_filter(logging_on != FMI2_FALSE),
-            state: State::Instantiated,
-            model: M::new(),
-            start_time: 0.0,
-            last_successful_time: 0.0,
-            resource_dir,
-            dirty: true,
+            logging_on: logging_on != FMI2_FALSE,
+            interface,
+            token: M::GUID,
             model_exchange,
-            states: Vec::new(),
-        };
-        if let Some(location) = location.as_deref().filter(|l| !l.is_empty())
-            && instance.resource_dir.is_none()
-        {
+            resource_dir,
+        });
+        if let Some(location) = ignored_location {
             instance.log(
-                Fmi2Status::Warning,
+                Status::Warning,
                 &format!("fmi2Instantiate: fmuResourceLocation {location} is not a file URI; it is ignored (this FMU needs no resources)"),
             );
         }
-        instance.log(Fmi2Status::Ok, "fmi2Instantiate: instantiated");
-        Box::into_raw(Box::new(instance)).cast()
+        instance.log(Status::Ok, "fmi2Instantiate: instantiated");
+        instance.into_raw()
     });
     result.unwrap_or(core::ptr::null_mut())
 }
@@ -452,14 +322,13 @@ unsafe fn instantiate_with<M: Model>(
 /// # Safety
 /// `c` is null or from `instantiate::<M>`, not yet freed.
 pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
-    if c.is_null() {
-        return;
-    }
-    // SAFETY: by the contract above; ownership returns to Rust.
-    let instance = unsafe { Box::from_raw(c.cast::<Instance<M>>()) };
-    let _ = panics::guarded(move || drop(instance));
+    // SAFETY: by the contract above.
+    unsafe { core_instance::free::<Fmi2, M>(c) }
 }
 
+/// fmi2SetDebugLogging: an unknown category name is refused with the list of the declared ones,
+/// and nothing changes.
+///
 /// # Safety
 /// Pointers as the standard specifies them.
 pub unsafe fn set_debug_logging<M: Model>(
@@ -473,7 +342,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     let instance = unsafe { component::<M>(c) };
     run(instance, F, mask::SET_DEBUG_LOGGING, |inst| {
         if n_categories > 0 && categories.is_null() {
-            return inst.fail(F, Fmi2Status::Error, "categories[] is NULL");
+            return inst.fail(F, Status::Error, "categories[] is NULL");
         }
         // SAFETY: the master passes `n_categories` strings (checked non-null above if any).
         let pointers = unsafe { slice(categories, n_categories) };
@@ -483,13 +352,16 @@ pub unsafe fn set_debug_logging<M: Model>(
             match unsafe { text(p) } {
                 Some(name) => names.push(name),
                 None => {
-                    return inst.fail(F, Fmi2Status::Error, &format!("categories[{i}] is NULL"));
+                    return inst.fail(F, Status::Error, &format!("categories[{i}] is NULL"));
                 }
             }
         }
-        match set_filter(&mut inst.filter, logging_on != FMI2_FALSE, &names) {
-            Ok(()) => Fmi2Status::Ok,
-            Err(message) => inst.fail(F, Fmi2Status::Error, &message),
+        let unknown = inst.set_debug_logging(logging_on != FMI2_FALSE, &names, true);
+        if unknown.is_empty() {
+            Status::Ok
+        } else {
+            let message = core_instance::unknown_categories_message(&unknown);
+            inst.fail(F, Status::Error, &message)
         }
     })
 }
@@ -508,33 +380,23 @@ pub unsafe fn setup_experiment<M: Model>(
     // SAFETY: `c` as the standard specifies (this function's contract).
     let instance = unsafe { component::<M>(c) };
     run(instance, F, mask::INSTANTIATED, |inst| {
-        if !start_time.is_finite() {
-            return inst.fail(
-                F,
-                Fmi2Status::Error,
-                &format!("startTime = {} is not a finite number", Num(start_time)),
-            );
-        }
-        inst.start_time = start_time;
-        inst.last_successful_time = start_time;
-        Fmi2Status::Ok
+        inst.set_start_time(F, start_time)
+            .err()
+            .unwrap_or(Status::Ok)
     })
 }
 
 /// # Safety
 /// `c` as the standard specifies.
 pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    let f = "fmi2EnterInitializationMode";
     // SAFETY: `c` as the standard specifies (this function's contract).
     let instance = unsafe { component::<M>(c) };
     run(
         instance,
-        "fmi2EnterInitializationMode",
+        f,
         mask::INSTANTIATED,
-        |inst| {
-            inst.state = State::InitializationMode;
-            inst.dirty = true;
-            Fmi2Status::Ok
-        },
+        Instance::enter_initialization_mode,
     )
 }
 
@@ -545,27 +407,7 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status
     // SAFETY: `c` as the standard specifies (this function's contract).
     let instance = unsafe { component::<M>(c) };
     run(instance, F, mask::INITIALIZATION_MODE, |inst| {
-        if let Err(e) = inst.model.check_parameters() {
-            return inst.model_error(F, &e);
-        }
-        inst.refresh();
-        let start_time = inst.start_time;
-        let (model, mut log) = inst.split();
-        if let Err(e) = model.exit_initialization(start_time, &mut log) {
-            return inst.model_error(F, &e);
-        }
-        inst.last_successful_time = start_time;
-        inst.state = match &inst.model_exchange {
-            None => State::StepComplete,
-            Some(hooks) => {
-                if let Err(e) = (hooks.check)(&inst.model) {
-                    return inst.model_error(F, &e);
-                }
-                inst.dirty = true;
-                State::EventMode
-            }
-        };
-        Fmi2Status::Ok
+        inst.exit_initialization_mode(F)
     })
 }
 
@@ -574,10 +416,12 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status
 pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
     // SAFETY: `c` as the standard specifies (this function's contract).
     let instance = unsafe { component::<M>(c) };
-    run(instance, "fmi2Terminate", mask::TERMINATE, |inst| {
-        inst.state = State::Terminated;
-        Fmi2Status::Ok
-    })
+    run(
+        instance,
+        "fmi2Terminate",
+        mask::TERMINATE,
+        Instance::terminate,
+    )
 }
 
 /// fmi2Reset: back to the state right after fmi2Instantiate, every variable at its start value.
@@ -587,14 +431,7 @@ pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
 pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
     // SAFETY: `c` as the standard specifies (this function's contract).
     let instance = unsafe { component::<M>(c) };
-    run(instance, "fmi2Reset", mask::FREE_INSTANCE, |inst| {
-        inst.model = M::new();
-        inst.state = State::Instantiated;
-        inst.start_time = 0.0;
-        inst.last_successful_time = 0.0;
-        inst.dirty = true;
-        Fmi2Status::Ok
-    })
+    run(instance, "fmi2Reset", mask::FREE_INSTANCE, Instance::reset)
 }
 
 /// fmi2DoStep. Allocation-free on the success path.
@@ -610,43 +447,30 @@ pub unsafe fn do_step<M: Model>(
     const F: &str = "fmi2DoStep";
     // SAFETY: `c` as the standard specifies (this function's contract).
     let instance = unsafe { component::<M>(c) };
-    run(instance, F, mask::DO_STEP, |inst| {
-        if let Some(why) = refuse_step(t, h, inst.last_successful_time, "fmi2SetFMUstate") {
-            return inst.fail(F, Fmi2Status::Error, &why);
-        }
-        let (model, mut log) = inst.split();
-        match model.do_step(t, h, &mut log) {
-            Ok(()) => {
-                inst.last_successful_time = t + h;
-                Fmi2Status::Ok
-            }
-            Err(e) => {
-                let status = inst.model_error(F, &e);
-                if status == Fmi2Status::Discard {
-                    inst.state = State::StepFailed;
-                }
-                status
-            }
-        }
-    })
+    run(instance, F, mask::DO_STEP, |inst| inst.do_step(F, t, h))
 }
 
 /// The status inquiries: only the last successful time and the terminated flag are known;
 /// other kinds answer fmi2Discard ("not available"), as the standard says. `write` stores the
 /// answer and says whether there is one.
-fn status_query<M: Model>(
-    instance: Option<&mut Instance<M>>,
+///
+/// # Safety
+/// `c` as the standard specifies.
+unsafe fn status_query<M: Model>(
+    c: Fmi2Component,
     kind: Fmi2StatusKind,
     function: &'static str,
     write: impl FnOnce(&Instance<M>, Fmi2StatusKind) -> bool,
 ) -> Fmi2Status {
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { component::<M>(c) };
     run(instance, function, mask::GET_STATUS, |inst| {
         if write(inst, kind) {
-            Fmi2Status::Ok
+            Status::Ok
         } else {
             inst.fail(
                 function,
-                Fmi2Status::Discard,
+                Status::Discard,
                 &format!(
                     "status kind {kind} is not available: fmi2DoStep never returns fmi2Pending"
                 ),
@@ -662,19 +486,19 @@ pub unsafe fn get_real_status<M: Model>(
     kind: Fmi2StatusKind,
     value: *mut f64,
 ) -> Fmi2Status {
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { component::<M>(c) };
-    status_query(instance, kind, "fmi2GetRealStatus", |inst, kind| {
+    let write = |inst: &Instance<M>, kind| {
         // SAFETY: `value` is null or points to an fmi2Real the master owns.
         let slot = unsafe { value.as_mut() };
         match slot {
             Some(slot) if kind == FMI2_LAST_SUCCESSFUL_TIME => {
-                *slot = inst.last_successful_time;
+                *slot = inst.time();
                 true
             }
             _ => false,
         }
-    })
+    };
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    unsafe { status_query(c, kind, "fmi2GetRealStatus", write) }
 }
 
 /// # Safety
@@ -684,9 +508,7 @@ pub unsafe fn get_boolean_status<M: Model>(
     kind: Fmi2StatusKind,
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { component::<M>(c) };
-    status_query(instance, kind, "fmi2GetBooleanStatus", |_, kind| {
+    let write = |_: &Instance<M>, kind| {
         // SAFETY: `value` is null or points to an fmi2Boolean the master owns.
         let slot = unsafe { value.as_mut() };
         match slot {
@@ -697,7 +519,9 @@ pub unsafe fn get_boolean_status<M: Model>(
             }
             _ => false,
         }
-    })
+    };
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    unsafe { status_query(c, kind, "fmi2GetBooleanStatus", write) }
 }
 
 /// fmi2GetStatus, fmi2GetIntegerStatus, fmi2GetStringStatus: no kind is available.
@@ -710,8 +534,7 @@ pub unsafe fn get_status_unavailable<M: Model>(
     function: &'static str,
 ) -> Fmi2Status {
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { component::<M>(c) };
-    status_query(instance, kind, function, |_, _| false)
+    unsafe { status_query::<M>(c, kind, function, |_, _| false) }
 }
 
 /// For tests of the layer: the raw instance behind a component.
@@ -720,6 +543,6 @@ pub unsafe fn get_status_unavailable<M: Model>(
 /// `c` from `instantiate::<M>`, not freed.
 #[cfg(feature = "test-support")]
 pub unsafe fn instance_ref<'a, M: Model>(c: Fmi2Component) -> Option<&'a Instance<M>> {
-    // SAFETY: by the contract above; `as_ref` handles null.
-    unsafe { c.cast::<Instance<M>>().as_ref() }
+    // SAFETY: by the contract above.
+    unsafe { core_instance::instance_ref::<Fmi2, M>(c) }
 }

@@ -1,59 +1,31 @@
-//! The FMI 2.0 Model Exchange functions, over a [`ContinuousModel`]: the importer's solver sets
-//! time and states and reads derivatives and event indicators. The ME modes (Event Mode,
-//! Continuous-Time Mode) are states of the one machine in `instance`; each function names the
-//! states it is allowed in. The hot calls (SetTime, SetContinuousStates, GetDerivatives,
-//! GetEventIndicators) do not allocate on their success path.
+//! The FMI 2.0 Model Exchange functions, over a [`ContinuousModel`] and the core's bodies
+//! (`fmi_core::instance::model_exchange`). The ME modes (Event Mode, Continuous-Time Mode) are
+//! states of the one machine; each function names the states it is allowed in. fmi2Instantiate
+//! is one entry for both interfaces, so each function here also refuses a Co-Simulation
+//! instance.
 
-use super::{Instance, State, component, mask, run, slice, slice_mut};
+use super::{Instance, State, component, mask, run};
 use crate::ffi::*;
-use crate::model_exchange::{Array, ContinuousModel, refuse_states};
-use crate::text::Num;
+use fmi_core::model_exchange::{Array, ContinuousModel};
+use fmi_core::{Interface, Status};
 
-/// Refuses a call on an instance that was not instantiated as fmi2ModelExchange.
-fn require_model_exchange<M: ContinuousModel>(
-    inst: &Instance<M>,
+/// The core's frame for a Model Exchange function: a Co-Simulation instance is refused.
+///
+fn run_model_exchange<M: ContinuousModel>(
+    instance: Option<&mut Instance<M>>,
     function: &str,
-) -> Result<(), Fmi2Status> {
-    if inst.model_exchange.is_none() {
-        return Err(inst.fail(
-            function,
-            Fmi2Status::Error,
-            "this instance was instantiated as fmi2CoSimulation, not fmi2ModelExchange",
-        ));
-    }
-    Ok(())
-}
-
-/// The number of states or event indicators an array must hold, checked.
-fn check_length<M: ContinuousModel>(
-    inst: &Instance<M>,
-    function: &str,
-    array: Array,
-    null: bool,
-    n: usize,
-) -> Result<(), Fmi2Status> {
-    require_model_exchange(inst, function)?;
-    match array.length_error::<M>(null, n) {
-        Some(message) => Err(inst.fail(function, Fmi2Status::Error, &message)),
-        None => Ok(()),
-    }
-}
-
-/// A transition between the ME modes.
-fn transition<M: ContinuousModel>(
-    c: Fmi2Component,
-    function: &'static str,
     allowed: u16,
-    to: State,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> Fmi2Status {
-    // SAFETY: `c` as the standard specifies (the caller's contract).
-    let instance = unsafe { component::<M>(c) };
     run(instance, function, allowed, |inst| {
-        if let Err(status) = require_model_exchange(inst, function) {
-            return status;
+        if inst.interface() != Interface::ModelExchange {
+            return inst.fail(
+                function,
+                Status::Error,
+                "this instance was instantiated as fmi2CoSimulation, not fmi2ModelExchange",
+            );
         }
-        inst.state = to;
-        Fmi2Status::Ok
+        body(inst)
     })
 }
 
@@ -62,12 +34,13 @@ fn transition<M: ContinuousModel>(
 /// # Safety
 /// `c` as the standard specifies.
 pub unsafe fn enter_event_mode<M: ContinuousModel>(c: Fmi2Component) -> Fmi2Status {
-    transition::<M>(
-        c,
+    let (f, allowed) = (
         "fmi2EnterEventMode",
         mask::EVENT_MODE | mask::CONTINUOUS_TIME_MODE,
-        State::EventMode,
-    )
+    );
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { component::<M>(c) };
+    run_model_exchange(instance, f, allowed, |i| i.enter_mode(State::EventMode))
 }
 
 /// fmi2EnterContinuousTimeMode: from Event Mode.
@@ -75,12 +48,11 @@ pub unsafe fn enter_event_mode<M: ContinuousModel>(c: Fmi2Component) -> Fmi2Stat
 /// # Safety
 /// `c` as the standard specifies.
 pub unsafe fn enter_continuous_time_mode<M: ContinuousModel>(c: Fmi2Component) -> Fmi2Status {
-    transition::<M>(
-        c,
-        "fmi2EnterContinuousTimeMode",
-        mask::EVENT_MODE,
-        State::ContinuousTimeMode,
-    )
+    let (f, allowed) = ("fmi2EnterContinuousTimeMode", mask::EVENT_MODE);
+    let to = State::ContinuousTimeMode;
+    // SAFETY: `c` as the standard specifies (this function's contract).
+    let instance = unsafe { component::<M>(c) };
+    run_model_exchange(instance, f, allowed, |i| i.enter_mode(to))
 }
 
 /// fmi2NewDiscreteStates: the model's event action; no further event iteration, no time
@@ -95,21 +67,17 @@ pub unsafe fn new_discrete_states<M: ContinuousModel>(
     const F: &str = "fmi2NewDiscreteStates";
     // SAFETY: `c` as the standard specifies (this function's contract).
     let instance = unsafe { component::<M>(c) };
-    run(instance, F, mask::EVENT_MODE, |inst| {
-        if let Err(status) = require_model_exchange(inst, F) {
-            return status;
-        }
+    run_model_exchange(instance, F, mask::EVENT_MODE, |inst| {
         // SAFETY: `info` is null or points to an fmi2EventInfo the master owns.
         let Some(info) = (unsafe { info.as_mut() }) else {
-            return inst.fail(F, Fmi2Status::Error, "fmi2EventInfo* is NULL");
+            return inst.fail(F, Status::Error, "fmi2EventInfo* is NULL");
         };
-        let changed = inst.model.update_at_event(inst.last_successful_time);
-        inst.dirty = true;
+        let changed = inst.update_at_event();
         *info = Fmi2EventInfo {
             values_of_continuous_states_changed: if changed { FMI2_TRUE } else { FMI2_FALSE },
             ..Fmi2EventInfo::default()
         };
-        Fmi2Status::Ok
+        Status::Ok
     })
 }
 
@@ -126,20 +94,17 @@ pub unsafe fn completed_integrator_step<M: ContinuousModel>(
     const F: &str = "fmi2CompletedIntegratorStep";
     // SAFETY: `c` as the standard specifies (this function's contract).
     let instance = unsafe { component::<M>(c) };
-    run(instance, F, mask::CONTINUOUS_TIME_MODE, |inst| {
-        if let Err(status) = require_model_exchange(inst, F) {
-            return status;
-        }
+    run_model_exchange(instance, F, mask::CONTINUOUS_TIME_MODE, |inst| {
         // SAFETY: non-null out pointers from the master are valid for writing.
         match unsafe { (enter_event_mode.as_mut(), terminate_simulation.as_mut()) } {
             (Some(event), Some(terminate)) => {
                 *event = FMI2_FALSE;
                 *terminate = FMI2_FALSE;
-                Fmi2Status::Ok
+                Status::Ok
             }
             _ => inst.fail(
                 F,
-                Fmi2Status::Error,
+                Status::Error,
                 "enterEventMode or terminateSimulation is NULL",
             ),
         }
@@ -154,21 +119,7 @@ pub unsafe fn set_time<M: ContinuousModel>(c: Fmi2Component, time: f64) -> Fmi2S
     const F: &str = "fmi2SetTime";
     // SAFETY: `c` as the standard specifies (this function's contract).
     let instance = unsafe { component::<M>(c) };
-    run(instance, F, mask::SET_TIME, |inst| {
-        if let Err(status) = require_model_exchange(inst, F) {
-            return status;
-        }
-        if !time.is_finite() {
-            return inst.fail(
-                F,
-                Fmi2Status::Error,
-                &format!("time = {} is not a finite number", Num(time)),
-            );
-        }
-        inst.last_successful_time = time;
-        inst.dirty = true;
-        Fmi2Status::Ok
-    })
+    run_model_exchange(instance, F, mask::SET_TIME, |i| i.set_model_time(F, time))
 }
 
 /// fmi2SetContinuousStates. Non-finite states are refused with fmi2Discard (the solver may
@@ -184,24 +135,17 @@ pub unsafe fn set_continuous_states<M: ContinuousModel>(
     const F: &str = "fmi2SetContinuousStates";
     // SAFETY: `c` as the standard specifies (this function's contract).
     let instance = unsafe { component::<M>(c) };
-    run(instance, F, mask::SET_CONTINUOUS_STATES, |inst| {
-        if let Err(status) = check_length(inst, F, Array::States, x.is_null(), n) {
-            return status;
-        }
-        // SAFETY: `x` holds `n` elements (this function's contract), checked non-null.
-        let values = unsafe { slice(x, n) };
-        if let Some(message) = refuse_states::<M>(values) {
-            return inst.fail(F, Fmi2Status::Discard, &message);
-        }
-        inst.model.set_continuous_states(values);
-        inst.dirty = true;
-        Fmi2Status::Ok
+    run_model_exchange(instance, F, mask::SET_CONTINUOUS_STATES, |i| {
+        // SAFETY: `x` holds `n` elements (this function's contract).
+        unsafe { i.set_continuous_states(F, x, n) }
     })
 }
 
-/// The body of the functions that fill an array from the model. A non-finite result is
-/// fmi2Error with the element named, never a silent NaN.
-fn fill<M: ContinuousModel>(
+/// The body of the functions that fill an array from the model.
+///
+/// # Safety
+/// `c` as the standard specifies; `out` valid for `n` elements.
+unsafe fn fill<M: ContinuousModel>(
     c: Fmi2Component,
     function: &'static str,
     allowed: u16,
@@ -211,17 +155,9 @@ fn fill<M: ContinuousModel>(
 ) -> Fmi2Status {
     // SAFETY: `c` as the standard specifies (the caller's contract).
     let instance = unsafe { component::<M>(c) };
-    run(instance, function, allowed, |inst| {
-        if let Err(status) = check_length(inst, function, array, out.is_null(), n) {
-            return status;
-        }
-        inst.refresh();
-        // SAFETY: `out` holds `n` elements (the caller's contract), checked non-null.
-        let values = unsafe { slice_mut(out, n) };
-        match array.fill(&inst.model, inst.last_successful_time, values) {
-            Some(message) => inst.fail(function, Fmi2Status::Error, &message),
-            None => Fmi2Status::Ok,
-        }
+    run_model_exchange(instance, function, allowed, |i| {
+        // SAFETY: `out` holds `n` elements (the caller's contract).
+        unsafe { i.fill(function, array, out, n) }
     })
 }
 
@@ -235,7 +171,8 @@ pub unsafe fn get_derivatives<M: ContinuousModel>(
     n: usize,
 ) -> Fmi2Status {
     let (f, allowed) = ("fmi2GetDerivatives", mask::GET_CONTINUOUS);
-    fill::<M>(c, f, allowed, Array::Derivatives, dx, n)
+    // SAFETY: as this function's contract says.
+    unsafe { fill::<M>(c, f, allowed, Array::Derivatives, dx, n) }
 }
 
 /// fmi2GetEventIndicators.
@@ -248,7 +185,8 @@ pub unsafe fn get_event_indicators<M: ContinuousModel>(
     n: usize,
 ) -> Fmi2Status {
     let (f, allowed) = ("fmi2GetEventIndicators", mask::GET_CONTINUOUS);
-    fill::<M>(c, f, allowed, Array::EventIndicators, z, n)
+    // SAFETY: as this function's contract says.
+    unsafe { fill::<M>(c, f, allowed, Array::EventIndicators, z, n) }
 }
 
 /// fmi2GetContinuousStates.
@@ -261,7 +199,8 @@ pub unsafe fn get_continuous_states<M: ContinuousModel>(
     n: usize,
 ) -> Fmi2Status {
     let (f, allowed) = ("fmi2GetContinuousStates", mask::GET_CONTINUOUS);
-    fill::<M>(c, f, allowed, Array::States, x, n)
+    // SAFETY: as this function's contract says.
+    unsafe { fill::<M>(c, f, allowed, Array::States, x, n) }
 }
 
 /// fmi2GetNominalsOfContinuousStates.
@@ -274,5 +213,6 @@ pub unsafe fn get_nominals_of_continuous_states<M: ContinuousModel>(
     n: usize,
 ) -> Fmi2Status {
     let (f, allowed) = ("fmi2GetNominalsOfContinuousStates", mask::GET_NOMINALS);
-    fill::<M>(c, f, allowed, Array::Nominals, x, n)
+    // SAFETY: as this function's contract says.
+    unsafe { fill::<M>(c, f, allowed, Array::Nominals, x, n) }
 }

@@ -1,10 +1,17 @@
-//! The importer's logger and the `Log` a model writes to.
+//! The importer's logger: the category of each status, and which messages pass.
 
 use crate::ffi::*;
 use core::ffi::CStr;
-use fmi2::log_filter::{LogFilter, Severity};
-use fmi2::message::{Format, MESSAGE_CAPACITY, c_message};
-use fmi2::model::Log;
+use fmi_core::Status;
+use fmi_core::log_filter::{LogFilter, Severity};
+use fmi_core::message::{Format, MESSAGE_CAPACITY, c_message};
+
+/// What the importer gave for logging.
+#[derive(Clone, Copy)]
+pub struct Callbacks {
+    pub log_message: Fmi3LogMessageCallback,
+    pub environment: Fmi3InstanceEnvironment,
+}
 
 pub(super) fn category_name(status: Fmi3Status) -> &'static CStr {
     match status {
@@ -17,7 +24,7 @@ pub(super) fn category_name(status: Fmi3Status) -> &'static CStr {
 }
 
 /// Calls the importer's logger, if any. FMI 3.0 messages are plain text (no printf format);
-/// interior NULs are dropped. Allocates nothing (the shared stack-buffer message of `fmi2`).
+/// interior NULs are dropped. Allocates nothing (the core's stack-buffer message).
 pub(crate) fn emit(
     log_message: Fmi3LogMessageCallback,
     environment: Fmi3InstanceEnvironment,
@@ -37,39 +44,12 @@ pub(crate) fn emit(
 
 /// Whether a message with this status reaches the importer. FMI 3.0: the logger is called
 /// only for enabled categories, except for errors, which are always logged.
-pub(crate) fn passes(filter: &LogFilter, status: Fmi3Status) -> bool {
+pub(super) fn passes(filter: &LogFilter, status: Status) -> bool {
     let severity = match status {
-        Fmi3Status::Ok => Severity::Event,
-        Fmi3Status::Warning => Severity::Warning,
-        Fmi3Status::Discard => Severity::Discard,
-        Fmi3Status::Error | Fmi3Status::Fatal => return true,
+        Status::Ok => Severity::Event,
+        Status::Warning => Severity::Warning,
+        Status::Discard => Severity::Discard,
+        Status::Error | Status::Fatal => return true,
     };
     filter.passes(severity)
-}
-
-/// A `Log` over the importer's logger.
-pub(crate) struct Logger {
-    pub(super) log_message: Fmi3LogMessageCallback,
-    pub(super) environment: Fmi3InstanceEnvironment,
-    pub(super) filter: LogFilter,
-}
-
-impl Logger {
-    fn log(&self, status: Fmi3Status, message: &str) {
-        if passes(&self.filter, status) {
-            emit(self.log_message, self.environment, status, message);
-        }
-    }
-}
-
-impl Log for Logger {
-    fn events_enabled(&self) -> bool {
-        self.filter.events_enabled()
-    }
-    fn event(&mut self, message: &str) {
-        self.log(Fmi3Status::Ok, message);
-    }
-    fn warning(&mut self, message: &str) {
-        self.log(Fmi3Status::Warning, message);
-    }
 }

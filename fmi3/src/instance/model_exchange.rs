@@ -1,24 +1,12 @@
-//! The FMI 3.0 Model Exchange functions, over a `ContinuousModel`: the importer's solver sets
-//! time and states and reads derivatives and event indicators.
+//! The FMI 3.0 Model Exchange functions, over a `ContinuousModel` and the core's bodies
+//! (`fmi_core::instance::model_exchange`): the importer's solver sets time and states and
+//! reads derivatives and event indicators.
 
-use super::{Instance, State, instance_mut, mask, slice, slice_mut, with_instance};
+use super::{State, instance_mut, mask, with_instance};
 use crate::Fmi3Model;
 use crate::ffi::*;
-use crate::model_exchange::{Array, ContinuousModel, refuse_states};
-
-/// The number of states or event indicators an array must hold, checked.
-fn check_length<M: ContinuousModel + Fmi3Model>(
-    inst: &Instance<M>,
-    function: &str,
-    array: Array,
-    null: bool,
-    n: usize,
-) -> Result<(), Fmi3Status> {
-    match array.length_error::<M>(null, n) {
-        Some(message) => Err(inst.fail(function, Fmi3Status::Error, &message)),
-        None => Ok(()),
-    }
-}
+use crate::model_exchange::{Array, ContinuousModel};
+use fmi_core::Status;
 
 /// fmi3EnterEventMode: from Continuous-Time Mode.
 ///
@@ -31,10 +19,7 @@ pub unsafe fn enter_event_mode<M: ContinuousModel + Fmi3Model>(c: Fmi3Instance) 
         instance,
         "fmi3EnterEventMode",
         mask::CONTINUOUS_TIME_MODE,
-        |inst| {
-            inst.state = State::EventMode;
-            Fmi3Status::Ok
-        },
+        |inst| inst.enter_mode(State::EventMode),
     )
 }
 
@@ -64,10 +49,9 @@ pub unsafe fn update_discrete_states<M: ContinuousModel + Fmi3Model>(
             next_event_time_defined,
         ];
         if flags.iter().any(|p| p.is_null()) || next_event_time.is_null() {
-            return inst.fail(F, Fmi3Status::Error, "an out argument is NULL");
+            return inst.fail(F, Status::Error, "an out argument is NULL");
         }
-        let changed = inst.model.update_at_event(inst.time);
-        inst.outputs_stale = true;
+        let changed = inst.update_at_event();
         // SAFETY: all six checked non-null just above; the importer's out pointers are valid
         // for writing (this function's contract).
         unsafe {
@@ -78,7 +62,7 @@ pub unsafe fn update_discrete_states<M: ContinuousModel + Fmi3Model>(
             *next_event_time_defined = false;
             *next_event_time = 0.0;
         }
-        Fmi3Status::Ok
+        Status::Ok
     })
 }
 
@@ -93,10 +77,7 @@ pub unsafe fn enter_continuous_time_mode<M: ContinuousModel + Fmi3Model>(
         instance,
         "fmi3EnterContinuousTimeMode",
         mask::EVENT_MODE,
-        |inst| {
-            inst.state = State::ContinuousTimeMode;
-            Fmi3Status::Ok
-        },
+        |inst| inst.enter_mode(State::ContinuousTimeMode),
     )
 }
 
@@ -117,7 +98,7 @@ pub unsafe fn completed_integrator_step<M: ContinuousModel + Fmi3Model>(
         if enter_event_mode.is_null() || terminate_simulation.is_null() {
             return inst.fail(
                 F,
-                Fmi3Status::Error,
+                Status::Error,
                 "enterEventMode or terminateSimulation is NULL",
             );
         }
@@ -127,7 +108,7 @@ pub unsafe fn completed_integrator_step<M: ContinuousModel + Fmi3Model>(
             *enter_event_mode = false;
             *terminate_simulation = false;
         }
-        Fmi3Status::Ok
+        Status::Ok
     })
 }
 
@@ -137,18 +118,7 @@ pub unsafe fn set_time<M: ContinuousModel + Fmi3Model>(c: Fmi3Instance, time: f6
     const F: &str = "fmi3SetTime";
     // SAFETY: `c` as the standard specifies (this function's contract).
     let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(instance, F, mask::SET_TIME, |inst| {
-        if !time.is_finite() {
-            return inst.fail(
-                F,
-                Fmi3Status::Error,
-                &format!("time = {time} is not a finite number"),
-            );
-        }
-        inst.time = time;
-        inst.outputs_stale = true;
-        Fmi3Status::Ok
-    })
+    with_instance(instance, F, mask::SET_TIME, |i| i.set_model_time(F, time))
 }
 
 /// Non-finite states are refused (fmi3Discard: the solver may retry with a smaller step), and
@@ -165,17 +135,8 @@ pub unsafe fn set_continuous_states<M: ContinuousModel + Fmi3Model>(
     // SAFETY: `c` as the standard specifies (this function's contract).
     let instance = unsafe { instance_mut::<M>(c) };
     with_instance(instance, F, mask::CONTINUOUS_TIME_MODE, |inst| {
-        if let Err(status) = check_length(inst, F, Array::States, x.is_null(), n) {
-            return status;
-        }
-        // SAFETY: `x` holds `n` elements (this function's contract), checked non-null.
-        let values = unsafe { slice(x, n) };
-        if let Some(message) = refuse_states::<M>(values) {
-            return inst.fail(F, Fmi3Status::Discard, &message);
-        }
-        inst.model.set_continuous_states(values);
-        inst.outputs_stale = true;
-        Fmi3Status::Ok
+        // SAFETY: `x` holds `n` elements (this function's contract).
+        unsafe { inst.set_continuous_states(F, x, n) }
     })
 }
 
@@ -195,16 +156,8 @@ unsafe fn fill<M: ContinuousModel + Fmi3Model>(
     // SAFETY: `c` as the standard specifies (the caller's contract).
     let instance = unsafe { instance_mut::<M>(c) };
     with_instance(instance, function, allowed, |inst| {
-        if let Err(status) = check_length(inst, function, array, out.is_null(), n) {
-            return status;
-        }
-        inst.refresh();
-        // SAFETY: `out` holds `n` elements (the caller's contract), checked non-null.
-        let values = unsafe { slice_mut(out, n) };
-        match array.fill(&inst.model, inst.time, values) {
-            Some(message) => inst.fail(function, Fmi3Status::Error, &message),
-            None => Fmi3Status::Ok,
-        }
+        // SAFETY: `out` holds `n` elements (the caller's contract).
+        unsafe { inst.fill(function, array, out, n) }
     })
 }
 
@@ -270,10 +223,10 @@ pub unsafe fn get_number_of<M: ContinuousModel + Fmi3Model>(
     let instance = unsafe { instance_mut::<M>(c) };
     with_instance(instance, function, mask::ANY, |inst| {
         if n.is_null() {
-            return inst.fail(function, Fmi3Status::Error, "the out argument is NULL");
+            return inst.fail(function, Status::Error, "the out argument is NULL");
         }
         // SAFETY: checked non-null just above; the importer's out pointer is valid for writing.
         unsafe { *n = count };
-        Fmi3Status::Ok
+        Status::Ok
     })
 }

@@ -3,7 +3,7 @@
 //! tiny step on the same right-hand side, with the same vapour-bound projection).
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use fmi2::{Model, NoLog};
+use fmi_core::{Model, NoLog};
 use hydraulic_servo::nonlinear::{self, Inputs};
 use hydraulic_servo::params::Params;
 use hydraulic_servo::{HydraulicServo, Values};

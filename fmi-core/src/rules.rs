@@ -3,7 +3,6 @@
 //! a variable takes. Each layer maps its own states and statuses onto these.
 
 use crate::description::{Causality, ModelDescription, Value, Variability, Variable};
-use core::fmt::Debug;
 
 /// Where the state machine is, as far as setting a variable goes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -37,16 +36,16 @@ pub fn settable(v: &Variable, phase: SetPhase) -> bool {
     }
 }
 
-/// Why `v` cannot be set in `state` (the layer's state, named as its messages name it).
+/// Why `v` cannot be set in `state` (named as the standard's messages name it).
 #[cold]
-pub fn refuse_set_message(v: &Variable, state: impl Debug) -> String {
+pub fn refuse_set_message(v: &Variable, state: &str) -> String {
     let why = if v.variability == Variability::Constant {
         "it is a constant".to_string()
     } else if v.is_calculated() {
         format!("it is calculated by the FMU (causality {:?})", v.causality)
     } else {
         format!(
-            "a {:?} {:?} variable cannot be set in state {state:?}",
+            "a {:?} {:?} variable cannot be set in state {state}",
             v.variability, v.causality
         )
     };

@@ -1,4 +1,4 @@
-//! What a model adds to be run as Model Exchange (FMI 2.0 here, FMI 3.0 in the `fmi3` layer): its continuous states (table
+//! What a model adds to be run as Model Exchange, in FMI 2.0 and FMI 3.0: its continuous states (table
 //! variables), their derivatives and nominal values, and its event indicators, described by a
 //! constant table (for the XML) and computed by [`ContinuousModel`] (for the C API). The master's
 //! solver integrates the states; the model evaluates the same right-hand side its own

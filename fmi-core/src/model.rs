@@ -27,9 +27,9 @@ pub struct ModelError {
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ErrorKind {
-    /// fmi2Discard: this step (or value) was refused; the instance stays usable.
+    /// Discard: this step (or value) was refused; the instance stays usable.
     Discard,
-    /// fmi2Error: the instance cannot go on without fmi2Reset or fmi2SetFMUstate.
+    /// Error: the instance cannot go on without a reset or a restored FMU state.
     Error,
 }
 
@@ -49,7 +49,7 @@ impl ModelError {
     }
 }
 
-/// A message channel from the model to the master's logger, honouring fmi2SetDebugLogging.
+/// A message channel from the model to the importer's logger, honouring SetDebugLogging.
 pub trait Log {
     /// Whether `logEvents` messages reach the master; check before formatting one.
     fn events_enabled(&self) -> bool;
@@ -69,7 +69,7 @@ impl Log for NoLog {
 }
 
 /// One FMU's model. `new()` gives every variable its start value; the layer calls the hooks in
-/// the order the FMI 2.0 state machine allows.
+/// the order the state machine of the standard allows.
 pub trait Model: Clone + Send + 'static {
     type Values: VariableValues;
 
@@ -78,7 +78,7 @@ pub trait Model: Clone + Send + 'static {
     /// The hash of the generated modelDescription.xml (see `codegen::guid`).
     const GUID: &'static str;
 
-    /// A model at its start values: the state right after fmi2Instantiate and fmi2Reset.
+    /// A model at its start values: the state right after instantiation and reset.
     fn new() -> Self;
 
     fn values(&self) -> &Self::Values;
@@ -86,7 +86,7 @@ pub trait Model: Clone + Send + 'static {
 
     /// Checks every parameter: the table's rows (finite, `min`/`max`, enumeration items,
     /// see [`check_table`]), then [`Model::check_relations`]. The message names the
-    /// parameter, its value and the range. The layer calls it at fmi2ExitInitializationMode,
+    /// parameter, its value and the range. The layer calls it at ExitInitializationMode,
     /// after every set of a tunable parameter during stepping (the old values are restored if
     /// this fails) and on a deserialized FMU state.
     fn check_parameters(&self) -> Result<(), ModelError> {
@@ -101,22 +101,22 @@ pub trait Model: Clone + Send + 'static {
 
     /// Called while in initialization mode before a get, after values were set, so that
     /// outputs and calculated parameters are consistent with the inputs, the parameters and the
-    /// start time (from fmi2SetupExperiment, else 0).
+    /// start time (FMI 2.0 fmi2SetupExperiment, FMI 3.0 fmi3EnterInitializationMode, else 0).
     fn update_initial_values(&mut self, _start_time: f64) {}
 
     /// Called during stepping after a tunable parameter was set and passed `check_parameters`,
     /// so that values derived from it are refreshed once, not in every step.
     fn parameters_changed(&mut self) {}
 
-    /// fmi2ExitInitializationMode, after `check_parameters` passed: start time is `start_time`.
+    /// ExitInitializationMode, after `check_parameters` passed: start time is `start_time`.
     fn exit_initialization(&mut self, start_time: f64, log: &mut dyn Log)
     -> Result<(), ModelError>;
 
-    /// fmi2DoStep over [t, t + h). Must not allocate on the success path.
+    /// One Co-Simulation step (DoStep) over [t, t + h). Must not allocate on the success path.
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError>;
 
     /// The model's internal state beyond `values()` (observer states, integrator states, ...),
-    /// written for fmi2SerializeFMUstate. `read_state` reads exactly what this wrote.
+    /// written for SerializeFMUstate. `read_state` reads exactly what this wrote.
     fn write_state(&self, writer: &mut StateWriter);
     fn read_state(&mut self, reader: &mut StateReader) -> Result<(), StateError>;
 }
@@ -131,7 +131,7 @@ pub fn out_of_range(name: &str, value: f64, range: &str) -> ModelError {
 
 /// Every parameter against the table (finite, min/max, enumeration items): run by the layer
 /// before the model's own `check_parameters` (which keeps what one row cannot say, such as
-/// d_rod < d_bore), at fmi2ExitInitializationMode, after a tunable set and on a deserialized
+/// d_rod < d_bore), at ExitInitializationMode, after a tunable set and on a deserialized
 /// state. With `all`, every other variable with a value too (a restored state).
 pub fn check_table<V: VariableValues>(
     md: &ModelDescription,

@@ -1,0 +1,320 @@
+//! Get and set of values against the variable table: the table decides what may be read or
+//! written, in which state, and in which range. One body per direction for every standard and
+//! type; a standard describes each of its typed functions with a [`ValueType`].
+
+use super::{Instance, Standard, State, Status, instance_mut, run};
+use crate::description::{BaseType, Causality, Value, Variable};
+use crate::model::{Model, VariableValues};
+use crate::raw::{slice, slice_mut};
+use crate::rules::{self, SetPhase};
+use core::ffi::c_void;
+
+/// One typed get/set pair of a standard, as its C API passes the values.
+pub trait ValueType {
+    /// What the get function writes.
+    type Out: Copy;
+    /// What the set function reads.
+    type In: Copy + core::fmt::Display;
+    /// The type as messages name it ("Real", "Float64").
+    const NAME: &'static str;
+    const GET: &'static str;
+    const SET: &'static str;
+    /// Whether a table variable of this base type is read and written with this type.
+    fn matches(t: BaseType) -> bool;
+    /// The value of `vr`, or `None` if it has no value of this type.
+    fn read<V: VariableValues>(values: &V, vr: u32) -> Option<Self::Out>;
+    /// The table's value of `x`, or `None` if it does not fit (an Int64 beyond 32 bits).
+    fn value(x: Self::In) -> Option<Value>;
+    /// The independent variable, for the one type that reads it.
+    fn time(_t: f64) -> Option<Self::Out> {
+        None
+    }
+}
+
+/// Writes `x` into the slot of its type, returning the value it replaces, or `None` if `r`
+/// has no slot of that type.
+fn write_value<V: VariableValues>(values: &mut V, r: u32, x: Value) -> Option<Value> {
+    match x {
+        Value::Real(x) => values
+            .real_mut(r)
+            .map(|slot| Value::Real(core::mem::replace(slot, x))),
+        Value::Integer(x) => values
+            .integer_mut(r)
+            .map(|slot| Value::Integer(core::mem::replace(slot, x))),
+        Value::Boolean(x) => values
+            .boolean_mut(r)
+            .map(|slot| Value::Boolean(core::mem::replace(slot, x))),
+    }
+}
+
+impl<S: Standard, M: Model> Instance<S, M> {
+    /// The table variable behind `vr`, if it is read and written as `wanted` (`matches`).
+    #[inline]
+    pub fn variable(
+        &self,
+        function: &str,
+        vr: u32,
+        wanted: &str,
+        matches: impl FnOnce(BaseType) -> bool,
+    ) -> Result<&'static Variable, Status> {
+        match M::Values::index_of(vr).and_then(|i| M::DESCRIPTION.variables.get(i)) {
+            Some(variable) if matches(variable.base_type) => Ok(variable),
+            found => Err(self.refuse_reference(function, vr, wanted, found)),
+        }
+    }
+
+    /// Logs why `vr` is not a variable of type `wanted` (off the hot path).
+    #[cold]
+    fn refuse_reference(
+        &self,
+        function: &str,
+        vr: u32,
+        wanted: &str,
+        found: Option<&Variable>,
+    ) -> Status {
+        let message = match found {
+            None => format!("unknown value reference {vr}"),
+            Some(variable) => format!(
+                "value reference {vr} ({}) is of type {}, not {wanted}",
+                variable.name,
+                S::type_name(variable.base_type)
+            ),
+        };
+        self.fail(function, Status::Error, &message)
+    }
+
+    /// Whether the standard lets the importer set `v` in the current state.
+    #[inline]
+    fn settable(&self, v: &Variable) -> bool {
+        let phase = match self.state {
+            State::Instantiated | State::InitializationMode => SetPhase::Configuring,
+            State::StepMode | State::EventMode | State::ClockActivationMode => SetPhase::Stepping,
+            State::ContinuousTimeMode => SetPhase::ContinuousTime,
+            _ => SetPhase::Closed,
+        };
+        rules::settable(v, phase)
+    }
+
+    #[cold]
+    fn refuse_set(&self, function: &str, v: &Variable) -> Status {
+        let message = rules::refuse_set_message(v, S::state_name(self.state));
+        self.fail(function, Status::Error, &message)
+    }
+
+    /// Checks one value of a set: a variable of this type, settable in this state, of the
+    /// table's type, finite and in range.
+    fn check_set<T: ValueType>(&self, r: u32, x: T::In) -> Result<(Value, bool), Status> {
+        let function = T::SET;
+        if S::TIME_VALUE_REFERENCE == Some(r) {
+            return Err(self.fail(
+                function,
+                Status::Error,
+                &format!("cannot set time (value reference {r}): it is the independent variable"),
+            ));
+        }
+        let v = self.variable(function, r, T::NAME, T::matches)?;
+        if !self.settable(v) {
+            return Err(self.refuse_set(function, v));
+        }
+        let Some(value) = T::value(x) else {
+            return Err(self.fail(
+                function,
+                Status::Error,
+                &format!("{} = {x} is out of the range of a 32-bit integer", v.name),
+            ));
+        };
+        rules::check_value(M::DESCRIPTION, v, value).map_err(|(refusal, message)| {
+            self.fail(function, Status::refusing(refusal), &message)
+        })?;
+        Ok((value, v.causality == Causality::Parameter))
+    }
+
+    /// Reads `refs` into `out`, the independent variable included where the standard has it.
+    pub fn get_values<T: ValueType>(&mut self, refs: &[u32], out: &mut [T::Out]) -> Status {
+        let function = T::GET;
+        self.refresh();
+        for (r, slot) in refs.iter().zip(out.iter_mut()) {
+            let time = if S::TIME_VALUE_REFERENCE == Some(*r) {
+                T::time(self.time)
+            } else {
+                None
+            };
+            // The generated accessor answers only value references of its type: the table
+            // lookup is needed only to say why one is refused.
+            match time.or_else(|| T::read(self.model.values(), *r)) {
+                Some(x) => *slot = x,
+                None => {
+                    if let Err(status) = self.variable(function, *r, T::NAME, T::matches) {
+                        return status;
+                    }
+                    return self.fail(
+                        function,
+                        Status::Error,
+                        &format!("value reference {r} has no {} value", T::NAME),
+                    );
+                }
+            }
+        }
+        Status::Ok
+    }
+
+    /// Sets `refs` to `values` atomically: every value is checked (settable in this state, of
+    /// its type, finite, in range) before any is written, and a tunable parameter set while
+    /// stepping that the model's check refuses restores every value of the call. So a refused
+    /// call changes nothing.
+    pub fn set_values<T: ValueType>(&mut self, refs: &[u32], values: &[T::In]) -> Status {
+        let function = T::SET;
+        let mut tunes = false;
+        for (r, x) in refs.iter().zip(values) {
+            match self.check_set::<T>(*r, *x) {
+                Ok((_, parameter)) => tunes |= parameter,
+                Err(status) => return status,
+            }
+        }
+        // A copy to restore, taken only when a tunable parameter is set while stepping: no copy
+        // on the inputs' hot path.
+        let tunes = tunes
+            && matches!(
+                self.state,
+                State::StepMode | State::EventMode | State::ClockActivationMode
+            );
+        let before = tunes.then(|| self.model.values().clone());
+        for (r, x) in refs.iter().zip(values) {
+            let written =
+                T::value(*x).and_then(|value| write_value(self.model.values_mut(), *r, value));
+            if written.is_none() {
+                if let Some(before) = before {
+                    *self.model.values_mut() = before;
+                }
+                return self.fail(
+                    function,
+                    Status::Error,
+                    &format!("value reference {r} has no {} slot", T::NAME),
+                );
+            }
+        }
+        self.mark_dirty();
+        if let Some(before) = before {
+            if let Err(e) = self.model.check_parameters() {
+                *self.model.values_mut() = before;
+                return self.model_error(function, &e);
+            }
+            self.model.parameters_changed();
+        }
+        Status::Ok
+    }
+}
+
+/// The checks every get and set starts with: non-null arrays, and one value per value
+/// reference (every variable of these FMUs is a scalar; FMI 2.0 passes `n_values = nvr`).
+fn check_arrays<S: Standard, M: Model>(
+    inst: &Instance<S, M>,
+    function: &str,
+    null: bool,
+    nvr: usize,
+    n_values: usize,
+) -> Result<(), Status> {
+    if nvr > 0 && null {
+        return Err(inst.fail(function, Status::Error, S::NULL_ARRAYS));
+    }
+    if n_values != nvr {
+        return Err(inst.fail(
+            function,
+            Status::Error,
+            &format!(
+                "nValues = {n_values} but nValueReferences = {nvr}: every variable of this FMU is a scalar"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A typed get of either standard, allowed in `allowed`.
+///
+/// # Safety
+/// `c` as for `instance_mut`; `vr` and `value` valid for `nvr` elements (or `nvr == 0`).
+pub unsafe fn get<S: Standard, M: Model, T: ValueType>(
+    c: *mut c_void,
+    allowed: u16,
+    vr: *const u32,
+    nvr: usize,
+    value: *mut T::Out,
+    n_values: usize,
+) -> Status {
+    // SAFETY: `c` as the caller's contract says.
+    let instance = unsafe { instance_mut::<S, M>(c) };
+    run(instance, T::GET, allowed, |inst| {
+        let null = vr.is_null() || value.is_null();
+        if let Err(status) = check_arrays(inst, T::GET, null, nvr, n_values) {
+            return status;
+        }
+        // SAFETY: both arrays hold `nvr` elements (the caller's contract), checked
+        // non-null; `value` is the importer's output array, aliased by neither.
+        let (refs, out) = unsafe { (slice(vr, nvr), slice_mut(value, nvr)) };
+        inst.get_values::<T>(refs, out)
+    })
+}
+
+/// A typed set of either standard, allowed in `allowed`.
+///
+/// # Safety
+/// `c` as for `instance_mut`; `vr` and `value` valid for `nvr` elements (or `nvr == 0`).
+pub unsafe fn set<S: Standard, M: Model, T: ValueType>(
+    c: *mut c_void,
+    allowed: u16,
+    vr: *const u32,
+    nvr: usize,
+    value: *const T::In,
+    n_values: usize,
+) -> Status {
+    // SAFETY: `c` as the caller's contract says.
+    let instance = unsafe { instance_mut::<S, M>(c) };
+    run(instance, T::SET, allowed, |inst| {
+        let null = vr.is_null() || value.is_null();
+        if let Err(status) = check_arrays(inst, T::SET, null, nvr, n_values) {
+            return status;
+        }
+        // SAFETY: both arrays hold `nvr` elements (the caller's contract), checked non-null.
+        let (refs, values) = unsafe { (slice(vr, nvr), slice(value, nvr)) };
+        inst.set_values::<T>(refs, values)
+    })
+}
+
+/// The get and set functions of a type the FMU has no variables of: an empty call succeeds,
+/// any value reference is refused with its real type named.
+///
+/// # Safety
+/// `c` as for `instance_mut`; `vr` valid for `nvr` elements (or `nvr == 0`).
+pub unsafe fn no_variables_of_type<S: Standard, M: Model>(
+    c: *mut c_void,
+    function: &str,
+    type_name: &str,
+    allowed: u16,
+    vr: *const u32,
+    nvr: usize,
+    value_null: bool,
+) -> Status {
+    // SAFETY: `c` as the caller's contract says.
+    let instance = unsafe { instance_mut::<S, M>(c) };
+    run(instance, function, allowed, |inst| {
+        if nvr > 0 && (vr.is_null() || value_null) {
+            return inst.fail(function, Status::Error, S::NULL_ARRAYS);
+        }
+        // SAFETY: `vr` holds `nvr` elements (the contract), checked non-null if nvr > 0.
+        match unsafe { slice(vr, nvr) }.first() {
+            None => Status::Ok,
+            Some(&r) if S::TIME_VALUE_REFERENCE == Some(r) => inst.fail(
+                function,
+                Status::Error,
+                &format!(
+                    "value reference {r} (time) is of type {}, not {type_name}",
+                    S::type_name(BaseType::Real)
+                ),
+            ),
+            Some(&r) => match inst.variable(function, r, type_name, |_| false) {
+                Err(status) => status,
+                Ok(_) => Status::Error,
+            },
+        }
+    })
+}
