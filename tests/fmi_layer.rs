@@ -251,7 +251,10 @@ fn set_rules_follow_causality_variability_and_state() {
         unsafe { raw.lib.fmi2SetInteger(c, vr.as_ptr(), 1, v.as_ptr()) },
         ERROR
     );
-    assert!(raw.captured.contains("is not a Integer variable"));
+    assert!(
+        raw.captured
+            .contains("(theta) is of type Real, not Integer")
+    );
     unsafe { raw.lib.fmi2FreeInstance(c) };
 }
 

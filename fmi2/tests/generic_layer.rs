@@ -3,8 +3,7 @@
 //! fails the model's check is refused and restored.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use fmi_core::description::*;
-use fmi_core::{Log, Model, ModelError, StateError, StateReader, StateWriter, VariableValues};
+use fmi_core::Model;
 use fmi2::ffi::*;
 use fmi2::instance::{self, State};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -36,107 +35,7 @@ unsafe impl GlobalAlloc for PerThread {
 #[global_allocator]
 static ALLOCATOR: PerThread = PerThread;
 
-const DESCRIPTION: ModelDescription = ModelDescription {
-    model_name: "probe",
-    model_identifier: "probe",
-    description: "a model that misbehaves on request",
-    version: "1",
-    author: "tests",
-    generation_tool: "tests",
-    state_magic: *b"PROBEST\0",
-    units: &[],
-    enumerations: &[],
-    default_experiment: DefaultExperiment {
-        start_time: 0.0,
-        stop_time: 1.0,
-        step_size: 0.1,
-    },
-    feedthrough: Feedthrough::AllInputs,
-    variables: &[
-        Variable::real("what", 0, 0.0, "0 fine, 1 panic, 2 discard").input(),
-        Variable::real("gain", 1, 1.0, "must stay below 10").tunable(),
-    ],
-};
-
-#[derive(Clone, Debug, PartialEq)]
-struct Values {
-    what: f64,
-    gain: f64,
-}
-
-impl VariableValues for Values {
-    fn index_of(vr: u32) -> Option<usize> {
-        (vr < 2).then_some(vr as usize)
-    }
-    fn real(&self, vr: u32) -> Option<f64> {
-        match vr {
-            0 => Some(self.what),
-            1 => Some(self.gain),
-            _ => None,
-        }
-    }
-    fn real_mut(&mut self, vr: u32) -> Option<&mut f64> {
-        match vr {
-            0 => Some(&mut self.what),
-            1 => Some(&mut self.gain),
-            _ => None,
-        }
-    }
-    fn integer(&self, _: u32) -> Option<i32> {
-        None
-    }
-    fn integer_mut(&mut self, _: u32) -> Option<&mut i32> {
-        None
-    }
-    fn boolean(&self, _: u32) -> Option<bool> {
-        None
-    }
-    fn boolean_mut(&mut self, _: u32) -> Option<&mut bool> {
-        None
-    }
-}
-
-#[derive(Clone)]
-struct Probe {
-    values: Values,
-}
-
-impl Model for Probe {
-    type Values = Values;
-    const DESCRIPTION: &'static ModelDescription = &DESCRIPTION;
-    const GUID: &'static str = "{probe}";
-    fn new() -> Self {
-        Probe {
-            values: Values {
-                what: 0.0,
-                gain: 1.0,
-            },
-        }
-    }
-    fn values(&self) -> &Values {
-        &self.values
-    }
-    fn values_mut(&mut self) -> &mut Values {
-        &mut self.values
-    }
-    fn check_parameters(&self) -> Result<(), ModelError> {
-        fmi_core::require("gain", self.values.gain, self.values.gain < 10.0, "< 10")
-    }
-    fn exit_initialization(&mut self, _: f64, _: &mut dyn Log) -> Result<(), ModelError> {
-        Ok(())
-    }
-    fn do_step(&mut self, _: f64, _: f64, _: &mut dyn Log) -> Result<(), ModelError> {
-        match self.values.what as i32 {
-            1 => panic!("the probe was told to panic"),
-            2 => Err(ModelError::discard("the probe refuses this step")),
-            _ => Ok(()),
-        }
-    }
-    fn write_state(&self, _: &mut StateWriter) {}
-    fn read_state(&mut self, _: &mut StateReader) -> Result<(), StateError> {
-        Ok(())
-    }
-}
+fmi_core::probe_model!(Probe);
 
 fn instantiate() -> Fmi2Component {
     instantiate_with(&Fmi2CallbackFunctions::without_logger())
