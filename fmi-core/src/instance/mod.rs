@@ -136,6 +136,9 @@ pub trait Standard: Sized + 'static {
     const NULL_ARRAYS: &'static str;
     /// The value reference of the independent variable, where the standard reads it.
     const TIME_VALUE_REFERENCE: Option<u32> = None;
+    /// Whether the event indicators are variables with value references (FMI 3.0), beside the
+    /// derivatives (`Model::declared_real`).
+    const EVENT_INDICATOR_VARIABLES: bool = false;
 
     /// The state as the standard's messages name it.
     fn state_name(state: State) -> &'static str;

@@ -29,6 +29,11 @@ pub trait ValueType {
     fn time(_t: f64) -> Option<Self::Out> {
         None
     }
+    /// A Real declared beside the table (`Model::declared_real`), for the one type that reads
+    /// it.
+    fn declared(_x: f64) -> Option<Self::Out> {
+        None
+    }
 }
 
 /// Writes `x` into the slot of its type, returning the value it replaces, or `None` if `r`
@@ -129,21 +134,45 @@ impl<S: Standard, M: Model> Instance<S, M> {
         Ok((value, v.causality == Causality::Parameter))
     }
 
-    /// Reads `refs` into `out`, the independent variable included where the standard has it.
+    /// The value of `r` as `T`: the independent variable where the standard has it, a table
+    /// variable, or a Real declared beside the table (the derivatives and, where the standard
+    /// declares them as variables, the event indicators); `None` if it is none of these.
+    fn value_of<T: ValueType>(&self, r: u32) -> Option<Result<T::Out, String>> {
+        if S::TIME_VALUE_REFERENCE == Some(r)
+            && let Some(t) = T::time(self.time)
+        {
+            return Some(Ok(t));
+        }
+        if let Some(x) = T::read(self.model.values(), r) {
+            return Some(Ok(x));
+        }
+        if M::Values::index_of(r).is_some() {
+            return None;
+        }
+        let declared = self
+            .model
+            .declared_real(self.time, r, S::EVENT_INDICATOR_VARIABLES)?;
+        Some(declared.and_then(|x| {
+            T::declared(x).ok_or_else(|| {
+                format!(
+                    "value reference {r} is of type {}, not {}",
+                    S::type_name(BaseType::Real),
+                    T::NAME
+                )
+            })
+        }))
+    }
+
+    /// Reads `refs` into `out`.
     pub fn get_values<T: ValueType>(&mut self, refs: &[u32], out: &mut [T::Out]) -> Status {
         let function = T::GET;
         self.refresh();
         for (r, slot) in refs.iter().zip(out.iter_mut()) {
-            let time = if S::TIME_VALUE_REFERENCE == Some(*r) {
-                T::time(self.time)
-            } else {
-                None
-            };
-            // The generated accessor answers only value references of its type: the table
-            // lookup is needed only to say why one is refused.
-            match time.or_else(|| T::read(self.model.values(), *r)) {
-                Some(x) => *slot = x,
+            match self.value_of::<T>(*r) {
+                Some(Ok(x)) => *slot = x,
+                Some(Err(message)) => return self.fail(function, Status::Error, &message),
                 None => {
+                    // The table lookup is needed only to say why `r` is refused.
                     if let Err(status) = self.variable(function, *r, T::NAME, T::matches) {
                         return status;
                     }

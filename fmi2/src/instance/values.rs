@@ -29,6 +29,9 @@ impl ValueType for Real {
     fn value(x: f64) -> Option<Value> {
         Some(Value::Real(x))
     }
+    fn declared(x: f64) -> Option<f64> {
+        Some(x)
+    }
 }
 
 impl ValueType for Integer {

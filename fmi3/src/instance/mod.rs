@@ -46,6 +46,7 @@ impl Standard for Fmi3 {
     const SET_FMU_STATE: &'static str = "fmi3SetFMUState";
     const NULL_ARRAYS: &'static str = "valueReferences[] or values[] is NULL";
     const TIME_VALUE_REFERENCE: Option<u32> = Some(crate::TIME_VALUE_REFERENCE);
+    const EVENT_INDICATOR_VARIABLES: bool = true;
 
     fn state_name(state: State) -> &'static str {
         match state {

@@ -73,6 +73,9 @@ impl ValueType for Float64 {
     fn time(t: f64) -> Option<f64> {
         Some(t)
     }
+    fn declared(x: f64) -> Option<f64> {
+        Some(x)
+    }
 }
 
 impl ValueType for Int32 {
