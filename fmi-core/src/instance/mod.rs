@@ -101,6 +101,23 @@ impl State {
         })
     }
 
+    /// The state's name in messages; each standard renames the Co-Simulation step states
+    /// ([`Standard::state_name`]).
+    pub fn name(self) -> &'static str {
+        match self {
+            State::Instantiated => "Instantiated",
+            State::InitializationMode => "InitializationMode",
+            State::StepMode => "StepMode",
+            State::StepFailed => "StepFailed",
+            State::Terminated => "Terminated",
+            State::Error => "Error",
+            State::Fatal => "Fatal",
+            State::EventMode => "EventMode",
+            State::ContinuousTimeMode => "ContinuousTimeMode",
+            State::ClockActivationMode => "ClockActivationMode",
+        }
+    }
+
     /// The interface whose instances alone reach this state, if only one does.
     fn interface(self) -> Option<Interface> {
         match self {

@@ -42,18 +42,11 @@ impl Standard for Fmi2 {
     const SET_FMU_STATE: &'static str = "fmi2SetFMUstate";
     const NULL_ARRAYS: &'static str = "vr[] or value[] is NULL";
 
+    /// FMI 2.0 calls Step Mode stepComplete.
     fn state_name(state: State) -> &'static str {
         match state {
-            State::Instantiated => "Instantiated",
-            State::InitializationMode => "InitializationMode",
             State::StepMode => "StepComplete",
-            State::StepFailed => "StepFailed",
-            State::Terminated => "Terminated",
-            State::Error => "Error",
-            State::Fatal => "Fatal",
-            State::EventMode => "EventMode",
-            State::ContinuousTimeMode => "ContinuousTimeMode",
-            State::ClockActivationMode => "ClockActivationMode",
+            other => other.name(),
         }
     }
 

@@ -48,18 +48,11 @@ impl Standard for Fmi3 {
     const TIME_VALUE_REFERENCE: Option<u32> = Some(crate::TIME_VALUE_REFERENCE);
     const EVENT_INDICATOR_VARIABLES: bool = true;
 
+    /// Step Mode after a discarded step.
     fn state_name(state: State) -> &'static str {
         match state {
-            State::Instantiated => "Instantiated",
-            State::InitializationMode => "InitializationMode",
-            State::StepMode => "StepMode",
             State::StepFailed => "StepDiscarded",
-            State::Terminated => "Terminated",
-            State::Error => "Error",
-            State::Fatal => "Fatal",
-            State::EventMode => "EventMode",
-            State::ContinuousTimeMode => "ContinuousTimeMode",
-            State::ClockActivationMode => "ClockActivationMode",
+            other => other.name(),
         }
     }
 
