@@ -2,7 +2,7 @@
 //! perturbation observer, against eq. 16, λd³/(p + λd)³.
 //!
 //! The controller FMU runs alone (TSMCSPO, reference inputs held at 0) against a synthetic plant
-//! in the master that is exactly the observer's model (issue 3): θ̈ = α3·ū + Ψ(t), with ū the
+//! in the master that is exactly the observer's model: θ̈ = α3·ū + Ψ(t), with ū the
 //! FMU's output `u_bar` held over the step and Ψ(t) = A·sin(ω·t). The plant is integrated in
 //! closed form over each step. After the observer's transient, psi_hat is fitted by least
 //! squares to p·sin(ωt) + q·cos(ωt) + r over whole periods: gain √(p² + q²)/A, phase atan2(q, p).

@@ -670,8 +670,11 @@ pub fn identify(plant: &Fmu, params: &[(String, Value)], ex: &Excitation) -> Res
     Ok(id)
 }
 
-/// Sample period the recommendation is made for, in s (the controller's default `Ts`).
-pub const TS: f64 = 0.002;
+/// The sample period the recommendation is made for, in s: the controller's default `Ts`, the
+/// start value of its variable table.
+pub fn controller_sample_period() -> f64 {
+    tsmcspo::Values::default().Ts
+}
 
 /// What `identify` recommends for the controller, and whether to trust it.
 #[derive(Clone, Debug)]
@@ -697,11 +700,6 @@ pub struct Recommendation {
 /// λd for Ts: 20 1/s (the paper's faster pole) unless eq. 17's λd·Ts ≤ 1/15 asks for less.
 pub fn lambda_d_for(ts: f64) -> f64 {
     20.0_f64.min(1.0 / (15.0 * ts))
-}
-
-/// R_max of eq. 18 for λd (1.18766/λd, `spo::r_max` of the controller).
-pub fn r_max(lambda_d: f64) -> f64 {
-    1.187_66 / lambda_d
 }
 
 /// Identification through a mapping: the PRBS fit, the step experiment, a dead band if the
@@ -797,15 +795,16 @@ pub fn identify_mapped(
             )
         });
     }
-    let lambda_d = lambda_d_for(TS);
+    let ts = controller_sample_period();
+    let lambda_d = lambda_d_for(ts);
     Ok(Recommendation {
         j1: id.j1,
         d1: id.d1,
         d1_retract: steady.d1_retract,
         u_max,
         lambda_d,
-        r_max: r_max(lambda_d),
-        ts: TS,
+        r_max: tsmcspo::spo::r_max(lambda_d),
+        ts,
         deadband,
         deadband_found: db,
         deadband_std_err: db_se,

@@ -1,11 +1,12 @@
-//! The native FMI 2.0 master of the TSMCSPO closed loop (issue 5).
+//! The native FMI 2.0 master of the TSMCSPO closed loop.
 //!
 //! It loads the packed controller FMU `tsmcspo.fmu` and plant FMU `hydraulic_servo.fmu`
 //! through the FMI 2.0 C API (the `fmi` crate), couples them every 2 ms as INTERFACE.md says
 //! ([`coupling`]), computes the paper's Table 2 ([`metrics`](mod@metrics)), identifies J1 and D1 of eq. 32
 //! from any plant FMU ([`ident`]) and measures the observer's Figure 2 ([`bode`]). Any other
-//! plant FMU couples through a [`mapping`] of its variables (issue 10). Nothing here links the
-//! Rust models: the FMUs are the only way in.
+//! plant FMU couples through a [`mapping`] of its variables. Nothing here runs the
+//! Rust models: the FMUs are the only way in (the controller crate is linked for its design
+//! rules only, which [`ident`] applies to its recommendation).
 
 pub mod bode;
 pub mod clocked;

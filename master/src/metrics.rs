@@ -1,5 +1,5 @@
 //! The performance figures of the paper's Table 2. The paper does not define them; these are the
-//! definitions of issue 5, all on the error e = θ − θd of the plant's exact angle, in degrees:
+//! the project's definitions, all on the error e = θ − θd of the plant's exact angle, in degrees:
 //!
 //! - **max error**: max |e| for 1 s ≤ t < 25 s (the first second is the start-up transient:
 //!   the plant starts at rest while the Figure 6 reference leaves t = 0 at 2.286°/s; it is

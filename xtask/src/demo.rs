@@ -2,9 +2,12 @@
 //! `fmi` crate's bindgen) and the venv with matplotlib (for the plots) are there, build and pack
 //! both FMUs, then run the native master `closed-loop` (master/), which loads the `.fmu` files
 //! through the FMI C API. xtask itself does not depend on `fmi`: it is what installs libclang.
+//!
+//! The three build only what they run: this host's binary in the FMUs (`cargo xtask fmu --host`),
+//! none of the cross toolchains. `cargo xtask fmu` and the tests pack every platform.
 
 use crate::Result;
-use crate::pack::{build_and_pack, workspace_root};
+use crate::pack::{Scope, build_and_pack_with, workspace_root};
 use crate::setup::{ensure_libclang, ensure_venv};
 use std::process::Command;
 
@@ -30,7 +33,7 @@ fn run_master(args: &[String], python: Option<&std::path::Path>) -> Result {
 pub fn demo(args: &[String]) -> Result {
     ensure_libclang()?;
     let python = ensure_venv()?;
-    crate::ssp::write_ssp(&build_and_pack()?)?;
+    crate::ssp::write_ssp(&build_and_pack_with(Scope::HostOnly)?)?;
     let mut all = vec!["demo".to_string()];
     all.extend(args.iter().cloned());
     run_master(&all, Some(&python))
@@ -45,7 +48,7 @@ pub fn identify(args: &[String]) -> Result {
         );
     }
     ensure_libclang()?;
-    build_and_pack()?;
+    build_and_pack_with(Scope::HostOnly)?;
     let mut all = vec!["identify".to_string()];
     all.extend(args.iter().cloned());
     run_master(&all, None)
@@ -56,7 +59,7 @@ pub fn identify(args: &[String]) -> Result {
 pub fn plant_loop(args: &[String]) -> Result {
     ensure_libclang()?;
     let python = ensure_venv()?;
-    build_and_pack()?;
+    build_and_pack_with(Scope::HostOnly)?;
     let mut all = vec!["loop".to_string()];
     all.extend(args.iter().cloned());
     run_master(&all, Some(&python))

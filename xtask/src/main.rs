@@ -5,9 +5,9 @@
 //!   (`--host`: this host's platform only, a quicker build for development)
 //! - `setup`    installs what the builds and tests need on a fresh machine (see setup.rs)
 //! - `test`     runs `setup`, then every test
-//! - `demo`     the paper's closed loop end to end (issue 5)
-//! - `identify` fits J1 and D1 of eq. 32 to any plant FMU through a mapping (issues 5, 10)
-//! - `loop`     the closed loop on the user's plant FMU (issue 10)
+//! - `demo`     the paper's closed loop end to end
+//! - `identify` fits J1 and D1 of eq. 32 to any plant FMU through a mapping
+//! - `loop`     the closed loop on the user's plant FMU
 //! - `study`    a robustness study (parameter sweep, Monte Carlo) on Dask (studies/)
 
 mod demo;

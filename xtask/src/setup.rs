@@ -161,8 +161,17 @@ fn wheel_libclang_dir(python: &Path) -> Result<PathBuf> {
     Ok(Path::new(&site).join("clang").join("native"))
 }
 
-/// Makes sure bindgen finds libclang; sets `LIBCLANG_PATH` for every command xtask runs when
-/// it uses the wheel.
+/// Where the set-up links the libclang bindgen uses, and the C headers it needs: the
+/// `[env]` of `.cargo/config.toml` points `LIBCLANG_PATH` and `C_INCLUDE_PATH` here, so that a
+/// plain `cargo build`, `cargo test` or `cargo bench` finds them as `cargo xtask` does.
+pub fn libclang_link_dir() -> PathBuf {
+    workspace_root().join(".venv").join("libclang")
+}
+
+/// Makes sure bindgen finds libclang: links the system's (else the PyPI wheel's, installed into
+/// the venv when missing) into [`libclang_link_dir`], with gcc's C headers (the wheel has no
+/// clang resource headers such as stddef.h, and a libclang loaded through a link may not find
+/// its own). A `LIBCLANG_PATH` of the user's elsewhere is taken as it is.
 /// `XTASK_IGNORE_SYSTEM_LIBCLANG=1` takes the wheel even where the system has libclang: the
 /// path a fresh machine takes, tried on a machine that has it.
 pub fn ensure_libclang() -> Result {
@@ -174,7 +183,8 @@ pub fn ensure_libclang() -> Result {
 }
 
 fn ensure_libclang_in(system_dirs: &[PathBuf]) -> Result {
-    if let Some(dir) = std::env::var_os("LIBCLANG_PATH") {
+    let link_dir = libclang_link_dir();
+    if let Some(dir) = std::env::var_os("LIBCLANG_PATH").filter(|d| Path::new(d) != link_dir) {
         return match find_libclang(&[PathBuf::from(&dir)]) {
             Some(_) => Ok(()),
             None => Err(format!(
@@ -184,43 +194,98 @@ fn ensure_libclang_in(system_dirs: &[PathBuf]) -> Result {
             .into()),
         };
     }
-    if find_libclang(system_dirs).is_some() {
-        return Ok(());
-    }
-    let python = ensure_venv()?;
-    let dir = wheel_libclang_dir(&python)?;
-    if find_libclang(std::slice::from_ref(&dir)).is_none() {
-        println!("xtask: no libclang on this system; installing the wheel {LIBCLANG_WHEEL}");
-        run(Command::new(&python).args(["-m", "pip", "install", "--quiet", LIBCLANG_WHEEL]))?;
-    }
-    if find_libclang(std::slice::from_ref(&dir)).is_none() {
-        return Err(format!(
-            "the wheel {LIBCLANG_WHEEL} has no libclang.so in {}",
-            dir.display()
-        )
-        .into());
-    }
-    // The wheel has no clang resource headers (stddef.h, stdarg.h): take gcc's, which clang reads.
+    let library = match find_libclang(system_dirs) {
+        Some(dir) => libclang_in(&dir)?,
+        None => {
+            let python = ensure_venv()?;
+            let dir = wheel_libclang_dir(&python)?;
+            if find_libclang(std::slice::from_ref(&dir)).is_none() {
+                println!(
+                    "xtask: no libclang on this system; installing the wheel {LIBCLANG_WHEEL}"
+                );
+                run(Command::new(&python).args([
+                    "-m",
+                    "pip",
+                    "install",
+                    "--quiet",
+                    LIBCLANG_WHEEL,
+                ]))?;
+            }
+            libclang_in(&dir).map_err(|_| {
+                format!(
+                    "the wheel {LIBCLANG_WHEEL} has no libclang.so in {}",
+                    dir.display()
+                )
+            })?
+        }
+    };
     let gcc_include = Command::new("gcc")
         .arg("-print-file-name=include")
         .output()
         .ok()
         .map(|o| PathBuf::from(String::from_utf8_lossy(&o.stdout).trim()))
         .filter(|d| d.join("stddef.h").exists())
-        .ok_or("the libclang wheel needs gcc's stddef.h (`gcc -print-file-name=include`)")?;
-    let mut clang_args = std::env::var("BINDGEN_EXTRA_CLANG_ARGS").unwrap_or_default();
-    clang_args.push_str(&format!(" -isystem {}", gcc_include.display()));
-    let clang_args = clang_args.trim().to_string();
+        .ok_or("bindgen needs gcc's stddef.h (`gcc -print-file-name=include`)")?;
+    // The files themselves, not a path through a link that may go (a worktree's `.venv`).
+    let library = std::fs::canonicalize(&library)?;
+    let gcc_include = std::fs::canonicalize(&gcc_include)?;
+    link_libclang(&link_dir, &library, &gcc_include)?;
     println!(
-        "xtask: LIBCLANG_PATH={} BINDGEN_EXTRA_CLANG_ARGS={clang_args}",
-        dir.display()
+        "xtask: libclang {} and the C headers {} linked in {}",
+        library.display(),
+        gcc_include.display(),
+        link_dir.display()
     );
     // SAFETY: xtask runs on one thread; nothing reads the environment concurrently.
     unsafe {
-        std::env::set_var("LIBCLANG_PATH", &dir);
-        std::env::set_var("BINDGEN_EXTRA_CLANG_ARGS", clang_args);
+        std::env::set_var("LIBCLANG_PATH", &link_dir);
+        std::env::set_var("C_INCLUDE_PATH", link_dir.join("include"));
     }
     Ok(())
+}
+
+/// The libclang file bindgen takes in `dir`.
+fn libclang_in(dir: &Path) -> Result<PathBuf> {
+    std::fs::read_dir(dir)?
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name()
+                .is_some_and(|f| is_bindgen_libclang(&f.to_string_lossy()))
+        })
+        .min()
+        .ok_or_else(|| format!("no libclang in {}", dir.display()).into())
+}
+
+/// `link_dir/libclang.so` to `library` and `link_dir/include` to `include`, replacing older links.
+pub fn link_libclang(link_dir: &Path, library: &Path, include: &Path) -> Result {
+    std::fs::create_dir_all(link_dir)?;
+    for (link, target) in [
+        (link_dir.join("libclang.so"), library),
+        (link_dir.join("include"), include),
+    ] {
+        if std::fs::read_link(&link).is_ok_and(|t| t == target) {
+            continue;
+        }
+        if std::fs::symlink_metadata(&link).is_ok() {
+            std::fs::remove_file(&link)?;
+        }
+        symlink(target, &link)?;
+    }
+    Ok(())
+}
+
+#[cfg(unix)]
+fn symlink(target: &Path, link: &Path) -> std::io::Result<()> {
+    std::os::unix::fs::symlink(target, link)
+}
+
+#[cfg(not(unix))]
+fn symlink(_target: &Path, link: &Path) -> std::io::Result<()> {
+    Err(std::io::Error::other(format!(
+        "cannot link {}: the set-up links libclang on Unix hosts only",
+        link.display()
+    )))
 }
 
 // ---- Python venv ---------------------------------------------------------------------------
