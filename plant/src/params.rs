@@ -2,7 +2,7 @@
 //! and the parameter checks of fmi2ExitInitializationMode.
 
 use crate::Values;
-use fmi2::{ModelError, Num, require};
+use fmi_core::{ModelError, Num, require};
 
 /// The shortest spool time constant the explicit integrator resolves: it needs steps of about
 /// 3·tau_v, so 1 µs costs some 700 internal steps per 2 ms. A faster spool is instantaneous at
