@@ -453,15 +453,18 @@ impl Model for Controller {
     }
 
     fn read_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
-        let t0 = r.f64()?;
-        let ts = r.f64()?;
+        let t0 = r.finite("the sampler's start time")?;
+        let ts = r.finite("the sampler's period")?;
         let next = r.u64()?;
         let mut x = [0.0; 3];
-        r.f64s(&mut x)?;
-        let theta_prev = r.f64()?;
-        let u_bar_prev = r.f64()?;
-        if !(ts > 0.0 && t0.is_finite()) {
-            return Err(StateError::InvalidValue("the controller's sampler"));
+        r.finite_f64s(&mut x, "the observer's state")?;
+        let theta_prev = r.finite("the angle of the last sample")?;
+        let u_bar_prev = r.finite("the u_bar held since the last sample")?;
+        // The sampler runs at the period Ts it was made with (a fixed parameter).
+        if ts != self.values.Ts {
+            return Err(StateError::InvalidValue(
+                "the sampler's period (it must be Ts)",
+            ));
         }
         self.state = Internal {
             sampler: Sampler { t0, ts, next },

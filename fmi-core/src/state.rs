@@ -133,6 +133,22 @@ impl<'a> StateReader<'a> {
         }
         Ok(())
     }
+    /// An f64 that must be finite, as every value a model computes with is: `what` names it in
+    /// the refusal.
+    pub fn finite(&mut self, what: &'static str) -> Result<f64, StateError> {
+        let x = self.f64()?;
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(StateError::InvalidValue(what))
+        }
+    }
+    pub fn finite_f64s(&mut self, out: &mut [f64], what: &'static str) -> Result<(), StateError> {
+        for v in out.iter_mut() {
+            *v = self.finite(what)?;
+        }
+        Ok(())
+    }
     pub fn i32(&mut self) -> Result<i32, StateError> {
         Ok(i32::from_le_bytes(self.array()?))
     }

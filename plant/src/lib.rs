@@ -309,18 +309,19 @@ impl Model for HydraulicServo {
     }
 
     fn read_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
-        for x in &mut self.y {
-            *x = r.f64()?;
-        }
-        for x in &mut self.yr {
-            *x = r.f64()?;
-        }
-        self.ctl.h = r.f64()?;
-        self.ctl.err_old = r.f64()?;
+        r.finite_f64s(&mut self.y, "the nonlinear model's state")?;
+        r.finite_f64s(&mut self.yr, "the reduced model's state")?;
+        self.ctl.h = r.finite("the integrator's step size")?;
+        self.ctl.err_old = r.finite("the integrator's last error")?;
         self.stats.accepted = r.u32()?;
         self.stats.rejected = r.u32()?;
         self.stats.evaluations = r.u32()?;
         self.params = Params::from_values(&self.values);
+        // A step size and an error norm are never negative. (The pressures may be below p_vap:
+        // in Model Exchange the importer's solver crosses the bound before the event projects.)
+        if !(self.ctl.h >= 0.0 && self.ctl.err_old >= 0.0) {
+            return Err(StateError::InvalidValue("the integrator's step control"));
+        }
         Ok(())
     }
 }

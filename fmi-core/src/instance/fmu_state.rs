@@ -101,22 +101,27 @@ impl<S: Standard, M: Model> Instance<S, M> {
         }
     }
 
-    /// A restored state is one this instance could have handed out: a state of this standard's
-    /// machine, finite times, and values that pass the same
-    /// checks as a parameter set at initialization, every other value finite and in range.
+    /// A restored state is one this instance could have handed out: a checksum proves only
+    /// that the bytes were not damaged, not that this FMU wrote them. Taken in a state where
+    /// GetFMUstate hands out states (never Fatal), finite times, every variable finite and in
+    /// its declared range, the parameters' relations once initialized (before, the importer may
+    /// set them in any order), and the model's own state passed its `read_state` (finite,
+    /// within its invariants).
     fn check_restored(&self, s: &Snapshot<M>) -> Result<(), String> {
         if s.state.bit() & S::STATES == 0 {
             return Err(format!(
-                "the FMI state {} is not one of this layer",
-                s.state as u8
+                "it was taken in state {}, in which this FMU hands out no states",
+                S::state_name(s.state)
             ));
         }
         if !(s.start_time.is_finite() && s.time.is_finite()) {
             return Err("its start time or last successful time is not finite".to_string());
         }
-        check_table(M::DESCRIPTION, s.model.values(), true)
-            .and_then(|()| s.model.check_parameters())
-            .map_err(|e| e.message)
+        check_table(M::DESCRIPTION, s.model.values(), true).map_err(|e| e.message)?;
+        if !matches!(s.state, State::Instantiated | State::InitializationMode) {
+            s.model.check_relations().map_err(|e| e.message)?;
+        }
+        Ok(())
     }
 }
 

@@ -142,8 +142,8 @@ pub enum Interface {
 pub trait Standard: Sized + 'static {
     /// What the importer gave for logging (copied into the instance).
     type Callbacks: Copy;
-    /// The states of this standard's machine (a mask of [`State::bit`]s): a restored FMU state
-    /// must be one of them.
+    /// The states in which this standard's GetFMUstate hands out states (a mask of
+    /// [`State::bit`]s; never Fatal): a restored FMU state must have been taken in one of them.
     const STATES: u16;
     /// How the standard spells an FMU state in its arguments ("FMUstate", "FMUState").
     const FMU_STATE: &'static str;

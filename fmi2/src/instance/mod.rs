@@ -37,7 +37,8 @@ pub enum Fmi2 {}
 
 impl Standard for Fmi2 {
     type Callbacks = Fmi2CallbackFunctions;
-    const STATES: u16 = mask::ANY;
+    // Where fmi2GetFMUstate is allowed: every state but Fatal.
+    const STATES: u16 = mask::FREE_INSTANCE;
     const FMU_STATE: &'static str = "FMUstate";
     const SET_FMU_STATE: &'static str = "fmi2SetFMUstate";
     const NULL_ARRAYS: &'static str = "vr[] or value[] is NULL";

@@ -40,8 +40,8 @@ pub enum Fmi3 {}
 
 impl Standard for Fmi3 {
     type Callbacks = Callbacks;
-    // A restored state may be any state of the machine.
-    const STATES: u16 = mask::ANY | State::Fatal.bit();
+    // Where fmi3GetFMUState is allowed: every state but Fatal.
+    const STATES: u16 = mask::ANY;
     const FMU_STATE: &'static str = "FMUState";
     const SET_FMU_STATE: &'static str = "fmi3SetFMUState";
     const NULL_ARRAYS: &'static str = "valueReferences[] or values[] is NULL";
