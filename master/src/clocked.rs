@@ -4,69 +4,22 @@
 //!
 //! The `fmi` crate's FMI 3.0 import (0.8) refuses the standard's `BaseUnit` attribute `A` and
 //! `Float64` attributes `unit`/`displayUnit` in its schema (the README's known importer
-//! limitation), so the archive is unpacked here and its library driven through the crate's raw
-//! FMI 3.0 binding. The variables are those of the Co-Simulation controller (the same table); only the
-//! clock, the token and the Int32 variables are read from the clocked description.
+//! limitation), so the description is read by [`fmi_description`], as the FMI 2.0
+//! one, and the library driven through the crate's raw FMI 3.0 binding. The variables are
+//! those of the Co-Simulation controller (the same table); only the clock, the token and the
+//! Int32 variables are read from the clocked description.
 
 use crate::Result;
+use crate::archive::Unpacked;
 use fmi::fmi3::binding::{self, Fmi3Binding, fmi3Instance, fmi3Status};
+use fmi_description::{ModelDescription, Standard};
 use std::collections::HashSet;
 use std::ffi::{CStr, CString, c_char, c_void};
-use std::io::Read;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 const OK: fmi3Status = binding::fmi3Status_fmi3OK;
 const WARNING: fmi3Status = binding::fmi3Status_fmi3Warning;
-
-/// The value of `name` in the first `<element ...>` tag of `xml` that has `key="value"`.
-fn attribute_of(xml: &str, element: &str, key: Option<(&str, &str)>, name: &str) -> Option<String> {
-    let mut reader = quick_xml::Reader::from_str(xml);
-    loop {
-        match reader.read_event().ok()? {
-            quick_xml::events::Event::Eof => return None,
-            quick_xml::events::Event::Empty(e) | quick_xml::events::Event::Start(e)
-                if e.name().as_ref() == element.as_bytes() =>
-            {
-                let get = |k: &str| {
-                    e.try_get_attribute(k)
-                        .ok()
-                        .flatten()
-                        .and_then(|a| a.unescape_value().ok().map(|v| v.into_owned()))
-                };
-                if key.is_none_or(|(k, v)| get(k).as_deref() == Some(v)) {
-                    return get(name);
-                }
-            }
-            _ => {}
-        }
-    }
-}
-
-/// The value references of the `Int32` variables (set with fmi3SetInt32; the enumerations go
-/// through fmi3SetInt64).
-fn int32_value_references(xml: &str) -> HashSet<u32> {
-    let mut reader = quick_xml::Reader::from_str(xml);
-    let mut out = HashSet::new();
-    while let Ok(event) = reader.read_event() {
-        match event {
-            quick_xml::events::Event::Eof => break,
-            quick_xml::events::Event::Empty(e) if e.name().as_ref() == b"Int32" => {
-                if let Some(vr) = e
-                    .try_get_attribute("valueReference")
-                    .ok()
-                    .flatten()
-                    .and_then(|a| a.unescape_value().ok()?.parse().ok())
-                {
-                    out.insert(vr);
-                }
-            }
-            _ => {}
-        }
-    }
-    out
-}
 
 /// Forwards warnings and errors of the FMU to stderr, as the FMI 2.0 slaves' logger does.
 unsafe extern "C" fn log_to_stderr(
@@ -84,61 +37,67 @@ unsafe extern "C" fn log_to_stderr(
 
 /// A loaded Scheduled Execution controller FMU; the unpacked archive is removed on drop.
 pub struct ClockedFmu {
-    path: PathBuf,
-    dir: PathBuf,
+    unpacked: Unpacked,
     lib: Fmi3Binding,
     token: CString,
     clock: u32,
     int32: HashSet<u32>,
 }
 
+/// What the loop takes from a Scheduled Execution description: its modelIdentifier, the input
+/// clock and the Int32 variables (set with fmi3SetInt32; the enumerations go through
+/// fmi3SetInt64).
+fn scheduled_execution_of(
+    d: &ModelDescription,
+) -> std::result::Result<(String, u32, HashSet<u32>), String> {
+    if d.standard != Standard::Fmi3 {
+        return Err(format!("it is FMI {}, not FMI 3.0", d.fmi_version));
+    }
+    let se = d
+        .scheduled_execution
+        .as_ref()
+        .ok_or("it declares no <ScheduledExecution>")?;
+    let clock = d
+        .variables
+        .iter()
+        .find(|v| v.kind == "Clock" && v.causality == "input")
+        .ok_or("it declares no input <Clock>")?;
+    let int32 = d
+        .variables
+        .iter()
+        .filter(|v| v.kind == "Int32")
+        .map(|v| v.value_reference)
+        .collect();
+    Ok((se.model_identifier.clone(), clock.value_reference, int32))
+}
+
 impl ClockedFmu {
     pub fn load(path: &Path) -> Result<ClockedFmu> {
-        static UNPACKED: AtomicU64 = AtomicU64::new(0);
-        let archive = std::fs::File::open(path)
-            .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
-        let mut zip = zip::ZipArchive::new(archive)
-            .map_err(|e| format!("{} is not an FMU archive: {e}", path.display()))?;
-        let mut xml = String::new();
-        zip.by_name("modelDescription.xml")
-            .map_err(|e| format!("{}: {e}", path.display()))?
-            .read_to_string(&mut xml)?;
-        let missing = |what: &str| format!("{}: no {what} in modelDescription.xml", path.display());
-        let model_identifier = attribute_of(&xml, "ScheduledExecution", None, "modelIdentifier")
-            .ok_or_else(|| missing("<ScheduledExecution>"))?;
-        let token = attribute_of(&xml, "fmiModelDescription", None, "instantiationToken")
-            .ok_or_else(|| missing("instantiationToken"))?;
-        let clock = attribute_of(
-            &xml,
-            "Clock",
-            Some(("causality", "input")),
-            "valueReference",
-        )
-        .and_then(|v| v.parse().ok())
-        .ok_or_else(|| missing("input <Clock>"))?;
-        let dir = std::env::temp_dir().join(format!(
-            "closed-loop-{}-{}-{model_identifier}",
-            std::process::id(),
-            UNPACKED.fetch_add(1, Ordering::Relaxed)
-        ));
-        zip.extract(&dir)
-            .map_err(|e| format!("unpacking {}: {e}", path.display()))?;
-        let library = devtools::paths::fmi3_host_binary(&dir, &model_identifier);
+        let unpacked = Unpacked::new(path)?;
+        let d = &unpacked.description;
+        let (model_identifier, clock, int32) = scheduled_execution_of(d).map_err(|why| {
+            format!(
+                "cannot import {} as Scheduled Execution: {why}",
+                path.display()
+            )
+        })?;
+        d.warn_unused("closed-loop", path);
+        let library = devtools::paths::fmi3_host_binary(&unpacked.dir, &model_identifier);
         // SAFETY: the library is an FMI 3.0 binary; loading it runs no code of ours.
         let lib = unsafe { Fmi3Binding::new(&library) }
             .map_err(|e| format!("loading {}: {e}", library.display()))?;
+        let token = CString::new(d.instantiation_token.as_str())?;
         Ok(ClockedFmu {
-            path: path.to_path_buf(),
-            dir,
+            unpacked,
             lib,
-            token: CString::new(token)?,
+            token,
             clock,
-            int32: int32_value_references(&xml),
+            int32,
         })
     }
 
     pub fn path(&self) -> &Path {
-        &self.path
+        &self.unpacked.path
     }
 
     /// A new instance, in the state *instantiated*.
@@ -162,7 +121,7 @@ impl ClockedFmu {
         if inst.is_null() {
             return Err(format!(
                 "fmi3InstantiateScheduledExecution of {} failed",
-                self.path.display()
+                self.path().display()
             )
             .into());
         }
@@ -174,13 +133,6 @@ impl ClockedFmu {
             stop: None,
             interval: f64::NAN,
         })
-    }
-}
-
-impl Drop for ClockedFmu {
-    fn drop(&mut self) {
-        // The library stays mapped while loaded; the files can go.
-        let _ = std::fs::remove_dir_all(&self.dir);
     }
 }
 
@@ -351,34 +303,26 @@ mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
 
-    const XML: &str = r#"<fmiModelDescription instantiationToken="{t}">
+    const XML: &str = r#"<fmiModelDescription fmiVersion="3.0" modelName="m" instantiationToken="{t}">
   <ScheduledExecution modelIdentifier="m_clocked"/>
   <ModelVariables>
     <Clock name="out" valueReference="7" causality="output" intervalVariability="triggered"/>
     <Clock name="tick" valueReference="9" causality="input" intervalVariability="fixed" priority="0"/>
-    <Int32 name="n" valueReference="3" causality="parameter"/>
-    <Enumeration name="mode" valueReference="4" causality="parameter"/>
+    <Int32 name="n" valueReference="3" causality="parameter" variability="fixed" start="1"/>
+    <Enumeration name="mode" valueReference="4" declaredType="Mode" causality="parameter" variability="fixed" start="1"/>
   </ModelVariables>
+  <ModelStructure/>
 </fmiModelDescription>"#;
 
     #[test]
-    fn the_description_gives_identifier_token_input_clock_and_int32_variables() {
-        assert_eq!(
-            attribute_of(XML, "ScheduledExecution", None, "modelIdentifier").unwrap(),
-            "m_clocked"
-        );
-        assert_eq!(
-            attribute_of(XML, "fmiModelDescription", None, "instantiationToken").unwrap(),
-            "{t}"
-        );
-        assert_eq!(
-            attribute_of(XML, "Clock", Some(("causality", "input")), "valueReference").unwrap(),
-            "9"
-        );
-        assert_eq!(
-            attribute_of(XML, "CoSimulation", None, "modelIdentifier"),
-            None
-        );
-        assert_eq!(int32_value_references(XML), HashSet::from([3]));
+    fn the_description_gives_identifier_input_clock_and_int32_variables() {
+        let d = ModelDescription::parse(XML).unwrap();
+        let (id, clock, int32) = scheduled_execution_of(&d).unwrap();
+        assert_eq!((id.as_str(), clock), ("m_clocked", 9));
+        assert_eq!(int32, HashSet::from([3]));
+        assert_eq!(d.instantiation_token, "{t}");
+        let cs = XML.replace("ScheduledExecution", "CoSimulation");
+        let e = scheduled_execution_of(&ModelDescription::parse(&cs).unwrap()).unwrap_err();
+        assert!(e.contains("no <ScheduledExecution>"), "{e}");
     }
 }

@@ -1,21 +1,31 @@
-//! A thin layer over the `fmi` crate: one packed FMU, its variables by name, and Co-Simulation
-//! slaves of it. Everything goes through the FMI 2.0 C API of the `.fmu` archive, except for the
-//! controller's FMI 3.0 Scheduled Execution FMU (`clocked`), which the same slaves can drive.
+//! A thin layer over the FMI 2.0 C API of a packed FMU: its variables by name, and Co-Simulation
+//! slaves of it. The description is read by [`fmi_description`] (which takes what the
+//! FMI XSDs take), the binary driven through the `fmi` crate's raw bindings. The controller's
+//! FMI 3.0 Scheduled Execution FMU ([`crate::clocked`]) can stand behind the same slaves.
 
 use crate::Result;
+use crate::archive::Unpacked;
 use crate::clocked::{ClockedFmu, ClockedInstance};
-use fmi::fmi2::import::Fmi2Import;
-use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
-use fmi::schema::fmi2::ScalarVariableElement;
-use fmi::traits::FmiImport;
+use fmi::fmi2::CallbackFunctions;
+use fmi::fmi2::binding::{self, Fmi2Binding, fmi2Component, fmi2Status};
+use fmi_description::{ModelDescription, Standard};
 use std::collections::{HashMap, HashSet};
-use std::path::{Path, PathBuf};
+use std::ffi::CString;
+use std::path::Path;
 use std::sync::Arc;
+
+/// The loaded library of an FMU and what instantiating it takes; the unpacked files live as
+/// long as an instance does.
+struct Library {
+    binding: Fmi2Binding,
+    guid: CString,
+    resources: CString,
+    unpacked: Unpacked,
+}
 
 /// A packed FMU, unzipped once; any number of slaves can be instantiated from it.
 pub struct Fmu {
-    import: Fmi2Import,
-    path: PathBuf,
+    library: Arc<Library>,
     vrs: HashMap<String, u32>,
     /// The names of the Real variables, and of the Integer and Enumeration ones.
     reals: HashSet<String>,
@@ -24,42 +34,93 @@ pub struct Fmu {
     clocked: Option<Arc<ClockedFmu>>,
 }
 
+/// The functions a Co-Simulation slave calls, checked when the library loads (a missing one
+/// would otherwise stop the master at its first call).
+macro_rules! require_functions {
+    ($binding:expr, $path:expr, $($f:ident),*) => {
+        $(
+            if let Err(e) = &$binding.$f {
+                return Err(format!(
+                    "{}: its binary lacks {}: {e}",
+                    $path.display(),
+                    stringify!($f)
+                )
+                .into());
+            }
+        )*
+    };
+}
+
 impl Fmu {
     pub fn load(path: &Path) -> Result<Fmu> {
-        let import = fmi::import::from_path::<Fmi2Import>(path)
-            .map_err(|e| format!("cannot import {}: {e}", path.display()))?;
-        let vrs = import
-            .model_description()
-            .model_variables
+        let unpacked = Unpacked::new(path)?;
+        let d = &unpacked.description;
+        if d.standard != Standard::Fmi2 {
+            return Err(format!(
+                "cannot import {}: it is FMI {}; this master runs FMI 2.0 Co-Simulation FMUs",
+                path.display(),
+                d.fmi_version
+            )
+            .into());
+        }
+        let cs = d.co_simulation.as_ref().ok_or_else(|| {
+            format!(
+                "cannot import {}: it has no <CoSimulation> (this master runs Co-Simulation FMUs)",
+                path.display()
+            )
+        })?;
+        d.warn_unused("closed-loop", path);
+        let library = unpacked.fmi2_library(&cs.model_identifier)?;
+        // SAFETY: the library is the FMU's FMI 2.0 binary; loading it runs its initializers only.
+        let binding = unsafe { Fmi2Binding::new(&library) }
+            .map_err(|e| format!("loading {}: {e}", library.display()))?;
+        require_functions!(
+            binding,
+            library,
+            fmi2Instantiate,
+            fmi2FreeInstance,
+            fmi2SetupExperiment,
+            fmi2EnterInitializationMode,
+            fmi2ExitInitializationMode,
+            fmi2Terminate,
+            fmi2SetReal,
+            fmi2GetReal,
+            fmi2SetInteger,
+            fmi2DoStep
+        );
+        let vrs = d
             .variables
             .iter()
             .map(|v| (v.name.clone(), v.value_reference))
             .collect();
-        let names_of = |keep: fn(&ScalarVariableElement) -> bool| -> HashSet<String> {
-            import
-                .model_description()
-                .model_variables
-                .variables
+        let names_of = |keep: fn(&fmi_description::Variable) -> bool| {
+            d.variables
                 .iter()
-                .filter(|v| keep(&v.elem))
+                .filter(|v| keep(v))
                 .map(|v| v.name.clone())
-                .collect()
+                .collect::<HashSet<String>>()
         };
-        let reals = names_of(|e| matches!(e, ScalarVariableElement::Real(_)));
-        let integers = names_of(|e| {
-            matches!(
-                e,
-                ScalarVariableElement::Integer(_) | ScalarVariableElement::Enumeration
-            )
-        });
+        let reals = names_of(|v| v.kind == "Real");
+        let integers = names_of(|v| matches!(v.kind.as_str(), "Integer" | "Enumeration"));
+        let guid = CString::new(d.instantiation_token.as_str())?;
+        let resources = CString::new(unpacked.resource_uri())?;
         Ok(Fmu {
-            import,
-            path: path.to_path_buf(),
+            library: Arc::new(Library {
+                binding,
+                guid,
+                resources,
+                unpacked,
+            }),
             vrs,
             reals,
             integers,
             clocked: None,
         })
+    }
+
+    /// The checked modelDescription.xml.
+    pub fn description(&self) -> &ModelDescription {
+        &self.library.unpacked.description
     }
 
     /// Slaves of this FMU are instances of its Scheduled Execution FMU at `path` (the
@@ -86,14 +147,14 @@ impl Fmu {
     }
 
     pub fn path(&self) -> &Path {
-        &self.path
+        &self.library.unpacked.path
     }
 
     pub fn vr(&self, name: &str) -> Result<u32> {
         self.vrs.get(name).copied().ok_or_else(|| {
             format!(
                 "{} has no variable named `{name}`",
-                self.path
+                self.path()
                     .file_name()
                     .map(|f| f.to_string_lossy().into_owned())
                     .unwrap_or_default()
@@ -111,16 +172,142 @@ impl Fmu {
                 vrs: self.vrs.clone(),
             });
         }
-        let inst = self
-            .import
-            .instantiate_cs(name, false, false)
-            .map_err(|e| format!("fmi2Instantiate of {} failed: {e}", self.path.display()))?;
+        let instance_name = CString::new(name)?;
+        // The FMU keeps a pointer to the callbacks for the instance's life: boxed, they stay put.
+        let callbacks = Box::<CallbackFunctions>::default();
+        let lib = &self.library;
+        // SAFETY: the strings and the callbacks outlive the call (the callbacks the instance).
+        let component = unsafe {
+            lib.binding.fmi2Instantiate(
+                instance_name.as_ptr(),
+                binding::fmi2Type_fmi2CoSimulation,
+                lib.guid.as_ptr(),
+                lib.resources.as_ptr(),
+                (&*callbacks as *const CallbackFunctions).cast(),
+                0,
+                0,
+            )
+        };
+        if component.is_null() {
+            return Err(format!("fmi2Instantiate of {} failed", self.path().display()).into());
+        }
         Ok(Slave {
-            inst: Inner::Cs(inst),
+            inst: Inner::Cs(Instance {
+                library: Arc::clone(&self.library),
+                component,
+                _callbacks: callbacks,
+            }),
             name: name.to_string(),
             vrs: self.vrs.clone(),
         })
     }
+}
+
+/// One FMI 2.0 Co-Simulation instance, freed on drop.
+struct Instance {
+    library: Arc<Library>,
+    component: fmi2Component,
+    _callbacks: Box<CallbackFunctions>,
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        // SAFETY: the instance is live and freed once.
+        unsafe { self.library.binding.fmi2FreeInstance(self.component) };
+    }
+}
+
+impl Instance {
+    fn enter_initialization_mode(&mut self) -> fmi2Status {
+        // SAFETY: a live instance.
+        unsafe {
+            self.library
+                .binding
+                .fmi2EnterInitializationMode(self.component)
+        }
+    }
+
+    fn exit_initialization_mode(&mut self) -> fmi2Status {
+        // SAFETY: a live instance.
+        unsafe {
+            self.library
+                .binding
+                .fmi2ExitInitializationMode(self.component)
+        }
+    }
+
+    fn terminate(&mut self) -> fmi2Status {
+        // SAFETY: a live instance.
+        unsafe { self.library.binding.fmi2Terminate(self.component) }
+    }
+
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> fmi2Status {
+        // SAFETY: a live instance; both slices hold `vrs.len()` elements (checked by the caller).
+        unsafe {
+            self.library.binding.fmi2SetReal(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+            )
+        }
+    }
+
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> fmi2Status {
+        // SAFETY: as above (the caller checked the lengths).
+        unsafe {
+            self.library.binding.fmi2GetReal(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_mut_ptr(),
+            )
+        }
+    }
+
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> fmi2Status {
+        // SAFETY: as above; the callers pass one reference and one value.
+        unsafe {
+            self.library.binding.fmi2SetInteger(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len().min(values.len()),
+                values.as_ptr(),
+            )
+        }
+    }
+
+    fn setup_experiment(&mut self, start: f64, stop: f64) -> fmi2Status {
+        // SAFETY: a live instance.
+        unsafe {
+            self.library
+                .binding
+                .fmi2SetupExperiment(self.component, 0, 0.0, start, 1, stop)
+        }
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: a live instance.
+        unsafe { self.library.binding.fmi2DoStep(self.component, t, h, 1) }
+    }
+}
+
+/// The status word of a call, as the standard names it.
+fn status_name(status: fmi2Status) -> String {
+    match status {
+        binding::fmi2Status_fmi2OK => "fmi2OK".into(),
+        binding::fmi2Status_fmi2Warning => "fmi2Warning".into(),
+        binding::fmi2Status_fmi2Discard => "fmi2Discard".into(),
+        binding::fmi2Status_fmi2Error => "fmi2Error".into(),
+        binding::fmi2Status_fmi2Fatal => "fmi2Fatal".into(),
+        binding::fmi2Status_fmi2Pending => "fmi2Pending".into(),
+        other => format!("the unknown status {other}"),
+    }
+}
+
+/// OK and Warning go on (the FMU has logged the warning); anything else is an error.
+fn succeeded(status: fmi2Status) -> bool {
+    status == binding::fmi2Status_fmi2OK || status == binding::fmi2Status_fmi2Warning
 }
 
 /// The instance behind a slave: FMI 2.0 Co-Simulation, or FMI 3.0 Scheduled Execution. A
@@ -128,7 +315,7 @@ impl Fmu {
 /// boxing it would add a pointer hop to every call of the hot loop.
 #[allow(clippy::large_enum_variant)]
 enum Inner {
-    Cs(InstanceCS),
+    Cs(Instance),
     Clocked(ClockedInstance),
 }
 
@@ -146,12 +333,12 @@ pub struct Slave {
     vrs: HashMap<String, u32>,
 }
 
-fn status<T, E: std::fmt::Display>(
-    what: &str,
-    name: &str,
-    r: std::result::Result<T, E>,
-) -> Result<T> {
-    r.map_err(|e| format!("{what} of `{name}` returned {e}").into())
+fn status(what: &str, name: &str, status: fmi2Status) -> Result {
+    if succeeded(status) {
+        Ok(())
+    } else {
+        Err(format!("{what} of `{name}` returned {}", status_name(status)).into())
+    }
 }
 
 impl Slave {
@@ -167,12 +354,11 @@ impl Slave {
         match value {
             Value::Real(v) => self.set_reals(&[vr], &[v]),
             Value::Int(v) => match &mut self.inst {
-                Inner::Cs(inst) => status(
-                    &format!("fmi2SetInteger({var})"),
-                    &self.name,
-                    Common::set_integer(inst, &[vr], &[v]),
-                )
-                .map(|_| ()),
+                Inner::Cs(inst) => {
+                    let s = inst.set_integer(&[vr], &[v]);
+                    status("fmi2SetInteger", &self.name, s)
+                        .map_err(|e| format!("{e} (setting `{var}` = {v})").into())
+                }
                 Inner::Clocked(inst) => inst.set_integer(vr, v),
             },
         }
@@ -191,12 +377,12 @@ impl Slave {
 
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result {
         match &mut self.inst {
-            Inner::Cs(inst) => status(
-                "fmi2SetReal",
-                &self.name,
-                Common::set_real(inst, vrs, values),
-            )
-            .map(|_| ()),
+            Inner::Cs(inst) => {
+                if vrs.len() != values.len() {
+                    return Err("set_reals: value references and values differ in length".into());
+                }
+                status("fmi2SetReal", &self.name, inst.set_real(vrs, values))
+            }
             Inner::Clocked(inst) => inst.set_reals(vrs, values),
         }
     }
@@ -206,12 +392,7 @@ impl Slave {
             return Err("get_reals: value references and values differ in length".into());
         }
         match &mut self.inst {
-            Inner::Cs(inst) => status(
-                "fmi2GetReal",
-                &self.name,
-                Common::get_real(inst, vrs, values),
-            )
-            .map(|_| ()),
+            Inner::Cs(inst) => status("fmi2GetReal", &self.name, inst.get_real(vrs, values)),
             Inner::Clocked(inst) => inst.get_reals(vrs, values),
         }
     }
@@ -221,9 +402,8 @@ impl Slave {
             Inner::Cs(inst) => status(
                 "fmi2SetupExperiment",
                 &self.name,
-                Common::setup_experiment(inst, None, start, Some(stop)),
-            )
-            .map(|_| ()),
+                inst.setup_experiment(start, stop),
+            ),
             Inner::Clocked(inst) => {
                 inst.setup_experiment(start, stop);
                 Ok(())
@@ -236,9 +416,8 @@ impl Slave {
             Inner::Cs(inst) => status(
                 "fmi2EnterInitializationMode",
                 &self.name,
-                Common::enter_initialization_mode(inst),
-            )
-            .map(|_| ()),
+                inst.enter_initialization_mode(),
+            ),
             Inner::Clocked(inst) => inst.enter_initialization_mode(),
         }
     }
@@ -248,9 +427,8 @@ impl Slave {
             Inner::Cs(inst) => status(
                 "fmi2ExitInitializationMode",
                 &self.name,
-                Common::exit_initialization_mode(inst),
-            )
-            .map(|_| ()),
+                inst.exit_initialization_mode(),
+            ),
             Inner::Clocked(inst) => inst.exit_initialization_mode(),
         }
     }
@@ -263,21 +441,22 @@ impl Slave {
             Inner::Cs(inst) => inst,
             Inner::Clocked(inst) => return inst.activate(t, h),
         };
-        match CoSimulation::do_step(inst, t, h, true) {
-            Ok(_) => Ok(()),
-            Err(e) => Err(format!(
-                "fmi2DoStep(t = {t}, h = {h}) of `{}` returned {e}",
-                self.name
+        let s = inst.do_step(t, h);
+        if succeeded(s) {
+            Ok(())
+        } else {
+            Err(format!(
+                "fmi2DoStep(t = {t}, h = {h}) of `{}` returned {}",
+                self.name,
+                status_name(s)
             )
-            .into()),
+            .into())
         }
     }
 
     pub fn terminate(&mut self) -> Result {
         match &mut self.inst {
-            Inner::Cs(inst) => {
-                status("fmi2Terminate", &self.name, Common::terminate(inst)).map(|_| ())
-            }
+            Inner::Cs(inst) => status("fmi2Terminate", &self.name, inst.terminate()),
             Inner::Clocked(inst) => inst.terminate(),
         }
     }

@@ -8,6 +8,7 @@
 //! Rust models: the FMUs are the only way in (the controller crate is linked for its design
 //! rules only, which [`ident`] applies to its recommendation).
 
+pub mod archive;
 pub mod bode;
 pub mod clocked;
 pub mod coupling;

@@ -22,9 +22,9 @@
 
 use crate::Result;
 use crate::fmu::Value;
+use fmi_description::ModelDescription;
 use quick_xml::events::{BytesStart, Event};
 use std::collections::HashMap;
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 /// One plant variable and its linear transformation to or from the controller's unit.
@@ -315,54 +315,27 @@ fn attr_f64(e: &BytesStart, key: &str, default: f64) -> Result<f64> {
 
 /// The modelDescription.xml of a packed FMU: every variable's type, causality and range.
 pub fn model_variables(fmu: &Path) -> Result<HashMap<String, VarInfo>> {
-    let file =
-        std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
-    let mut zip = zip::ZipArchive::new(file)
-        .map_err(|e| format!("{} is not an FMU archive: {e}", fmu.display()))?;
-    let mut xml = String::new();
-    zip.by_name("modelDescription.xml")
-        .map_err(|e| format!("{}: no modelDescription.xml: {e}", fmu.display()))?
-        .read_to_string(&mut xml)?;
-    parse_model_variables(&xml)
+    Ok(var_infos(&ModelDescription::from_fmu(fmu)?))
 }
 
+/// The variables of a modelDescription.xml (checked as [`ModelDescription::parse`] does).
 pub fn parse_model_variables(xml: &str) -> Result<HashMap<String, VarInfo>> {
-    let mut reader = quick_xml::Reader::from_str(xml);
-    let mut vars = HashMap::new();
-    let mut current: Option<(String, VarInfo)> = None;
-    loop {
-        match reader.read_event()? {
-            Event::Start(e) | Event::Empty(e) => {
-                let tag = e.local_name();
-                match tag.as_ref() {
-                    b"ScalarVariable" => {
-                        let name = attr(&e, "name")?.unwrap_or_default();
-                        let info = VarInfo {
-                            causality: attr(&e, "causality")?.unwrap_or_else(|| "local".into()),
-                            ..VarInfo::default()
-                        };
-                        current = Some((name, info));
-                    }
-                    kind @ (b"Real" | b"Integer" | b"Boolean" | b"String" | b"Enumeration") => {
-                        if let Some((_, info)) = current.as_mut() {
-                            info.kind = String::from_utf8_lossy(kind).into_owned();
-                            info.min = attr(&e, "min")?.and_then(|s| s.trim().parse().ok());
-                            info.max = attr(&e, "max")?.and_then(|s| s.trim().parse().ok());
-                        }
-                    }
-                    _ => {}
-                }
-            }
-            Event::End(e) if e.local_name().as_ref() == b"ScalarVariable" => {
-                if let Some((name, info)) = current.take() {
-                    vars.insert(name, info);
-                }
-            }
-            Event::Eof => break,
-            _ => {}
-        }
-    }
-    Ok(vars)
+    Ok(var_infos(&ModelDescription::parse(xml)?))
+}
+
+fn var_infos(d: &ModelDescription) -> HashMap<String, VarInfo> {
+    d.variables
+        .iter()
+        .map(|v| {
+            let info = VarInfo {
+                kind: v.kind.clone(),
+                causality: v.causality.clone(),
+                min: v.min,
+                max: v.max,
+            };
+            (v.name.clone(), info)
+        })
+        .collect()
 }
 
 /// The parameters of an SSV file (or an inline ParameterSet) as (name, text).
@@ -606,10 +579,12 @@ mod tests {
             std::f64::consts::PI / 30.0
         );
         let vars = parse_model_variables(
-            r#"<fmiModelDescription><ModelVariables>
-            <ScalarVariable name="i" causality="input"><Real min="-800" max="800"/></ScalarVariable>
-            <ScalarVariable name="m" causality="parameter"><Integer/></ScalarVariable>
-            </ModelVariables></fmiModelDescription>"#,
+            r#"<fmiModelDescription fmiVersion="2.0" modelName="p" guid="{g}">
+            <CoSimulation modelIdentifier="p"/>
+            <ModelVariables>
+            <ScalarVariable name="i" valueReference="0" causality="input"><Real min="-800" max="800" start="0"/></ScalarVariable>
+            <ScalarVariable name="m" valueReference="1" causality="parameter" variability="fixed"><Integer start="1"/></ScalarVariable>
+            </ModelVariables><ModelStructure/></fmiModelDescription>"#,
         )
         .unwrap();
         // (800 − 40)/80 above, (40 + 800)/80 below: the smaller one.

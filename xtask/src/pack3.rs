@@ -65,17 +65,16 @@ pub fn write_fmi3_fmu_for_platforms(
 /// The folder of `OUT_DIR` where `fmi3::scheduled_execution_codegen` writes.
 const SCHEDULED: &str = "fmi3_scheduled";
 
-/// The modelIdentifier of an FMI 3.0 description (of its first interface element).
+/// The modelIdentifier of an FMI 3.0 description (of its first interface element), read as the
+/// master reads descriptions.
 fn model_identifier_of(xml: &str) -> Result<String> {
-    let key = "modelIdentifier=\"";
-    let start = xml
-        .find(key)
-        .ok_or("the FMI 3.0 modelDescription.xml has no modelIdentifier")?
-        + key.len();
-    let end = xml[start..]
-        .find('"')
-        .ok_or("unterminated modelIdentifier")?;
-    Ok(xml[start..start + end].to_string())
+    let d = fmi_description::ModelDescription::parse(xml)?;
+    [&d.model_exchange, &d.co_simulation, &d.scheduled_execution]
+        .into_iter()
+        .flatten()
+        .next()
+        .map(|i| i.model_identifier.clone())
+        .ok_or_else(|| "the FMI 3.0 modelDescription.xml declares no interface".into())
 }
 
 /// Writes the FMI 3.0 `.fmu` of one FMU whose build wrote `out_dir`, with one binary per
@@ -144,8 +143,22 @@ mod tests {
 
     #[test]
     fn the_archive_is_named_by_the_description() {
-        let xml = "<fmiModelDescription>\n  <ScheduledExecution modelIdentifier=\"m_clocked\" needsExecutionTool=\"false\"/>";
+        let xml = r#"<fmiModelDescription xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" fmiVersion="3.0" modelName="m" instantiationToken="{t}">
+  <ScheduledExecution modelIdentifier="m_clocked" needsExecutionTool="false"/>
+  <ModelVariables><Clock name="c" valueReference="1" causality="input" intervalVariability="fixed"/></ModelVariables>
+  <ModelStructure/>
+</fmiModelDescription>"#;
         assert_eq!(model_identifier_of(xml).unwrap(), "m_clocked");
+        let none = xml.replace(
+            "<ScheduledExecution modelIdentifier=\"m_clocked\" needsExecutionTool=\"false\"/>",
+            "",
+        );
+        assert!(
+            model_identifier_of(&none)
+                .unwrap_err()
+                .to_string()
+                .contains("no interface")
+        );
         assert!(model_identifier_of("<fmiModelDescription/>").is_err());
     }
 

@@ -475,6 +475,33 @@ mod tests {
     }
 
     #[test]
+    fn the_link_directory_points_at_the_chosen_libclang_and_headers() {
+        let root = std::env::temp_dir().join(format!("xtask-link-{}", std::process::id()));
+        let (a, b) = (root.join("a"), root.join("b"));
+        for dir in [&a, &b] {
+            std::fs::create_dir_all(dir.join("include")).unwrap();
+            std::fs::write(dir.join("libclang.so"), b"").unwrap();
+        }
+        let link = root.join("link");
+        link_libclang(&link, &a.join("libclang.so"), &a.join("include")).unwrap();
+        assert_eq!(
+            find_libclang(std::slice::from_ref(&link)),
+            Some(link.clone())
+        );
+        // Set up again with another libclang (the system's now): the links follow.
+        link_libclang(&link, &b.join("libclang.so"), &b.join("include")).unwrap();
+        assert_eq!(
+            std::fs::read_link(link.join("libclang.so")).unwrap(),
+            b.join("libclang.so")
+        );
+        assert_eq!(
+            std::fs::read_link(link.join("include")).unwrap(),
+            b.join("include")
+        );
+        std::fs::remove_dir_all(root).unwrap();
+    }
+
+    #[test]
     fn libclang_cpp_alone_is_not_libclang() {
         // A fresh Debian 12: the LLVM 14 folder holds libclang-cpp.so.14 only.
         let root = std::env::temp_dir().join(format!("xtask-libclang-{}", std::process::id()));

@@ -1,0 +1,118 @@
+//! A packed FMU unpacked into a directory of its own (removed on drop), with its checked
+//! modelDescription.xml.
+
+use crate::Result;
+use fmi_description::ModelDescription;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+pub struct Unpacked {
+    pub path: PathBuf,
+    pub dir: PathBuf,
+    pub description: ModelDescription,
+}
+
+impl Unpacked {
+    /// Checks the description first, so that a refused FMU is not unpacked.
+    pub fn new(path: &Path) -> Result<Unpacked> {
+        static UNPACKED: AtomicU64 = AtomicU64::new(0);
+        let archive = std::fs::File::open(path)
+            .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
+        let mut zip = zip::ZipArchive::new(archive)
+            .map_err(|e| format!("{} is not an FMU archive: {e}", path.display()))?;
+        let mut xml = String::new();
+        zip.by_name("modelDescription.xml")
+            .map_err(|e| format!("{}: {e}", path.display()))?
+            .read_to_string(&mut xml)?;
+        let description = ModelDescription::parse(&xml)
+            .map_err(|e| format!("cannot import {}: {e}", path.display()))?;
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let dir = std::env::temp_dir().join(format!(
+            "closed-loop-{}-{}-{stem}",
+            std::process::id(),
+            UNPACKED.fetch_add(1, Ordering::Relaxed)
+        ));
+        zip.extract(&dir)
+            .map_err(|e| format!("unpacking {}: {e}", path.display()))?;
+        Ok(Unpacked {
+            path: path.to_path_buf(),
+            dir,
+            description,
+        })
+    }
+
+    /// The FMI 2.0 binary of this host: `binaries/<linux64|win64|darwin64>/<id>.<so|dll|dylib>`.
+    pub fn fmi2_library(&self, model_identifier: &str) -> Result<PathBuf> {
+        let folder = match (std::env::consts::OS, std::env::consts::ARCH) {
+            ("linux", "x86_64") => "linux64",
+            ("windows", "x86_64") => "win64",
+            ("macos", "x86_64") => "darwin64",
+            ("linux", "x86") => "linux32",
+            ("windows", "x86") => "win32",
+            (os, arch) => {
+                return Err(format!("FMI 2.0 has no binary folder for {os} {arch}").into());
+            }
+        };
+        let library = self.dir.join("binaries").join(folder).join(format!(
+            "{model_identifier}{}",
+            std::env::consts::DLL_SUFFIX
+        ));
+        if library.exists() {
+            Ok(library)
+        } else {
+            Err(format!(
+                "{} has no binary for this host (binaries/{folder}/{model_identifier}{})",
+                self.path.display(),
+                std::env::consts::DLL_SUFFIX
+            )
+            .into())
+        }
+    }
+
+    /// `resources/` as the file URI FMI 2.0 instantiation takes.
+    pub fn resource_uri(&self) -> String {
+        file_uri(&self.dir.join("resources"))
+    }
+}
+
+impl Drop for Unpacked {
+    fn drop(&mut self) {
+        // A loaded library stays mapped; its files can go.
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+/// `file:///...` with every byte outside RFC 3986's unreserved characters and `/` escaped.
+pub fn file_uri(path: &Path) -> String {
+    let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let text = absolute.to_string_lossy().replace('\\', "/");
+    let mut uri = String::from("file://");
+    if !text.starts_with('/') {
+        uri.push('/');
+    }
+    for b in text.bytes() {
+        if b.is_ascii_alphanumeric() || b"-._~/:".contains(&b) {
+            uri.push(b as char);
+        } else {
+            uri.push_str(&format!("%{b:02X}"));
+        }
+    }
+    uri
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn file_uris_escape_what_a_uri_cannot_hold() {
+        assert_eq!(
+            file_uri(Path::new("/tmp/a b/ü#")),
+            "file:///tmp/a%20b/%C3%BC%23"
+        );
+    }
+}
