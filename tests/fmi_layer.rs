@@ -251,7 +251,10 @@ fn set_rules_follow_causality_variability_and_state() {
         unsafe { raw.lib.fmi2SetInteger(c, vr.as_ptr(), 1, v.as_ptr()) },
         ERROR
     );
-    assert!(raw.captured.contains("is not a Integer variable"));
+    assert!(
+        raw.captured
+            .contains("(theta) is of type Real, not Integer")
+    );
     unsafe { raw.lib.fmi2FreeInstance(c) };
 }
 
@@ -579,16 +582,23 @@ fn work_per_call_is_bounded_by_the_ts_range_and_the_sample_cap() {
         assert_eq!(set_real(&raw, c, "Ts", tiny), ERROR);
         let log = raw.captured.take();
         assert!(
-            log.iter()
-                .any(|(_, _, m)| m.contains(&format!("Ts = {}", fmi2::Num(tiny)))
-                    && m.contains(">= 1e-6")),
+            log.iter().any(
+                |(_, _, m)| m.contains(&format!("Ts = {}", fmi_core::Num(tiny)))
+                    && m.contains("in [1e-6, 1]")
+            ),
             "{log:?}"
         );
         unsafe { raw.lib.fmi2Reset(c) };
     }
     unsafe { raw.lib.fmi2FreeInstance(c) };
-    // A huge step is discarded above the cap (returns at once); the master splits it.
+    // A huge step is discarded above the cap (returns at once); the master splits it. The
+    // reason is debug logging: logStatusDiscard on.
     let c = initialized(&raw);
+    let discards = [c"logStatusDiscard".as_ptr()];
+    assert_eq!(
+        unsafe { raw.lib.fmi2SetDebugLogging(c, 1, 1, discards.as_ptr()) },
+        OK
+    );
     assert_eq!(step(&raw, c, 0.0, 1e9), DISCARD);
     assert!(raw.captured.contains("more than 100000 samples"));
     unsafe { raw.lib.fmi2FreeInstance(c) };
@@ -606,7 +616,7 @@ fn a_refused_multi_value_set_changes_nothing() {
     );
     assert!(
         raw.captured
-            .contains("delta = -1 is out of range: it must be > 0")
+            .contains("delta = -1 is out of range: it must be in [1e-9, 1]")
     );
     assert_eq!(get_real(&raw, c, "r"), 0.7);
     unsafe { raw.lib.fmi2FreeInstance(c) };
@@ -681,7 +691,7 @@ fn forge(bytes: &[i8], now: f64, bad: f64) -> Vec<i8> {
     assert_eq!(at.len(), 1, "{now} is not unique in the state");
     forged[at[0]..at[0] + 8].copy_from_slice(&bad.to_le_bytes());
     let body = forged.len() - 8;
-    let sum = fmi2::hash::fnv1a64(&forged[..body]);
+    let sum = fmi_core::hash::fnv1a64(&forged[..body]);
     forged[body..].copy_from_slice(&sum.to_le_bytes());
     forged.iter().map(|&b| b as i8).collect()
 }
@@ -705,7 +715,7 @@ fn a_restored_state_with_out_of_range_values_is_refused_naming_the_field() {
             assert!(s.is_null());
             assert!(
                 raw.captured
-                    .contains(&format!("{name} = {}", fmi2::Num(bad))),
+                    .contains(&format!("{name} = {}", fmi_core::Num(bad))),
                 "{fmu}: {name} = {bad}"
             );
             unsafe { raw.lib.fmi2Reset(c) };
