@@ -7,7 +7,7 @@
 //! - `reduced`: model 1, the identified 2nd-order model (eq. 32, 35);
 //! - `integrator`: the DOPRI5 embedded pair with step control;
 //! - `continuous`, `state_table`: the same model as a continuous-time model (Model Exchange);
-//! - this file: the glue to the FMI layer (`fmi2::Model`).
+//! - this file: the glue to the FMI layer (`fmi_core::Model`).
 
 pub mod continuous;
 pub mod integrator;
@@ -23,7 +23,7 @@ mod generated {
 }
 pub use generated::{GUID, MODEL_DESCRIPTION_XML, Values, enums, vr};
 
-use fmi2::{Log, Model, ModelError, StateError, StateReader, StateWriter};
+use fmi_core::{Log, Model, ModelError, StateError, StateReader, StateWriter};
 use integrator::{Failure, Stats, StepControl, Tolerance};
 use nonlinear::Inputs;
 use params::Params;
@@ -45,9 +45,12 @@ pub struct HydraulicServo {
 }
 
 /// `theta` quantized to the encoder resolution (round half up); 0 turns quantization off.
+/// A resolution so fine that θ/resolution overflows (a subnormal quantum) is finer than θ's own
+/// precision: θ is its own reading then, not ±inf.
 pub fn quantize(theta: f64, resolution: f64) -> f64 {
     if resolution > 0.0 {
-        resolution * (theta / resolution + 0.5).floor()
+        let reading = resolution * (theta / resolution + 0.5).floor();
+        if reading.is_finite() { reading } else { theta }
     } else {
         theta
     }
@@ -194,7 +197,7 @@ impl HydraulicServo {
 }
 
 fn failure_message(f: Failure, t: f64, h: f64) -> String {
-    use fmi2::Num;
+    use fmi_core::Num;
     let span = format!("integration over [{}, {}] failed", Num(t), Num(t + h));
     match f {
         Failure::StepTooSmall { t: tf, h: hs } => format!(
@@ -216,7 +219,7 @@ fn failure_message(f: Failure, t: f64, h: f64) -> String {
 
 impl Model for HydraulicServo {
     type Values = Values;
-    const DESCRIPTION: &'static fmi2::ModelDescription = &variables::DESCRIPTION;
+    const DESCRIPTION: &'static fmi_core::ModelDescription = &variables::DESCRIPTION;
     const GUID: &'static str = GUID;
 
     fn new() -> Self {
@@ -256,7 +259,7 @@ impl Model for HydraulicServo {
         vr: u32,
         event_indicators: bool,
     ) -> Option<Result<f64, String>> {
-        fmi2::model_exchange::declared_real(self, t, vr, event_indicators)
+        fmi_core::model_exchange::declared_real(self, t, vr, event_indicators)
     }
 
     fn exit_initialization(
@@ -306,18 +309,19 @@ impl Model for HydraulicServo {
     }
 
     fn read_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
-        for x in &mut self.y {
-            *x = r.f64()?;
-        }
-        for x in &mut self.yr {
-            *x = r.f64()?;
-        }
-        self.ctl.h = r.f64()?;
-        self.ctl.err_old = r.f64()?;
+        r.finite_f64s(&mut self.y, "the nonlinear model's state")?;
+        r.finite_f64s(&mut self.yr, "the reduced model's state")?;
+        self.ctl.h = r.finite("the integrator's step size")?;
+        self.ctl.err_old = r.finite("the integrator's last error")?;
         self.stats.accepted = r.u32()?;
         self.stats.rejected = r.u32()?;
         self.stats.evaluations = r.u32()?;
         self.params = Params::from_values(&self.values);
+        // A step size and an error norm are never negative. (The pressures may be below p_vap:
+        // in Model Exchange the importer's solver crosses the bound before the event projects.)
+        if !(self.ctl.h >= 0.0 && self.ctl.err_old >= 0.0) {
+            return Err(StateError::InvalidValue("the integrator's step control"));
+        }
         Ok(())
     }
 }
