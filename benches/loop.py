@@ -8,7 +8,7 @@
    so this script writes them: one C file against fmpy's bundled FMI 2.0 headers
    (fmpy/c-code), compiled with the system C compiler (cc) into two FMUs.
 
-Targets (issue 5): native >= 800x real time; fmpy over the real FMUs <= 1.2x its floor.
+Targets: native >= 800x real time; fmpy over the real FMUs <= 1.2x its floor.
 Run: .venv/bin/python benches/loop.py   (after `cargo xtask fmu`)
 """
 import os

@@ -6,7 +6,7 @@
    plant setReal 1 + doStep) from a minimal C harness that dlopens the two packed FMUs' binaries:
    what the FMUs themselves cost in process, with no master around them.
 
-Target (issue 11): master / harness <= 1.3. Run: .venv/bin/python benches/master_overhead.py
+Target: master / harness <= 1.3. Run: .venv/bin/python benches/master_overhead.py
 (after `cargo xtask fmu`).
 """
 import os

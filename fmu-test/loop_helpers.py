@@ -1,4 +1,4 @@
-"""Helpers of the closed-loop tests (issue 5): the packed FMUs, the native master, an fmpy
+"""Helpers of the closed-loop tests: the packed FMUs, the native master, an fmpy
 script loop with the native master's coupling, and the Table 2 metrics (master/src/metrics.rs).
 """
 import csv

@@ -1,4 +1,4 @@
-"""Independent high-accuracy check of the plant FMU `hydraulic_servo` (issue 4, "What must show it").
+"""Independent high-accuracy check of the plant FMU `hydraulic_servo`.
 
 The nonlinear model's right-hand side is re-implemented here from `plant/README.md` (section "The
 equations"), with the README's default parameters, and integrated with scipy's Radau at rtol 1e-10
@@ -47,8 +47,8 @@ from fmpy.fmi2 import FMU2Slave
 REPO = Path(__file__).resolve().parents[1]
 H = 0.002  # communication step [s]
 N_STEPS = 2500  # 5 s
-TOL_THETA = 1e-6  # rad, issue 4
-TOL_CONTACT = 1e-5  # rad, loose bound while on the stop (not the issue's criterion)
+TOL_THETA = 1e-6  # rad, the accuracy the plant promises
+TOL_CONTACT = 1e-5  # rad, loose bound while on the stop (not the accuracy criterion)
 RTOL = 1e-10
 CONTACT_MARGIN = 1e-4  # m
 

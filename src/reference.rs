@@ -1,6 +1,6 @@
 //! The built-in reference: the paper's Figure 6, which its text gives only in words (Section 4):
 //! a ramp up to 5 s, then ramp plus a 3 rad/s sinusoid up to 45° at 19.7 s, down to 15° at 25 s,
-//! 15° from then on. The reading implemented here (issue 3, `docs/errata.md`):
+//! 15° from then on. The reading implemented here (`docs/errata.md`):
 //!
 //! ```text
 //! t < 0          θd = 0                                  (before the trajectory starts)

@@ -1,4 +1,4 @@
-//! The closed loop of issue 5 through the native master (`closed-loop`, master/), which couples
+//! The closed loop through the native master (`closed-loop`, master/), which couples
 //! the packed FMUs through the FMI 2.0 C API: the paper's result targets, determinism, and the
 //! controller's step-size invariance through the C ABI.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]

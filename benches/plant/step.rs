@@ -1,5 +1,5 @@
 //! One 2 ms communication step of the nonlinear model at the default tolerance (the accuracy of
-//! tests/accuracy.rs): median wall time per do_step, for the three input signals.
+//! tests/accuracy.rs): median wall time per do_step, for the three input signals of the accuracy tests.
 //!   cargo bench -p hydraulic_servo --bench step   (the plant crate's bench, kept in benches/)
 #![allow(clippy::unwrap_used)]
 

@@ -139,7 +139,7 @@ fn linearised_frequency_matches_omega_h() {
             assert!((w / wh - 1.0).abs() < 0.02);
         }
     }
-    // the figure: about 51 Hz at mid stroke (x_p = 0.1 m, θ = 0.4 rad)
+    // the expected figure: about 51 Hz at mid stroke (x_p = 0.1 m, θ = 0.4 rad)
     let (_, wh) = natural_frequency(1e9, 0.4);
     assert!((wh / (2.0 * std::f64::consts::PI) - 51.0).abs() < 1.5);
 }

@@ -119,7 +119,7 @@ pub fn reference(
 /// An input signal: (u, F_ext) at time t.
 pub type Input = fn(f64) -> (f64, f64);
 
-/// The three accuracy scenarios of issue 4 (5 s each).
+/// The three accuracy scenarios (5 s each).
 pub fn sine_2v_2hz(t: f64) -> (f64, f64) {
     (2.0 * (2.0 * std::f64::consts::PI * 2.0 * t).sin(), 0.0)
 }
