@@ -93,7 +93,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
     description: "TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC",
     version: "0.1.0",
     author: "tsmcspo-fmu developers",
-    generation_tool: "tsmcspo-fmu fmi2 layer",
+    generation_tool: "tsmcspo-fmu",
     state_magic: *b"TSFMUST\0",
     units: &[
         units::RAD,

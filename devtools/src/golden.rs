@@ -34,23 +34,25 @@ pub fn check_exact(path: &Path, fresh: &str) -> Result<(), String> {
     check_or_update(path, updating(), fresh)
 }
 
-/// A reviewed copy of a generated modelDescription.xml: `xml` carries `guid`, `guid` is
-/// `hash` of `xml` with the GUID emptied, and `path` holds exactly `xml` ([`check_exact`]).
+/// A reviewed copy of a generated modelDescription.xml of either standard: `xml` carries
+/// `identity` in its `attribute` (FMI 2.0 `guid`, FMI 3.0 `instantiationToken`), `identity` is
+/// `hash` of `xml` with that attribute emptied, and `path` holds exactly `xml` ([`check_exact`]).
 pub fn check_description(
     path: &Path,
     xml: &str,
-    guid: &str,
+    attribute: &str,
+    identity: &str,
     hash: impl Fn(&str) -> String,
 ) -> Result<(), String> {
-    let with_guid = format!("guid=\"{guid}\"");
-    if !xml.contains(&with_guid) {
+    let carried = format!("{attribute}=\"{identity}\"");
+    if !xml.contains(&carried) {
         return Err(format!(
-            "the generated description does not carry the GUID {guid}"
+            "the generated description does not carry the {attribute} {identity}"
         ));
     }
-    if hash(&xml.replace(&with_guid, "guid=\"\"")) != guid {
+    if hash(&xml.replace(&carried, &format!("{attribute}=\"\""))) != identity {
         return Err(format!(
-            "the GUID {guid} is not the hash of the generated description"
+            "the {attribute} {identity} is not the hash of the generated description"
         ));
     }
     check_exact(path, xml)
@@ -109,10 +111,13 @@ mod tests {
         // "<m guid=\"\"/>" has 12 characters
         let xml = "<m guid=\"12\"/>";
         std::fs::write(&path, xml).unwrap();
-        assert_eq!(check_description(&path, xml, "12", hash), Ok(()));
-        let foreign = check_description(&path, xml, "13", hash).unwrap_err();
-        assert!(foreign.contains("does not carry"), "{foreign}");
-        let wrong = check_description(&path, "<m x guid=\"12\"/>", "12", hash).unwrap_err();
+        assert_eq!(check_description(&path, xml, "guid", "12", hash), Ok(()));
+        let foreign = check_description(&path, xml, "guid", "13", hash).unwrap_err();
+        assert!(foreign.contains("does not carry the guid 13"), "{foreign}");
+        let token = check_description(&path, xml, "instantiationToken", "12", hash).unwrap_err();
+        assert!(token.contains("does not carry"), "{token}");
+        let wrong =
+            check_description(&path, "<m x guid=\"12\"/>", "guid", "12", hash).unwrap_err();
         assert!(wrong.contains("not the hash"), "{wrong}");
         std::fs::remove_file(&path).unwrap();
     }

@@ -433,7 +433,8 @@ pub struct ModelDescription {
     pub description: &'static str,
     pub version: &'static str,
     pub author: &'static str,
-    /// The `generationTool` attribute: the tool (or project) that generated the FMU.
+    /// The tool (or project) that generated the FMU; each standard's generator writes it into
+    /// the `generationTool` attribute with the layer's name ("fmi2 layer", "fmi3 layer").
     pub generation_tool: &'static str,
     /// The first 8 bytes of a serialized FMU state of this FMU (see `crate::state`).
     pub state_magic: [u8; 8],

@@ -307,7 +307,7 @@ fn render(
             ("description", some(md.description)),
             ("author", some(md.author)),
             ("version", some(md.version)),
-            ("generationTool", some(md.generation_tool)),
+            ("generationTool", some(format!("{} fmi2 layer", md.generation_tool))),
             ("variableNamingConvention", some("flat")),
             ("numberOfEventIndicators", some(indicator_count.to_string())),
         ]),

@@ -129,7 +129,7 @@ pub(crate) fn render(
             ("description", some(md.description)),
             ("author", some(md.author)),
             ("version", some(md.version)),
-            ("generationTool", some(md.generation_tool)),
+            ("generationTool", some(format!("{} fmi3 layer", md.generation_tool))),
             ("variableNamingConvention", some("flat")),
         ]),
         false,

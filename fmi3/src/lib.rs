@@ -27,7 +27,6 @@ pub mod codegen;
 pub mod ffi;
 pub mod instance;
 pub mod model_exchange;
-pub mod review;
 pub mod scheduled_execution;
 #[cfg(feature = "codegen")]
 pub mod scheduled_execution_codegen;

@@ -80,7 +80,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
     description: "Hydraulic servo of the TSMCSPO paper (Wang et al. 2019): valve-controlled single-rod cylinder driving a link (eq. 25-28, nonlinear) or the identified 2nd-order model (eq. 32, 35)",
     version: "0.1.0",
     author: "tsmcspo-fmu developers",
-    generation_tool: "tsmcspo-fmu fmi2 layer",
+    generation_tool: "tsmcspo-fmu",
     state_magic: *b"TSFMUST\0",
     units: &[
         units::RAD,

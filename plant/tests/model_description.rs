@@ -10,6 +10,7 @@ fn reviewed_model_description_is_current() {
     let result = devtools::golden::check_description(
         &path,
         hydraulic_servo::MODEL_DESCRIPTION_XML,
+        "guid",
         hydraulic_servo::GUID,
         fmi_core::hash::guid_of,
     );
