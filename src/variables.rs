@@ -406,14 +406,13 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
 /// The controller's FMI 3.0 Scheduled Execution FMU `tsmcspo_clocked`: the same table, with
 /// the sample period as an input clock. Its interval is the parameter Ts and its first tick is
 /// the start time; every input and output is clocked by it.
-pub const SCHEDULED_EXECUTION: fmi3::scheduled_execution::ScheduledExecutionDescription =
-    fmi3::scheduled_execution::ScheduledExecutionDescription {
-        model_identifier: "tsmcspo_clocked",
-        clock: fmi3::scheduled_execution::ClockDescription {
-            name: "sample",
-            value_reference: 1000,
-            description: "the sample instants t0 + k·Ts: each activation samples the inputs and updates the outputs (interval: the parameter Ts)",
-            priority: 0,
-            interval_parameter: "Ts",
-        },
-    };
+pub const SCHEDULED_EXECUTION: ScheduledExecutionDescription = ScheduledExecutionDescription {
+    model_identifier: "tsmcspo_clocked",
+    clock: ClockDescription {
+        name: "sample",
+        value_reference: 1000,
+        description: "the sample instants t0 + k·Ts: each activation samples the inputs and updates the outputs (interval: the parameter Ts)",
+        priority: 0,
+        interval_parameter: "Ts",
+    },
+};

@@ -116,8 +116,7 @@ mod tests {
         assert!(foreign.contains("does not carry the guid 13"), "{foreign}");
         let token = check_description(&path, xml, "instantiationToken", "12", hash).unwrap_err();
         assert!(token.contains("does not carry"), "{token}");
-        let wrong =
-            check_description(&path, "<m x guid=\"12\"/>", "guid", "12", hash).unwrap_err();
+        let wrong = check_description(&path, "<m x guid=\"12\"/>", "guid", "12", hash).unwrap_err();
         assert!(wrong.contains("not the hash"), "{wrong}");
         std::fs::remove_file(&path).unwrap();
     }

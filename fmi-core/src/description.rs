@@ -499,6 +499,28 @@ impl ModelDescription {
     }
 }
 
+/// The clock of an FMI 3.0 Scheduled Execution FMU (part of the model's description, beside
+/// its variable table).
+#[derive(Clone, Copy, Debug)]
+pub struct ClockDescription {
+    pub name: &'static str,
+    /// Disjoint from the table's value references and from FMI 3.0 `time`'s.
+    pub value_reference: u32,
+    pub description: &'static str,
+    /// The `priority` attribute, mandatory for input clocks in Scheduled Execution.
+    pub priority: u32,
+    /// The fixed parameter of the table whose value is the clock's interval, in s.
+    pub interval_parameter: &'static str,
+}
+
+/// What the Scheduled Execution FMU of a model declares beyond its variable table.
+#[derive(Clone, Copy, Debug)]
+pub struct ScheduledExecutionDescription {
+    /// The Scheduled Execution FMU's modelIdentifier (its binary's name in the archive).
+    pub model_identifier: &'static str,
+    pub clock: ClockDescription,
+}
+
 /// The log categories every FMU of this layer declares, in this order.
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     (
@@ -511,3 +533,25 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ("logStatusFatal", "Messages with status fmi2Fatal"),
     ("logAll", "All messages"),
 ];
+
+/// One capability attribute of a modelDescription.xml, as a layer declares it (its
+/// `capabilities` module): the generator writes it into the XML, and the layer refuses a call
+/// of a capability declared absent by naming it, so the two cannot disagree.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Flag {
+    pub attribute: &'static str,
+    pub value: &'static str,
+}
+
+impl Flag {
+    pub const fn new(attribute: &'static str, value: &'static str) -> Flag {
+        Flag { attribute, value }
+    }
+}
+
+/// `attribute="value"`, as the XML writes it.
+impl core::fmt::Display for Flag {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "{}=\"{}\"", self.attribute, self.value)
+    }
+}

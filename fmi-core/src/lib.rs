@@ -5,6 +5,9 @@
 //! generic over the standard ([`instance::Standard`]) and the model. What is here names no
 //! standard's C types:
 //! - [`description`]: the table types, the single source of truth of the interface;
+//! - `codegen` (feature `codegen`, build time only): the table's checks, the value struct, the
+//!   XML writer and the documentation page every standard's generator shares, and the one
+//!   entry of a build script (`codegen::Fmu::generate`);
 //! - [`model`]: the trait a model implements, with no FFI in sight;
 //! - [`model_exchange`]: what a model adds for Model Exchange (its states, derivatives, event
 //!   indicators);
@@ -20,7 +23,10 @@
 //! a Fatal status): the crate denies both beyond the workspace's lint wall.
 #![deny(clippy::undocumented_unsafe_blocks, clippy::indexing_slicing)]
 
+#[cfg(feature = "codegen")]
+pub mod codegen;
 pub mod description;
+mod export;
 #[cfg(any(test, feature = "test-support"))]
 #[doc(hidden)]
 pub mod fixture;

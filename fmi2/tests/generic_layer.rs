@@ -219,6 +219,7 @@ fn after_fatal_every_function_but_freeing_is_an_error() {
     let vr = [1u32];
     let mut real = [0.0];
     let mut int = [0];
+    let mut status = Fmi2Status::Ok;
     let mut saved: Fmi2FmuState = std::ptr::null_mut();
     let mut size = 0usize;
     let mut byte = [0 as Fmi2Byte; 8];
@@ -279,15 +280,35 @@ fn after_fatal_every_function_but_freeing_is_an_error() {
             ),
             (
                 "GetDirectionalDerivative",
-                instance::get_directional_derivative::<Probe>(c),
+                instance::get_directional_derivative::<Probe>(
+                    c,
+                    vr.as_ptr(),
+                    0,
+                    vr.as_ptr(),
+                    0,
+                    real.as_ptr(),
+                    real.as_mut_ptr(),
+                ),
             ),
             (
                 "SetRealInputDerivatives",
-                instance::set_real_input_derivatives::<Probe>(c),
+                instance::set_real_input_derivatives::<Probe>(
+                    c,
+                    vr.as_ptr(),
+                    0,
+                    int.as_ptr(),
+                    real.as_ptr(),
+                ),
             ),
             (
                 "GetRealOutputDerivatives",
-                instance::get_real_output_derivatives::<Probe>(c),
+                instance::get_real_output_derivatives::<Probe>(
+                    c,
+                    vr.as_ptr(),
+                    0,
+                    int.as_ptr(),
+                    real.as_mut_ptr(),
+                ),
             ),
             ("DoStep", instance::do_step::<Probe>(c, 0.1, 0.1, 1)),
             ("CancelStep", instance::cancel_step::<Probe>(c)),
@@ -301,7 +322,7 @@ fn after_fatal_every_function_but_freeing_is_an_error() {
             ),
             (
                 "GetStatus",
-                instance::get_status_unavailable::<Probe>(c, FMI2_DO_STEP_STATUS, "fmi2GetStatus"),
+                instance::get_status::<Probe>(c, FMI2_DO_STEP_STATUS, &mut status),
             ),
         ]
     };

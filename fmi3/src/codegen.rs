@@ -1,14 +1,17 @@
-//! Build-time generation of the FMI 3.0 `modelDescription.xml` and its instantiation token from
-//! the same variable table the `fmi2` layer reads (`fmi2::ModelDescription`). The table is
-//! checked by `fmi2::codegen::check`, so both standards accept and refuse the same tables.
+//! Build-time generation of the FMI 3.0 `modelDescription.xml`, its instantiation token and its
+//! documentation page from the same variable table as FMI 2.0, as one [`Generator`] of
+//! `fmi_core::codegen::Fmu::generate`. The table is checked by `fmi_core::codegen::check`, so
+//! both standards accept and refuse the same tables.
 
 use crate::TIME_VALUE_REFERENCE;
+use crate::capabilities;
 use crate::model_exchange::ModelExchangeDescription;
 use crate::scheduled_execution::ScheduledExecutionDescription;
+use fmi_core::codegen::html::{self, Row};
+use fmi_core::codegen::xml::*;
+use fmi_core::codegen::{Fmu, Generator, TableError};
 use fmi_core::description::*;
 use fmi_core::hash::guid_of;
-use fmi2::codegen::TableError;
-use fmi2::codegen::xml::*;
 use std::fmt::Write as _;
 
 /// The FMI 3.0 element of a table base type: Real is Float64, Integer is Int32.
@@ -21,9 +24,9 @@ pub fn element_name(t: BaseType) -> &'static str {
     }
 }
 
-/// What FMI 3.0 asks beyond the table check of the `fmi2` layer.
+/// What FMI 3.0 asks beyond the table check both standards share.
 pub fn check(md: &ModelDescription) -> Result<(), TableError> {
-    fmi2::codegen::check(md)?;
+    fmi_core::codegen::check(md)?;
     if md
         .variables
         .iter()
@@ -41,13 +44,13 @@ pub fn check(md: &ModelDescription) -> Result<(), TableError> {
     Ok(())
 }
 
-/// What Model Exchange asks of the state table: the checks of the FMI 2.0 layer (one rule for
-/// both standards), and no generated value reference on the one of `time`.
+/// What Model Exchange asks of the state table: the checks both standards share, and no
+/// generated value reference on the one of `time`.
 pub fn check_model_exchange(
     md: &ModelDescription,
     me: &ModelExchangeDescription,
 ) -> Result<(), TableError> {
-    fmi2::codegen::check_model_exchange(md, me)?;
+    fmi_core::codegen::check_model_exchange(md, me)?;
     let generated = me
         .states
         .iter()
@@ -69,37 +72,60 @@ pub fn check_model_exchange(
 
 /// The instantiation token: the FNV-1a 128 hash of the FMI 3.0 description rendered with an
 /// empty token, formatted as a UUID. It follows every change of the XML and nothing else.
-pub fn instantiation_token(md: &ModelDescription) -> Result<String, TableError> {
-    Ok(guid_of(&render(md, None, None, "")?))
-}
-
-/// The complete FMI 3.0 modelDescription.xml (Co-Simulation only) with its token.
-pub fn model_description_xml(md: &ModelDescription) -> Result<String, TableError> {
-    check(md)?;
-    render(md, None, None, &instantiation_token(md)?)
-}
-
-/// The token of an FMU that also provides Model Exchange.
-pub fn instantiation_token_with_model_exchange(
+pub fn instantiation_token(
     md: &ModelDescription,
-    me: &ModelExchangeDescription,
+    me: Option<&ModelExchangeDescription>,
 ) -> Result<String, TableError> {
-    Ok(guid_of(&render(md, Some(me), None, "")?))
+    Ok(guid_of(&render(md, me, None, "")?))
 }
 
-/// The complete FMI 3.0 modelDescription.xml declaring `<ModelExchange>` and `<CoSimulation>`.
-pub fn model_description_xml_with_model_exchange(
+/// The complete FMI 3.0 modelDescription.xml with its token: `<CoSimulation>`, and
+/// `<ModelExchange>` beside it where the FMU declares Model Exchange (`me`).
+pub fn model_description_xml(
     md: &ModelDescription,
-    me: &ModelExchangeDescription,
+    me: Option<&ModelExchangeDescription>,
 ) -> Result<String, TableError> {
     check(md)?;
-    check_model_exchange(md, me)?;
-    render(
-        md,
-        Some(me),
-        None,
-        &instantiation_token_with_model_exchange(md, me)?,
-    )
+    if let Some(me) = me {
+        check_model_exchange(md, me)?;
+    }
+    render(md, me, None, &instantiation_token(md, me)?)
+}
+
+/// The FMI 3.0 generator: `fmi3/modelDescription.xml`, `fmi3/documentation.html` and `fmi3.rs`
+/// (`INSTANTIATION_TOKEN`, `MODEL_DESCRIPTION_XML`) in OUT_DIR, and the separate Scheduled
+/// Execution FMU where the FMU declares one (`scheduled_execution_codegen`).
+pub struct Fmi3;
+
+impl Generator for Fmi3 {
+    fn generate(
+        &self,
+        fmu: &Fmu<'_>,
+        fragment: &str,
+        out_dir: &std::path::Path,
+    ) -> Result<(), Box<dyn std::error::Error>> {
+        let (md, me) = (fmu.table, fmu.model_exchange);
+        write(
+            md,
+            me,
+            fragment,
+            out_dir,
+            &model_description_xml(md, me)?,
+            &instantiation_token(md, me)?,
+        )?;
+        if let Some(se) = fmu.scheduled_execution {
+            crate::scheduled_execution_codegen::write(md, se, fragment, out_dir)?;
+        }
+        Ok(())
+    }
+}
+
+/// The attributes of capability flags, in their order.
+fn flag_attrs(flags: &[Flag]) -> Vec<(&'static str, String)> {
+    flags
+        .iter()
+        .map(|f| (f.attribute, f.value.to_string()))
+        .collect()
 }
 
 /// The description of the table's FMU: Co-Simulation, with Model Exchange (`me`), or the
@@ -129,36 +155,28 @@ pub(crate) fn render(
             ("description", some(md.description)),
             ("author", some(md.author)),
             ("version", some(md.version)),
-            ("generationTool", some(format!("{} fmi3 layer", md.generation_tool))),
+            (
+                "generationTool",
+                some(format!("{} fmi3 layer", md.generation_tool)),
+            ),
             ("variableNamingConvention", some("flat")),
         ]),
         false,
     )?;
     // What every interface element of these FMUs declares alike, then what it adds.
-    let interface = |specific: &[(&'static str, Option<String>)]| {
-        let mut a = attrs(&[
-            (
-                "modelIdentifier",
-                some(se.map_or(md.model_identifier, |se| se.model_identifier)),
-            ),
-            ("needsExecutionTool", some("false")),
-            ("canBeInstantiatedOnlyOncePerProcess", some("false")),
-            ("canGetAndSetFMUState", some("true")),
-            ("canSerializeFMUState", some("true")),
-            ("providesDirectionalDerivatives", some("false")),
-            ("providesAdjointDerivatives", some("false")),
-            ("providesPerElementDependencies", some("false")),
-        ]);
-        a.extend(attrs(specific));
+    let interface = |specific: &[Flag]| {
+        let mut a = attrs(&[(
+            "modelIdentifier",
+            some(se.map_or(md.model_identifier, |se| se.model_identifier)),
+        )]);
+        a.extend(flag_attrs(&capabilities::EVERY_INTERFACE));
+        a.extend(flag_attrs(specific));
         a
     };
     if me.is_some() {
         x.start(
             "ModelExchange",
-            &interface(&[
-                ("needsCompletedIntegratorStep", some("false")),
-                ("providesEvaluateDiscreteStates", some("false")),
-            ]),
+            &interface(&capabilities::MODEL_EXCHANGE),
             true,
         )?;
     }
@@ -167,15 +185,7 @@ pub(crate) fn render(
     } else {
         x.start(
             "CoSimulation",
-            &interface(&[
-                ("canHandleVariableCommunicationStepSize", some("true")),
-                ("maxOutputDerivativeOrder", some("0")),
-                ("providesIntermediateUpdate", some("false")),
-                ("mightReturnEarlyFromDoStep", some("false")),
-                ("canReturnEarlyAfterIntermediateUpdate", some("false")),
-                ("hasEventMode", some("false")),
-                ("providesEvaluateDiscreteStates", some("false")),
-            ]),
+            &interface(&capabilities::CO_SIMULATION),
             true,
         )?;
     }
@@ -268,10 +278,10 @@ pub(crate) fn render(
 
     // FMI 3.0 names the unknowns by value reference; which unknowns there are and what they
     // depend on is the FMI 2.0 layer's `model_structure` of the same table (by index there).
-    let structure = fmi2::codegen::model_structure(md);
+    let structure = fmi_core::codegen::model_structure(md);
     let vr_of = |index: usize| md.variables.get(index - 1).map_or(0, |v| v.value_reference);
     // An output of the Scheduled Execution FMU depends on its clock besides its inputs.
-    let unknown_attrs = |u: &fmi2::codegen::Unknown, clock: Option<&String>| {
+    let unknown_attrs = |u: &fmi_core::codegen::Unknown, clock: Option<&String>| {
         let deps: Vec<String> = clock
             .cloned()
             .into_iter()
@@ -326,55 +336,19 @@ pub(crate) fn render(
     x.finish()
 }
 
-/// For a build script: writes `fmi3/modelDescription.xml` and `fmi3.rs` (with
-/// `INSTANTIATION_TOKEN` and `MODEL_DESCRIPTION_XML`) into `out_dir`, beside what
-/// `fmi2::codegen::generate` writes there.
-pub fn generate(
-    md: &ModelDescription,
-    fragment: &std::path::Path,
-    out_dir: &std::path::Path,
-) -> Result<(), Box<dyn std::error::Error>> {
-    write(
-        md,
-        None,
-        fragment,
-        out_dir,
-        &model_description_xml(md)?,
-        &instantiation_token(md)?,
-    )
-}
-
-/// As `generate`, for an FMU that provides Model Exchange as well.
-pub fn generate_with_model_exchange(
-    md: &ModelDescription,
-    me: &ModelExchangeDescription,
-    fragment: &std::path::Path,
-    out_dir: &std::path::Path,
-) -> Result<(), Box<dyn std::error::Error>> {
-    write(
-        md,
-        Some(me),
-        fragment,
-        out_dir,
-        &model_description_xml_with_model_exchange(md, me)?,
-        &instantiation_token_with_model_exchange(md, me)?,
-    )
-}
-
 /// The documentation rows of the variables FMI 3.0 adds to the table: the independent
 /// variable `time` and, with Model Exchange, one `der(state)` per continuous state and the
 /// event indicators (as the XML declares them).
-fn added_variables(me: Option<&ModelExchangeDescription>) -> Vec<fmi2::codegen::html::Row> {
-    let row =
-        |name: String, vr: u32, causality: &str, description: String| fmi2::codegen::html::Row {
-            name,
-            value_reference: vr,
-            type_name: "Float64".to_string(),
-            causality: causality.to_string(),
-            variability: "continuous".to_string(),
-            description,
-            ..Default::default()
-        };
+fn added_variables(me: Option<&ModelExchangeDescription>) -> Vec<Row> {
+    let row = |name: String, vr: u32, causality: &str, description: String| Row {
+        name,
+        value_reference: vr,
+        type_name: "Float64".to_string(),
+        causality: causality.to_string(),
+        variability: "continuous".to_string(),
+        description,
+        ..Default::default()
+    };
     let mut rows = vec![row(
         "time".into(),
         TIME_VALUE_REFERENCE,
@@ -405,7 +379,7 @@ fn added_variables(me: Option<&ModelExchangeDescription>) -> Vec<fmi2::codegen::
 fn write(
     md: &ModelDescription,
     me: Option<&ModelExchangeDescription>,
-    fragment: &std::path::Path,
+    fragment: &str,
     out_dir: &std::path::Path,
     xml: &str,
     token: &str,
@@ -429,18 +403,13 @@ fn write(
         "FMI 3.0 {interfaces}, instantiation token <code>{}</code>.",
         token.replace('&', "&amp;").replace('<', "&lt;")
     );
-    let mut rows = fmi2::codegen::html::rows(md, &|t| element_name(t).to_string());
+    let mut rows = html::rows(md, &|t| element_name(t).to_string());
     rows.extend(added_variables(me));
-    let page = fmi2::codegen::html::documentation_page(
-        md,
-        &standard,
-        &rows,
-        &fmi2::codegen::html::read_fragment(md, fragment)?,
-    );
+    let page = html::documentation_page(md, &standard, &rows, fragment);
     let dir = out_dir.join("fmi3");
     std::fs::create_dir_all(&dir)?;
     std::fs::write(dir.join("modelDescription.xml"), xml)?;
-    std::fs::write(dir.join(fmi2::codegen::html::FILE_NAME), page)?;
+    std::fs::write(dir.join(html::FILE_NAME), page)?;
     std::fs::write(out_dir.join("fmi3.rs"), rust)?;
     Ok(())
 }
@@ -472,7 +441,7 @@ mod tests {
 
     #[test]
     fn variables_take_the_fmi3_types_and_time_is_the_independent_variable() {
-        let xml = model_description_xml(&table(VARIABLES)).unwrap();
+        let xml = model_description_xml(&table(VARIABLES), None).unwrap();
         assert!(xml.contains("fmiVersion=\"3.0\""));
         assert!(xml.contains("<Float64 name=\"x\" valueReference=\"0\""));
         assert!(xml.contains("displayUnit=\"deg\""));
@@ -489,7 +458,7 @@ mod tests {
 
     #[test]
     fn model_structure_names_outputs_and_initial_unknowns_by_value_reference() {
-        let xml = model_description_xml(&table(VARIABLES)).unwrap();
+        let xml = model_description_xml(&table(VARIABLES), None).unwrap();
         assert_eq!(xml.matches("<Output ").count(), 1);
         // y depends on the input x (value reference 0).
         assert!(xml.contains("<Output valueReference=\"1\" dependencies=\"0\"/>"));
@@ -501,11 +470,11 @@ mod tests {
     #[test]
     fn token_follows_the_description_and_differs_from_the_fmi2_guid() {
         const OTHER: &[Variable] = &[Variable::real("x", 0, 1.5, "an input").input().unit("rad")];
-        let a = instantiation_token(&table(VARIABLES)).unwrap();
-        assert_eq!(a, instantiation_token(&table(VARIABLES)).unwrap());
-        assert_ne!(a, instantiation_token(&table(OTHER)).unwrap());
-        assert_ne!(a, fmi2::codegen::guid(&table(VARIABLES)).unwrap());
-        let xml = model_description_xml(&table(VARIABLES)).unwrap();
+        let a = instantiation_token(&table(VARIABLES), None).unwrap();
+        assert_eq!(a, instantiation_token(&table(VARIABLES), None).unwrap());
+        assert_ne!(a, instantiation_token(&table(OTHER), None).unwrap());
+        assert_ne!(a, fmi2::codegen::guid(&table(VARIABLES), None).unwrap());
+        let xml = model_description_xml(&table(VARIABLES), None).unwrap();
         assert!(xml.contains(&format!("instantiationToken=\"{a}\"")));
     }
 
@@ -524,7 +493,7 @@ mod tests {
 
     #[test]
     fn model_exchange_adds_derivatives_indicators_and_their_structure() {
-        let xml = model_description_xml_with_model_exchange(&table(VARIABLES), &ME).unwrap();
+        let xml = model_description_xml(&table(VARIABLES), Some(&ME)).unwrap();
         assert!(xml.contains("<ModelExchange modelIdentifier=\"t\""));
         assert!(xml.contains("<CoSimulation modelIdentifier=\"t\""));
         assert!(xml.contains("name=\"der(y)\" valueReference=\"10\""));
@@ -533,8 +502,8 @@ mod tests {
         assert!(xml.contains("<InitialUnknown valueReference=\"10\"/>"));
         assert!(xml.contains("<EventIndicator valueReference=\"11\"/>"));
         assert_ne!(
-            instantiation_token_with_model_exchange(&table(VARIABLES), &ME).unwrap(),
-            instantiation_token(&table(VARIABLES)).unwrap()
+            instantiation_token(&table(VARIABLES), Some(&ME)).unwrap(),
+            instantiation_token(&table(VARIABLES), None).unwrap()
         );
     }
 

@@ -133,20 +133,18 @@ macro_rules! __fmi3_common {
                 early_return: *mut Fmi3Boolean, last_successful_time: *mut f64,
             ) -> Fmi3Status);
 
-            const NO_DEPENDENCIES: &str = "the dependencies are those of ModelStructure (providesPerElementDependencies=\"false\")";
-            const NO_DERIVATIVES: &str = "providesDirectionalDerivatives=\"false\" and providesAdjointDerivatives=\"false\"";
-            const NO_EVENT_MODE: &str = "hasEventMode=\"false\": the FMU never enters Event Mode";
+            use $crate::capabilities::refusals;
             const NO_CLOCKS: &str = "this FMU has no structural parameters (and its Co-Simulation and Model Exchange interfaces no clocks)";
 
-            $crate::__fmi3_unsupported!(M, fmi3GetNumberOfVariableDependencies, NO_DEPENDENCIES, _vr: Fmi3ValueReference, _n: *mut usize);
-            $crate::__fmi3_unsupported!(M, fmi3GetVariableDependencies, NO_DEPENDENCIES, _vr: Fmi3ValueReference, _e: *mut usize, _i: *mut Fmi3ValueReference, _ei: *mut usize, _k: *mut Fmi3DependencyKind, _n: usize);
-            $crate::__fmi3_unsupported!(M, fmi3GetDirectionalDerivative, NO_DERIVATIVES, _u: *const Fmi3ValueReference, _nu: usize, _k: *const Fmi3ValueReference, _nk: usize, _s: *const f64, _ns: usize, _o: *mut f64, _no: usize);
-            $crate::__fmi3_unsupported!(M, fmi3GetAdjointDerivative, NO_DERIVATIVES, _u: *const Fmi3ValueReference, _nu: usize, _k: *const Fmi3ValueReference, _nk: usize, _s: *const f64, _ns: usize, _o: *mut f64, _no: usize);
-            $crate::__fmi3_unsupported!(M, fmi3GetOutputDerivatives, "maxOutputDerivativeOrder=\"0\"", _vr: *const Fmi3ValueReference, _nvr: usize, _orders: *const i32, _v: *mut f64, _n: usize);
+            $crate::__fmi3_unsupported!(M, fmi3GetNumberOfVariableDependencies, &refusals::dependencies(), _vr: Fmi3ValueReference, _n: *mut usize);
+            $crate::__fmi3_unsupported!(M, fmi3GetVariableDependencies, &refusals::dependencies(), _vr: Fmi3ValueReference, _e: *mut usize, _i: *mut Fmi3ValueReference, _ei: *mut usize, _k: *mut Fmi3DependencyKind, _n: usize);
+            $crate::__fmi3_unsupported!(M, fmi3GetDirectionalDerivative, &refusals::derivatives(), _u: *const Fmi3ValueReference, _nu: usize, _k: *const Fmi3ValueReference, _nk: usize, _s: *const f64, _ns: usize, _o: *mut f64, _no: usize);
+            $crate::__fmi3_unsupported!(M, fmi3GetAdjointDerivative, &refusals::derivatives(), _u: *const Fmi3ValueReference, _nu: usize, _k: *const Fmi3ValueReference, _nk: usize, _s: *const f64, _ns: usize, _o: *mut f64, _no: usize);
+            $crate::__fmi3_unsupported!(M, fmi3GetOutputDerivatives, &refusals::output_derivatives(), _vr: *const Fmi3ValueReference, _nvr: usize, _orders: *const i32, _v: *mut f64, _n: usize);
             $crate::__fmi3_unsupported!(M, fmi3EnterConfigurationMode, NO_CLOCKS);
             $crate::__fmi3_unsupported!(M, fmi3ExitConfigurationMode, NO_CLOCKS);
-            $crate::__fmi3_unsupported!(M, fmi3EnterStepMode, NO_EVENT_MODE);
-            $crate::__fmi3_unsupported!(M, fmi3EvaluateDiscreteStates, NO_EVENT_MODE);
+            $crate::__fmi3_unsupported!(M, fmi3EnterStepMode, &refusals::event_mode());
+            $crate::__fmi3_unsupported!(M, fmi3EvaluateDiscreteStates, &refusals::event_mode());
         }
         pub use fmi3_exports::*;
     };
@@ -176,14 +174,7 @@ macro_rules! __fmi3_forward {
         ) -> $crate::ffi::Fmi3Status);
     };
     ($m:ty, $name:ident => $body:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty) => {
-        /// # Safety
-        /// As the FMI 3.0 standard specifies.
-        #[unsafe(no_mangle)]
-        #[allow(clippy::too_many_arguments)]
-        pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
-            // SAFETY: the importer's arguments, passed on as the standard specifies them.
-            unsafe { $crate::instance::$body::<$m>($($arg),*) }
-        }
+        $crate::__core::forward!($name => $crate::instance::$body::<$m>, ($($arg: $ty),*) -> $ret);
     };
 }
 
@@ -269,11 +260,11 @@ macro_rules! __fmi3_without_model_exchange {
                     log_message,
                 )
             }
-            const NO_EVENT_MODE: &str = "hasEventMode=\"false\": the FMU never enters Event Mode";
+            use $crate::capabilities::refusals;
             const NO_MODEL_EXCHANGE: &str = "this is a Co-Simulation instance (no Model Exchange in FMI 3.0)";
 
-            $crate::__fmi3_unsupported!(M, fmi3EnterEventMode, NO_EVENT_MODE);
-            $crate::__fmi3_unsupported!(M, fmi3UpdateDiscreteStates, NO_EVENT_MODE, _a: *mut Fmi3Boolean, _b: *mut Fmi3Boolean, _c_changed: *mut Fmi3Boolean, _d: *mut Fmi3Boolean, _e: *mut Fmi3Boolean, _t: *mut f64);
+            $crate::__fmi3_unsupported!(M, fmi3EnterEventMode, &refusals::event_mode());
+            $crate::__fmi3_unsupported!(M, fmi3UpdateDiscreteStates, &refusals::event_mode(), _a: *mut Fmi3Boolean, _b: *mut Fmi3Boolean, _c_changed: *mut Fmi3Boolean, _d: *mut Fmi3Boolean, _e: *mut Fmi3Boolean, _t: *mut f64);
             $crate::__fmi3_unsupported!(M, fmi3EnterContinuousTimeMode, NO_MODEL_EXCHANGE);
             $crate::__fmi3_unsupported!(M, fmi3CompletedIntegratorStep, NO_MODEL_EXCHANGE, _no_set: Fmi3BooleanIn, _e: *mut Fmi3Boolean, _t: *mut Fmi3Boolean);
             $crate::__fmi3_unsupported!(M, fmi3SetTime, NO_MODEL_EXCHANGE, _time: f64);

@@ -22,6 +22,7 @@
 //! an fmi3Fatal): the layer denies both beyond the workspace's lint wall, as `fmi2` does.
 #![deny(clippy::undocumented_unsafe_blocks, clippy::indexing_slicing)]
 
+pub mod capabilities;
 #[cfg(feature = "codegen")]
 pub mod codegen;
 pub mod ffi;
@@ -32,6 +33,10 @@ pub mod scheduled_execution;
 pub mod scheduled_execution_codegen;
 
 mod export;
+
+/// The core, for the entry points `export_fmi2!` and `export_fmi3!` expand to.
+#[doc(hidden)]
+pub use fmi_core as __core;
 mod export_scheduled_execution;
 
 /// The value reference of the independent variable `time` that FMI 3.0 requires in every

@@ -22,27 +22,7 @@ use fmi_core::model::{Log, ModelError};
 use fmi_core::raw::{slice, slice_mut, text};
 use fmi_core::{Interface, State, Status};
 
-/// The clock of a Scheduled Execution FMU (part of the model's description, beside its
-/// variable table).
-#[derive(Clone, Copy, Debug)]
-pub struct ClockDescription {
-    pub name: &'static str,
-    /// Disjoint from the table's value references and from `time`'s.
-    pub value_reference: u32,
-    pub description: &'static str,
-    /// The `priority` attribute, mandatory for input clocks in Scheduled Execution.
-    pub priority: u32,
-    /// The fixed parameter of the table whose value is the clock's interval, in s.
-    pub interval_parameter: &'static str,
-}
-
-/// What the Scheduled Execution FMU of a model declares beyond its variable table.
-#[derive(Clone, Copy, Debug)]
-pub struct ScheduledExecutionDescription {
-    /// The Scheduled Execution FMU's modelIdentifier (its binary's name in the archive).
-    pub model_identifier: &'static str,
-    pub clock: ClockDescription,
-}
+pub use fmi_core::description::{ClockDescription, ScheduledExecutionDescription};
 
 /// The model side of Scheduled Execution: a sampled model that runs one tick at a time.
 pub trait ScheduledModel: Fmi3Model {

@@ -10,11 +10,11 @@
 
 use crate::TIME_VALUE_REFERENCE;
 use crate::scheduled_execution::{ClockDescription, ScheduledExecutionDescription};
+use fmi_core::codegen::TableError;
+use fmi_core::codegen::html::{self, Row};
+use fmi_core::codegen::xml::variability_text;
 use fmi_core::description::{Causality, ModelDescription, Variability, Variable};
 use fmi_core::hash::guid_of;
-use fmi2::codegen::TableError;
-use fmi2::codegen::html::Row;
-use fmi2::codegen::xml::variability_text;
 
 /// How the FMU of a table variable declares it: in the Scheduled Execution FMU (`se`) every
 /// input and output is clocked by the clock, and so discrete (the standard requires it of
@@ -107,7 +107,7 @@ pub fn model_description_xml(
 fn documentation_page(
     md: &ModelDescription,
     se: &ScheduledExecutionDescription,
-    fragment: &std::path::Path,
+    fragment: &str,
     token: &str,
 ) -> Result<String, Box<dyn std::error::Error>> {
     let clock = &se.clock;
@@ -153,21 +153,16 @@ fn documentation_page(
         ),
         ..Row::default()
     });
-    Ok(fmi2::codegen::html::documentation_page(
-        md,
-        &standard,
-        &rows,
-        &fmi2::codegen::html::read_fragment(md, fragment)?,
-    ))
+    Ok(html::documentation_page(md, &standard, &rows, fragment))
 }
 
-/// For a build script: writes `fmi3_scheduled/modelDescription.xml`,
+/// For the FMI 3.0 generator (`codegen::Fmi3`): writes `fmi3_scheduled/modelDescription.xml`,
 /// `fmi3_scheduled/documentation.html` (around the FMU's `fragment`) and `fmi3_scheduled.rs`
 /// (`INSTANTIATION_TOKEN`, `MODEL_DESCRIPTION_XML`) into `out_dir`.
-pub fn generate(
+pub(crate) fn write(
     md: &ModelDescription,
     se: &ScheduledExecutionDescription,
-    fragment: &std::path::Path,
+    fragment: &str,
     out_dir: &std::path::Path,
 ) -> Result<(), Box<dyn std::error::Error>> {
     let xml = model_description_xml(md, se)?;
@@ -176,7 +171,7 @@ pub fn generate(
     std::fs::create_dir_all(&dir)?;
     std::fs::write(dir.join("modelDescription.xml"), &xml)?;
     std::fs::write(
-        dir.join(fmi2::codegen::html::FILE_NAME),
+        dir.join(html::FILE_NAME),
         documentation_page(md, se, fragment, &token)?,
     )?;
     let rust = format!(
@@ -246,7 +241,10 @@ mod tests {
         assert!(xml.contains("<InitialUnknown valueReference=\"4\""));
         let token = instantiation_token(&TABLE, &se(50, "T", "t_clocked")).unwrap();
         assert!(xml.contains(&format!("instantiationToken=\"{token}\"")));
-        assert_ne!(token, crate::codegen::instantiation_token(&TABLE).unwrap());
+        assert_ne!(
+            token,
+            crate::codegen::instantiation_token(&TABLE, None).unwrap()
+        );
     }
 
     /// The cells of the page's row of `name`.
@@ -272,13 +270,8 @@ mod tests {
     #[test]
     fn the_page_declares_every_variable_and_the_clock_as_the_xml_does() {
         let d = se(50, "T", "t_clocked");
-        let dir = std::env::temp_dir().join(format!("fmi3-se-page-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let fragment = dir.join("fragment.html");
-        std::fs::write(&fragment, "<p>f</p>").unwrap();
         let token = instantiation_token(&TABLE, &d).unwrap();
-        let page = documentation_page(&TABLE, &d, &fragment, &token).unwrap();
-        std::fs::remove_dir_all(&dir).unwrap();
+        let page = documentation_page(&TABLE, &d, "<p>f</p>", &token).unwrap();
         let xml = model_description_xml(&TABLE, &d).unwrap();
         assert!(page.contains("<th>variability</th><th>clocks</th><th>unit</th>"));
         // name, vr, type, causality, variability, clocks, ...: as the XML declares them.

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="tsmcspo" instantiationToken="{601b6d64-dd05-b486-231c-5f6f53685e74}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="tsmcspo" instantiationToken="{057227a5-0c89-4974-f0ee-82bb6ef72c19}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi3 layer" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="tsmcspo" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="rad">

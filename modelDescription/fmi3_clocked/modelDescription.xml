@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="tsmcspo" instantiationToken="{e3d4aa1c-feed-9ed7-9ade-8be90c6dadcf}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="tsmcspo" instantiationToken="{bc3d300b-529e-ad89-0274-45afcc5350fe}" description="TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi3 layer" variableNamingConvention="flat">
   <ScheduledExecution modelIdentifier="tsmcspo_clocked" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false"/>
   <UnitDefinitions>
     <Unit name="rad">

@@ -20,6 +20,7 @@ pub mod variables;
 
 mod generated {
     include!(concat!(env!("OUT_DIR"), "/values.rs"));
+    include!(concat!(env!("OUT_DIR"), "/fmi2.rs"));
 }
 pub use generated::{GUID, MODEL_DESCRIPTION_XML, Values, enums, vr};
 

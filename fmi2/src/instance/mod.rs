@@ -14,6 +14,7 @@ pub mod unsupported;
 pub mod values;
 
 pub use fmu_state::*;
+pub use model_exchange::*;
 pub use unsupported::*;
 pub use values::*;
 
@@ -517,18 +518,26 @@ pub unsafe fn get_boolean_status<M: Model>(
     unsafe { status_query(c, kind, "fmi2GetBooleanStatus", write) }
 }
 
-/// fmi2GetStatus, fmi2GetIntegerStatus, fmi2GetStringStatus: no kind is available.
-///
-/// # Safety
-/// As the standard specifies.
-pub unsafe fn get_status_unavailable<M: Model>(
-    c: Fmi2Component,
-    kind: Fmi2StatusKind,
-    function: &'static str,
-) -> Fmi2Status {
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    unsafe { status_query::<M>(c, kind, function, |_, _| false) }
+/// A status inquiry whose kind is never available (fmi2GetStatus, fmi2GetIntegerStatus,
+/// fmi2GetStringStatus), with the standard's signature.
+macro_rules! unavailable {
+    ($name:ident, $function:literal, $value:ty) => {
+        /// # Safety
+        /// As the standard specifies.
+        pub unsafe fn $name<M: Model>(
+            c: Fmi2Component,
+            kind: Fmi2StatusKind,
+            _value: $value,
+        ) -> Fmi2Status {
+            // SAFETY: `c` as the standard specifies (this function's contract).
+            unsafe { status_query::<M>(c, kind, $function, |_, _| false) }
+        }
+    };
 }
+
+unavailable!(get_status, "fmi2GetStatus", *mut Fmi2Status);
+unavailable!(get_integer_status, "fmi2GetIntegerStatus", *mut Fmi2Integer);
+unavailable!(get_string_status, "fmi2GetStringStatus", *mut Fmi2String);
 
 /// For tests of the layer: the raw instance behind a component.
 ///

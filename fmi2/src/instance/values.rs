@@ -120,3 +120,53 @@ pub unsafe fn no_strings<M: Model>(
     }
     .into()
 }
+
+/// A typed `fmi2Get<Type>` or `fmi2Set<Type>` with the standard's signature.
+macro_rules! typed {
+    ($name:ident = $body:ident::<$t:ty>($values:ty)) => {
+        /// # Safety
+        /// As the standard specifies.
+        pub unsafe fn $name<M: Model>(
+            c: Fmi2Component,
+            vr: *const Fmi2ValueReference,
+            nvr: usize,
+            value: $values,
+        ) -> Fmi2Status {
+            // SAFETY: the arrays as this function's contract says.
+            unsafe { $body::<M, $t>(c, vr, nvr, value) }
+        }
+    };
+}
+
+typed!(get_real = get::<Real>(*mut f64));
+typed!(get_integer = get::<Integer>(*mut Fmi2Integer));
+typed!(get_boolean = get::<Boolean>(*mut Fmi2Boolean));
+typed!(set_real = set::<Real>(*const f64));
+typed!(set_integer = set::<Integer>(*const Fmi2Integer));
+typed!(set_boolean = set::<Boolean>(*const Fmi2Boolean));
+
+/// # Safety
+/// As the standard specifies.
+pub unsafe fn get_string<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
+    let null = value.is_null();
+    // SAFETY: as this function's contract says.
+    unsafe { no_strings::<M>(c, "fmi2GetString", mask::GET, vr, nvr, null) }
+}
+
+/// # Safety
+/// As the standard specifies.
+pub unsafe fn set_string<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2String,
+) -> Fmi2Status {
+    let null = value.is_null();
+    // SAFETY: as this function's contract says.
+    unsafe { no_strings::<M>(c, "fmi2SetString", mask::SET, vr, nvr, null) }
+}

@@ -8,6 +8,7 @@
 //! becomes fmi3Fatal with a log message instead of unwinding into C.
 
 use crate::Fmi3Model;
+use crate::capabilities;
 use crate::ffi::*;
 use crate::model_exchange::ContinuousModel;
 use core::ffi::{CStr, c_char};
@@ -199,12 +200,14 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
     let refusal = || {
         if event_mode_used != 0 {
             Some(format!(
-                "eventModeUsed = true is not supported: {} declares hasEventMode=\"false\"",
-                M::DESCRIPTION.model_identifier
+                "eventModeUsed = true is not supported: {} declares {}",
+                M::DESCRIPTION.model_identifier,
+                capabilities::HAS_EVENT_MODE
             ))
         } else if n_required_intermediate_variables > 0 {
             Some(format!(
-                "{n_required_intermediate_variables} required intermediate variables: this FMU declares providesIntermediateUpdate=\"false\""
+                "{n_required_intermediate_variables} required intermediate variables: this FMU declares {}",
+                capabilities::PROVIDES_INTERMEDIATE_UPDATE
             ))
         } else {
             None

@@ -3,11 +3,11 @@
 //! element (the same in FMI 2.0 and FMI 3.0).
 
 use super::TableError;
-use fmi_core::description::{
+use crate::description::{
     BaseType, Causality, DefaultExperiment, EnumerationType, Initial, LOG_CATEGORIES, Unit, Value,
     Variability, Variable,
 };
-use fmi_core::model_exchange::ContinuousState;
+use crate::model_exchange::ContinuousState;
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 
