@@ -106,12 +106,12 @@ fn outputs_before_the_first_step_preview_sample_zero() {
     c.update_initial_values(0.0);
     assert_eq!(c.values().theta_hat, 0.01);
     assert_eq!(c.values().theta_d, 0.0);
-    assert!((c.values().omega_d - c.figure6.v).abs() < 1e-15);
+    assert!((c.values().omega_d - tsmcspo_control::reference::Figure6::new().v).abs() < 1e-15);
     c.exit_initialization(0.0, &mut NoLog).unwrap();
     let u0 = c.values().u;
     c.do_step(0.0, 0.002, &mut NoLog).unwrap();
     assert_eq!(c.values().u, u0);
-    assert_eq!(c.state.sampler.next, 1);
+    assert_eq!(c.state.core.sampler.next, 1);
 }
 
 #[test]
@@ -234,10 +234,10 @@ fn run_steps(controller: i32, mut next_h: impl FnMut() -> f64, t_end: f64) -> Ve
         let (theta, omega) = input_at(t);
         c.values_mut().theta = theta;
         c.values_mut().omega = omega;
-        let before = c.state.sampler.next;
+        let before = c.state.core.sampler.next;
         c.do_step(t, h, &mut NoLog).unwrap();
-        if c.state.sampler.next > before {
-            out.push((c.state.sampler.next - 1, c.values().clone()));
+        if c.state.core.sampler.next > before {
+            out.push((c.state.core.sampler.next - 1, c.values().clone()));
         }
         t += h; // the master's running sum, rounding included
     }

@@ -9,6 +9,7 @@ use quick_xml::events::{BytesText, Event};
 use std::fmt::Write as _;
 
 pub mod html;
+pub mod parameters;
 pub mod xml;
 
 use xml::*;
@@ -457,6 +458,19 @@ fn render(
     x.finish()
 }
 
+/// One documented struct field of type `rust_type` for the variable `v`.
+fn rust_field(w: &mut String, v: &Variable) {
+    // Brackets escaped: rustdoc would read `[V]` as a link.
+    let unit = v.unit.map(|u| format!(" \\[{u}\\]")).unwrap_or_default();
+    let _ = writeln!(
+        w,
+        "    /// {}{unit}\n    pub {}: {},",
+        v.description.replace('[', "\\[").replace(']', "\\]"),
+        v.name,
+        rust_type(v.base_type)
+    );
+}
+
 fn rust_type(t: BaseType) -> &'static str {
     match t {
         BaseType::Real => "f64",
@@ -496,15 +510,7 @@ pub fn rust_values(md: &ModelDescription) -> Result<String, TableError> {
         "#[allow(non_snake_case)]\n#[derive(Clone, Debug, PartialEq)]\npub struct Values {{"
     );
     for v in md.variables {
-        // Brackets escaped: rustdoc would read `[V]` as a link.
-        let unit = v.unit.map(|u| format!(" \\[{u}\\]")).unwrap_or_default();
-        let _ = writeln!(
-            w,
-            "    /// {}{unit}\n    pub {}: {},",
-            v.description.replace('[', "\\[").replace(']', "\\]"),
-            v.name,
-            rust_type(v.base_type)
-        );
+        rust_field(w, v);
     }
     let _ = writeln!(
         w,

@@ -19,8 +19,6 @@
 //! Runge-Kutta step outside it, where sat(·) makes it nonlinear (`Spo::advance`); see
 //! `Spo::advance_with` for the measurements that keep both.
 
-use nalgebra::{Matrix3x6, Matrix6, Vector6};
-
 /// The design values of the SPO, all derived from λd and ε0 (eq. 15).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpoGains {
@@ -41,7 +39,7 @@ impl SpoGains {
         SpoGains {
             k1: 3.0 * lambda_d * eps0,
             k2: 3.0 * lambda_d * lambda_d * eps0,
-            alpha3: (lambda_d / 3.0).sqrt(),
+            alpha3: libm::sqrt(lambda_d / 3.0),
             eps0,
         }
     }
@@ -68,8 +66,8 @@ fn sat_slope(x: f64, boundary: f64) -> f64 {
 /// y = (ω/λd)², |·|²·λd² = y(y + 9)/(y + 1)³, whose maximum is at y² + 16y − 9 = 0,
 /// y* = √73 − 8. So R_max = √(y*(y* + 9)/(y* + 1)³)/λd = 1.18766/λd (0.11877 s for λd = 10).
 pub fn r_max(lambda_d: f64) -> f64 {
-    let y = 73f64.sqrt() - 8.0;
-    (y * (y + 9.0) / ((y + 1.0) * (y + 1.0) * (y + 1.0))).sqrt() / lambda_d
+    let y = libm::sqrt(73.0) - 8.0;
+    libm::sqrt(y * (y + 9.0) / ((y + 1.0) * (y + 1.0) * (y + 1.0))) / lambda_d
 }
 
 /// The observer's state x̂ = (x̂1, x̂2, x̂3).
@@ -205,12 +203,147 @@ impl Spo {
 /// Inside the layer (|x̃1| < ε0) eq. 6 is linear, x̂' = A·x̂ + b_u·ū + b_θ·θ, with
 /// A = [[−k1/ε0, 1, 0], [−k2/ε0, α3², −α3], [0, α3³, −α3²]] (the matrix of eq. 13),
 /// b_u = (0, α3, α3²), b_θ = (k1/ε0, k2/ε0, 0). Φ and the g's come from the exponential of the
-/// augmented matrix of (x̂, ū, θ, θ') over Ts (nalgebra's Padé approximation), computed when
-/// λd, ε0 or Ts take their values, that is at initialization or when a state is restored:
-/// they are fixed parameters, not tunable.
+/// augmented matrix of (x̂, ū, θ, θ') over Ts ([`exp6`]), computed when λd, ε0 or Ts take
+/// their values, that is at initialization or when a state is restored: they are fixed
+/// parameters, not tunable.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Discrete {
-    step: Matrix3x6<f64>,
+    /// rows of [Φ | g_u | g0 | g1]
+    step: [[f64; 6]; 3],
+}
+
+type Matrix6 = [[f64; 6]; 6];
+
+fn identity6() -> Matrix6 {
+    let mut m = [[0.0; 6]; 6];
+    for (i, row) in m.iter_mut().enumerate() {
+        row[i] = 1.0;
+    }
+    m
+}
+
+fn mul6(a: &Matrix6, b: &Matrix6) -> Matrix6 {
+    let mut c = [[0.0; 6]; 6];
+    for (ci, ai) in c.iter_mut().zip(a) {
+        for (j, cij) in ci.iter_mut().enumerate() {
+            let mut sum = 0.0;
+            for (aik, bk) in ai.iter().zip(b) {
+                sum += aik * bk[j];
+            }
+            *cij = sum;
+        }
+    }
+    c
+}
+
+/// The largest ‖X‖∞ the Taylor series of e^X is summed for. Large enough to keep the
+/// squarings few (each one multiplies the rounding errors), small enough that no term exceeds
+/// 4⁴/4! ≈ 11 (little cancellation).
+const TAYLOR_NORM: f64 = 4.0;
+
+/// D⁻¹·M·D for D = diag(2^k) chosen so that each state's off-diagonal row and column sums
+/// agree within a factor 2 (balancing: powers of two, so exact), and D's diagonal. The
+/// observer's states differ in scale by λd^(3/2); balanced, its matrix needs far fewer
+/// squarings.
+fn balance(m: &Matrix6) -> (Matrix6, [f64; 6]) {
+    let mut b = *m;
+    let mut d = [1.0; 6];
+    for _ in 0..20 {
+        let mut changed = false;
+        for i in 0..6 {
+            let column: f64 = (0..6).filter(|&j| j != i).map(|j| b[j][i].abs()).sum();
+            let row: f64 = (0..6).filter(|&j| j != i).map(|j| b[i][j].abs()).sum();
+            if !(column > 0.0 && row > 0.0 && (column * row).is_finite()) {
+                continue;
+            }
+            let (mut c, mut r, mut f) = (column, row, 1.0);
+            // At most ~90 halvings or doublings for entries within 10⁻¹⁴..10¹².
+            while c < r / 2.0 && f < 1e30 {
+                c *= 2.0;
+                r /= 2.0;
+                f *= 2.0;
+            }
+            while c > r * 2.0 && f > 1e-30 {
+                c /= 2.0;
+                r *= 2.0;
+                f /= 2.0;
+            }
+            if f != 1.0 {
+                changed = true;
+                d[i] *= f;
+                for row in b.iter_mut() {
+                    row[i] *= f;
+                }
+                for v in b[i].iter_mut() {
+                    *v /= f;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    (b, d)
+}
+
+/// e^M = D·e^(D⁻¹MD)·D⁻¹ ([`balance`]), the balanced exponential by scaling and squaring:
+/// X = B/2^s with ‖X‖∞ ≤ [`TAYLOR_NORM`] (a power of two, so exact), the Taylor series of e^X
+/// by Horner's rule with as many terms as make the remainder ‖X‖^(K+1)/(K+1)! ≤ 10⁻²⁰ (at most
+/// 60), then s squarings. Against a 60-digit reference (mpmath) it is within 1 ulp at λd = 10,
+/// 20 and 100 (Ts = 2 ms) and 3 ulp at λd·Ts = 1 (nalgebra's Padé: 3, 1639, 6852 and 20 ulp).
+/// Bounded work, no heap, only + · /: the same bits on every platform. Initialization only.
+pub fn exp6(m: &Matrix6) -> Matrix6 {
+    let (m, d) = balance(m);
+    let e = exp6_balanced(&m);
+    let mut out = e;
+    for (i, row) in out.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            *v = e[i][j] * d[i] / d[j];
+        }
+    }
+    out
+}
+
+fn exp6_balanced(m: &Matrix6) -> Matrix6 {
+    let norm = m
+        .iter()
+        .map(|row| row.iter().map(|x| x.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let mut scale = 1.0;
+    let mut squarings = 0;
+    while norm * scale > TAYLOR_NORM && squarings < 64 {
+        scale *= 0.5;
+        squarings += 1;
+    }
+    let mut terms = 0u32;
+    let mut remainder = 1.0;
+    while remainder > 1e-20 && terms < 60 {
+        terms += 1;
+        remainder *= norm * scale / f64::from(terms + 1);
+    }
+    let mut x = *m;
+    for row in x.iter_mut() {
+        for v in row.iter_mut() {
+            *v *= scale;
+        }
+    }
+    // e^X = I + X(I + X/2(I + X/3(... (I + X/K))))
+    let mut e = identity6();
+    for k in (1..=terms).rev() {
+        let mut xe = mul6(&x, &e);
+        let inv_k = 1.0 / f64::from(k);
+        for (i, row) in xe.iter_mut().enumerate() {
+            for v in row.iter_mut() {
+                *v *= inv_k;
+            }
+            row[i] += 1.0;
+        }
+        e = xe;
+    }
+    for _ in 0..squarings {
+        e = mul6(&e, &e);
+    }
+    e
 }
 
 impl Discrete {
@@ -224,34 +357,47 @@ impl Discrete {
         let al = g.alpha3;
         // z = (x̂1, x̂2, x̂3, ū, θ, θ'), z' = M·z
         #[rustfmt::skip]
-        let m = Matrix6::new(
-            -a,  1.0,           0.0,      0.0,     a,   0.0,
-            -b,  al * al,       -al,      al,      b,   0.0,
-            0.0, al * al * al,  -al * al, al * al, 0.0, 0.0,
-            0.0, 0.0,           0.0,      0.0,     0.0, 0.0,
-            0.0, 0.0,           0.0,      0.0,     0.0, 1.0,
-            0.0, 0.0,           0.0,      0.0,     0.0, 0.0,
-        ) * ts;
+        let mut m: Matrix6 = [
+            [-a,  1.0,           0.0,      0.0,     a,   0.0],
+            [-b,  al * al,       -al,      al,      b,   0.0],
+            [0.0, al * al * al,  -al * al, al * al, 0.0, 0.0],
+            [0.0, 0.0,           0.0,      0.0,     0.0, 0.0],
+            [0.0, 0.0,           0.0,      0.0,     0.0, 1.0],
+            [0.0, 0.0,           0.0,      0.0,     0.0, 0.0],
+        ];
+        for row in m.iter_mut() {
+            for v in row.iter_mut() {
+                *v *= ts;
+            }
+        }
         // Valid designs (λd·Ts <= 1) have entries up to 3·λd²·Ts <= 3/Ts; the bound keeps the
         // scaling and squaring short and free of overflow.
-        if !(ts > 0.0 && m.iter().all(|x| x.is_finite()) && m.amax() <= 1e12) {
+        let bounded = m.iter().flatten().all(|x| x.is_finite() && x.abs() <= 1e12);
+        if !(ts > 0.0 && bounded) {
             return None;
         }
-        let e = m.exp();
+        let e = exp6(&m);
         // θ(0) = θ_k, θ' = (θ_k+1 − θ_k)/Ts: the θ' column splits between θ_k and θ_k+1.
-        let mut step = e.fixed_view::<3, 6>(0, 0).into_owned();
-        for i in 0..3 {
-            let slope = e[(i, 5)] / ts;
-            step[(i, 4)] = e[(i, 4)] - slope;
-            step[(i, 5)] = slope;
+        let mut step = [[0.0; 6]; 3];
+        for (row, ei) in step.iter_mut().zip(&e) {
+            let slope = ei[5] / ts;
+            row[..4].copy_from_slice(&ei[..4]);
+            row[4] = ei[4] - slope;
+            row[5] = slope;
         }
         Some(Discrete { step })
     }
 
     #[inline]
     fn apply(&self, x: &[f64; 3], theta0: f64, theta1: f64, u_bar: f64) -> [f64; 3] {
-        let y = self.step * Vector6::new(x[0], x[1], x[2], u_bar, theta0, theta1);
-        [y[0], y[1], y[2]]
+        let z = [x[0], x[1], x[2], u_bar, theta0, theta1];
+        self.step.map(|row| {
+            let mut sum = 0.0;
+            for (r, zj) in row.iter().zip(&z) {
+                sum += r * zj;
+            }
+            sum
+        })
     }
 }
 

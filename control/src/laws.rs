@@ -4,57 +4,27 @@
 //! Each law returns the servo-valve command u (before the ±u_max limit) and its sliding
 //! variable. Signs: e = θ − θd, as in the paper.
 
-use crate::spo::Estimate;
+use crate::spo::{Estimate, SpoGains};
+use crate::{Parameters, enums};
 
-/// The switching function of TSMCSPO (eq. 21/34, Section 5).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Switching {
-    /// sign(ŝ), the paper's simulation.
-    Sign,
-    /// sat(ŝ/εc), the paper's experiment.
-    Sat,
-}
-
-/// The velocity term of eq. 34 (`asymmetry` parameter): one D1, as in the paper, or one per
-/// direction of motion for a single-rod cylinder (eq. 34a of docs/controller.md).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Asymmetry {
-    /// D1·x2 (the paper).
-    Off,
-    /// D1·x2 for x2 ≥ 0 (extending), D1_retract·x2 for x2 < 0 (retracting).
-    Direction,
-}
-
-/// Every gain the laws use (defaults: Table 1 and Section 4).
+/// What the laws use beyond the parameters themselves: the values derived from them, once at
+/// initialization and again whenever a tunable parameter changes (not in every step).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Gains {
-    /// J1 and D1 of eq. 32.
-    pub j1: f64,
-    pub d1: f64,
-    /// D1 for retraction (x2 < 0), used with `Asymmetry::Direction` only.
-    pub d1_retract: f64,
-    pub asymmetry: Asymmetry,
-    /// β of the terminal surface (eq. 19).
-    pub beta: f64,
-    /// η1 of TSMCSPO (eq. 21).
-    pub eta: f64,
-    /// r, 0 < r < 1.
-    pub r: f64,
-    /// Δ of the singularity rule (eq. 22).
-    pub delta: f64,
-    /// r·Δ^(r−1), the cap of the singularity rule (`terminal_cap`), precomputed.
+    /// r·Δ^(r−1), the cap of the singularity rule (`terminal_cap`).
     pub cap: f64,
-    /// εc of sat(s/εc).
-    pub eps_c: f64,
     /// Γ·R_max·(k1/ε0), the switching gain of TSMCSPO (eq. 21).
     pub switching_gain: f64,
-    pub switching: Switching,
-    /// K1 and c of SMC and SMCSPO.
-    pub k1_smc: f64,
-    pub c: f64,
-    /// η2 and η3 of TSMC.
-    pub eta2: f64,
-    pub eta3: f64,
+}
+
+impl Gains {
+    /// The gains for the parameters `p`, the SPO's gains and R_max (eq. 21).
+    pub fn new(p: &Parameters, spo: &SpoGains, r_max: f64) -> Self {
+        Gains {
+            cap: terminal_cap(p.r, p.delta),
+            switching_gain: p.gamma * r_max * (spo.k1 / spo.eps0),
+        }
+    }
 }
 
 /// The reference at a sample instant: θd, θ̇d, θ̈d.
@@ -130,12 +100,6 @@ pub fn terminal(e: f64, e_dot: f64, r: f64, delta: f64, cap: f64) -> (f64, f64) 
     }
 }
 
-/// The velocity term of the laws, D(x2)·x2 (eq. 34's D1·x̂2; eq. 34a of docs/controller.md):
-/// D1·x2 with `Asymmetry::Off` (bit for bit the paper's product), and with
-/// `Asymmetry::Direction` D1·x2 for x2 ≥ 0, D1_retract·x2 for x2 < 0. The function is
-/// continuous (both branches are 0 at x2 = 0), so the switch adds no discontinuity to u and no
-/// chattering; only its slope changes at rest.
-#[inline]
 /// Dead-band compensation, the usual inverse of an overlapped spool: u + u_db·sign(u) outside
 /// ±band, a straight line through 0 inside it (continuous at ±band); `u_db` = 0 is the identity.
 pub fn deadband_inverse(u: f64, u_db: f64, band: f64) -> f64 {
@@ -148,36 +112,43 @@ pub fn deadband_inverse(u: f64, u_db: f64, band: f64) -> f64 {
     }
 }
 
-pub fn damping(g: &Gains, x2: f64) -> f64 {
-    match g.asymmetry {
-        Asymmetry::Direction if x2 < 0.0 => g.d1_retract * x2,
-        _ => g.d1 * x2,
+/// The velocity term of the laws, D(x2)·x2 (eq. 34's D1·x̂2; eq. 34a of docs/controller.md):
+/// D1·x2 with `asymmetry` = off (bit for bit the paper's product), and with
+/// `asymmetry` = direction D1·x2 for x2 ≥ 0, D1_retract·x2 for x2 < 0. The function is
+/// continuous (both branches are 0 at x2 = 0), so the switch adds no discontinuity to u and no
+/// chattering; only its slope changes at rest.
+#[inline]
+pub fn damping(p: &Parameters, x2: f64) -> f64 {
+    if x2 < 0.0 && p.asymmetry == enums::Asymmetry::direction.value() {
+        p.D1_retract * x2
+    } else {
+        p.D1 * x2
     }
 }
 
 /// SMC (Section 4 (a)), full state feedback: s = ė + c·e,
 /// u = −J1·K1·sat(s/εc) + D1·θ̇ + J1·θ̈d − J1·c·ė.
-pub fn smc(g: &Gains, theta: f64, omega: f64, d: &Desired) -> Command {
+pub fn smc(p: &Parameters, theta: f64, omega: f64, d: &Desired) -> Command {
     let e = theta - d.theta;
     let e_dot = omega - d.omega;
-    let s = e_dot + g.c * e;
-    let u = -g.j1 * g.k1_smc * sat(s, g.eps_c) + damping(g, omega) + g.j1 * d.alpha
-        - g.j1 * g.c * e_dot;
+    let s = e_dot + p.c * e;
+    let u =
+        -p.J1 * p.K1 * sat(s, p.eps_c) + damping(p, omega) + p.J1 * d.alpha - p.J1 * p.c * e_dot;
     Command { u, s }
 }
 
 /// TSMC (Section 4 (c)), full state feedback: s = ė + β|e|^r·sign(e),
 /// u = −η2·J1·sign(s) − η3·J1·|s|^r·sign(s) + D1·θ̇ + J1·θ̈d − J1·β·r|e|^(r−1)·ė,
 /// the last term with the singularity rule of eq. 22.
-pub fn tsmc(g: &Gains, theta: f64, omega: f64, d: &Desired) -> Command {
+pub fn tsmc(p: &Parameters, g: &Gains, theta: f64, omega: f64, d: &Desired) -> Command {
     let e = theta - d.theta;
     let e_dot = omega - d.omega;
-    let (term, term_dot) = terminal(e, e_dot, g.r, g.delta, g.cap);
-    let s = e_dot + g.beta * term;
-    let u = -g.eta2 * g.j1 * sign(s) - g.eta3 * g.j1 * sig_pow(s, g.r)
-        + damping(g, omega)
-        + g.j1 * d.alpha
-        - g.j1 * g.beta * term_dot;
+    let (term, term_dot) = terminal(e, e_dot, p.r, p.delta, g.cap);
+    let s = e_dot + p.beta * term;
+    let u = -p.eta2 * p.J1 * sign(s) - p.eta3 * p.J1 * sig_pow(s, p.r)
+        + damping(p, omega)
+        + p.J1 * d.alpha
+        - p.J1 * p.beta * term_dot;
     Command { u, s }
 }
 
@@ -185,13 +156,13 @@ pub fn tsmc(g: &Gains, theta: f64, omega: f64, d: &Desired) -> Command {
 /// ê̇ = x̂2 − k1·sat(x̃1) − θ̇d, and
 /// α3·ū = −K1·sat(ŝ/εc) + [k2/ε0 − (k1/ε0)²]·x̃1 + θ̈d − Ψ̂ − c·ê̇,
 /// u = J1·α3·ū + D1·x̂2 (as eq. 34), so that ŝ̇ = −K1·sat(ŝ/εc) − (k1/ε0)·x̃2.
-pub fn smcspo(g: &Gains, est: &Estimate, d: &Desired) -> Command {
+pub fn smcspo(p: &Parameters, est: &Estimate, d: &Desired) -> Command {
     let e = est.x1 - d.theta;
     let e_dot = est.x1_dot - d.omega;
-    let s = e_dot + g.c * e;
-    let v = -g.k1_smc * sat(s, g.eps_c) + est.compensation + d.alpha - est.psi - g.c * e_dot;
+    let s = e_dot + p.c * e;
+    let v = -p.K1 * sat(s, p.eps_c) + est.compensation + d.alpha - est.psi - p.c * e_dot;
     Command {
-        u: g.j1 * v + damping(g, est.x2),
+        u: p.J1 * v + damping(p, est.x2),
         s,
     }
 }
@@ -201,20 +172,21 @@ pub fn smcspo(g: &Gains, est: &Estimate, d: &Desired) -> Command {
 ///        − β·d/dt(|ê|^r·sign(ê)),
 /// u = J1·α3·ū + D1·x̂2 (eq. 34), sw = sign or sat(·/εc); so that eq. 23 holds:
 /// ŝ̇ = −Γ·R_max·(k1/ε0)·sw(ŝ) − η|ŝ|^r·sign(ŝ) − (k1/ε0)·x̃2.
-pub fn tsmcspo(g: &Gains, est: &Estimate, d: &Desired) -> Command {
+pub fn tsmcspo(p: &Parameters, g: &Gains, est: &Estimate, d: &Desired) -> Command {
     let e = est.x1 - d.theta;
     let e_dot = est.x1_dot - d.omega;
-    let (term, term_dot) = terminal(e, e_dot, g.r, g.delta, g.cap);
-    let s = e_dot + g.beta * term;
-    let sw = match g.switching {
-        Switching::Sign => sign(s),
-        Switching::Sat => sat(s, g.eps_c),
+    let (term, term_dot) = terminal(e, e_dot, p.r, p.delta, g.cap);
+    let s = e_dot + p.beta * term;
+    let sw = if p.switching == enums::Switching::sat.value() {
+        sat(s, p.eps_c)
+    } else {
+        sign(s)
     };
-    let v = -g.switching_gain * sw - g.eta * sig_pow(s, g.r) + est.compensation + d.alpha
+    let v = -g.switching_gain * sw - p.eta * sig_pow(s, p.r) + est.compensation + d.alpha
         - est.psi
-        - g.beta * term_dot;
+        - p.beta * term_dot;
     Command {
-        u: g.j1 * v + damping(g, est.x2),
+        u: p.J1 * v + damping(p, est.x2),
         s,
     }
 }
@@ -223,27 +195,19 @@ pub fn tsmcspo(g: &Gains, est: &Estimate, d: &Desired) -> Command {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
-    use crate::spo::{Spo, SpoGains, r_max};
+    use crate::spo::{Spo, r_max};
 
-    fn gains() -> Gains {
-        Gains {
-            j1: 3.47,
-            d1: 45.35,
-            d1_retract: 45.35,
-            asymmetry: Asymmetry::Off,
-            beta: 10.0,
-            eta: 10.0,
-            r: 0.7,
-            delta: 0.01,
-            cap: terminal_cap(0.7, 0.01),
-            eps_c: 1.0,
-            switching_gain: r_max(10.0) * 30.0,
-            switching: Switching::Sign,
-            k1_smc: 10.0,
-            c: 10.0,
-            eta2: 0.6,
-            eta3: 10.0,
-        }
+    /// The table's defaults (Table 1 and Section 4), which the numbers below assume.
+    fn table1() -> Parameters {
+        Parameters::default()
+    }
+
+    fn gains(p: &Parameters) -> Gains {
+        Gains::new(
+            p,
+            &SpoGains::from_pole(p.lambda_d, p.eps_0),
+            r_max(p.lambda_d),
+        )
     }
 
     fn close(a: f64, b: f64, tol: f64) {
@@ -304,11 +268,11 @@ mod tests {
             omega: 0.25,
             alpha: -0.3,
         };
-        let c = smc(&gains(), 0.1, 0.2, &d);
+        let c = smc(&table1(), 0.1, 0.2, &d);
         close(c.s, 0.05, 1e-14);
         close(c.u, 8.029, 1e-13);
         // saturated: s = 2.05 with e = 0.21: sat = 1
-        let c = smc(&gains(), 0.3, 0.2, &d);
+        let c = smc(&table1(), 0.3, 0.2, &d);
         close(c.s, -0.05 + 2.1, 1e-14);
         close(c.u, -34.7 + 9.07 - 1.041 + 1.735, 1e-13);
     }
@@ -323,7 +287,7 @@ mod tests {
             omega: 0.25,
             alpha: -0.3,
         };
-        let c = tsmc(&gains(), 0.1, 0.2, &d);
+        let c = tsmc(&table1(), &gains(&table1()), 0.1, 0.2, &d);
         let p = 0.04f64.powf(0.7);
         close(p, 0.105_061_1, 1e-6);
         let s = -0.05 + 10.0 * p;
@@ -344,7 +308,7 @@ mod tests {
             omega: 0.25,
             alpha: -0.3,
         };
-        let c = tsmc(&gains(), 0.1, 0.2, &d);
+        let c = tsmc(&table1(), &gains(&table1()), 0.1, 0.2, &d);
         let s = -0.05 + 10.0 * 0.002f64.powf(0.7);
         close(c.s, s, 1e-14);
         let u = -0.6 * 3.47 * sign(s) - 34.7 * sig_pow(s, 0.7) + 9.07 - 1.041
@@ -378,7 +342,7 @@ mod tests {
             omega: 0.25,
             alpha: -0.3,
         };
-        let c = smcspo(&gains(), &est, &d);
+        let c = smcspo(&table1(), &est, &d);
         close(c.s, 0.02, 1e-13);
         close(c.u, 3.47 * (-0.3 - est.psi) + 9.07, 1e-13);
         close(c.u, 3.47 * (-0.3 - 0.575_379_6) + 9.07, 1e-7);
@@ -395,8 +359,9 @@ mod tests {
         // ê = 0.05, ê̇ = −0.08, |ê|^0.7 = 0.1228228, ŝ = −0.08 + 1.228228 = 1.148228 > 0
         // d/dt = 0.7·0.05^(−0.3)·(−0.08) = 0.7·2.45646·(−0.08) = −0.137562
         // α3ū = −3.563·1 − 10·ŝ^0.7 + (−0.6) + (−0.3) − Ψ̂ − 10·(−0.137562)
-        let g = gains();
-        let c = tsmcspo(&g, &est, &d);
+        let p = table1();
+        let g = gains(&p);
+        let c = tsmcspo(&p, &g, &est, &d);
         let pe = 0.05f64.powf(0.7);
         close(pe, 0.122_822_8, 1e-6);
         let s = -0.08 + 10.0 * pe;
@@ -414,12 +379,12 @@ mod tests {
         );
         close(c.u, -41.864_92, 1e-6);
         // with sat(ŝ/εc), εc = 2: switching term −3.563·ŝ/2
-        let g2 = Gains {
-            switching: Switching::Sat,
+        let p2 = Parameters {
+            switching: enums::Switching::sat.value(),
             eps_c: 2.0,
-            ..g
+            ..p
         };
-        let c2 = tsmcspo(&g2, &est, &d);
+        let c2 = tsmcspo(&p2, &gains(&p2), &est, &d);
         close(
             c2.u - c.u,
             3.47 * (g.switching_gain - g.switching_gain * s / 2.0),
@@ -429,16 +394,17 @@ mod tests {
 
     #[test]
     fn direction_dependent_damping_by_hand() {
-        let off = gains();
-        let on = Gains {
-            d1: 7.6,
-            d1_retract: 8.6,
-            asymmetry: Asymmetry::Direction,
+        let off = table1();
+        let g = gains(&off);
+        let on = Parameters {
+            D1: 7.6,
+            D1_retract: 8.6,
+            asymmetry: enums::Asymmetry::direction.value(),
             ..off
         };
         // off: D1·x2 for both signs, even with a different D1_retract set
-        let off2 = Gains {
-            d1_retract: 1.0,
+        let off2 = Parameters {
+            D1_retract: 1.0,
             ..off
         };
         for x2 in [0.3, -0.3, 0.0, -0.0, 1e-300] {
@@ -457,13 +423,13 @@ mod tests {
             alpha: -0.3,
         };
         let est = estimate();
-        let base = tsmcspo(&off, &est, &d);
-        let c = tsmcspo(&on, &est, &d);
+        let base = tsmcspo(&off, &g, &est, &d);
+        let c = tsmcspo(&on, &g, &est, &d);
         assert_eq!(c.s, base.s);
         close(c.u - base.u, (7.6 - 45.35) * 0.2, 1e-12);
         let neg = Estimate { x2: -0.2, ..est };
-        let base = tsmcspo(&off, &neg, &d);
-        let c = tsmcspo(&on, &neg, &d);
+        let base = tsmcspo(&off, &g, &neg, &d);
+        let c = tsmcspo(&on, &g, &neg, &d);
         close(c.u - base.u, (8.6 - 45.35) * -0.2, 1e-12);
         // SMCSPO, SMC, TSMC take the same term (SMC/TSMC on the measured θ̇)
         let c = smcspo(&on, &neg, &d);
@@ -474,7 +440,11 @@ mod tests {
             (8.6 - 45.35) * -0.2,
             1e-12,
         );
-        let c = tsmc(&on, 0.1, 0.2, &d);
-        close(c.u - tsmc(&off, 0.1, 0.2, &d).u, (7.6 - 45.35) * 0.2, 1e-12);
+        let c = tsmc(&on, &g, 0.1, 0.2, &d);
+        close(
+            c.u - tsmc(&off, &g, 0.1, 0.2, &d).u,
+            (7.6 - 45.35) * 0.2,
+            1e-12,
+        );
     }
 }
