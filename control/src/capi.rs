@@ -94,7 +94,7 @@ pub unsafe extern "C" fn tsmcspo_default_parameters(parameters: *mut Parameters)
 }
 
 /// Checks `*parameters` and initializes `*controller` with them, the first sample instant at
-/// `start_time` [s]. On TSMCSPO_BAD_PARAMETER, `*error` (if not null) names the parameter and
+/// `start_time` \[s\]. On TSMCSPO_BAD_PARAMETER, `*error` (if not null) names the parameter and
 /// `*controller` is left as it was.
 ///
 /// # Safety

@@ -286,8 +286,8 @@ fn balance(m: &Matrix6) -> (Matrix6, [f64; 6]) {
     (b, d)
 }
 
-/// e^M = D·e^(D⁻¹MD)·D⁻¹ ([`balance`]), the balanced exponential by scaling and squaring:
-/// X = B/2^s with ‖X‖∞ ≤ [`TAYLOR_NORM`] (a power of two, so exact), the Taylor series of e^X
+/// e^M = D·e^(D⁻¹MD)·D⁻¹ (`balance`), the balanced exponential by scaling and squaring:
+/// X = B/2^s with ‖X‖∞ ≤ `TAYLOR_NORM` (a power of two, so exact), the Taylor series of e^X
 /// by Horner's rule with as many terms as make the remainder ‖X‖^(K+1)/(K+1)! ≤ 10⁻²⁰ (at most
 /// 60), then s squarings. Against a 60-digit reference (mpmath) it is within 1 ulp at λd = 10,
 /// 20 and 100 (Ts = 2 ms) and 3 ulp at λd·Ts = 1 (nalgebra's Padé: 3, 1639, 6852 and 20 ulp).

@@ -673,7 +673,7 @@ pub fn identify(plant: &Fmu, params: &[(String, Value)], ex: &Excitation) -> Res
 /// The sample period the recommendation is made for, in s: the controller's default `Ts`, the
 /// start value of its variable table.
 pub fn controller_sample_period() -> f64 {
-    tsmcspo::Values::default().Ts
+    tsmcspo_control::Parameters::default().Ts
 }
 
 /// What `identify` recommends for the controller, and whether to trust it.
@@ -803,7 +803,7 @@ pub fn identify_mapped(
         d1_retract: steady.d1_retract,
         u_max,
         lambda_d,
-        r_max: tsmcspo::spo::r_max(lambda_d),
+        r_max: tsmcspo_control::spo::r_max(lambda_d),
         ts,
         deadband,
         deadband_found: db,
