@@ -5,7 +5,7 @@
 //! review the diff.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use fmi2::VariableValues;
+use fmi_core::VariableValues;
 use std::path::{Path, PathBuf};
 use tsmcspo::variables::DESCRIPTION;
 use tsmcspo_control::Parameters;
@@ -52,13 +52,13 @@ fn the_fmu_and_the_core_agree_on_every_parameter() {
     assert_eq!(p, Parameters::default());
     let mut seen = 0;
     for v in DESCRIPTION.variables {
-        if v.causality != fmi2::description::Causality::Parameter {
+        if v.causality != fmi_core::description::Causality::Parameter {
             continue;
         }
         seen += 1;
         let mut values = tsmcspo::Values::default();
         let mut expected = Parameters::default();
-        if v.base_type == fmi2::description::BaseType::Real {
+        if v.base_type == fmi_core::description::BaseType::Real {
             *values.real_mut(v.value_reference).unwrap() = 0.125;
             assert!(expected.set_real(v.value_reference, 0.125), "{}", v.name);
         } else {
@@ -86,7 +86,7 @@ fn the_cores_checks_follow_the_table() {
     };
     for (p, name) in [
         (with(|p| p.Ts = 0.0), "Ts"),
-        (with(|p| p.r = 1.0), "r"),
+        (with(|p| p.r = 1.5), "r"),
         (with(|p| p.J1 = f64::NAN), "J1"),
         (with(|p| p.controller = 5), "controller"),
         (with(|p| p.lambda_d = 600.0), "lambda_d"),

@@ -124,131 +124,131 @@ impl Parameters {
             });
         }
         let x = self.Ts;
-        if !(x.is_finite() && x >= 1e-6) {
+        if !(x.is_finite() && (1e-6..=1.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"Ts",
                 value: x,
-                requirement: c">= 1e-6",
+                requirement: c"in [1e-6, 1]",
             });
         }
         let x = self.J1;
-        if !(x.is_finite() && x > 0.0) {
+        if !(x.is_finite() && (0.001..=1000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"J1",
                 value: x,
-                requirement: c"> 0",
+                requirement: c"in [0.001, 1000]",
             });
         }
         let x = self.D1;
-        if !(x.is_finite() && x >= 0.0) {
+        if !(x.is_finite() && (0.0..=10000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"D1",
                 value: x,
-                requirement: c">= 0",
+                requirement: c"in [0, 10000]",
             });
         }
         let x = self.lambda_d;
-        if !(x.is_finite() && x > 0.0) {
+        if !(x.is_finite() && (0.01..=1000000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"lambda_d",
                 value: x,
-                requirement: c"> 0",
+                requirement: c"in [0.01, 1000000]",
             });
         }
         let x = self.u_max;
-        if !(x.is_finite() && x > 0.0) {
+        if !(x.is_finite() && (0.001..=10000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"u_max",
                 value: x,
-                requirement: c"> 0",
+                requirement: c"in [0.001, 10000]",
             });
         }
         let x = self.beta;
-        if !(x.is_finite() && x > 0.0) {
+        if !(x.is_finite() && (0.001..=1000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"beta",
                 value: x,
-                requirement: c"> 0",
+                requirement: c"in [0.001, 1000]",
             });
         }
         let x = self.eta;
-        if !(x.is_finite() && x >= 0.0) {
+        if !(x.is_finite() && (0.0..=1000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"eta",
                 value: x,
-                requirement: c">= 0",
+                requirement: c"in [0, 1000]",
             });
         }
         let x = self.r;
-        if !(x.is_finite() && x > 0.0 && x < 1.0) {
+        if !(x.is_finite() && (0.01..=1.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"r",
                 value: x,
-                requirement: c"in (0, 1)",
+                requirement: c"in [0.01, 1]",
             });
         }
         let x = self.delta;
-        if !(x.is_finite() && x > 0.0) {
+        if !(x.is_finite() && (1e-9..=1.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"delta",
                 value: x,
-                requirement: c"> 0",
+                requirement: c"in [1e-9, 1]",
             });
         }
         let x = self.eps_c;
-        if !(x.is_finite() && x > 0.0) {
+        if !(x.is_finite() && (1e-6..=1000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"eps_c",
                 value: x,
-                requirement: c"> 0",
+                requirement: c"in [1e-6, 1000]",
             });
         }
         let x = self.eps_0;
-        if !(x.is_finite() && x > 0.0) {
+        if !(x.is_finite() && (1e-6..=1000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"eps_0",
                 value: x,
-                requirement: c"> 0",
+                requirement: c"in [1e-6, 1000]",
             });
         }
         let x = self.gamma;
-        if !(x.is_finite() && x >= 0.0) {
+        if !(x.is_finite() && (0.0..=1000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"gamma",
                 value: x,
-                requirement: c">= 0",
+                requirement: c"in [0, 1000]",
             });
         }
         let x = self.K1;
-        if !(x.is_finite() && x >= 0.0) {
+        if !(x.is_finite() && (0.0..=10000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"K1",
                 value: x,
-                requirement: c">= 0",
+                requirement: c"in [0, 10000]",
             });
         }
         let x = self.c;
-        if !(x.is_finite() && x > 0.0) {
+        if !(x.is_finite() && (0.001..=1000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"c",
                 value: x,
-                requirement: c"> 0",
+                requirement: c"in [0.001, 1000]",
             });
         }
         let x = self.eta2;
-        if !(x.is_finite() && x >= 0.0) {
+        if !(x.is_finite() && (0.0..=1000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"eta2",
                 value: x,
-                requirement: c">= 0",
+                requirement: c"in [0, 1000]",
             });
         }
         let x = self.eta3;
-        if !(x.is_finite() && x >= 0.0) {
+        if !(x.is_finite() && (0.0..=1000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"eta3",
                 value: x,
-                requirement: c">= 0",
+                requirement: c"in [0, 1000]",
             });
         }
         let x = self.switching;
@@ -260,11 +260,11 @@ impl Parameters {
             });
         }
         let x = self.theta_d0;
-        if !(x.is_finite()) {
+        if !(x.is_finite() && (-1000.0..=1000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"theta_d0",
                 value: x,
-                requirement: c"finite",
+                requirement: c"in [-1000, 1000]",
             });
         }
         let x = self.asymmetry;
@@ -276,27 +276,27 @@ impl Parameters {
             });
         }
         let x = self.D1_retract;
-        if !(x.is_finite() && x >= 0.0) {
+        if !(x.is_finite() && (0.0..=10000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"D1_retract",
                 value: x,
-                requirement: c">= 0",
+                requirement: c"in [0, 10000]",
             });
         }
         let x = self.u_db;
-        if !(x.is_finite() && x >= 0.0) {
+        if !(x.is_finite() && (0.0..=1000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"u_db",
                 value: x,
-                requirement: c">= 0",
+                requirement: c"in [0, 1000]",
             });
         }
         let x = self.u_db_band;
-        if !(x.is_finite() && x > 0.0) {
+        if !(x.is_finite() && (1e-6..=1000.0).contains(&x)) {
             return Err(ParameterError {
                 name: c"u_db_band",
                 value: x,
-                requirement: c"> 0",
+                requirement: c"in [1e-6, 1000]",
             });
         }
         Ok(())

@@ -2,10 +2,10 @@
 //! that runs without the FMI layer (firmware, PLC runtimes) and reads its parameters from the
 //! same table as the FMU. One field per row of causality `parameter` (fixed and tunable), at
 //! its start value in `Default`; `check_rows` refuses what the row refuses (not finite, outside
-//! `min`/`max`, not an item of the enumeration) as an error value, never a panic.
+//! the inclusive `min`/`max`, not an item of the enumeration) as an error value, never a panic.
 
 use super::{TableError, check, rust_enumerations, rust_field, rust_literal};
-use crate::description::*;
+use fmi_core::description::*;
 use std::fmt::Write as _;
 
 fn parameters(md: &ModelDescription) -> impl Iterator<Item = &Variable> {
@@ -29,19 +29,13 @@ fn condition(md: &ModelDescription, v: &Variable) -> String {
     if real {
         terms.push("x.is_finite()".to_string());
     }
-    if let Some(min) = v.min {
-        terms.push(format!(
-            "x {} {}",
-            if v.min_exclusive { ">" } else { ">=" },
-            bound(min)
-        ));
-    }
-    if let Some(max) = v.max {
-        terms.push(format!(
-            "x {} {}",
-            if v.max_exclusive { "<" } else { "<=" },
-            bound(max)
-        ));
+    match (v.min, v.max) {
+        (Some(min), Some(max)) => {
+            terms.push(format!("({}..={}).contains(&x)", bound(min), bound(max)))
+        }
+        (Some(min), None) => terms.push(format!("x >= {}", bound(min))),
+        (None, Some(max)) => terms.push(format!("x <= {}", bound(max))),
+        (None, None) => {}
     }
     if let BaseType::Enumeration(t) = v.base_type
         && let Some(e) = md.enumeration(t)
