@@ -11,6 +11,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 pub mod html;
+pub mod parameters;
 pub mod xml;
 
 /// One FMU as its build script declares it, once for every standard: its variable table, the
@@ -307,6 +308,19 @@ pub fn check_model_exchange(
     Ok(())
 }
 
+/// One documented struct field of type `rust_type` for the variable `v`.
+fn rust_field(w: &mut String, v: &Variable) {
+    // Brackets escaped: rustdoc would read `[V]` as a link.
+    let unit = v.unit.map(|u| format!(" \\[{u}\\]")).unwrap_or_default();
+    let _ = writeln!(
+        w,
+        "    /// {}{unit}\n    pub {}: {},",
+        v.description.replace('[', "\\[").replace(']', "\\]"),
+        v.name,
+        rust_type(v.base_type)
+    );
+}
+
 fn rust_type(t: BaseType) -> &'static str {
     match t {
         BaseType::Real => "f64",
@@ -346,15 +360,7 @@ pub fn rust_values(md: &ModelDescription) -> Result<String, TableError> {
         "#[allow(non_snake_case)]\n#[derive(Clone, Debug, PartialEq)]\npub struct Values {{"
     );
     for v in md.variables {
-        // Brackets escaped: rustdoc would read `[V]` as a link.
-        let unit = v.unit.map(|u| format!(" \\[{u}\\]")).unwrap_or_default();
-        let _ = writeln!(
-            w,
-            "    /// {}{unit}\n    pub {}: {},",
-            v.description.replace('[', "\\[").replace(']', "\\]"),
-            v.name,
-            rust_type(v.base_type)
-        );
+        rust_field(w, v);
     }
     let _ = writeln!(
         w,
