@@ -1,25 +1,33 @@
 """Robustness studies (studies/runner): the same rows serially, on a LocalCluster and on a real
-`dask scheduler` with two `dask worker` processes; no row lost when a worker dies; a failing FMU
-run is a row with its message; the sampling is reproducible from the seed.
+`dask scheduler` with two `dask worker` processes; the same rows on workers in empty folders that
+share no file with the client (what a run needs arrives through Dask, traced with strace); archive
+entries outside their folder refused; no row lost when a worker dies; a failing FMU run is a row
+with its message; the sampling is reproducible from the seed.
 
 Every Dask process started here listens on 127.0.0.1 only, has a bounded lifetime and is killed
 in a `finally`.
 """
+import io
 import json
 import os
+import re
+import shutil
 import signal
 import subprocess
 import sys
 import time
 import tomllib
+import zipfile
 
 import numpy as np
+import psutil
 import pytest
 
 from loop_helpers import ROOT, fmu_path
 
 sys.path.insert(0, os.path.join(ROOT, "studies"))
 from runner import Study, StudyError, run_study  # noqa: E402
+from runner import execute, tasks  # noqa: E402
 from runner.report import summary  # noqa: E402
 
 SMOKE = os.path.join(ROOT, "studies", "smoke.toml")
@@ -96,16 +104,40 @@ def test_local_cluster_gives_identical_rows(serial, tmp_path, workers):
     assert results(str(tmp_path)) == results(serial[0])
 
 
-class DaskCluster:
-    """A `dask scheduler` and `dask worker` processes on 127.0.0.1, bounded in time."""
+def isolated_env(home):
+    """The environment of a process that knows nothing of the project: no PYTHONPATH, no cargo or
+    project variables, its home and temporary directory in its own empty folder."""
+    env = {k: v for k, v in os.environ.items()
+           if k != "PYTHONPATH" and not k.startswith(("CARGO", "TSMCSPO_", "RUST"))}
+    (home / "tmp").mkdir(parents=True)
+    env.update(HOME=str(home), TMPDIR=str(home / "tmp"))
+    return env
 
-    def __init__(self, tmp, n_workers):
-        self.procs, self.workers = [], []
+
+class DaskCluster:
+    """A `dask scheduler` and `dask worker` processes on 127.0.0.1, bounded in time.
+
+    isolated: every process starts in its own empty folder with `isolated_env`, and each worker
+    runs under `strace -f`, which logs every file system call of it and its children (the batch
+    command) to `traces[i]`.
+    """
+
+    def __init__(self, tmp, n_workers, isolated=False):
+        self.procs, self.workers, self.homes, self.traces = [], [], [], []
         file = str(tmp / "scheduler.json")
-        self.procs.append(subprocess.Popen(
+
+        def start(command, name):
+            home = tmp / name
+            if not isolated:
+                return subprocess.Popen(command, stdout=subprocess.DEVNULL,
+                                        stderr=subprocess.DEVNULL)
+            self.homes.append(home)
+            return subprocess.Popen(command, cwd=home, env=isolated_env(home),
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+        self.procs.append(start(
             [DASK, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
-             "--scheduler-file", file, "--idle-timeout", "300"],
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+             "--scheduler-file", file, "--idle-timeout", "300"], "scheduler"))
         deadline = time.monotonic() + 60
         while not os.path.exists(file) or not open(file).read().strip():
             if time.monotonic() > deadline or self.procs[0].poll() is not None:
@@ -114,12 +146,16 @@ class DaskCluster:
             time.sleep(0.1)
         time.sleep(0.2)
         self.address = json.load(open(file))["address"]
-        for _ in range(n_workers):
-            w = subprocess.Popen(
-                [DASK, "worker", self.address, "--host", "127.0.0.1", "--nthreads", "1",
-                 "--nworkers", "1", "--no-nanny", "--no-dashboard", "--death-timeout", "60",
-                 "--lifetime", "300"],
-                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        for i in range(n_workers):
+            command = [DASK, "worker", self.address, "--host", "127.0.0.1", "--nthreads", "1",
+                       "--nworkers", "1", "--no-nanny", "--no-dashboard", "--death-timeout", "60",
+                       "--lifetime", "300"]
+            if isolated:
+                trace = tmp / f"worker{i}.strace"
+                self.traces.append(trace)
+                command = ["strace", "-f", "--seccomp-bpf", "-qq", "-s", "4096",
+                           "-e", "trace=%file,%process", "-o", str(trace), "--"] + command
+            w = start(command, f"worker{i}")
             self.procs.append(w)
             self.workers.append(w)
         from distributed import Client
@@ -128,6 +164,14 @@ class DaskCluster:
 
     def close(self):
         for p in reversed(self.procs):
+            if p.poll() is None and p.args[0] == "strace":
+                # The traced worker first: strace then ends on its own with its log complete.
+                try:
+                    for child in psutil.Process(p.pid).children(recursive=True):
+                        child.kill()
+                    p.wait(timeout=30)
+                except (psutil.NoSuchProcess, subprocess.TimeoutExpired):
+                    pass
             if p.poll() is None:
                 p.kill()
             p.wait(timeout=30)
@@ -171,6 +215,132 @@ def test_a_worker_killed_mid_study_loses_no_row(cluster, tmp_path):
     assert results(out) == results(reference)
     with Client(cluster.address, timeout="30s") as c:
         assert len(c.scheduler_info()["workers"]) == 1
+
+
+def traced_paths(trace):
+    """Every absolute path in a strace log, with the system call that named it."""
+    calls = re.compile(r'^\d+\s+(\w+)\((.*)$')
+    for line in open(trace):
+        m = calls.match(line)
+        if m:
+            for path in re.findall(r'"(/[^"]*)"', m.group(2)):
+                yield m.group(1), path
+
+
+def test_workers_that_share_no_file_run_from_what_dask_ships(serial, tmp_path, monkeypatch):
+    """The client's batch binary and FMUs are copies in a folder of their own, deleted as soon as
+    the study has packed them; the workers start in empty folders, know nothing of the project,
+    and run under strace: the rows are those of the serial study, every worker unpacked the files
+    into its cache and ran the batch binary and the FMUs from there, and no worker (nor a child
+    of one) touched the project's tree or the client's folder."""
+    client_files = tmp_path / "client"
+    client_files.mkdir()
+    for name in ("tsmcspo.fmu", "hydraulic_servo.fmu"):
+        shutil.copy(fmu_path(name), client_files / name)
+    shutil.copy(execute.batch_exe(), client_files / "closed-loop-batch")
+    monkeypatch.setenv("TSMCSPO_BATCH", str(client_files / "closed-loop-batch"))
+    data = smoke_data()
+    data["controller"]["fmu"] = "tsmcspo.fmu"
+    data["plant"]["fmu"] = "hydraulic_servo.fmu"
+    study = Study(str(client_files / "smoke.toml"), data)
+    connect = execute._client
+
+    def connect_after_deleting_the_files(*args):
+        shutil.rmtree(client_files)  # packed in memory by now: the workers cannot read them
+        return connect(*args)
+
+    monkeypatch.setattr(execute, "_client", connect_after_deleting_the_files)
+    cluster = DaskCluster(tmp_path, 2, isolated=True)
+    try:
+        out = str(tmp_path / "out")
+        run_study(study, out, scheduler=cluster.address, chunk_size=2, progress=False)
+    finally:
+        cluster.close()
+    assert not client_files.exists()
+    assert results(out) == results(serial[0])
+
+    venv = [sys.prefix, os.path.realpath(sys.prefix)]
+    # Resolving the venv's path visits the folders on the way there, and nothing in them.
+    on_the_way = {os.path.dirname(v) for v in venv}
+    for v in list(on_the_way):
+        while v != os.path.dirname(v):
+            v = os.path.dirname(v)
+            on_the_way.add(v)
+    forbidden = {ROOT, os.path.realpath(ROOT), str(client_files)}
+    used = []
+    for home, trace in zip(cluster.homes[1:], cluster.traces):
+        caches = list((home / "tmp" / tasks.CACHE_NAME).iterdir())
+        assert len(caches) == 1 and len(caches[0].name) == 64, caches
+        cache = str(caches[0])
+        assert os.access(os.path.join(cache, "bin", "closed-loop-batch"), os.X_OK)
+        paths = list(traced_paths(trace))
+        assert any(p.startswith(str(home)) for _, p in paths), f"{trace} logged nothing"
+        for call, path in paths:
+            if path in on_the_way or any(path == v or path.startswith(v + os.sep) for v in venv):
+                continue  # the Python environment the worker runs in
+            assert not any(path == f or path.startswith(f + os.sep) for f in forbidden), \
+                f"a worker touched {path} ({call})"
+        used += [p for call, p in paths if call == "execve" and p.endswith("closed-loop-batch")]
+        assert all(p == os.path.join(cache, "bin", "closed-loop-batch")
+                   for call, p in paths if call == "execve" and p.endswith("closed-loop-batch"))
+        fmus_opened = [p for call, p in paths if p.endswith(".fmu") and call.startswith("open")]
+        assert all(p.startswith(str(home / "tmp" / tasks.CACHE_NAME) + os.sep) for p in fmus_opened)
+        used += [p for p in fmus_opened if p.startswith(cache + os.sep)]
+    assert any(p.endswith("closed-loop-batch") for p in used), "no worker ran the batch"
+    assert any(p.endswith("/plant/hydraulic_servo.fmu") for p in used), "no FMU opened"
+
+
+def archive_with(name, data=b"x", mode=0o100644):
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w") as z:
+        z.writestr("bin/fine.txt", b"fine")
+        info = zipfile.ZipInfo(name)
+        info.external_attr = mode << 16
+        z.writestr(info, data)
+    return buffer.getvalue()
+
+
+@pytest.mark.parametrize("name", ["../escaped.txt", "plant/../../escaped.txt", "/ABS/escaped.txt",
+                                  "..\\escaped.txt", "C:/escaped.txt"])
+def test_an_archive_entry_outside_its_folder_is_refused(tmp_path, name):
+    name = name.replace("/ABS", str(tmp_path))
+    cache = tmp_path / "cache"
+    with pytest.raises(tasks.UnsafeArchive) as e:
+        tasks.unpack_cached(archive_with(name), cache=str(cache))
+    assert repr(name) in str(e.value) and "outside its folder" in str(e.value)
+    assert not cache.exists()
+    assert [p.name for p in tmp_path.rglob("*")] == []
+
+
+def test_an_archive_entry_that_is_a_symbolic_link_is_refused(tmp_path):
+    cache = tmp_path / "cache"
+    with pytest.raises(tasks.UnsafeArchive, match="'plant/link' is a symbolic link"):
+        tasks.unpack_cached(archive_with("plant/link", b"../../etc", 0o120777), cache=str(cache))
+    assert not cache.exists()
+
+
+def test_shipped_files_are_unpacked_once_per_content_hash(tmp_path):
+    fmus = {"controller": fmu_path("tsmcspo.fmu"), "plant": fmu_path("hydraulic_servo.fmu")}
+    archive, key, files = execute.study_archive(execute.batch_exe(), fmus)
+    assert execute.study_archive(execute.batch_exe(), fmus) == (archive, key, files)
+    assert files == {"batch": "bin/closed-loop-batch", "controller": "controller/tsmcspo.fmu",
+                     "plant": "plant/hydraulic_servo.fmu"}
+    cache = tmp_path / "cache"
+    root = tasks.unpack_cached(archive, key, cache=str(cache))
+    assert root == str(cache / key)
+    for role, path in fmus.items():
+        assert open(os.path.join(root, files[role]), "rb").read() == open(path, "rb").read()
+    assert os.access(os.path.join(root, files["batch"]), os.X_OK)
+    assert not os.access(os.path.join(root, files["plant"]), os.X_OK)
+    stamp = os.stat(os.path.join(root, files["plant"])).st_mtime_ns
+    assert tasks.unpack_cached(archive, key, cache=str(cache)) == root  # cached: not rewritten
+    assert os.stat(os.path.join(root, files["plant"])).st_mtime_ns == stamp
+    other = archive_with("plant/other.fmu")
+    assert tasks.unpack_cached(other, cache=str(cache)) != root
+    assert sorted(p.name for p in cache.iterdir()) == sorted([key, tasks.content_key(
+        tasks.read_entries(other))])
+    with pytest.raises(ValueError, match=f"where {key} was sent"):
+        tasks.unpack_cached(other, key, cache=str(cache))
 
 
 def test_a_failing_fmu_run_is_a_row_with_its_message(tmp_path):

@@ -7,11 +7,13 @@ in its shortest round-trip form: the same study gives the same file byte for byt
 it ran.
 """
 import csv
+import io
 import json
 import math
 import os
 import sys
 import time
+import zipfile
 
 from . import tasks
 from .spec import ROOT
@@ -106,13 +108,36 @@ def write_results(study, runs, done, path):
 
 
 def _shipped_by_value(module):
-    """The module's `run_chunk`, compiled afresh under a name no process can import, so that Dask
-    pickles it by value (cloudpickle): the scheduler and the workers need neither this package
-    nor anything but the standard library to run it."""
+    """The module's namespace, compiled afresh under a name no process can import, so that Dask
+    pickles its functions by value (cloudpickle): the scheduler and the workers need neither this
+    package nor anything but the standard library to run them. The code objects name no file of
+    the client's, so no worker ever looks for one (a traceback's source lines)."""
     namespace = {"__name__": "study_task_by_value"}
     with open(module.__file__) as f:
-        exec(compile(f.read(), module.__file__, "exec"), namespace)
-    return namespace["run_chunk"]
+        exec(compile(f.read(), f"<{module.__name__}, shipped by value>", "exec"), namespace)
+    return namespace
+
+
+def study_archive(exe, fmus):
+    """The files a worker needs, as one zip archive (bytes), their content hash and where each
+    role lies inside: the batch binary (executable), the controller FMU and the plant FMU under
+    their own names. Built in memory with fixed time stamps, so equal files give equal bytes."""
+    files = {"batch": ("bin/" + os.path.basename(exe), exe, True)}
+    for role, path in sorted(fmus.items()):
+        files[role] = (f"{role}/{os.path.basename(path)}", path, False)
+    entries = []
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as z:
+        for name, path, executable in sorted(files.values()):
+            with open(path, "rb") as f:
+                data = f.read()
+            info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
+            info.external_attr = (0o100755 if executable else 0o100644) << 16
+            info.compress_type = zipfile.ZIP_DEFLATED
+            z.writestr(info, data)
+            entries.append((name, executable, data))
+    key = tasks.content_key(entries)
+    return buffer.getvalue(), key, {role: name for role, (name, _, _) in files.items()}
 
 
 def _client(workers, scheduler):
@@ -176,19 +201,30 @@ def run_study(study, out, workers=None, scheduler=None, chunk_size=None, progres
             mode = "serially"
         else:
             from distributed import as_completed
-            run_chunk = _shipped_by_value(tasks)
+            shipped = _shipped_by_value(tasks)
+            # The workers share no file with this process: the batch binary and the FMUs travel
+            # through Dask, once per worker, in a plugin that workers joining later receive too.
+            archive, key, files = study_archive(exe, study.fmus)
+            plugin_name = f"tsmcspo-study-files-{key[:20]}"
             client, cluster = _client(n_workers, scheduler)
             try:
+                client.register_plugin(shipped["study_files_plugin"](key, archive, files),
+                                       name=plugin_name)
                 # The clock starts when a worker is there: runs/s measures runs, not start-up.
                 client.wait_for_workers(1, timeout=60)
                 start = bar.start = time.monotonic()
-                futures = [client.submit(run_chunk, *args, c, pure=False, retries=1)
+                futures = [client.submit(shipped["run_shipped_chunk"], plugin_name, c,
+                                         pure=False, retries=1)
                            for c in chunks]
                 for future in as_completed(futures):
                     record(future.result())
                     future.release()
                 n_workers = len(client.scheduler_info()["workers"])
             finally:
+                try:
+                    client.unregister_worker_plugin(plugin_name)
+                except Exception:  # a plugin never registered, a scheduler gone: nothing to drop
+                    pass
                 client.close()
                 if cluster is not None:
                     cluster.close()

@@ -1,15 +1,30 @@
-"""The task a worker runs: one chunk of runs through the native batch command.
+"""What a worker runs: one chunk of runs through the native batch command, and the unpacking of
+the files a study ships to its workers.
 
 Standard library only, and shipped to the workers by value (cloudpickle), so a Dask worker needs
-neither this package nor numpy: only the batch binary and the FMUs at the paths given.
+neither this package nor numpy, nor any file of the client's: on a cluster the batch binary and
+the FMUs arrive through Dask as one archive (`study_files_plugin`), which each worker unpacks once
+into a cache keyed by the archive's content hash.
 """
+import hashlib
+import io
 import json
+import os
+import shutil
+import stat
 import subprocess
+import tempfile
+import zipfile
 
 # A chunk that takes longer than this (per run, plus a start-up allowance) is a hung FMU: its runs
 # become rows with status fmu_error instead of a study that never ends.
 SECONDS_PER_SIMULATED_SECOND = 0.5
 STARTUP_SECONDS = 30.0
+
+# Where a worker unpacks shipped study files: $TSMCSPO_STUDY_CACHE, else this folder in its
+# temporary directory. One subfolder per content hash, so workers of one host share it safely.
+CACHE_ENV = "TSMCSPO_STUDY_CACHE"
+CACHE_NAME = "tsmcspo-study-cache"
 
 
 def run_chunk(batch_exe, controller_fmu, plant_fmu, runs):
@@ -37,3 +52,109 @@ def run_chunk(batch_exe, controller_fmu, plant_fmu, runs):
     if [r.get("id") for r in results] != [r["id"] for r in runs]:
         raise RuntimeError(f"{batch_exe} returned {len(results)} results for {len(runs)} runs")
     return results
+
+
+class UnsafeArchive(ValueError):
+    """An archive entry that would land outside the folder it is unpacked into."""
+
+
+def content_key(entries):
+    """The content hash of (name, executable, bytes) entries: what the cache is keyed by, the same
+    whatever the compression or the time stamps of the archive that carries them."""
+    h = hashlib.sha256()
+    for name, executable, data in sorted(entries):
+        h.update(json.dumps([name, executable, len(data)]).encode())
+        h.update(data)
+    return h.hexdigest()
+
+
+def _checked_name(name):
+    """`name` as a relative path inside the folder, or UnsafeArchive naming the entry."""
+    parts = [p for p in name.replace("\\", "/").split("/") if p not in ("", ".")]
+    if (not parts or name.startswith(("/", "\\")) or ":" in parts[0] or ".." in parts
+            or "\0" in name):
+        raise UnsafeArchive(f"archive entry {name!r} would land outside its folder: refused")
+    return os.path.join(*parts)
+
+
+def read_entries(archive):
+    """The (name, executable, bytes) files of a zip archive (bytes); an entry that is a symbolic
+    link, absolute, or climbs out with `..` is refused before anything is written."""
+    entries = []
+    with zipfile.ZipFile(io.BytesIO(archive)) as z:
+        for info in z.infolist():
+            mode = info.external_attr >> 16
+            if stat.S_ISLNK(mode):
+                raise UnsafeArchive(f"archive entry {info.filename!r} is a symbolic link: refused")
+            name = _checked_name(info.filename)
+            if not info.is_dir():
+                entries.append((name, bool(mode & 0o111), z.read(info)))
+    return entries
+
+
+def unpack_cached(archive, key=None, cache=None):
+    """Unpacks a zip archive (bytes) once into CACHE/<content hash>/ and returns that folder.
+
+    The files are written into a fresh folder beside it and renamed into place, so a folder under
+    its hash is always complete, and two workers unpacking the same archive at once both end up
+    with the same files. `key`, when given, must be the content hash (a corrupted transfer is
+    refused).
+    """
+    entries = read_entries(archive)
+    actual = content_key(entries)
+    if key is not None and key != actual:
+        raise ValueError(f"shipped study files: content hash {actual} where {key} was sent")
+    cache = cache or os.environ.get(CACHE_ENV) or os.path.join(tempfile.gettempdir(), CACHE_NAME)
+    os.makedirs(cache, exist_ok=True)
+    final = os.path.join(cache, actual)
+    if os.path.isdir(final):
+        return final
+    fresh = tempfile.mkdtemp(prefix=".unpacking-", dir=cache)
+    root = os.path.realpath(fresh)
+    try:
+        for name, executable, data in entries:
+            path = os.path.join(fresh, name)
+            if os.path.commonpath([root, os.path.realpath(path)]) != root:
+                raise UnsafeArchive(f"archive entry {name!r} would land outside its folder")
+            os.makedirs(os.path.dirname(path), exist_ok=True)
+            with open(path, "xb") as f:
+                f.write(data)
+            os.chmod(path, 0o755 if executable else 0o644)
+        try:
+            os.rename(fresh, final)
+        except OSError:
+            if not os.path.isdir(final):  # not another worker that was quicker
+                raise
+    finally:
+        if os.path.isdir(fresh):
+            shutil.rmtree(fresh, ignore_errors=True)
+    return final
+
+
+def study_files_plugin(key, archive, files):
+    """A Dask worker plugin that carries a study's files (the zip `archive`, content hash `key`)
+    to every worker, present and future, and unpacks them there once; `files` maps the roles
+    ("batch", "controller", "plant") to paths inside the archive."""
+    from distributed.diagnostics.plugin import WorkerPlugin
+
+    class StudyFiles(WorkerPlugin):
+        def __init__(self):
+            self.key, self.archive, self.files, self.paths = key, archive, files, None
+
+        def setup(self, worker):
+            root = unpack_cached(self.archive, self.key)
+            self.paths = {role: os.path.join(root, path) for role, path in self.files.items()}
+            self.archive = None  # unpacked: the worker need not keep the bytes
+
+    return StudyFiles()
+
+
+def run_shipped_chunk(plugin_name, runs):
+    """`run_chunk` on a Dask worker, with the batch binary and the FMUs its plugin `plugin_name`
+    unpacked."""
+    from distributed import get_worker
+    plugin = get_worker().plugins.get(plugin_name)
+    if plugin is None or plugin.paths is None:
+        raise RuntimeError(f"worker has not unpacked the study files ({plugin_name})")
+    p = plugin.paths
+    return run_chunk(p["batch"], p["controller"], p["plant"], runs)

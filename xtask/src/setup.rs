@@ -378,6 +378,16 @@ fn wine_packages() -> Vec<&'static str> {
     }
 }
 
+/// strace: the study tests watch every file a Dask worker opens, to show that it runs from what
+/// Dask shipped and touches nothing of the project's tree.
+fn trace_packages() -> Vec<&'static str> {
+    if runs("strace", &["-V"]) {
+        Vec::new()
+    } else {
+        vec!["strace"]
+    }
+}
+
 fn ensure_cargo_zigbuild() -> Result {
     if runs("cargo-zigbuild", &["--version"]) {
         return Ok(());
@@ -404,7 +414,8 @@ pub fn ensure_cross_toolchains() -> Result {
 pub fn setup() -> Result {
     let mut packages = cross_packages();
     packages.extend(wine_packages());
-    apt_install(&packages, "building and testing binaries/win64")?;
+    packages.extend(trace_packages());
+    apt_install(&packages, "building and testing binaries/win64, tracing study workers")?;
     ensure_cross_toolchains()?;
     ensure_libclang()?;
     println!("xtask: set-up complete");
