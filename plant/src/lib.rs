@@ -45,9 +45,12 @@ pub struct HydraulicServo {
 }
 
 /// `theta` quantized to the encoder resolution (round half up); 0 turns quantization off.
+/// A resolution so fine that θ/resolution overflows (a subnormal quantum) is finer than θ's own
+/// precision: θ is its own reading then, not ±inf.
 pub fn quantize(theta: f64, resolution: f64) -> f64 {
     if resolution > 0.0 {
-        resolution * (theta / resolution + 0.5).floor()
+        let reading = resolution * (theta / resolution + 0.5).floor();
+        if reading.is_finite() { reading } else { theta }
     } else {
         theta
     }
@@ -306,18 +309,19 @@ impl Model for HydraulicServo {
     }
 
     fn read_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
-        for x in &mut self.y {
-            *x = r.f64()?;
-        }
-        for x in &mut self.yr {
-            *x = r.f64()?;
-        }
-        self.ctl.h = r.f64()?;
-        self.ctl.err_old = r.f64()?;
+        r.finite_f64s(&mut self.y, "the nonlinear model's state")?;
+        r.finite_f64s(&mut self.yr, "the reduced model's state")?;
+        self.ctl.h = r.finite("the integrator's step size")?;
+        self.ctl.err_old = r.finite("the integrator's last error")?;
         self.stats.accepted = r.u32()?;
         self.stats.rejected = r.u32()?;
         self.stats.evaluations = r.u32()?;
         self.params = Params::from_values(&self.values);
+        // A step size and an error norm are never negative. (The pressures may be below p_vap:
+        // in Model Exchange the importer's solver crosses the bound before the event projects.)
+        if !(self.ctl.h >= 0.0 && self.ctl.err_old >= 0.0) {
+            return Err(StateError::InvalidValue("the integrator's step control"));
+        }
         Ok(())
     }
 }
