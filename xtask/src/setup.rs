@@ -415,7 +415,10 @@ pub fn setup() -> Result {
     let mut packages = cross_packages();
     packages.extend(wine_packages());
     packages.extend(trace_packages());
-    apt_install(&packages, "building and testing binaries/win64, tracing study workers")?;
+    apt_install(
+        &packages,
+        "building and testing binaries/win64, tracing study workers",
+    )?;
     ensure_cross_toolchains()?;
     ensure_libclang()?;
     println!("xtask: set-up complete");
