@@ -54,7 +54,8 @@ fn instantiate_with(
             resources,
             &*raw.callbacks,
             0,
-            0,
+            // loggingOn: the tests read the warnings, which are debug logging (README, "Logging").
+            1,
         )
     }
 }
@@ -281,7 +282,13 @@ fn enumerations_outside_their_items_are_refused() {
 #[test]
 fn non_finite_inputs_are_discarded_and_the_last_finite_value_kept() {
     let raw = Raw::load("tsmcspo");
-    let c = initialized(&raw);
+    // loggingOn: a discard's message is debug logging (README, "Logging").
+    let c = raw.instantiate_logging(true);
+    unsafe {
+        assert_eq!(raw.lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(raw.lib.fmi2EnterInitializationMode(c), OK);
+        assert_eq!(raw.lib.fmi2ExitInitializationMode(c), OK);
+    }
     assert_eq!(set_real(&raw, c, "theta", 0.1), OK);
     for (k, bad) in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY]
         .into_iter()

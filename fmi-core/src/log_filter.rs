@@ -1,6 +1,21 @@
-//! Which of the declared log categories (`description::LOG_CATEGORIES`) reach the importer's
-//! logger: one filter per instance, for both layers. What differs between the standards is
-//! only where it starts and what an unknown category name costs; each layer says that.
+//! Which messages reach the importer's logger: one rule for both layers, from the standards'
+//! text (README, "Logging"):
+//!
+//! - an error or a fatal error (fmi2Error/fmi3Error, fmi2Fatal/fmi3Fatal) is always reported:
+//!   FMI 2.0.4 §2.1.3 says of both that the logger "was called" and has shown the message, and
+//!   FMI 3.0 lets error logging be switched off by no setting;
+//! - every other message (events, warnings, discards) is debug logging: reported only while its
+//!   category (`description::LOG_CATEGORIES`) or `logAll` is enabled. FMI 2.0.4 §2.1.3 on
+//!   fmi2Discard: "it is expected that this function has shown the prepared information message
+//!   to the user if the FMU was called in debug mode (loggingOn = fmi2True). Otherwise, logger
+//!   should not show a message"; §2.1.5: the logger "should only be called for log categories
+//!   that were enabled"; FMI 3.0.2 §2.3.1: with loggingOn = fmi3False "the logMessage callback
+//!   function must not be called";
+//! - `loggingOn` at instantiation enables every category or none; SetDebugLogging then turns
+//!   the categories it names (all of them for none named) on or off.
+//!
+//! What differs between the standards is only what an unknown category name costs; each layer
+//! says that.
 
 use crate::description::LOG_CATEGORIES;
 
@@ -16,7 +31,20 @@ pub enum Severity {
     Fatal = 4,
 }
 
-const EVENTS: usize = Severity::Event as usize;
+impl Severity {
+    /// The severity, and so the log category, of a message with this status.
+    pub fn of(status: crate::Status) -> Severity {
+        use crate::Status;
+        match status {
+            Status::Ok => Severity::Event,
+            Status::Warning => Severity::Warning,
+            Status::Discard => Severity::Discard,
+            Status::Error => Severity::Error,
+            Status::Fatal => Severity::Fatal,
+        }
+    }
+}
+
 const ALL: usize = LOG_CATEGORIES.len() - 1;
 
 /// The enabled categories, in the order of `LOG_CATEGORIES`.
@@ -33,16 +61,17 @@ impl LogFilter {
         }
     }
 
-    /// Events (and `logAll`) as `events` says, every status category on.
-    pub const fn statuses_on(events: bool) -> Self {
-        let mut categories = [true; LOG_CATEGORIES.len()];
-        categories[EVENTS] = events;
-        categories[ALL] = events;
-        LogFilter { categories }
+    /// At instantiation: `loggingOn` enables every category or none.
+    pub const fn at_instantiation(logging_on: bool) -> Self {
+        Self::uniform(logging_on)
     }
 
-    /// Whether a message of this severity passes: its own category or `logAll` is on.
+    /// Whether a message of this severity passes: always for errors and fatal errors, else
+    /// while its own category or `logAll` is on.
     pub fn passes(&self, severity: Severity) -> bool {
+        if matches!(severity, Severity::Error | Severity::Fatal) {
+            return true;
+        }
         let on = |i: usize| self.categories.get(i).copied().unwrap_or(false);
         on(severity as usize) || on(ALL)
     }
@@ -114,8 +143,10 @@ mod tests {
         assert!(f.passes(Severity::Event) && f.passes(Severity::Discard));
         f.set(false, &[] as &[&str]);
         assert_eq!(f, LogFilter::uniform(false));
-        let s = LogFilter::statuses_on(false);
-        assert!(!s.events_enabled() && s.passes(Severity::Error) && s.passes(Severity::Warning));
+        let quiet = LogFilter::at_instantiation(false);
+        assert!(!quiet.events_enabled() && !quiet.passes(Severity::Warning));
+        assert!(!quiet.passes(Severity::Discard));
+        assert!(quiet.passes(Severity::Error) && quiet.passes(Severity::Fatal));
         assert_eq!(
             LogFilter::unknown(&["logEvents", "logNoSuch"]),
             ["logNoSuch"]

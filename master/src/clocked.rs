@@ -110,7 +110,8 @@ impl ClockedFmu {
                 self.token.as_ptr(),
                 std::ptr::null(),
                 false,
-                false,
+                // loggingOn: warnings are debug logging; `log_to_stderr` shows them and errors.
+                true,
                 std::ptr::null_mut(),
                 Some(log_to_stderr),
                 None,

@@ -185,7 +185,9 @@ impl Fmu {
                 lib.resources.as_ptr(),
                 (&*callbacks as *const CallbackFunctions).cast(),
                 0,
-                0,
+                // loggingOn: warnings and the reasons of discards are debug logging (README,
+                // "Logging"); the stderr logger shows warnings and errors of them.
+                1,
             )
         };
         if component.is_null() {

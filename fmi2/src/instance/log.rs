@@ -3,8 +3,7 @@
 
 use crate::ffi::{Fmi2CallbackFunctions, Fmi2Status};
 use core::ffi::CStr;
-use fmi_core::Status;
-use fmi_core::log_filter::{LogFilter, Severity};
+use fmi_core::log_filter::LogFilter;
 use fmi_core::message::{Format, MESSAGE_CAPACITY, c_message};
 
 /// The category a message of this status is logged under.
@@ -18,22 +17,10 @@ pub fn category_name(status: Fmi2Status) -> &'static CStr {
     }
 }
 
-/// The severity, and so the log category, of a message with this status.
-pub fn severity(status: Status) -> Severity {
-    match status {
-        Status::Ok => Severity::Event,
-        Status::Warning => Severity::Warning,
-        Status::Discard => Severity::Discard,
-        Status::Error => Severity::Error,
-        Status::Fatal => Severity::Fatal,
-    }
-}
-
-/// At fmi2Instantiate: events (and `logAll`) as `loggingOn` says; warnings, discards, errors
-/// and fatal errors on, as in the Reference FMUs, so that a failure is never silent before the
-/// master chose its categories.
+/// At fmi2Instantiate: every category as `loggingOn` says (errors are reported regardless, see
+/// `fmi_core::log_filter`).
 pub const fn initial_filter(logging_on: bool) -> LogFilter {
-    LogFilter::statuses_on(logging_on)
+    LogFilter::at_instantiation(logging_on)
 }
 
 /// Calls the master's logger, if any. `%` is doubled because masters format the message with

@@ -21,13 +21,13 @@ use crate::ffi::*;
 use core::ffi::{CStr, c_char};
 use fmi_core::description::BaseType;
 use fmi_core::instance::{self as core_instance, Instantiation, ModelExchangeHooks, Standard};
-use fmi_core::log_filter::LogFilter;
+use fmi_core::log_filter::{LogFilter, Severity};
 use fmi_core::model::Model;
 use fmi_core::panics;
 use fmi_core::raw::{slice, text};
 use fmi_core::resource::file_uri_to_path;
 use fmi_core::{Interface, Status};
-use log::{emit, initial_filter, severity};
+use log::{emit, initial_filter};
 use std::ffi::CString;
 
 pub use fmi_core::State;
@@ -65,7 +65,7 @@ impl Standard for Fmi2 {
     }
 
     fn passes(filter: &LogFilter, status: Status) -> bool {
-        filter.passes(severity(status))
+        filter.passes(Severity::of(status))
     }
 
     fn emit(callbacks: &Fmi2CallbackFunctions, name: &CStr, status: Status, message: &str) {

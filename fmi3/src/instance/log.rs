@@ -2,8 +2,6 @@
 
 use crate::ffi::*;
 use core::ffi::CStr;
-use fmi_core::Status;
-use fmi_core::log_filter::{LogFilter, Severity};
 use fmi_core::message::{Format, MESSAGE_CAPACITY, c_message};
 
 /// What the importer gave for logging.
@@ -40,16 +38,4 @@ pub(crate) fn emit(
     // SAFETY: the importer gave us this callback with this environment; the strings are
     // NUL-terminated and live for the call.
     unsafe { logger(environment, status, category.as_ptr(), text.as_ptr()) };
-}
-
-/// Whether a message with this status reaches the importer. FMI 3.0: the logger is called
-/// only for enabled categories, except for errors, which are always logged.
-pub(super) fn passes(filter: &LogFilter, status: Status) -> bool {
-    let severity = match status {
-        Status::Ok => Severity::Event,
-        Status::Warning => Severity::Warning,
-        Status::Discard => Severity::Discard,
-        Status::Error | Status::Fatal => return true,
-    };
-    filter.passes(severity)
 }

@@ -13,7 +13,7 @@ use crate::model_exchange::ContinuousModel;
 use core::ffi::{CStr, c_char};
 use fmi_core::description::BaseType;
 use fmi_core::instance::{self as core_instance, Instantiation, ModelExchangeHooks, Standard};
-use fmi_core::log_filter::LogFilter;
+use fmi_core::log_filter::{LogFilter, Severity};
 use fmi_core::panics;
 use fmi_core::raw::{slice, text};
 use fmi_core::{Interface, Status};
@@ -68,11 +68,11 @@ impl Standard for Fmi3 {
     /// The enabled log categories: all of them with `loggingOn`, none without (FMI 3.0: then
     /// only errors are logged), changed by fmi3SetDebugLogging.
     fn initial_filter(logging_on: bool) -> LogFilter {
-        LogFilter::uniform(logging_on)
+        LogFilter::at_instantiation(logging_on)
     }
 
     fn passes(filter: &LogFilter, status: Status) -> bool {
-        log::passes(filter, status)
+        filter.passes(Severity::of(status))
     }
 
     fn emit(callbacks: &Callbacks, _name: &CStr, status: Status, message: &str) {
