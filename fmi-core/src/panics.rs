@@ -5,8 +5,8 @@
 
 use std::any::Any;
 use std::cell::{Cell, RefCell};
-use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::sync::Once;
+use std::panic::{AssertUnwindSafe, PanicHookInfo, catch_unwind};
+use std::sync::{Once, OnceLock};
 
 thread_local! {
     /// How many FMI calls are running on this thread (nesting is not expected, but counted).
@@ -17,22 +17,36 @@ thread_local! {
 
 static INSTALL: Once = Once::new();
 
+/// A panic hook, as `std::panic::take_hook` returns it.
+type Hook = Box<dyn Fn(&PanicHookInfo<'_>) + Sync + Send>;
+
+/// The hook that was there before `install`, for panics outside FMI calls.
+static PREVIOUS: OnceLock<Hook> = OnceLock::new();
+
 /// Installs the hook once per process. Panics outside FMI calls (the host's own, when the
 /// FMU is linked into a Rust program) still go to the hook that was there before.
+///
+/// The hook is a plain function and the previous hook sits in a static, not in a closure: the
+/// box `set_hook` takes then holds a zero-sized value and allocates nothing. A closure that
+/// captured the previous hook was a 16-byte allocation owned by this library's copy of std,
+/// lost at every dlclose: a master that loads the FMU once per run leaked it each time.
 pub fn install() {
     INSTALL.call_once(|| {
-        let previous = std::panic::take_hook();
-        std::panic::set_hook(Box::new(move |info| {
-            if INSIDE.with(Cell::get) > 0 {
-                let location = info
-                    .location()
-                    .map(|l| format!("{}:{}", l.file(), l.line()));
-                LOCATION.with(|slot| *slot.borrow_mut() = location);
-            } else {
-                previous(info);
-            }
-        }));
+        // The default hook is zero-sized too: taking it allocates nothing either.
+        let _ = PREVIOUS.set(std::panic::take_hook());
+        std::panic::set_hook(Box::new(hook));
     });
+}
+
+fn hook(info: &PanicHookInfo<'_>) {
+    if INSIDE.with(Cell::get) > 0 {
+        let location = info
+            .location()
+            .map(|l| format!("{}:{}", l.file(), l.line()));
+        LOCATION.with(|slot| *slot.borrow_mut() = location);
+    } else if let Some(previous) = PREVIOUS.get() {
+        previous(info);
+    }
 }
 
 /// Runs `f`, catching a panic: `Err` carries the panic's text and location.
