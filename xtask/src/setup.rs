@@ -389,6 +389,16 @@ fn ssp_master_packages() -> Vec<&'static str> {
     }
 }
 
+/// strace: the study tests watch every file a Dask worker opens, to show that it runs from what
+/// Dask shipped and touches nothing of the project's tree.
+fn trace_packages() -> Vec<&'static str> {
+    if runs("strace", &["-V"]) {
+        Vec::new()
+    } else {
+        vec!["strace"]
+    }
+}
+
 fn ensure_cargo_zigbuild() -> Result {
     if runs("cargo-zigbuild", &["--version"]) {
         return Ok(());
@@ -416,9 +426,10 @@ pub fn setup() -> Result {
     let mut packages = cross_packages();
     packages.extend(wine_packages());
     packages.extend(ssp_master_packages());
+    packages.extend(trace_packages());
     apt_install(
         &packages,
-        "building and testing binaries/win64, running the SSP masters",
+        "building and testing binaries/win64, running the SSP masters, tracing study workers",
     )?;
     ensure_cross_toolchains()?;
     ensure_libclang()?;

@@ -14,6 +14,7 @@ pub mod unsupported;
 pub mod values;
 
 pub use fmu_state::*;
+pub use model_exchange::*;
 pub use unsupported::*;
 pub use values::*;
 
@@ -21,13 +22,13 @@ use crate::ffi::*;
 use core::ffi::{CStr, c_char};
 use fmi_core::description::BaseType;
 use fmi_core::instance::{self as core_instance, Instantiation, ModelExchangeHooks, Standard};
-use fmi_core::log_filter::LogFilter;
+use fmi_core::log_filter::{LogFilter, Severity};
 use fmi_core::model::Model;
 use fmi_core::panics;
 use fmi_core::raw::{slice, text};
 use fmi_core::resource::file_uri_to_path;
 use fmi_core::{Interface, Status};
-use log::{emit, initial_filter, severity};
+use log::{emit, initial_filter};
 use std::ffi::CString;
 
 pub use fmi_core::State;
@@ -65,7 +66,7 @@ impl Standard for Fmi2 {
     }
 
     fn passes(filter: &LogFilter, status: Status) -> bool {
-        filter.passes(severity(status))
+        filter.passes(Severity::of(status))
     }
 
     fn emit(callbacks: &Fmi2CallbackFunctions, name: &CStr, status: Status, message: &str) {
@@ -518,18 +519,26 @@ pub unsafe fn get_boolean_status<M: Model>(
     unsafe { status_query(c, kind, "fmi2GetBooleanStatus", write) }
 }
 
-/// fmi2GetStatus, fmi2GetIntegerStatus, fmi2GetStringStatus: no kind is available.
-///
-/// # Safety
-/// As the standard specifies.
-pub unsafe fn get_status_unavailable<M: Model>(
-    c: Fmi2Component,
-    kind: Fmi2StatusKind,
-    function: &'static str,
-) -> Fmi2Status {
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    unsafe { status_query::<M>(c, kind, function, |_, _| false) }
+/// A status inquiry whose kind is never available (fmi2GetStatus, fmi2GetIntegerStatus,
+/// fmi2GetStringStatus), with the standard's signature.
+macro_rules! unavailable {
+    ($name:ident, $function:literal, $value:ty) => {
+        /// # Safety
+        /// As the standard specifies.
+        pub unsafe fn $name<M: Model>(
+            c: Fmi2Component,
+            kind: Fmi2StatusKind,
+            _value: $value,
+        ) -> Fmi2Status {
+            // SAFETY: `c` as the standard specifies (this function's contract).
+            unsafe { status_query::<M>(c, kind, $function, |_, _| false) }
+        }
+    };
 }
+
+unavailable!(get_status, "fmi2GetStatus", *mut Fmi2Status);
+unavailable!(get_integer_status, "fmi2GetIntegerStatus", *mut Fmi2Integer);
+unavailable!(get_string_status, "fmi2GetStringStatus", *mut Fmi2String);
 
 /// For tests of the layer: the raw instance behind a component.
 ///
