@@ -32,6 +32,15 @@ pub struct tsmcspo_controller {
     words: [u64; TSMCSPO_CONTROLLER_WORDS],
 }
 
+impl Default for tsmcspo_controller {
+    /// Zeroed storage: refused by every function until `tsmcspo_init`.
+    fn default() -> Self {
+        tsmcspo_controller {
+            words: [0; TSMCSPO_CONTROLLER_WORDS],
+        }
+    }
+}
+
 #[repr(C)]
 struct Instance {
     magic: u64,
@@ -51,6 +60,16 @@ pub struct tsmcspo_parameter_error {
     pub name: *const c_char,
     pub value: f64,
     pub requirement: *const c_char,
+}
+
+impl Default for tsmcspo_parameter_error {
+    fn default() -> Self {
+        tsmcspo_parameter_error {
+            name: core::ptr::null(),
+            value: 0.0,
+            requirement: core::ptr::null(),
+        }
+    }
 }
 
 impl From<ParameterError> for tsmcspo_parameter_error {

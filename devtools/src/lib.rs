@@ -3,5 +3,6 @@
 //! checked and regenerated ([`golden`]). Standard library only, so that xtask builds on a
 //! machine without libclang.
 
+pub mod firmware;
 pub mod golden;
 pub mod paths;

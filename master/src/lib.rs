@@ -17,6 +17,7 @@ pub mod ident;
 pub mod linalg;
 pub mod mapping;
 pub mod metrics;
+pub mod replay;
 pub mod scenarios;
 
 pub type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error + Send + Sync>>;

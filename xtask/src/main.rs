@@ -3,6 +3,8 @@
 //! - `fmu`      builds both FMUs in release mode for linux64 and win64, packs `target/fmu/*.fmu` (FMI 2.0)
 //!   and `target/fmu/fmi3/*.fmu` (FMI 3.0)
 //!   (`--host`: this host's platform only, a quicker build for development)
+//! - `embedded` the controller core on a Cortex-M4F: builds its C library and the test firmware
+//!   for thumbv7em-none-eabihf, replays the FMU's closed loop in QEMU (u bit for bit), measures it
 //! - `setup`    installs what the builds and tests need on a fresh machine (see setup.rs)
 //! - `test`     runs `setup`, then every test
 //! - `demo`     the paper's closed loop end to end
@@ -11,6 +13,7 @@
 //! - `study`    a robustness study (parameter sweep, Monte Carlo) on Dask (studies/)
 
 mod demo;
+mod embedded;
 mod pack;
 mod pack3;
 mod setup;
@@ -22,7 +25,7 @@ use std::process::ExitCode;
 type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
 
 fn usage() -> &'static str {
-    "usage: cargo xtask <fmu [--host] | setup | test | demo | identify --plant PATH.fmu | loop --plant PATH.fmu | study FILE --out DIR>\n  fmu also writes target/fmu/hydraulic_servo_tsmcspo.ssp; --host packs this host's binary only"
+    "usage: cargo xtask <fmu [--host] | embedded | setup | test | demo | identify --plant PATH.fmu | loop --plant PATH.fmu | study FILE --out DIR>\n  fmu also writes target/fmu/hydraulic_servo_tsmcspo.ssp; --host packs this host's binary only"
 }
 
 fn main() -> ExitCode {
@@ -35,6 +38,7 @@ fn main() -> ExitCode {
         }
         .and_then(|fmus| ssp::write_ssp(&fmus)),
         Some("setup") => setup::setup(),
+        Some("embedded") => embedded::embedded(),
         Some("demo") => demo::demo(&args[1..]),
         Some("identify") => demo::identify(&args[1..]),
         Some("loop") => demo::plant_loop(&args[1..]),

@@ -400,10 +400,41 @@ pub fn ensure_cross_toolchains() -> Result {
     Ok(())
 }
 
+/// The controller core on a Cortex-M4F (`cargo xtask embedded`): Debian's rustc with the
+/// library sources (`-Z build-std`), binutils' ld for ARM (Debian's rustc has no rust-lld), QEMU
+/// with the MPS2 boards.
+fn embedded_packages() -> Vec<&'static str> {
+    let mut packages = Vec::new();
+    if !Path::new(DEBIAN_RUSTC).exists() || !Path::new(DEBIAN_RUST_SOURCES).is_dir() {
+        packages.extend(["rustc-web", "rust-web-src"]);
+    }
+    if !runs("arm-none-eabi-ld", &["--version"]) {
+        packages.push("binutils-arm-none-eabi");
+    }
+    if !runs("arm-none-eabi-size", &["--version"]) {
+        packages.push("binutils-arm-none-eabi");
+    }
+    if !runs("qemu-system-arm", &["--version"]) {
+        packages.push("qemu-system-arm");
+    }
+    packages.dedup();
+    packages
+}
+
+pub fn ensure_embedded_toolchain() -> Result {
+    apt_install(
+        &embedded_packages(),
+        "building and running the Cortex-M firmware",
+    )
+}
+
 /// Everything, with one apt-get call: `cargo xtask setup`, and the start of `cargo xtask test`.
 pub fn setup() -> Result {
     let mut packages = cross_packages();
     packages.extend(wine_packages());
+    packages.extend(embedded_packages());
+    packages.sort();
+    packages.dedup();
     apt_install(&packages, "building and testing binaries/win64")?;
     ensure_cross_toolchains()?;
     ensure_libclang()?;
@@ -415,6 +446,8 @@ pub fn run_all_tests() -> Result {
     setup()?;
     let python = venv_python();
     crate::ssp::write_ssp(&build_and_pack()?)?;
+    // The firmware tests/embedded.rs runs in QEMU against the FMU's closed loop.
+    crate::embedded::build_firmware()?;
     run(cargo().args(["test", "--workspace", "--all-features"]))?;
     run(cargo().args([
         "clippy",
