@@ -378,6 +378,16 @@ fn wine_packages() -> Vec<&'static str> {
     }
 }
 
+/// strace: the study tests watch every file a Dask worker opens, to show that it runs from what
+/// Dask shipped and touches nothing of the project's tree.
+fn trace_packages() -> Vec<&'static str> {
+    if runs("strace", &["-V"]) {
+        Vec::new()
+    } else {
+        vec!["strace"]
+    }
+}
+
 fn ensure_cargo_zigbuild() -> Result {
     if runs("cargo-zigbuild", &["--version"]) {
         return Ok(());
@@ -432,10 +442,14 @@ pub fn ensure_embedded_toolchain() -> Result {
 pub fn setup() -> Result {
     let mut packages = cross_packages();
     packages.extend(wine_packages());
+    packages.extend(trace_packages());
     packages.extend(embedded_packages());
     packages.sort();
     packages.dedup();
-    apt_install(&packages, "building and testing binaries/win64")?;
+    apt_install(
+        &packages,
+        "building and testing binaries/win64, tracing study workers, the Cortex-M firmware",
+    )?;
     ensure_cross_toolchains()?;
     ensure_libclang()?;
     println!("xtask: set-up complete");
