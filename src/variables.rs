@@ -93,7 +93,7 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
     description: "TSMCSPO trajectory-tracking controller for a hydraulic servo (Wang et al. 2019), with SMC, SMCSPO and TSMC",
     version: "0.1.0",
     author: "tsmcspo-fmu developers",
-    generation_tool: "tsmcspo-fmu fmi2 layer",
+    generation_tool: "tsmcspo-fmu",
     state_magic: *b"TSFMUST\0",
     units: &[
         units::RAD,
@@ -404,14 +404,13 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
 /// The controller's FMI 3.0 Scheduled Execution FMU `tsmcspo_clocked`: the same table, with
 /// the sample period as an input clock. Its interval is the parameter Ts and its first tick is
 /// the start time; every input and output is clocked by it.
-pub const SCHEDULED_EXECUTION: fmi3::scheduled_execution::ScheduledExecutionDescription =
-    fmi3::scheduled_execution::ScheduledExecutionDescription {
-        model_identifier: "tsmcspo_clocked",
-        clock: fmi3::scheduled_execution::ClockDescription {
-            name: "sample",
-            value_reference: 1000,
-            description: "the sample instants t0 + k·Ts: each activation samples the inputs and updates the outputs (interval: the parameter Ts)",
-            priority: 0,
-            interval_parameter: "Ts",
-        },
-    };
+pub const SCHEDULED_EXECUTION: ScheduledExecutionDescription = ScheduledExecutionDescription {
+    model_identifier: "tsmcspo_clocked",
+    clock: ClockDescription {
+        name: "sample",
+        value_reference: 1000,
+        description: "the sample instants t0 + k·Ts: each activation samples the inputs and updates the outputs (interval: the parameter Ts)",
+        priority: 0,
+        interval_parameter: "Ts",
+    },
+};

@@ -22,7 +22,7 @@ fn control(path: &str) -> PathBuf {
 
 #[test]
 fn the_cores_parameters_are_generated_from_the_table() {
-    let fresh = fmi2::codegen::parameters::rust_parameters(&DESCRIPTION).unwrap();
+    let fresh = fmi_core::codegen::parameters::rust_parameters(&DESCRIPTION).unwrap();
     assert_eq!(
         devtools::golden::check_exact(&control("src/parameters.rs"), &fresh),
         Ok(())
@@ -35,7 +35,7 @@ fn the_c_headers_parameters_are_generated_from_the_table() {
     let header = std::fs::read_to_string(&path).unwrap();
     let (head, rest) = header.split_once(BEGIN).expect("the BEGIN marker");
     let (_, tail) = rest.split_once(END).expect("the END marker");
-    let block = fmi2::codegen::parameters::c_parameters(&DESCRIPTION, "tsmcspo").unwrap();
+    let block = fmi_core::codegen::parameters::c_parameters(&DESCRIPTION, "tsmcspo").unwrap();
     let fresh = format!("{head}{BEGIN}{block}{END}{tail}");
     assert_eq!(devtools::golden::check_exact(&path, &fresh), Ok(()));
 }
