@@ -311,7 +311,7 @@ fn write_fmu(
 }
 
 /// documentation/index.html as the FMU's build script generated it from the variable table
-/// and the FMU's hand-written fragment (`fmi2::codegen::html`), beside modelDescription.xml.
+/// and the FMU's hand-written fragment (`fmi_core::codegen::html`), beside modelDescription.xml.
 fn generated_documentation(out_dir: &Path) -> Result<String> {
     let path = out_dir.join("documentation.html");
     std::fs::read_to_string(&path).map_err(|e| {
