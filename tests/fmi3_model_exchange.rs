@@ -256,8 +256,13 @@ fn fmu_states_round_trip_in_model_exchange() {
 fn the_reduced_model_runs_in_the_same_state_slots() {
     let raw = Raw3::load("hydraulic_servo");
     let c = instantiate_me(&raw);
-    assert_eq!(raw.set_i64(c, "model", 1), OK);
     unsafe {
+        // The selector `model` is an Int32, as FMI 2.0's Integer.
+        let model = [raw.vr("model")];
+        assert_eq!(
+            raw.lib.fmi3SetInt32(c, model.as_ptr(), 1, [1].as_ptr(), 1),
+            OK
+        );
         assert_eq!(
             raw.lib
                 .fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),

@@ -446,8 +446,8 @@ fn ticks_give_the_samples_of_do_step_bit_for_bit_for_every_law() {
         let a = instantiate(&se);
         let b = cs.instantiate();
         for (raw, c) in [(&se, a), (&cs, b)] {
-            assert_eq!(raw.set_i64(c, "controller", law), OK);
-            assert_eq!(raw.set_i64(c, "reference", 1), OK);
+            assert_eq!(raw.set_i32(c, "controller", law), OK);
+            assert_eq!(raw.set_i32(c, "reference", 1), OK);
             unsafe {
                 assert_eq!(
                     raw.lib

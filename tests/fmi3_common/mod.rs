@@ -223,6 +223,13 @@ impl Raw3 {
         unsafe { self.lib.fmi3SetFloat64(c, vr.as_ptr(), 1, v.as_ptr(), 1) }
     }
 
+    /// An Integer (the selectors among them).
+    pub fn set_i32(&self, c: fmi3Instance, name: &str, value: i32) -> fmi3Status {
+        let vr = [self.vr(name)];
+        let v = [value];
+        unsafe { self.lib.fmi3SetInt32(c, vr.as_ptr(), 1, v.as_ptr(), 1) }
+    }
+
     pub fn set_i64(&self, c: fmi3Instance, name: &str, value: i64) -> fmi3Status {
         let vr = [self.vr(name)];
         let v = [value];
