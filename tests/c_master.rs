@@ -5,7 +5,9 @@
 //! ones, in three modes: both FMUs in FMI 2.0 Co-Simulation, both in FMI 3.0 Co-Simulation, and
 //! the controller in FMI 3.0 Scheduled Execution (one activation of its clock per step) with the
 //! plant in FMI 3.0 Co-Simulation. Every run prints every output with `%.17g`: the texts must be
-//! equal, byte for byte, across the platforms and across the modes.
+//! equal, byte for byte, across the platforms and across the modes. The FMI 3.0 modes run a
+//! third time on aarch64 Linux: the master cross-compiled by zig, run by `qemu-aarch64`, loading
+//! the FMI 3.0 archives' aarch64-linux binaries.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
@@ -90,6 +92,15 @@ fn build(run: &Path) {
             .arg(run.join("c_master.exe"))
             .args(&sources),
     );
+    // aarch64 Linux, glibc 2.17 as the FMUs, with the zig the set-up puts in the venv.
+    succeed(
+        Command::new(Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python"))
+            .args(["-m", "ziglang", "cc", "-target", "aarch64-linux-gnu.2.17"])
+            .args(["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-o"])
+            .arg(run.join("c_master_aarch64"))
+            .args(&sources)
+            .arg("-ldl"),
+    );
     // Wine 8 lacks bcryptprimitives.dll; Windows loads the one beside the executable first.
     succeed(
         Command::new("x86_64-w64-mingw32-gcc")
@@ -129,11 +140,32 @@ fn run_mode(run: &Path, (mode, controller, plant): (&str, &str, &str)) -> [Strin
     [linux.stdout, windows.stdout].map(|text| String::from_utf8(text).unwrap())
 }
 
-/// The outputs of every mode, [Linux, Windows] each; computed once for the tests below.
+/// The stdout of one mode on aarch64 Linux, under qemu-user with Debian's arm64 glibc.
+fn run_mode_aarch64(run: &Path, (mode, controller, plant): (&str, &str, &str)) -> String {
+    let out = succeed(
+        Command::new("qemu-aarch64")
+            .current_dir(run)
+            .args(["-L", "/usr/aarch64-linux-gnu"])
+            .arg(run.join("c_master_aarch64"))
+            .args([mode, controller, plant])
+            .args(PAIRS),
+    );
+    for line in String::from_utf8_lossy(&out.stderr).lines() {
+        if line.starts_with("timing") {
+            eprintln!("{line} (aarch64 under qemu-user)");
+        }
+    }
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// The outputs of every mode, [Linux, Windows] each, and the FMI 3.0 ones on aarch64 Linux;
+/// computed once for the tests below.
 struct Runs {
     fmi2: [String; 2],
     fmi3: [String; 2],
     fmi3_se: [String; 2],
+    fmi3_aarch64: String,
+    fmi3_se_aarch64: String,
 }
 
 fn runs() -> &'static Runs {
@@ -148,6 +180,8 @@ fn runs() -> &'static Runs {
                 fmi2: run_mode(&run, FMI2),
                 fmi3: run_mode(&run, FMI3),
                 fmi3_se: run_mode(&run, FMI3_SE),
+                fmi3_aarch64: run_mode_aarch64(&run, FMI3),
+                fmi3_se_aarch64: run_mode_aarch64(&run, FMI3_SE),
             };
             std::fs::remove_dir_all(&run).ok();
             runs
@@ -250,4 +284,19 @@ fn fmi3_co_simulation_gives_the_fmi2_bits_natively_and_under_wine() {
 #[test]
 fn fmi3_scheduled_execution_gives_the_fmi2_bits_natively_and_under_wine() {
     assert_fmi2_bits("FMI 3.0 SE", &runs().fmi3_se);
+}
+
+#[test]
+fn fmi3_on_aarch64_linux_gives_the_x86_64_bits() {
+    let r = runs();
+    assert_same_bits(
+        &r.fmi3[0],
+        &r.fmi3_aarch64,
+        "FMI 3.0 CS: aarch64-linux against x86_64-linux",
+    );
+    assert_same_bits(
+        &r.fmi3_se[0],
+        &r.fmi3_se_aarch64,
+        "FMI 3.0 SE: aarch64-linux against x86_64-linux",
+    );
 }

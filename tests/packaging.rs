@@ -115,6 +115,11 @@ fn archives_hold_description_binaries_and_documentation() {
                 "{name}: {expected} missing in {names:?}"
             );
         }
+        // FMI 2.0 has no folder name masters agree on for ARM: the aarch64 binary is FMI 3.0's.
+        assert!(
+            !names.iter().any(|n| n.contains("aarch64")),
+            "{name}: {names:?}"
+        );
     }
 }
 
@@ -301,6 +306,7 @@ fn fmi3_archives_carry_the_fmi2_binaries_under_their_own_model_identifier() {
         let mut names: Vec<String> = archive.file_names().map(String::from).collect();
         names.sort();
         let mut expected = vec![
+            format!("binaries/aarch64-linux/{name}.so"),
             format!("binaries/x86_64-linux/{name}.so"),
             format!("binaries/x86_64-windows/{name}.dll"),
             "documentation/index.html".to_string(),

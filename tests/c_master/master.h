@@ -11,6 +11,12 @@
 #define FMI3_PLATFORM "x86_64-windows"
 #define SUFFIX "dll"
 #define SEPARATOR '\\'
+#elif defined(__aarch64__)
+/* FMI 3.0 only: the FMI 2.0 archives carry no ARM binary. */
+#define FMI2_PLATFORM "aarch64-linux"
+#define FMI3_PLATFORM "aarch64-linux"
+#define SUFFIX "so"
+#define SEPARATOR '/'
 #else
 #define FMI2_PLATFORM "linux64"
 #define FMI3_PLATFORM "x86_64-linux"

@@ -37,22 +37,34 @@ pub enum Platform {
     Linux64,
     /// x86_64 Windows (x86_64-pc-windows-gnu), depending on system DLLs only.
     Win64,
+    /// 64-bit ARM Linux (ARM industrial PCs, real-time targets), glibc 2.17: FMI 3.0 only.
+    Aarch64Linux,
 }
 
 impl Platform {
-    pub const ALL: [Platform; 2] = [Platform::Linux64, Platform::Win64];
+    pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Aarch64Linux];
 
-    /// The folder under `binaries/` (FMI 2.0 section 2.1).
+    /// The folder under `binaries/`: FMI 2.0's name (section 2.1) where it has one, else the
+    /// FMI 3.0 platform tuple.
     pub fn folder(self) -> &'static str {
         match self {
             Platform::Linux64 => "linux64",
             Platform::Win64 => "win64",
+            Platform::Aarch64Linux => "aarch64-linux",
         }
+    }
+
+    /// Whether the FMI 2.0 archive carries this binary. FMI 2.0 names folders for x86 only;
+    /// 2.0.4 points other platforms to FMI 3.0's tuples, which FMPy's FMI 2.0 loader does not
+    /// read, while FMPy and OpenModelica put aarch64 Linux into `linux64`, where our x86_64
+    /// binary is: no convention a master follows, so the ARM binary ships in FMI 3.0 only.
+    pub fn in_fmi2(self) -> bool {
+        self != Platform::Aarch64Linux
     }
 
     fn library_suffix(self) -> &'static str {
         match self {
-            Platform::Linux64 => "so",
+            Platform::Linux64 | Platform::Aarch64Linux => "so",
             Platform::Win64 => "dll",
         }
     }
@@ -108,6 +120,22 @@ fn build_command(platform: Platform, scope: Scope) -> Result<Command> {
                     "x86_64-unknown-linux-gnu.2.17",
                 ])
                 .env("CARGO_ZIGBUILD_PYTHON_PATH", setup::venv_python());
+        }
+        Platform::Aarch64Linux => {
+            // zig links against glibc 2.17 as for linux64; std for aarch64 from Debian's
+            // rustc-web sources (rustup cannot add targets here), in its own target folder.
+            command
+                .args([
+                    "zigbuild",
+                    "--release",
+                    "--target",
+                    "aarch64-unknown-linux-gnu.2.17",
+                ])
+                .env("CARGO_ZIGBUILD_PYTHON_PATH", setup::venv_python())
+                .env("RUSTC_BOOTSTRAP", "1")
+                .env("RUSTC", setup::DEBIAN_RUSTC)
+                .args(["-Z", "build-std=std,panic_abort", "--target-dir"])
+                .arg(target_dir().join("aarch64-build-std"));
         }
         Platform::Win64 => {
             // The DLL's COFF symbol table is a third of its size and no use to a master.
@@ -270,7 +298,11 @@ use `cargo xtask fmu --host` for this host's binary"
         };
         let path = dir.join(format!("{}.fmu", fmu.model_identifier));
         write_fmu(&path, fmu.model_identifier, &xml, &binaries, &html)?;
-        let folders: Vec<&str> = binaries.iter().map(|(p, _)| p.folder()).collect();
+        let folders: Vec<&str> = binaries
+            .iter()
+            .filter(|(p, _)| p.in_fmi2())
+            .map(|(p, _)| p.folder())
+            .collect();
         println!("packed {} ({})", path.display(), folders.join(", "));
         written.push(path);
         if let Some(out_dir) = &fmi3_out_dir {
@@ -295,7 +327,7 @@ fn write_fmu(
         .last_modified_time(zip::DateTime::default());
     zip.start_file("modelDescription.xml", options)?;
     zip.write_all(xml.as_bytes())?;
-    for (platform, binary) in binaries {
+    for (platform, binary) in binaries.iter().filter(|(p, _)| p.in_fmi2()) {
         let binary_name = format!(
             "binaries/{}/{model_identifier}.{}",
             platform.folder(),

@@ -30,7 +30,7 @@ pub struct PlatformBinary<'a> {
 }
 
 /// The FMI 3.0 archive of the binaries `pack` built, each under its FMI 3.0 platform tuple
-/// (linux64 is x86_64-linux, win64 is x86_64-windows).
+/// (linux64 is x86_64-linux, win64 is x86_64-windows; aarch64-linux is FMI 3.0's only).
 pub fn write_fmi3_fmu_for_platforms(
     fmu: &FmuPackage,
     out_dir: &Path,
@@ -39,12 +39,13 @@ pub fn write_fmi3_fmu_for_platforms(
     let binaries: Vec<PlatformBinary> = built
         .iter()
         .map(|(platform, bytes)| {
-            let (os, suffix) = match platform {
-                Platform::Linux64 => ("linux", "so"),
-                Platform::Win64 => ("windows", "dll"),
+            let (arch, os, suffix) = match platform {
+                Platform::Linux64 => ("x86_64", "linux", "so"),
+                Platform::Win64 => ("x86_64", "windows", "dll"),
+                Platform::Aarch64Linux => ("aarch64", "linux", "so"),
             };
             PlatformBinary {
-                tuple: platform_tuple("x86_64", os),
+                tuple: platform_tuple(arch, os),
                 suffix,
                 bytes,
             }

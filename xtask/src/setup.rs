@@ -9,7 +9,10 @@
 //! - linux64 for glibc 2.17: `cargo-zigbuild` (`cargo install`), with zig from the venv;
 //! - win64: the `x86_64-pc-windows-gnu` standard library (rustup's target when installed, else
 //!   Debian's `rustc-web` + `rust-web-src`, built with `-Z build-std`) and the mingw-w64 linker;
-//! - for the tests of the win64 binaries: Wine.
+//! - for the tests of the win64 binaries: Wine;
+//! - aarch64-linux (FMI 3.0): Debian's rustc-web with `-Z build-std`, zig; its test runs under
+//!   `qemu-aarch64` (qemu-user, libc6-arm64-cross);
+//! - the Cortex-M firmware (`cargo xtask embedded`): binutils-arm-none-eabi, qemu-system-arm.
 //!
 //! Debian packages are installed with apt-get when running as root, else named in a clear error.
 
@@ -364,7 +367,10 @@ fn cross_packages() -> Vec<&'static str> {
     if !runs(MINGW_GCC, &["--version"]) {
         packages.push("gcc-mingw-w64-x86-64");
     }
-    if windows_std().is_none() {
+    // aarch64-linux builds std from Debian's sources whatever provides the Windows std.
+    if windows_std().is_none()
+        || !(Path::new(DEBIAN_RUSTC).exists() && Path::new(DEBIAN_RUST_SOURCES).is_dir())
+    {
         packages.extend(["rustc-web", "rust-web-src"]);
     }
     packages
@@ -431,6 +437,19 @@ fn embedded_packages() -> Vec<&'static str> {
     packages
 }
 
+/// The aarch64 Linux binaries' test (tests/c_master.rs): qemu-user runs the cross-compiled C
+/// master with Debian's arm64 glibc.
+fn aarch64_packages() -> Vec<&'static str> {
+    let mut packages = Vec::new();
+    if !runs("qemu-aarch64", &["--version"]) {
+        packages.push("qemu-user");
+    }
+    if !Path::new("/usr/aarch64-linux-gnu/lib").is_dir() {
+        packages.push("libc6-arm64-cross");
+    }
+    packages
+}
+
 pub fn ensure_embedded_toolchain() -> Result {
     apt_install(
         &embedded_packages(),
@@ -444,6 +463,7 @@ pub fn setup() -> Result {
     packages.extend(wine_packages());
     packages.extend(trace_packages());
     packages.extend(embedded_packages());
+    packages.extend(aarch64_packages());
     packages.sort();
     packages.dedup();
     apt_install(
