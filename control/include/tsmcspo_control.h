@@ -8,8 +8,8 @@
  * Every function returns a status (TSMCSPO_OK, ...); a refused call changes nothing.
  *
  * Link: libtsmcspo_control.a (cargo rustc -p tsmcspo-control --release --crate-type staticlib,
- * with --target thumbv7em-none-eabihf --features panic-handler for a Cortex-M4F/M7), and -lm on
- * a hosted target.
+ * --features capi, with --target thumbv7em-none-eabihf --features capi,panic-handler for a
+ * Cortex-M4F/M7), and -lm on a hosted target.
  */
 #ifndef TSMCSPO_CONTROL_H
 #define TSMCSPO_CONTROL_H

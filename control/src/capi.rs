@@ -4,7 +4,8 @@
 //! no global state; every function returns a status instead of panicking, and a refused call
 //! leaves the controller as it was.
 //!
-//! The functions are Rust functions too: Rust firmware calls them as they are.
+//! The functions are Rust functions too: Rust firmware calls them as they are. Their C symbols
+//! exist with the feature `capi` (the static library, firmware), not in the FMU.
 #![allow(non_camel_case_types)]
 
 use crate::{Controller, Inputs, Outputs, ParameterError, Parameters, State};
@@ -104,7 +105,7 @@ fn instance<'a>(c: *mut tsmcspo_controller) -> Option<&'a mut Instance> {
 ///
 /// # Safety
 /// `parameters` is null or points to writable memory for a `tsmcspo_parameters`.
-#[unsafe(no_mangle)]
+#[cfg_attr(feature = "capi", unsafe(no_mangle))]
 pub unsafe extern "C" fn tsmcspo_default_parameters(parameters: *mut Parameters) {
     if !parameters.is_null() {
         // SAFETY: non-null and writable by the contract above.
@@ -119,7 +120,7 @@ pub unsafe extern "C" fn tsmcspo_default_parameters(parameters: *mut Parameters)
 /// # Safety
 /// `controller` points to writable storage for a `tsmcspo_controller`; `parameters` to a
 /// `tsmcspo_parameters`; `error` is null or writable. Any of them may be null (refused).
-#[unsafe(no_mangle)]
+#[cfg_attr(feature = "capi", unsafe(no_mangle))]
 pub unsafe extern "C" fn tsmcspo_init(
     controller: *mut tsmcspo_controller,
     parameters: *const Parameters,
@@ -168,7 +169,7 @@ pub unsafe extern "C" fn tsmcspo_init(
 /// # Safety
 /// `controller` was initialized by `tsmcspo_init` (or is zeroed or null: refused); `inputs` is
 /// readable, `outputs` writable (null: refused).
-#[unsafe(no_mangle)]
+#[cfg_attr(feature = "capi", unsafe(no_mangle))]
 pub unsafe extern "C" fn tsmcspo_step(
     controller: *mut tsmcspo_controller,
     inputs: *const Inputs,
@@ -210,7 +211,7 @@ pub struct tsmcspo_design {
 ///
 /// # Safety
 /// As `tsmcspo_step`; `design` is writable (null: refused).
-#[unsafe(no_mangle)]
+#[cfg_attr(feature = "capi", unsafe(no_mangle))]
 pub unsafe extern "C" fn tsmcspo_get_design(
     controller: *mut tsmcspo_controller,
     design: *mut tsmcspo_design,

@@ -41,7 +41,12 @@ pub fn build_firmware() -> Result {
             "--target",
             TARGET,
         ])
-        .args(["--features", "panic-handler", "--crate-type", "staticlib"])
+        .args([
+            "--features",
+            "capi,panic-handler",
+            "--crate-type",
+            "staticlib",
+        ])
         .args(BUILD_STD))?;
     run(bare_metal_cargo()
         .current_dir(firmware_dir())
