@@ -1,4 +1,4 @@
-//! The FMI layer's contract through the C ABI of the packed controller FMU: instantiation
+//! The FMI 2.0 C API of the packed controller FMU, its contract call by call: instantiation
 //! checks, logging, get/set rules, non-finite values, FMU-state (de)serialization, reset.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
