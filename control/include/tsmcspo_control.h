@@ -25,8 +25,8 @@ extern "C" {
 
 /* Every parameter, one field per row of the table, in table order (Rust: Parameters). */
 typedef struct tsmcspo_parameters {
-    int32_t controller; /* control law */
-    int32_t reference; /* reference source */
+    int32_t controller; /* control law: 1 SMC, 2 SMCSPO, 3 TSMC, 4 TSMCSPO */
+    int32_t reference; /* reference source: 0 inputs, 1 figure6 */
     double Ts; /* controller sample period (Remark 3) [s] */
     double J1; /* identified inertia of eq. 32 [V.s2/rad] */
     double D1; /* identified damping of eq. 32 [V.s/rad] */
@@ -43,9 +43,9 @@ typedef struct tsmcspo_parameters {
     double c; /* c, slope of the linear surface s = ė + c·e of SMC and SMCSPO (Section 4) [1/s] */
     double eta2; /* η2, switching gain of TSMC (Section 4 (c)) [rad/s2] */
     double eta3; /* η3, terminal reaching gain of TSMC (Section 4 (c)) */
-    int32_t switching; /* switching function of TSMCSPO: 1 sign(ŝ) (simulation), 2 sat(ŝ/eps_c) (experiment) */
+    int32_t switching; /* switching function of TSMCSPO: 1 sign, 2 sat */
     double theta_d0; /* offset added to the built-in Figure 6 reference (reference = 1), e.g. the plant's start angle [rad] */
-    int32_t asymmetry; /* velocity term of the laws: 0 off, one D1 (the paper); 1 direction, D1 extending and D1_retract retracting (single-rod cylinder) */
+    int32_t asymmetry; /* velocity term of the laws: 0 off, 1 direction */
     double D1_retract; /* damping of eq. 32 while retracting (velocity < 0), used when asymmetry = 1; D1 is then the extending one [V.s/rad] */
     double u_db; /* dead-band compensation: u is offset by ±u_db outside ±u_db_band (the inverse of an overlapped valve spool's dead band); 0 turns it off [V] */
     double u_db_band; /* half-width of the band around u = 0 in which the dead-band compensation ramps linearly from 0 to ±(u_db_band + u_db) [V] */

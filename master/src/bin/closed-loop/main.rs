@@ -107,6 +107,10 @@ enum Command {
         /// Execution `fmi3/tsmcspo_clocked.fmu`, whose clock ticks once per step (h = Ts).
         #[arg(long, value_enum, default_value_t = ControllerInterface::CoSimulation)]
         controller_interface: ControllerInterface,
+        /// The coupling order: gauss-seidel (controller, then plant with the new u), or jacobi
+        /// (both step, then exchange, as OSP libcosim, Ecos and fmpy.ssp do: u one step late).
+        #[arg(long, value_enum, default_value_t = CouplingArg::GaussSeidel)]
+        coupling: CouplingArg,
         #[arg(long)]
         out: PathBuf,
     },
@@ -124,6 +128,22 @@ enum Command {
 pub enum ControllerInterface {
     CoSimulation,
     ScheduledExecution,
+}
+
+/// `closed_loop::coupling::Coupling` on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum CouplingArg {
+    GaussSeidel,
+    Jacobi,
+}
+
+impl CouplingArg {
+    pub fn coupling(self) -> closed_loop::coupling::Coupling {
+        match self {
+            CouplingArg::GaussSeidel => closed_loop::coupling::Coupling::GaussSeidel,
+            CouplingArg::Jacobi => closed_loop::coupling::Coupling::Jacobi,
+        }
+    }
 }
 
 /// Which plant FMU and how it maps to the controller.
@@ -243,6 +263,7 @@ fn main() -> ExitCode {
             t_end,
             fmu_dir: dir,
             controller_interface,
+            coupling,
             out,
         } => run::run_cmd(
             &fmu_dir(dir),
@@ -253,6 +274,7 @@ fn main() -> ExitCode {
             *h,
             *t_end,
             *controller_interface,
+            coupling.coupling(),
             out,
         ),
         Command::Bench {
