@@ -439,6 +439,9 @@ pub fn run_all_tests() -> Result {
     if !status.success() {
         return Err(format!("pytest fmu-test failed with {status}").into());
     }
+    // The README's first command as a newcomer types it: this host's FMUs, the paper's loop,
+    // Table 2 (the next `cargo xtask fmu` packs every platform again).
+    crate::demo::demo(&[])?;
     println!("xtask: all tests passed");
     Ok(())
 }
