@@ -38,11 +38,17 @@ pub fn measure(controller: &Fmu, lambda_d: f64, omega: f64, amplitude: f64) -> R
     let n = (t_end / h).round() as usize;
     let alpha3 = (lambda_d / 3.0).sqrt();
 
+    // No command limit in the way: the largest u_max the FMU declares it accepts.
+    let u_max = controller
+        .description()
+        .variable("u_max")
+        .and_then(|v| v.max)
+        .unwrap_or(1e9);
     let mut c = controller.instantiate("bode")?;
     c.set("controller", Value::Int(4))?;
     c.set("reference", Value::Int(0))?;
     c.set("lambda_d", Value::Real(lambda_d))?;
-    c.set("u_max", Value::Real(1e9))?;
+    c.set("u_max", Value::Real(u_max))?;
     c.setup_experiment(0.0, t_end)?;
     c.enter_initialization_mode()?;
     c.exit_initialization_mode()?;

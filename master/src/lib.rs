@@ -1,7 +1,8 @@
 //! The native FMI 2.0 master of the TSMCSPO closed loop.
 //!
 //! It loads the packed controller FMU `tsmcspo.fmu` and plant FMU `hydraulic_servo.fmu`
-//! through the FMI 2.0 C API (the `fmi` crate), couples them every 2 ms as INTERFACE.md says
+//! ([`archive`]: unpacked, the description read by `fmi_description` as the FMI XSDs read it)
+//! through the FMI 2.0 C API (the `fmi` crate's raw bindings), couples them every 2 ms as INTERFACE.md says
 //! ([`coupling`]), computes the paper's Table 2 ([`metrics`](mod@metrics)), identifies J1 and D1 of eq. 32
 //! from any plant FMU ([`ident`]) and measures the observer's Figure 2 ([`bode`]). Any other
 //! plant FMU couples through a [`mapping`] of its variables. Nothing here runs the
