@@ -24,6 +24,7 @@ pub use tsmcspo_control::{laws, reference, sampler, spo};
 
 mod generated {
     include!(concat!(env!("OUT_DIR"), "/values.rs"));
+    include!(concat!(env!("OUT_DIR"), "/fmi2.rs"));
 }
 pub use generated::{GUID, MODEL_DESCRIPTION_XML, Values, enums, vr};
 

@@ -8,12 +8,13 @@
 //! becomes fmi3Fatal with a log message instead of unwinding into C.
 
 use crate::Fmi3Model;
+use crate::capabilities;
 use crate::ffi::*;
 use crate::model_exchange::ContinuousModel;
 use core::ffi::{CStr, c_char};
 use fmi_core::description::BaseType;
 use fmi_core::instance::{self as core_instance, Instantiation, ModelExchangeHooks, Standard};
-use fmi_core::log_filter::LogFilter;
+use fmi_core::log_filter::{LogFilter, Severity};
 use fmi_core::panics;
 use fmi_core::raw::{slice, text};
 use fmi_core::{Interface, Status};
@@ -68,11 +69,11 @@ impl Standard for Fmi3 {
     /// The enabled log categories: all of them with `loggingOn`, none without (FMI 3.0: then
     /// only errors are logged), changed by fmi3SetDebugLogging.
     fn initial_filter(logging_on: bool) -> LogFilter {
-        LogFilter::uniform(logging_on)
+        LogFilter::at_instantiation(logging_on)
     }
 
     fn passes(filter: &LogFilter, status: Status) -> bool {
-        log::passes(filter, status)
+        filter.passes(Severity::of(status))
     }
 
     fn emit(callbacks: &Callbacks, _name: &CStr, status: Status, message: &str) {
@@ -199,12 +200,14 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
     let refusal = || {
         if event_mode_used != 0 {
             Some(format!(
-                "eventModeUsed = true is not supported: {} declares hasEventMode=\"false\"",
-                M::DESCRIPTION.model_identifier
+                "eventModeUsed = true is not supported: {} declares {}",
+                M::DESCRIPTION.model_identifier,
+                capabilities::HAS_EVENT_MODE
             ))
         } else if n_required_intermediate_variables > 0 {
             Some(format!(
-                "{n_required_intermediate_variables} required intermediate variables: this FMU declares providesIntermediateUpdate=\"false\""
+                "{n_required_intermediate_variables} required intermediate variables: this FMU declares {}",
+                capabilities::PROVIDES_INTERMEDIATE_UPDATE
             ))
         } else {
             None
