@@ -38,7 +38,7 @@ fn parameter_checks_name_parameter_value_and_range() {
     let cases: Vec<(&str, Setter)> = vec![
         ("lambda_d", Box::new(|v| v.lambda_d = 0.0)),
         ("lambda_d", Box::new(|v| v.lambda_d = 600.0)),
-        ("r", Box::new(|v| v.r = 1.0)),
+        ("r", Box::new(|v| v.r = 1.5)),
         ("r", Box::new(|v| v.r = 0.0)),
         ("delta", Box::new(|v| v.delta = 0.0)),
         ("eps_c", Box::new(|v| v.eps_c = -1.0)),
