@@ -42,7 +42,7 @@ use reference::Figure6;
 use sampler::Sampler;
 use spo::{Discrete, Spo, SpoGains};
 
-/// The `controller` enumeration's values (from the table, see [`enums::Controller`]).
+/// The `controller` selector's values (from the table, see [`enums::Controller`]).
 pub const SMC: i32 = enums::Controller::SMC.value();
 pub const SMCSPO: i32 = enums::Controller::SMCSPO.value();
 pub const TSMC: i32 = enums::Controller::TSMC.value();

@@ -172,9 +172,9 @@ fn render(
 
     unit_definitions(&mut x, md.units)?;
 
-    if !md.enumerations.is_empty() {
+    if md.declared_enumerations().next().is_some() {
         x.start("TypeDefinitions", &[], false)?;
-        for e in md.enumerations {
+        for e in md.declared_enumerations() {
             x.start("SimpleType", &attrs(&[("name", some(e.name))]), false)?;
             x.start("Enumeration", &[], false)?;
             enumeration_items(&mut x, e)?;
@@ -309,6 +309,41 @@ mod tests {
 
     const fn table(variables: &'static [Variable]) -> ModelDescription {
         fmi_core::fixture::table("t", "t", &[units::RAD], variables)
+    }
+
+    const GEAR: EnumerationType = EnumerationType {
+        name: "Gear",
+        items: &[
+            EnumerationItem {
+                name: "low",
+                value: 1,
+                description: "slow",
+            },
+            EnumerationItem {
+                name: "high",
+                value: 3,
+                description: "fast",
+            },
+        ],
+    };
+    const GEARS: &[Variable] = &[Variable::selector("gear", 0, &GEAR, 3, "gear").parameter()];
+
+    #[test]
+    fn a_selector_is_an_integer_with_min_max_and_no_type_definition() {
+        let md = ModelDescription {
+            enumerations: &[GEAR],
+            ..table(GEARS)
+        };
+        let xml = model_description_xml(&md, None).unwrap();
+        assert!(
+            xml.contains(r#"description="gear: 1 low, 3 high""#),
+            "{xml}"
+        );
+        assert!(
+            xml.contains(r#"<Integer min="1" max="3" start="3"/>"#),
+            "{xml}"
+        );
+        assert!(!xml.contains("TypeDefinitions"), "{xml}");
     }
 
     const ME: ModelExchangeDescription = ModelExchangeDescription {

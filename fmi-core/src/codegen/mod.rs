@@ -131,6 +131,22 @@ pub fn check(md: &ModelDescription) -> Result<(), TableError> {
                 return fail(format!("{}: start {s} is not an item of {t}", v.name));
             }
         }
+        if let Some(e) = v.items {
+            if e.items.is_empty() || !md.enumerations.iter().any(|d| d.name == e.name) {
+                return fail(format!(
+                    "{}: selector items {} must be one of the description's enumerations, with items",
+                    v.name, e.name
+                ));
+            }
+            if let Some(Value::Integer(s)) = v.start
+                && !e.contains(s)
+            {
+                return fail(format!(
+                    "{}: start {s} is not one of the values of {}",
+                    v.name, e.name
+                ));
+            }
+        }
         if v.is_calculated() == v.start.is_some() {
             return fail(format!(
                 "{}: a calculated variable has no start value, every other one has",
@@ -315,7 +331,7 @@ fn rust_field(w: &mut String, v: &Variable) {
     let _ = writeln!(
         w,
         "    /// {}{unit}\n    pub {}: {},",
-        v.description.replace('[', "\\[").replace(']', "\\]"),
+        v.described(false).replace('[', "\\[").replace(']', "\\]"),
         v.name,
         rust_type(v.base_type)
     );
@@ -517,6 +533,64 @@ mod tests {
 
     const fn table(variables: &'static [Variable]) -> ModelDescription {
         crate::fixture::table("t", "t", &[units::RAD], variables)
+    }
+
+    const GEAR: EnumerationType = EnumerationType {
+        name: "Gear",
+        items: &[
+            EnumerationItem {
+                name: "low",
+                value: 1,
+                description: "slow",
+            },
+            EnumerationItem {
+                name: "high",
+                value: 3,
+                description: "fast",
+            },
+        ],
+    };
+    const GEARS: &[Variable] = &[Variable::selector("gear", 0, &GEAR, 3, "gear").parameter()];
+
+    #[test]
+    fn selectors_are_integers_with_their_range_and_values_named() {
+        let md = ModelDescription {
+            enumerations: &[GEAR],
+            ..table(GEARS)
+        };
+        let v = md.variable("gear").unwrap();
+        assert_eq!(
+            (v.base_type, v.min, v.max),
+            (BaseType::Integer, Some(1.0), Some(3.0))
+        );
+        assert_eq!(v.described(false), "gear: 1 low, 3 high");
+        let row = html::Row::of(v, &|_| String::new());
+        assert_eq!(row.description, "gear: 1 low (slow), 3 high (fast)");
+        // 2 lies in [1, 3] but is none of the values.
+        assert_eq!(
+            md.check_value(v, Value::Integer(2)),
+            Err("gear = 2 is not one of its values: it must be 1 (low), 3 (high)".into())
+        );
+        assert_eq!(md.check_value(v, Value::Integer(3)), Ok(()));
+        assert_eq!(md.declared_enumerations().count(), 0);
+        assert!(rust_values(&md).unwrap().contains("pub enum Gear {"));
+        const BAD_START: &[Variable] =
+            &[Variable::selector("gear", 0, &GEAR, 2, "gear").parameter()];
+        let bad = ModelDescription {
+            enumerations: &[GEAR],
+            ..table(BAD_START)
+        };
+        let error = check(&bad).unwrap_err().0;
+        assert!(
+            error.contains("start 2 is not one of the values of Gear"),
+            "{error}"
+        );
+        // Its values must be one of the description's enumerations (the Rust enum).
+        let error = check(&table(GEARS)).unwrap_err().0;
+        assert!(
+            error.contains("must be one of the description's enumerations"),
+            "{error}"
+        );
     }
 
     #[test]

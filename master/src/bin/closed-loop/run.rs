@@ -3,6 +3,7 @@
 
 use crate::ControllerInterface;
 use crate::shared::{identify_plant, load, metrics_of, timed_run};
+use closed_loop::coupling::Coupling;
 use closed_loop::scenarios;
 use closed_loop::{Result, Value};
 use std::path::Path;
@@ -18,6 +19,7 @@ pub fn run_cmd(
     h: Option<f64>,
     t_end: Option<f64>,
     interface: ControllerInterface,
+    coupling: Coupling,
     out: &Path,
 ) -> Result {
     let mut controller = load(dir, "tsmcspo")?;
@@ -55,6 +57,7 @@ pub fn run_cmd(
     if let Some(t) = t_end {
         cfg.t_end = t;
     }
+    cfg.coupling = coupling;
     let trace = timed_run(&controller, &plant, &cfg)?;
     trace.write_csv(out)?;
     let m = metrics_of(&trace);
