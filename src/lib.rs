@@ -205,7 +205,7 @@ impl Model for Controller {
     }
 
     /// What the table's ranges cannot say (`check_parameters` checks every row against its
-    /// `min`/`max` and enumeration before this).
+    /// `min`/`max` and a selector's values before this).
     fn check_relations(&self) -> Result<(), ModelError> {
         let v = &self.values;
         require(

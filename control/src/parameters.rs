@@ -20,9 +20,9 @@ pub struct ParameterError {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Parameters {
-    /// control law
+    /// control law: 1 SMC, 2 SMCSPO, 3 TSMC, 4 TSMCSPO
     pub controller: i32,
-    /// reference source
+    /// reference source: 0 inputs, 1 figure6
     pub reference: i32,
     /// controller sample period (Remark 3) \[s\]
     pub Ts: f64,
@@ -56,11 +56,11 @@ pub struct Parameters {
     pub eta2: f64,
     /// η3, terminal reaching gain of TSMC (Section 4 (c))
     pub eta3: f64,
-    /// switching function of TSMCSPO: 1 sign(ŝ) (simulation), 2 sat(ŝ/eps_c) (experiment)
+    /// switching function of TSMCSPO: 1 sign, 2 sat
     pub switching: i32,
     /// offset added to the built-in Figure 6 reference (reference = 1), e.g. the plant's start angle \[rad\]
     pub theta_d0: f64,
-    /// velocity term of the laws: 0 off, one D1 (the paper); 1 direction, D1 extending and D1_retract retracting (single-rod cylinder)
+    /// velocity term of the laws: 0 off, 1 direction
     pub asymmetry: i32,
     /// damping of eq. 32 while retracting (velocity < 0), used when asymmetry = 1; D1 is then the extending one \[V.s/rad\]
     pub D1_retract: f64,
@@ -108,7 +108,7 @@ impl Parameters {
     #[allow(clippy::manual_range_patterns)]
     pub fn check_rows(&self) -> Result<(), ParameterError> {
         let x = self.controller;
-        if !(matches!(x, 1 | 2 | 3 | 4)) {
+        if !((1..=4).contains(&x) && matches!(x, 1 | 2 | 3 | 4)) {
             return Err(ParameterError {
                 name: c"controller",
                 value: x as f64,
@@ -116,7 +116,7 @@ impl Parameters {
             });
         }
         let x = self.reference;
-        if !(matches!(x, 0 | 1)) {
+        if !((0..=1).contains(&x) && matches!(x, 0 | 1)) {
             return Err(ParameterError {
                 name: c"reference",
                 value: x as f64,
@@ -252,7 +252,7 @@ impl Parameters {
             });
         }
         let x = self.switching;
-        if !(matches!(x, 1 | 2)) {
+        if !((1..=2).contains(&x) && matches!(x, 1 | 2)) {
             return Err(ParameterError {
                 name: c"switching",
                 value: x as f64,
@@ -268,7 +268,7 @@ impl Parameters {
             });
         }
         let x = self.asymmetry;
-        if !(matches!(x, 0 | 1)) {
+        if !((0..=1).contains(&x) && matches!(x, 0 | 1)) {
             return Err(ParameterError {
                 name: c"asymmetry",
                 value: x as f64,

@@ -10,6 +10,8 @@
 //! - win64: the `x86_64-pc-windows-gnu` standard library (rustup's target when installed, else
 //!   Debian's `rustc-web` + `rust-web-src`, built with `-Z build-std`) and the mingw-w64 linker;
 //! - for the tests of the win64 binaries: Wine;
+//! - for the tests in the SSP masters OSP libcosim and Ecos (`libcosimpy`, `ecospy` in the venv):
+//!   Debian's `libtbb12`, which Ecos's library links against;
 //! - aarch64-linux (FMI 3.0): Debian's rustc-web with `-Z build-std`, zig; its test runs under
 //!   `qemu-aarch64` (qemu-user, libc6-arm64-cross);
 //! - the Cortex-M firmware (`cargo xtask embedded`): binutils-arm-none-eabi, qemu-system-arm.
@@ -384,6 +386,15 @@ fn wine_packages() -> Vec<&'static str> {
     }
 }
 
+/// Ecos (`ecospy`) loads Intel TBB's runtime, which its wheel does not carry.
+fn ssp_master_packages() -> Vec<&'static str> {
+    if runs("dpkg", &["-s", "libtbb12"]) {
+        Vec::new()
+    } else {
+        vec!["libtbb12"]
+    }
+}
+
 /// strace: the study tests watch every file a Dask worker opens, to show that it runs from what
 /// Dask shipped and touches nothing of the project's tree.
 fn trace_packages() -> Vec<&'static str> {
@@ -461,6 +472,7 @@ pub fn ensure_embedded_toolchain() -> Result {
 pub fn setup() -> Result {
     let mut packages = cross_packages();
     packages.extend(wine_packages());
+    packages.extend(ssp_master_packages());
     packages.extend(trace_packages());
     packages.extend(embedded_packages());
     packages.extend(aarch64_packages());
@@ -468,7 +480,7 @@ pub fn setup() -> Result {
     packages.dedup();
     apt_install(
         &packages,
-        "building and testing binaries/win64, tracing study workers, the Cortex-M firmware",
+        "building and testing binaries/win64, running the SSP masters, tracing study workers, the Cortex-M firmware",
     )?;
     ensure_cross_toolchains()?;
     ensure_libclang()?;
@@ -506,6 +518,9 @@ pub fn run_all_tests() -> Result {
     if !status.success() {
         return Err(format!("pytest fmu-test failed with {status}").into());
     }
+    // The README's first command as a newcomer types it: this host's FMUs, the paper's loop,
+    // Table 2 (the next `cargo xtask fmu` packs every platform again).
+    crate::demo::demo(&[])?;
     println!("xtask: all tests passed");
     Ok(())
 }

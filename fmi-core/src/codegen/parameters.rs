@@ -37,9 +37,7 @@ fn condition(md: &ModelDescription, v: &Variable) -> String {
         (None, Some(max)) => terms.push(format!("x <= {}", bound(max))),
         (None, None) => {}
     }
-    if let BaseType::Enumeration(t) = v.base_type
-        && let Some(e) = md.enumeration(t)
-    {
+    if let Some(e) = md.items_of(v) {
         let items: Vec<String> = e.items.iter().map(|i| i.value.to_string()).collect();
         terms.push(format!("matches!(x, {})", items.join(" | ")));
     }
@@ -52,9 +50,7 @@ fn condition(md: &ModelDescription, v: &Variable) -> String {
 
 /// What `condition` says, in words, for the error value.
 fn requirement(md: &ModelDescription, v: &Variable) -> String {
-    if let BaseType::Enumeration(t) = v.base_type
-        && let Some(e) = md.enumeration(t)
-    {
+    if let Some(e) = md.items_of(v) {
         let items: Vec<String> = e
             .items
             .iter()
@@ -202,7 +198,7 @@ pub fn c_parameters(md: &ModelDescription, prefix: &str) -> Result<String, Table
             "    {} {}; /* {}{unit} */",
             c_type(v.base_type),
             v.name,
-            v.description.replace("*/", "* /")
+            v.described(false).replace("*/", "* /")
         );
     }
     let _ = writeln!(w, "}} {prefix}_parameters;\n");
