@@ -11,7 +11,10 @@
 //!   Debian's `rustc-web` + `rust-web-src`, built with `-Z build-std`) and the mingw-w64 linker;
 //! - for the tests of the win64 binaries: Wine;
 //! - for the tests in the SSP masters OSP libcosim and Ecos (`libcosimpy`, `ecospy` in the venv):
-//!   Debian's `libtbb12`, which Ecos's library links against.
+//!   Debian's `libtbb12`, which Ecos's library links against;
+//! - aarch64-linux (FMI 3.0): Debian's rustc-web with `-Z build-std`, zig; its test runs under
+//!   `qemu-aarch64` (qemu-user, libc6-arm64-cross);
+//! - the Cortex-M firmware (`cargo xtask embedded`): binutils-arm-none-eabi, qemu-system-arm.
 //!
 //! Debian packages are installed with apt-get when running as root, else named in a clear error.
 
@@ -366,7 +369,10 @@ fn cross_packages() -> Vec<&'static str> {
     if !runs(MINGW_GCC, &["--version"]) {
         packages.push("gcc-mingw-w64-x86-64");
     }
-    if windows_std().is_none() {
+    // aarch64-linux builds std from Debian's sources whatever provides the Windows std.
+    if windows_std().is_none()
+        || !(Path::new(DEBIAN_RUSTC).exists() && Path::new(DEBIAN_RUST_SOURCES).is_dir())
+    {
         packages.extend(["rustc-web", "rust-web-src"]);
     }
     packages
@@ -442,6 +448,19 @@ fn embedded_packages() -> Vec<&'static str> {
     packages
 }
 
+/// The aarch64 Linux binaries' test (tests/c_master.rs): qemu-user runs the cross-compiled C
+/// master with Debian's arm64 glibc.
+fn aarch64_packages() -> Vec<&'static str> {
+    let mut packages = Vec::new();
+    if !runs("qemu-aarch64", &["--version"]) {
+        packages.push("qemu-user");
+    }
+    if !Path::new("/usr/aarch64-linux-gnu/lib").is_dir() {
+        packages.push("libc6-arm64-cross");
+    }
+    packages
+}
+
 pub fn ensure_embedded_toolchain() -> Result {
     apt_install(
         &embedded_packages(),
@@ -456,6 +475,7 @@ pub fn setup() -> Result {
     packages.extend(ssp_master_packages());
     packages.extend(trace_packages());
     packages.extend(embedded_packages());
+    packages.extend(aarch64_packages());
     packages.sort();
     packages.dedup();
     apt_install(
@@ -498,6 +518,9 @@ pub fn run_all_tests() -> Result {
     if !status.success() {
         return Err(format!("pytest fmu-test failed with {status}").into());
     }
+    // The README's first command as a newcomer types it: this host's FMUs, the paper's loop,
+    // Table 2 (the next `cargo xtask fmu` packs every platform again).
+    crate::demo::demo(&[])?;
     println!("xtask: all tests passed");
     Ok(())
 }
