@@ -186,6 +186,12 @@ def test_fmi3_archive_carries_the_fmi2_binary_under_the_fmi3_platform_tuple(name
             _, folder, file = n.split("/")
             expected.append(f"binaries/{tuples[folder]}/{file}")
             assert z3.read(expected[-1]) == z2.read(n), n
+        if f"binaries/win64/{name}.dll" in fmi2_binaries:
+            # A full pack: FMI 3.0 alone also carries aarch64-linux (FMI 2.0 names no folder
+            # for it), an AArch64 ELF (e_machine 183).
+            arm = z3.read(f"binaries/aarch64-linux/{name}.so")
+            assert arm[:4] == b"\x7fELF" and int.from_bytes(arm[18:20], "little") == 183
+            expected.append(f"binaries/aarch64-linux/{name}.so")
         names = sorted(z3.namelist())
         assert names == sorted(expected), names
         html = z3.read("documentation/index.html").decode()

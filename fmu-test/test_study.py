@@ -107,8 +107,11 @@ def test_local_cluster_gives_identical_rows(serial, tmp_path, workers):
 def isolated_env(home):
     """The environment of a process that knows nothing of the project: no PYTHONPATH, no cargo or
     project variables, its home and temporary directory in its own empty folder."""
+    # LD_LIBRARY_PATH too: under `cargo xtask test` cargo puts the project's target folders
+    # there, which a worker on another host does not have (its loader would search them).
     env = {k: v for k, v in os.environ.items()
-           if k != "PYTHONPATH" and not k.startswith(("CARGO", "TSMCSPO_", "RUST"))}
+           if k not in ("PYTHONPATH", "LD_LIBRARY_PATH")
+           and not k.startswith(("CARGO", "TSMCSPO_", "RUST"))}
     (home / "tmp").mkdir(parents=True)
     env.update(HOME=str(home), TMPDIR=str(home / "tmp"))
     return env
