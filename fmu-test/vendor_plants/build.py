@@ -1,0 +1,72 @@
+"""Builds the vendor-style fixtures with pythonfmu into a folder under target/ (never committed):
+
+    .venv/bin/python fmu-test/vendor_plants/build.py [OUT]     (default: target/vendor-plants/build)
+
+OUT/fmus/NAME.fmu for every FMU here, and for every system folder here (valve_cylinder/, motor/)
+OUT/NAME/ (SystemStructure.ssd, its .ssv files and resources/*.fmu) and OUT/NAME.ssp, the same
+as an archive. Tests import `build_fmu` and `build_system`.
+"""
+import os
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent.parent
+# The helper modules every FMU script imports; ValveCylinderAxis also imports LoadCylinder.
+HELPERS = ("declared.py", "hydraulics.py")
+EXTRA = {"ValveCylinderAxis.py": ("LoadCylinder.py",)}
+SYSTEMS = {
+    "valve_cylinder": ("CoilStimulus.py", "TwoCoilValve.py", "LoadCylinder.py"),
+    "motor": ("MotorElectrical.py", "MotorMechanical.py"),
+}
+
+
+def default_out():
+    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    return target / "vendor-plants" / "build"
+
+
+def build_fmu(script, out):
+    """pythonfmu-builds HERE/script into out/; returns the .fmu's path."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    files = [str(HERE / f) for f in HELPERS + EXTRA.get(script, ())]
+    subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", str(HERE / script), *files,
+                    "-d", str(out)], check=True, stdout=subprocess.DEVNULL)
+    return out / script.replace(".py", ".fmu")
+
+
+def build_system(name, out):
+    """The system folder out/name/ and the archive out/name.ssp; returns (folder, archive)."""
+    out = Path(out)
+    folder = out / name
+    if folder.exists():
+        shutil.rmtree(folder)
+    resources = folder / "resources"
+    resources.mkdir(parents=True)
+    shutil.copy(HERE / name / "SystemStructure.ssd", folder / "SystemStructure.ssd")
+    for ssv in sorted((HERE / name).glob("*.ssv")):
+        shutil.copy(ssv, resources / ssv.name)
+    for script in SYSTEMS[name]:
+        build_fmu(script, resources)
+    archive = out / f"{name}.ssp"
+    with zipfile.ZipFile(archive, "w", zipfile.ZIP_DEFLATED) as z:
+        for path in sorted(p for p in folder.rglob("*") if p.is_file()):
+            z.write(path, path.relative_to(folder).as_posix())
+    return folder, archive
+
+
+def main(argv):
+    out = Path(argv[1]) if len(argv) > 1 else default_out()
+    scripts = sorted({s for group in SYSTEMS.values() for s in group} | {"ValveCylinderAxis.py"})
+    for script in scripts:
+        print(build_fmu(script, out / "fmus"))
+    for name in SYSTEMS:
+        print(*build_system(name, out))
+
+
+if __name__ == "__main__":
+    main(sys.argv)
