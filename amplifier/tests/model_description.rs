@@ -1,0 +1,33 @@
+//! The reviewed copies of the generated modelDescription.xml (FMI 2.0 and FMI 3.0) must be
+//! current, and the GUID / instantiation token must be the hash of each. When the variable
+//! table changes this test fails; refresh the copies with
+//! `UPDATE_GOLDEN=1 cargo test -p valve_amplifier --test model_description` and review the diff
+//! (the same switch as for every golden file, see `devtools::golden`).
+
+fn golden(path: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+#[test]
+fn reviewed_fmi2_model_description_is_current() {
+    let result = devtools::golden::check_description(
+        &golden("golden/fmi2/modelDescription.xml"),
+        valve_amplifier::MODEL_DESCRIPTION_XML,
+        "guid",
+        valve_amplifier::GUID,
+        fmi_core::hash::guid_of,
+    );
+    assert_eq!(result, Ok(()));
+}
+
+#[test]
+fn reviewed_fmi3_model_description_is_current() {
+    let result = devtools::golden::check_description(
+        &golden("golden/fmi3/modelDescription.xml"),
+        valve_amplifier::fmi3_description::MODEL_DESCRIPTION_XML,
+        "instantiationToken",
+        valve_amplifier::fmi3_description::INSTANTIATION_TOKEN,
+        fmi_core::hash::guid_of,
+    );
+    assert_eq!(result, Ok(()));
+}
