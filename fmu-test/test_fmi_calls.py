@@ -10,6 +10,8 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
 
 from loop_helpers import fmu_path
 
+FMUS = ["tsmcspo.fmu", "hydraulic_servo.fmu", "valve_amplifier.fmu"]
+
 
 class Captured:
     """FMU log messages (the FMUs pass no printf arguments, so the fixed ones suffice)."""
@@ -42,7 +44,7 @@ def slave(name, guid=None, captured=None):
     return fmu, vrs
 
 
-@pytest.mark.parametrize("name", ["tsmcspo.fmu", "hydraulic_servo.fmu"])
+@pytest.mark.parametrize("name", FMUS)
 def test_do_step_before_initialization_raises(name):
     fmu, _ = slave(name)
     with pytest.raises(Exception):
@@ -50,13 +52,13 @@ def test_do_step_before_initialization_raises(name):
     fmu.freeInstance()
 
 
-@pytest.mark.parametrize("name", ["tsmcspo.fmu", "hydraulic_servo.fmu"])
+@pytest.mark.parametrize("name", FMUS)
 def test_outputs_after_initialization_and_no_step_after_terminate(name):
     fmu, vrs = slave(name)
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
     fmu.exitInitializationMode()
-    out = "u" if name == "tsmcspo.fmu" else "theta"
+    out = {"tsmcspo.fmu": "u", "hydraulic_servo.fmu": "theta", "valve_amplifier.fmu": "i_a"}[name]
     assert math.isfinite(fmu.getReal([vrs[out]])[0])
     fmu.terminate()
     with pytest.raises(Exception):
@@ -65,7 +67,7 @@ def test_outputs_after_initialization_and_no_step_after_terminate(name):
 
 
 @pytest.mark.parametrize("name,var", [("tsmcspo.fmu", "theta"), ("tsmcspo.fmu", "omega"),
-                                      ("hydraulic_servo.fmu", "u")])
+                                      ("hydraulic_servo.fmu", "u"), ("valve_amplifier.fmu", "u")])
 def test_nan_input_is_refused_with_a_message(name, var):
     cap = Captured()
     fmu, vrs = slave(name, captured=cap)
@@ -84,7 +86,7 @@ def test_nan_input_is_refused_with_a_message(name, var):
     fmu.freeInstance()
 
 
-@pytest.mark.parametrize("name", ["tsmcspo.fmu", "hydraulic_servo.fmu"])
+@pytest.mark.parametrize("name", FMUS)
 def test_wrong_guid_is_refused(name):
     with pytest.raises(Exception):
         slave(name, guid="{00000000-0000-0000-0000-000000000000}")

@@ -15,7 +15,7 @@ use fmi::fmi2::binding;
 use fmi3_common::Raw3;
 use std::io::Read;
 
-const FMUS: [&str; 2] = ["tsmcspo", "hydraulic_servo"];
+const FMUS: [&str; 3] = ["tsmcspo", "hydraulic_servo", "valve_amplifier"];
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Kind {
@@ -254,9 +254,10 @@ fn fmi3_every_declared_bound_is_accepted_and_the_next_value_refused() {
 const STEPS: usize = 100;
 
 /// The configurations each probe runs in: every control law with both switching functions
-/// (controller), both plant models (plant).
+/// (controller), both plant models (plant), the one configuration of the amplifier.
 fn configurations(fmu: &str) -> Vec<Vec<(&'static str, i32)>> {
     match fmu {
+        "valve_amplifier" => vec![vec![]],
         "tsmcspo" => (1..=4)
             .flat_map(|law| {
                 (1..=2)
@@ -305,7 +306,7 @@ fn run_at(raw: &Raw, fmu: &str, d: &Declared, x: f64, config: &[(&str, i32)]) ->
             let mut y = vec![0.0; outputs.len()];
             for k in 0..STEPS {
                 let t = k as f64 * h;
-                if fmu == "hydraulic_servo" && d.name != "u" {
+                if fmu != "tsmcspo" && d.name != "u" {
                     let u = if k < STEPS / 2 { 10.0 } else { -10.0 };
                     let vr = raw.vr("u");
                     lib.fmi2SetReal(c, &vr, 1, &u);
@@ -353,8 +354,10 @@ fn every_parameter_and_input_computes_at_both_ends_of_its_range() {
             .filter(|d| d.kind == Kind::Real)
             .filter(|d| matches!(d.causality.as_str(), "parameter" | "input"))
             .collect();
+        // The controller and the plant have dozens; the amplifier its command and 7 parameters.
+        let least = if fmu == "valve_amplifier" { 8 } else { 21 };
         assert!(
-            settable.len() > 20,
+            settable.len() >= least,
             "{fmu}: {} real parameters and inputs",
             settable.len()
         );

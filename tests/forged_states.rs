@@ -1,5 +1,5 @@
 //! A restored FMU state is a state the FMU could have handed out. Forged serialized states (the
-//! checksum recomputed, as a forger would) of both FMUs, through the FMI 2.0 and FMI 3.0 C APIs:
+//! checksum recomputed, as a forger would) of every FMU, through the FMI 2.0 and FMI 3.0 C APIs:
 //! - a state whose machine state is one no state is ever taken in (Fatal, or no state at all)
 //!   is refused by DeSerialize, so that SetFMUstate never gets it, and the instance goes on;
 //! - a NaN over any f64 of the variables or the model's own state is refused; a NaN written over
@@ -18,7 +18,7 @@ use fmi3_common::Raw3;
 use std::ffi::c_void;
 use std::ptr::null_mut;
 
-const FMUS: [&str; 2] = ["tsmcspo", "hydraulic_servo"];
+const FMUS: [&str; 3] = ["tsmcspo", "hydraulic_servo", "valve_amplifier"];
 const H: f64 = 0.002;
 /// Steps taken before the state is serialized.
 const STEPS: usize = 20;
@@ -234,10 +234,11 @@ fn forge(bytes: &[u8], at: usize, patch: &[u8]) -> Vec<u8> {
 /// Where the model's own state (after the variables) holds its f64 values, as its `write_state`
 /// writes them: the controller's sampler start and period (then a u64 sample count), observer
 /// state, last angle and held u_bar; the plant's nonlinear and reduced states and step control
-/// (then three u32 counters).
+/// (then three u32 counters); the amplifier's command ramp (from, since, target, value).
 fn internal_f64_offsets(fmu: &str) -> Vec<usize> {
     match fmu {
         "tsmcspo" => vec![0, 8, 24, 32, 40, 48, 56],
+        "valve_amplifier" => (0..4).map(|i| 8 * i).collect(),
         _ => (0..9).map(|i| 8 * i).collect(),
     }
 }
@@ -318,7 +319,7 @@ fn a_nan_anywhere_in_the_model_state_is_refused_or_computes(api: &dyn Api, fmu: 
     let last = bytes.len() - 8 - 8;
     let values = f64_offsets(fmu);
     // The layout ends where the payload does: after the last f64, the plant's 3 u32.
-    let tail = if fmu == "tsmcspo" { 0 } else { 12 };
+    let tail = if fmu == "hydraulic_servo" { 12 } else { 0 };
     assert_eq!(first + values.last().unwrap() + 8 + tail, last + 8);
     for at in first..=last {
         api.take_log();

@@ -9,6 +9,9 @@ mod common;
 use std::io::Read;
 use std::process::Command;
 
+/// Every FMU `cargo xtask fmu` packs (FMI 2.0 archives; the FMI 3.0 ones beside them).
+const FMUS: [&str; 3] = ["tsmcspo", "hydraulic_servo", "valve_amplifier"];
+
 /// fmi2GetTypesPlatform through fmi2GetStringStatus: the Co-Simulation API of FMI 2.0.
 const FMI2_CS_FUNCTIONS: [&str; 34] = [
     "fmi2GetTypesPlatform",
@@ -82,7 +85,7 @@ fn unpack_binary(name: &str, folder: &str, suffix: &str) -> (Vec<String>, std::p
     (names, path)
 }
 
-/// The FMI 2.0 functions FMU `name` must export: CS for both, ME too for the plant.
+/// The FMI 2.0 functions FMU `name` must export: CS for every FMU, ME too for the plant.
 fn sorted_fmi2_functions(name: &str) -> Vec<&'static str> {
     let mut wanted = FMI2_CS_FUNCTIONS.to_vec();
     if name == "hydraulic_servo" {
@@ -101,7 +104,7 @@ fn tool_output(program: &str, args: &[&str]) -> Option<String> {
 
 #[test]
 fn archives_hold_description_binaries_and_documentation() {
-    for name in ["tsmcspo", "hydraulic_servo"] {
+    for name in FMUS {
         let (names, so) = unpack_binary(name, "linux64", "so");
         std::fs::remove_file(so).ok();
         for expected in [
@@ -125,7 +128,7 @@ fn archives_hold_description_binaries_and_documentation() {
 
 #[test]
 fn linux64_binaries_export_fmi2_and_need_glibc_2_17_at_most() {
-    for name in ["tsmcspo", "hydraulic_servo"] {
+    for name in FMUS {
         let (_, so) = unpack_binary(name, "linux64", "so");
         // Exactly the 34 CS functions of the standard (44 with ME), nothing else but the fmi3* entry points of
         // the same binary (checked against the FMI 3.0 header in fmu-test/test_fmi3_cs.py).
@@ -198,7 +201,7 @@ const WINDOWS_SYSTEM_DLLS: [&str; 8] = [
 
 #[test]
 fn win64_binaries_export_fmi2_and_need_only_system_dlls() {
-    for name in ["tsmcspo", "hydraulic_servo"] {
+    for name in FMUS {
         let (_, dll) = unpack_binary(name, "win64", "dll");
         let headers = tool_output("x86_64-w64-mingw32-objdump", &["-p", dll.to_str().unwrap()])
             .expect("x86_64-w64-mingw32-objdump (binutils-mingw-w64)");
@@ -300,6 +303,7 @@ fn fmi3_archives_carry_the_fmi2_binaries_under_their_own_model_identifier() {
         ("tsmcspo", "tsmcspo", "CoSimulation"),
         ("tsmcspo_clocked", "tsmcspo", "ScheduledExecution"),
         ("hydraulic_servo", "hydraulic_servo", "CoSimulation"),
+        ("valve_amplifier", "valve_amplifier", "CoSimulation"),
     ] {
         let path = fmi3_dir.join(format!("{name}.fmu"));
         let archive = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();

@@ -11,7 +11,7 @@ fn golden(path: &str) -> std::path::PathBuf {
 #[test]
 fn reviewed_fmi2_model_description_is_current() {
     let result = devtools::golden::check_description(
-        &golden("golden/fmi2/modelDescription.xml"),
+        &golden("modelDescription/modelDescription.xml"),
         valve_amplifier::MODEL_DESCRIPTION_XML,
         "guid",
         valve_amplifier::GUID,
@@ -23,11 +23,27 @@ fn reviewed_fmi2_model_description_is_current() {
 #[test]
 fn reviewed_fmi3_model_description_is_current() {
     let result = devtools::golden::check_description(
-        &golden("golden/fmi3/modelDescription.xml"),
+        &golden("modelDescription/fmi3/modelDescription.xml"),
         valve_amplifier::fmi3_description::MODEL_DESCRIPTION_XML,
         "instantiationToken",
         valve_amplifier::fmi3_description::INSTANTIATION_TOKEN,
         fmi_core::hash::guid_of,
     );
     assert_eq!(result, Ok(()));
+}
+
+/// amplifier/README.md is the amplifier's interface document: it names every variable of the
+/// table, with its unit.
+#[test]
+fn readme_names_every_variable_with_its_unit() {
+    let readme = std::fs::read_to_string(golden("README.md")).unwrap_or_default();
+    for v in valve_amplifier::variables::DESCRIPTION.variables {
+        let row = readme
+            .lines()
+            .find(|l| l.starts_with(&format!("| `{}` |", v.name)));
+        assert!(row.is_some(), "README.md has no row for `{}`", v.name);
+        if let (Some(row), Some(unit)) = (row, v.unit) {
+            assert!(row.contains(unit), "README.md: `{}` without {unit}", v.name);
+        }
+    }
 }

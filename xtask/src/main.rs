@@ -1,6 +1,6 @@
 //! `cargo xtask <task>`: the project's developer tasks.
 //!
-//! - `fmu`      builds both FMUs in release mode for linux64 and win64, packs `target/fmu/*.fmu` (FMI 2.0)
+//! - `fmu`      builds the FMUs in release mode for linux64 and win64, packs `target/fmu/*.fmu` (FMI 2.0)
 //!   and `target/fmu/fmi3/*.fmu` (FMI 3.0)
 //!   (`--host`: this host's platform only, a quicker build for development)
 //! - `embedded` the controller core on a Cortex-M4F: builds its C library and the test firmware

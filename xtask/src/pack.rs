@@ -26,6 +26,10 @@ pub const FMUS: &[FmuPackage] = &[
         package: "hydraulic_servo",
         model_identifier: "hydraulic_servo",
     },
+    FmuPackage {
+        package: "valve_amplifier",
+        model_identifier: "valve_amplifier",
+    },
 ];
 
 pub use devtools::paths::{fmu_dir, target_dir, workspace_root};
@@ -240,7 +244,7 @@ fn cargo_build_release(platform: Platform, scope: Scope) -> Result<BTreeMap<Stri
     Ok(built)
 }
 
-/// Builds both FMUs for every platform and writes `target/fmu/<modelIdentifier>.fmu`.
+/// Builds every FMU of `FMUS` for every platform and writes `target/fmu/<modelIdentifier>.fmu`.
 /// Returns their paths.
 pub fn build_and_pack() -> Result<Vec<PathBuf>> {
     build_and_pack_with(Scope::AllPlatforms)
