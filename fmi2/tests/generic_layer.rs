@@ -36,6 +36,7 @@ unsafe impl GlobalAlloc for PerThread {
 static ALLOCATOR: PerThread = PerThread;
 
 fmi_core::probe_model!(Probe);
+fmi2::export_fmi2!(Probe);
 
 fn instantiate() -> Fmi2Component {
     instantiate_with(&Fmi2CallbackFunctions::without_logger())
@@ -59,10 +60,7 @@ fn instantiate_with(callbacks: &Fmi2CallbackFunctions) -> Fmi2Component {
             instance::enter_initialization_mode::<Probe>(c),
             Fmi2Status::Ok
         );
-        assert_eq!(
-            instance::exit_initialization_mode::<Probe>(c),
-            Fmi2Status::Ok
-        );
+        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
         c
     }
 }
@@ -124,10 +122,7 @@ fn a_panic_in_the_model_is_fatal_not_an_unwind_and_is_logged_with_its_location()
     });
     let c = instantiate_with(&callbacks);
     let mut saved: Fmi2FmuState = std::ptr::null_mut();
-    assert_eq!(
-        unsafe { instance::get_fmu_state::<Probe>(c, &mut saved) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { fmi2GetFMUstate(c, &mut saved) }, Fmi2Status::Ok);
     assert_eq!(set(c, 0, 1.0), Fmi2Status::Ok);
     assert_eq!(
         unsafe { instance::do_step::<Probe>(c, 0.0, 0.1, 1) },
@@ -142,12 +137,9 @@ fn a_panic_in_the_model_is_fatal_not_an_unwind_and_is_logged_with_its_location()
         "{logged:?}"
     );
     // Nothing but freeing is allowed after fmi2Fatal: the instance and its FMU states.
-    assert_eq!(unsafe { instance::reset::<Probe>(c) }, Fmi2Status::Error);
+    assert_eq!(unsafe { fmi2Reset(c) }, Fmi2Status::Error);
     assert_eq!(state(c), State::Fatal);
-    assert_eq!(
-        unsafe { instance::free_fmu_state::<Probe>(c, &mut saved) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { fmi2FreeFMUstate(c, &mut saved) }, Fmi2Status::Ok);
     assert!(saved.is_null());
     unsafe { instance::free_instance::<Probe>(c) };
 }
@@ -158,14 +150,11 @@ fn free_instance_frees_the_states_the_master_never_freed() {
     let c = instantiate();
     let mut states = [std::ptr::null_mut(); 3];
     for s in &mut states {
-        assert_eq!(
-            unsafe { instance::get_fmu_state::<Probe>(c, s) },
-            Fmi2Status::Ok
-        );
+        assert_eq!(unsafe { fmi2GetFMUstate(c, s) }, Fmi2Status::Ok);
     }
     // One freed by the master, two left for fmi2FreeInstance.
     assert_eq!(
-        unsafe { instance::free_fmu_state::<Probe>(c, &mut states[0]) },
+        unsafe { fmi2FreeFMUstate(c, &mut states[0]) },
         Fmi2Status::Ok
     );
     assert!(NET.with(Cell::get) > before);
@@ -188,7 +177,7 @@ fn a_discarded_step_moves_to_step_failed() {
         Fmi2Status::Ok
     );
     assert_eq!(t, 0.0);
-    assert_eq!(unsafe { instance::terminate::<Probe>(c) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi2Terminate(c) }, Fmi2Status::Ok);
     unsafe { instance::free_instance::<Probe>(c) };
 }
 
@@ -239,12 +228,9 @@ fn after_fatal_every_function_but_freeing_is_an_error() {
                 "EnterInitializationMode",
                 instance::enter_initialization_mode::<Probe>(c),
             ),
-            (
-                "ExitInitializationMode",
-                instance::exit_initialization_mode::<Probe>(c),
-            ),
-            ("Terminate", instance::terminate::<Probe>(c)),
-            ("Reset", instance::reset::<Probe>(c)),
+            ("ExitInitializationMode", fmi2ExitInitializationMode(c)),
+            ("Terminate", fmi2Terminate(c)),
+            ("Reset", fmi2Reset(c)),
             (
                 "GetReal",
                 instance::get::<Probe, instance::Real>(c, vr.as_ptr(), 1, real.as_mut_ptr()),
@@ -261,22 +247,19 @@ fn after_fatal_every_function_but_freeing_is_an_error() {
                 "SetBoolean",
                 instance::set::<Probe, instance::Boolean>(c, vr.as_ptr(), 1, int.as_ptr()),
             ),
-            (
-                "GetFMUstate",
-                instance::get_fmu_state::<Probe>(c, &mut saved),
-            ),
-            ("SetFMUstate", instance::set_fmu_state::<Probe>(c, saved)),
+            ("GetFMUstate", fmi2GetFMUstate(c, &mut saved)),
+            ("SetFMUstate", fmi2SetFMUstate(c, saved)),
             (
                 "SerializedFMUstateSize",
-                instance::serialized_fmu_state_size::<Probe>(c, saved, &mut size),
+                fmi2SerializedFMUstateSize(c, saved, &mut size),
             ),
             (
                 "SerializeFMUstate",
-                instance::serialize_fmu_state::<Probe>(c, saved, byte.as_mut_ptr(), 8),
+                fmi2SerializeFMUstate(c, saved, byte.as_mut_ptr(), 8),
             ),
             (
                 "DeSerializeFMUstate",
-                instance::de_serialize_fmu_state::<Probe>(c, byte.as_ptr(), 8, &mut saved),
+                fmi2DeSerializeFMUstate(c, byte.as_ptr(), 8, &mut saved),
             ),
             (
                 "GetDirectionalDerivative",
@@ -332,9 +315,6 @@ fn after_fatal_every_function_but_freeing_is_an_error() {
     }
     assert_eq!(calls.len(), 23);
     // Freeing is allowed (a null state is a no-op), and the instance is freed.
-    assert_eq!(
-        unsafe { instance::free_fmu_state::<Probe>(c, &mut saved) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { fmi2FreeFMUstate(c, &mut saved) }, Fmi2Status::Ok);
     unsafe { instance::free_instance::<Probe>(c) };
 }

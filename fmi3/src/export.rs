@@ -74,20 +74,24 @@ macro_rules! __fmi3_common {
                 c: Fmi3Instance, tolerance_defined: Fmi3BooleanIn, tolerance: f64, start_time: f64,
                 stop_time_defined: Fmi3BooleanIn, stop_time: f64,
             ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3ExitInitializationMode => exit_initialization_mode(
+            $crate::__fmi3_forward!(M, core fmi3ExitInitializationMode => exit_initialization_mode[
+                INITIALIZATION_MODE
+            ](c: Fmi3Instance) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, core fmi3Terminate => terminate[TERMINATE](
                 c: Fmi3Instance,
             ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3Terminate => terminate(c: Fmi3Instance) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3Reset => reset(c: Fmi3Instance) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, core fmi3Reset => reset[ANY](c: Fmi3Instance) -> Fmi3Status);
 
-            $crate::__fmi3_forward!(M, values fmi3GetFloat64 => get_float64, *mut f64);
-            $crate::__fmi3_forward!(M, values fmi3GetInt32 => get_int32, *mut i32);
-            $crate::__fmi3_forward!(M, values fmi3GetInt64 => get_int64, *mut i64);
-            $crate::__fmi3_forward!(M, values fmi3GetBoolean => get_boolean, *mut Fmi3Boolean);
-            $crate::__fmi3_forward!(M, values fmi3SetFloat64 => set_float64, *const f64);
-            $crate::__fmi3_forward!(M, values fmi3SetInt32 => set_int32, *const i32);
-            $crate::__fmi3_forward!(M, values fmi3SetInt64 => set_int64, *const i64);
-            $crate::__fmi3_forward!(M, values fmi3SetBoolean => set_boolean, *const Fmi3BooleanIn);
+            // Float64 values include `time`; enumerations are Int64, and a value beyond 32 bits
+            // is refused by name; a set is refused or written as a whole.
+            $crate::__fmi3_forward!(M, values fmi3GetFloat64 => get::<Float64>[GET], *mut f64);
+            $crate::__fmi3_forward!(M, values fmi3GetInt32 => get::<Int32>[GET], *mut i32);
+            $crate::__fmi3_forward!(M, values fmi3GetInt64 => get::<Int64>[GET], *mut i64);
+            $crate::__fmi3_forward!(M, values fmi3GetBoolean => get::<Boolean>[GET], *mut Fmi3Boolean);
+            $crate::__fmi3_forward!(M, values fmi3SetFloat64 => set::<Float64>[SET], *const f64);
+            $crate::__fmi3_forward!(M, values fmi3SetInt32 => set::<Int32>[SET], *const i32);
+            $crate::__fmi3_forward!(M, values fmi3SetInt64 => set::<Int64>[SET], *const i64);
+            $crate::__fmi3_forward!(M, values fmi3SetBoolean => set::<Boolean>[SET], *const Fmi3BooleanIn);
 
             $crate::__fmi3_no_variables!(M, fmi3GetFloat32, Float32, false, _v: *mut f32, _n: usize);
             $crate::__fmi3_no_variables!(M, fmi3GetInt8, Int8, false, _v: *mut i8, _n: usize);
@@ -108,22 +112,23 @@ macro_rules! __fmi3_common {
             $crate::__fmi3_no_variables!(M, fmi3SetString, String, true, _v: *const Fmi3String, _n: usize);
             $crate::__fmi3_no_variables!(M, fmi3SetBinary, Binary, true, _sizes: *const usize, _v: *const Fmi3Binary, _n: usize);
 
-            $crate::__fmi3_forward!(M, fmi3GetFMUState => get_fmu_state(
+            // Every FMU-state function is allowed in every state but Fatal.
+            $crate::__fmi3_forward!(M, core fmi3GetFMUState => fmu_state::get[ANY](
                 c: Fmi3Instance, state: *mut Fmi3FmuState,
             ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3SetFMUState => set_fmu_state(
+            $crate::__fmi3_forward!(M, core fmi3SetFMUState => fmu_state::set[ANY](
                 c: Fmi3Instance, state: Fmi3FmuState,
             ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3FreeFMUState => free_fmu_state(
+            $crate::__fmi3_forward!(M, core fmi3FreeFMUState => fmu_state::free[ANY](
                 c: Fmi3Instance, state: *mut Fmi3FmuState,
             ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3SerializedFMUStateSize => serialized_fmu_state_size(
+            $crate::__fmi3_forward!(M, core fmi3SerializedFMUStateSize => fmu_state::serialized_size[ANY](
                 c: Fmi3Instance, state: Fmi3FmuState, size: *mut usize,
             ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3SerializeFMUState => serialize_fmu_state(
+            $crate::__fmi3_forward!(M, core fmi3SerializeFMUState => fmu_state::serialize[ANY](
                 c: Fmi3Instance, state: Fmi3FmuState, buffer: *mut Fmi3Byte, size: usize,
             ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3DeserializeFMUState => deserialize_fmu_state(
+            $crate::__fmi3_forward!(M, core fmi3DeserializeFMUState => fmu_state::deserialize[ANY](
                 c: Fmi3Instance, buffer: *const Fmi3Byte, size: usize, state: *mut Fmi3FmuState,
             ) -> Fmi3Status);
 
@@ -155,23 +160,42 @@ macro_rules! __fmi3_common {
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_forward {
-    // The Model Exchange arrays: an instance, the array, its length.
-    ($m:ty, array $name:ident => $body:ident, $values:ty) => {
-        $crate::__fmi3_forward!($m, $name => $body(
+    // A body of the core (`fmi_core::instance`), with the states of `mask` it is allowed in.
+    ($m:ty, core $name:ident => $($body:ident)::+[$allowed:ident]($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty) => {
+        $crate::__core::forward!($name => $crate::__core::instance::$($body)::+::<$crate::instance::Fmi3, $m>[
+            $crate::instance::mask::$allowed
+        ], ($($arg: $ty),*) -> $ret);
+    };
+    // The Model Exchange arrays of the core: an instance, the array, its length.
+    ($m:ty, array $name:ident => $body:ident[$allowed:ident], $values:ty) => {
+        $crate::__fmi3_forward!($m, core $name => model_exchange::$body[$allowed](
             c: $crate::ffi::Fmi3Instance,
             values: $values,
             n: usize,
         ) -> $crate::ffi::Fmi3Status);
     };
-    // fmi3Get/Set<Type>: the same five arguments, `values` of the type's C pointer.
-    ($m:ty, values $name:ident => $body:ident, $values:ty) => {
-        $crate::__fmi3_forward!($m, $name => $body(
+    // fmi3Get/Set<Type>: the core's body for the type, with the same five arguments, `values`
+    // of the type's C pointer.
+    ($m:ty, values $name:ident => $direction:ident::<$t:ident>[$allowed:ident], $values:ty) => {
+        /// # Safety
+        /// As the FMI 3.0 standard specifies.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $name(
             c: $crate::ffi::Fmi3Instance,
             vr: *const $crate::ffi::Fmi3ValueReference,
             nvr: usize,
             values: $values,
             n_values: usize,
-        ) -> $crate::ffi::Fmi3Status);
+        ) -> $crate::ffi::Fmi3Status {
+            // SAFETY: the importer's arguments, passed on as the standard specifies them.
+            unsafe {
+                $crate::__core::instance::values::$direction::<
+                    $crate::instance::Fmi3,
+                    $m,
+                    $crate::instance::$t,
+                >(c, $crate::instance::mask::$allowed, vr, nvr, values, n_values)
+            }
+        }
     };
     ($m:ty, $name:ident => $body:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty) => {
         $crate::__core::forward!($name => $crate::instance::$body::<$m>, ($($arg: $ty),*) -> $ret);
@@ -299,29 +323,29 @@ macro_rules! __fmi3_model_exchange {
                 logging_on: Fmi3BooleanIn, environment: Fmi3InstanceEnvironment,
                 log_message: Fmi3LogMessageCallback,
             ) -> Fmi3Instance);
-            $crate::__fmi3_forward!(M, fmi3EnterEventMode => enter_event_mode(
-                c: Fmi3Instance,
-            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, core fmi3EnterEventMode => model_exchange::enter_event_mode[
+                CONTINUOUS_TIME_MODE
+            ](c: Fmi3Instance) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3UpdateDiscreteStates => update_discrete_states(
                 c: Fmi3Instance, need_update: *mut Fmi3Boolean, terminate: *mut Fmi3Boolean,
                 nominals_changed: *mut Fmi3Boolean, values_changed: *mut Fmi3Boolean,
                 next_defined: *mut Fmi3Boolean, next_time: *mut f64,
             ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3EnterContinuousTimeMode => enter_continuous_time_mode(
-                c: Fmi3Instance,
-            ) -> Fmi3Status);
+            $crate::__fmi3_forward!(M, core fmi3EnterContinuousTimeMode => model_exchange::enter_continuous_time_mode[
+                EVENT_MODE
+            ](c: Fmi3Instance) -> Fmi3Status);
             $crate::__fmi3_forward!(M, fmi3CompletedIntegratorStep => completed_integrator_step(
                 c: Fmi3Instance, no_set_prior: Fmi3BooleanIn, enter_event_mode: *mut Fmi3Boolean,
                 terminate: *mut Fmi3Boolean,
             ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, fmi3SetTime => set_time(
+            $crate::__fmi3_forward!(M, core fmi3SetTime => model_exchange::set_time[SET_TIME](
                 c: Fmi3Instance, time: f64,
             ) -> Fmi3Status);
-            $crate::__fmi3_forward!(M, array fmi3SetContinuousStates => set_continuous_states, *const f64);
-            $crate::__fmi3_forward!(M, array fmi3GetContinuousStateDerivatives => get_continuous_state_derivatives, *mut f64);
-            $crate::__fmi3_forward!(M, array fmi3GetEventIndicators => get_event_indicators, *mut f64);
-            $crate::__fmi3_forward!(M, array fmi3GetContinuousStates => get_continuous_states, *mut f64);
-            $crate::__fmi3_forward!(M, array fmi3GetNominalsOfContinuousStates => get_nominals_of_continuous_states, *mut f64);
+            $crate::__fmi3_forward!(M, array fmi3SetContinuousStates => set_continuous_states[CONTINUOUS_TIME_MODE], *const f64);
+            $crate::__fmi3_forward!(M, array fmi3GetContinuousStateDerivatives => get_derivatives[GET_CONTINUOUS], *mut f64);
+            $crate::__fmi3_forward!(M, array fmi3GetEventIndicators => get_event_indicators[GET_CONTINUOUS], *mut f64);
+            $crate::__fmi3_forward!(M, array fmi3GetContinuousStates => get_continuous_states[GET_CONTINUOUS], *mut f64);
+            $crate::__fmi3_forward!(M, array fmi3GetNominalsOfContinuousStates => get_nominals_of_continuous_states[GET_NOMINALS], *mut f64);
             /// # Safety
             /// As the FMI 3.0 standard specifies.
             #[unsafe(no_mangle)]

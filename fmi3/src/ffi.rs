@@ -15,27 +15,9 @@ pub type Fmi3Boolean = bool;
 pub type Fmi3BooleanIn = u8;
 pub type Fmi3Clock = bool;
 
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Fmi3Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-}
-
-impl Fmi3Status {
-    pub fn name(self) -> &'static str {
-        match self {
-            Fmi3Status::Ok => "fmi3OK",
-            Fmi3Status::Warning => "fmi3Warning",
-            Fmi3Status::Discard => "fmi3Discard",
-            Fmi3Status::Error => "fmi3Error",
-            Fmi3Status::Fatal => "fmi3Fatal",
-        }
-    }
-}
+/// `fmi3Status`: a C enum with the core's values (FMI 3.0 has no status beyond Fatal), so the
+/// core's status is passed to the importer as it is.
+pub type Fmi3Status = fmi_core::Status;
 
 /// `fmi3DependencyKind`, `fmi3IntervalQualifier`: C enums, passed as int.
 pub type Fmi3DependencyKind = core::ffi::c_int;
@@ -62,15 +44,3 @@ pub type Fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
 pub type Fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
 
 pub const VERSION: &core::ffi::CStr = c"3.0";
-
-impl From<fmi_core::Status> for Fmi3Status {
-    fn from(status: fmi_core::Status) -> Self {
-        match status {
-            fmi_core::Status::Ok => Fmi3Status::Ok,
-            fmi_core::Status::Warning => Fmi3Status::Warning,
-            fmi_core::Status::Discard => Fmi3Status::Discard,
-            fmi_core::Status::Error => Fmi3Status::Error,
-            fmi_core::Status::Fatal => Fmi3Status::Fatal,
-        }
-    }
-}

@@ -17,7 +17,8 @@
 
 use crate::Fmi3Model;
 use crate::ffi::*;
-use crate::instance::{Instance, Request, emit, instance_mut, instantiate, with_instance};
+use crate::instance::{Fmi3, Instance, Request, emit, instantiate};
+use fmi_core::instance as core_instance;
 use fmi_core::model::{Log, ModelError};
 use fmi_core::raw::{slice, slice_mut, text};
 use fmi_core::{Interface, State, Status};
@@ -140,8 +141,8 @@ unsafe fn with_clocks<M: ScheduledModel>(
     body: impl FnOnce(&mut Instance<M>, usize) -> Status,
 ) -> Fmi3Status {
     // SAFETY: `c` as the standard specifies (the caller's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(instance, function, mask(allowed), |inst| {
+    let instance = unsafe { core_instance::instance_mut::<Fmi3, M>(c) };
+    core_instance::run(instance, function, mask(allowed), |inst| {
         if inst.interface() != Interface::ScheduledExecution {
             return inst.fail(
                 function,
@@ -337,8 +338,8 @@ pub unsafe fn clock_value_refused<M: ScheduledModel>(
     }
     if nvr == 0 {
         // SAFETY: `c` as the standard specifies (this function's contract).
-        let instance = unsafe { instance_mut::<M>(c) };
-        return with_instance(instance, function, mask(&ANY_SCHEDULED), |_| Status::Ok);
+        let instance = unsafe { core_instance::instance_mut::<Fmi3, M>(c) };
+        return core_instance::run(instance, function, mask(&ANY_SCHEDULED), |_| Status::Ok);
     }
     let refuse = |inst: &mut Instance<M>, _: usize| {
         let clock = &M::SCHEDULED_EXECUTION.clock;
@@ -379,8 +380,8 @@ pub unsafe fn activate_model_partition<M: ScheduledModel>(
 ) -> Fmi3Status {
     const F: &str = "fmi3ActivateModelPartition";
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(instance, F, State::ClockActivationMode.bit(), |inst| {
+    let instance = unsafe { core_instance::instance_mut::<Fmi3, M>(c) };
+    core_instance::run(instance, F, State::ClockActivationMode.bit(), |inst| {
         let clock = &M::SCHEDULED_EXECUTION.clock;
         if clock_reference != clock.value_reference {
             return inst.fail(

@@ -10,10 +10,8 @@ use std::cell::RefCell;
 use std::ffi::{CStr, CString, c_void};
 
 fmi_core::probe_model!(Probe);
-
-impl fmi3::Fmi3Model for Probe {
-    const INSTANTIATION_TOKEN: &'static str = "{probe}";
-}
+fmi2::export_fmi2!(Probe);
+fmi3::export_fmi3!(Probe, "{probe}");
 
 thread_local! {
     static LOGGED: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
@@ -92,7 +90,7 @@ impl Two {
             );
             assert!(!c.is_null());
             assert_eq!(i::enter_initialization_mode::<Probe>(c), Fmi2Status::Ok);
-            assert_eq!(i::exit_initialization_mode::<Probe>(c), Fmi2Status::Ok);
+            assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
             Two(c)
         }
     }
@@ -143,7 +141,7 @@ impl Three {
             assert!(!c.is_null());
             let status = i::enter_initialization_mode::<Probe>(c, 0, 0.0, 0.0, 0, 0.0);
             assert_eq!(status, Fmi3Status::Ok);
-            assert_eq!(i::exit_initialization_mode::<Probe>(c), Fmi3Status::Ok);
+            assert_eq!(fmi3ExitInitializationMode(c), Fmi3Status::Ok);
             Three(c)
         }
     }
@@ -152,14 +150,12 @@ impl Three {
 impl Layer for Three {
     fn set(&mut self, refs: &[u32], values: &[f64]) -> i32 {
         let n = refs.len();
-        let status = unsafe {
-            fmi3::instance::set_float64::<Probe>(self.0, refs.as_ptr(), n, values.as_ptr(), n)
-        };
+        let status = unsafe { fmi3SetFloat64(self.0, refs.as_ptr(), n, values.as_ptr(), n) };
         status as i32
     }
     fn get(&mut self, vr: u32) -> f64 {
         let mut x = f64::NAN;
-        let status = unsafe { fmi3::instance::get_float64::<Probe>(self.0, &vr, 1, &mut x, 1) };
+        let status = unsafe { fmi3GetFloat64(self.0, &vr, 1, &mut x, 1) };
         assert_eq!(status, fmi3::ffi::Fmi3Status::Ok);
         x
     }

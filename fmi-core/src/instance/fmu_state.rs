@@ -261,6 +261,12 @@ pub unsafe fn serialized_size<S: Standard, M: Model>(
     })
 }
 
+/// A standard's byte type in the serialized-state functions (fmi2Byte is C `char`, fmi3Byte
+/// `uint8_t`): the bytes are read and written as `u8`.
+pub trait Byte: Copy {}
+impl Byte for u8 {}
+impl Byte for i8 {}
+
 /// SerializeFMUstate into the importer's buffer of `size` bytes.
 ///
 /// # Safety
@@ -270,9 +276,10 @@ pub unsafe fn serialize<S: Standard, M: Model>(
     function: &str,
     allowed: u16,
     state: *mut c_void,
-    buffer: *mut u8,
+    buffer: *mut impl Byte,
     size: usize,
 ) -> Status {
+    let buffer = buffer.cast::<u8>();
     // SAFETY: `c` as the caller's contract says.
     let instance = unsafe { instance_mut::<S, M>(c) };
     run(instance, function, allowed, |inst| {
@@ -308,7 +315,7 @@ pub unsafe fn deserialize<S: Standard, M: Model>(
     c: *mut c_void,
     function: &str,
     allowed: u16,
-    buffer: *const u8,
+    buffer: *const impl Byte,
     size: usize,
     state: *mut *mut c_void,
 ) -> Status {
@@ -325,7 +332,7 @@ pub unsafe fn deserialize<S: Standard, M: Model>(
             );
         };
         // SAFETY: `buffer` holds `size` bytes (the contract), checked non-null if size > 0.
-        let bytes = unsafe { slice(buffer, size) };
+        let bytes = unsafe { slice(buffer.cast::<u8>(), size) };
         let snapshot = match read::<M>(bytes, inst.token) {
             Ok(snapshot) => snapshot,
             Err(e) => {

@@ -16,7 +16,7 @@ pub mod model_exchange;
 pub mod values;
 
 use crate::description::{BaseType, LOG_CATEGORIES};
-use crate::log_filter::LogFilter;
+use crate::log_filter::{LogFilter, Severity};
 use crate::model::{Log, Model, ModelError};
 use crate::panics;
 use crate::step::refuse_step;
@@ -27,7 +27,7 @@ use std::path::{Path, PathBuf};
 
 /// The statuses an instance function returns, with the values both standards' C enums give
 /// them (FMI 2.0's fmi2Pending is never returned: every call is synchronous).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 #[repr(i32)]
 pub enum Status {
     Ok = 0,
@@ -156,15 +156,22 @@ pub trait Standard: Sized + 'static {
     /// Whether the event indicators are variables with value references (FMI 3.0), beside the
     /// derivatives (`Model::declared_real`).
     const EVENT_INDICATOR_VARIABLES: bool = false;
+    /// Why a Model Exchange function refuses an instance of another interface, where one
+    /// instantiate function makes both (FMI 2.0); `None` where the states already refuse it.
+    const NOT_MODEL_EXCHANGE: Option<&'static str> = None;
 
     /// The state as the standard's messages name it.
     fn state_name(state: State) -> &'static str;
     /// The variable type as the standard's get and set functions name it.
     fn type_name(t: BaseType) -> &'static str;
     /// The filter right after instantiation.
-    fn initial_filter(logging_on: bool) -> LogFilter;
+    fn initial_filter(logging_on: bool) -> LogFilter {
+        LogFilter::at_instantiation(logging_on)
+    }
     /// Whether a message with this status reaches the importer through `filter`.
-    fn passes(filter: &LogFilter, status: Status) -> bool;
+    fn passes(filter: &LogFilter, status: Status) -> bool {
+        filter.passes(Severity::of(status))
+    }
     /// Calls the importer's logger, if any, without allocating.
     fn emit(callbacks: &Self::Callbacks, name: &CStr, status: Status, message: &str);
 }
@@ -580,6 +587,62 @@ fn illegal_call<S: Standard, M: Model>(
         instance.state = State::Error;
     }
     Status::Error
+}
+
+/// The frame of one entry point over the instance behind `c`: [`instance_mut`], then [`run`].
+///
+/// # Safety
+/// As for `instance_mut`.
+#[inline]
+pub unsafe fn call<S: Standard, M: Model>(
+    c: *mut c_void,
+    function: &str,
+    allowed: u16,
+    body: impl FnOnce(&mut Instance<S, M>) -> Status,
+) -> Status {
+    // SAFETY: by the contract above.
+    let instance = unsafe { instance_mut::<S, M>(c) };
+    run(instance, function, allowed, body)
+}
+
+/// ExitInitializationMode: to Step Mode, Event Mode or Clock Activation Mode, as the interface
+/// says.
+///
+/// # Safety
+/// As for `instance_mut`.
+pub unsafe fn exit_initialization_mode<S: Standard, M: Model>(
+    c: *mut c_void,
+    function: &str,
+    allowed: u16,
+) -> Status {
+    // SAFETY: by the contract above.
+    unsafe {
+        call::<S, M>(c, function, allowed, |i| {
+            i.exit_initialization_mode(function)
+        })
+    }
+}
+
+/// Terminate.
+///
+/// # Safety
+/// As for `instance_mut`.
+pub unsafe fn terminate<S: Standard, M: Model>(
+    c: *mut c_void,
+    function: &str,
+    allowed: u16,
+) -> Status {
+    // SAFETY: by the contract above.
+    unsafe { call::<S, M>(c, function, allowed, Instance::terminate) }
+}
+
+/// Reset: back to the state right after instantiation, every variable at its start value.
+///
+/// # Safety
+/// As for `instance_mut`.
+pub unsafe fn reset<S: Standard, M: Model>(c: *mut c_void, function: &str, allowed: u16) -> Status {
+    // SAFETY: by the contract above.
+    unsafe { call::<S, M>(c, function, allowed, Instance::reset) }
 }
 
 /// Refuses a call of a capability the FMU declares absent, after the state check.

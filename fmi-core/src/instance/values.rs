@@ -8,6 +8,7 @@ use crate::model::{Model, VariableValues};
 use crate::raw::{slice, slice_mut};
 use crate::rules::{self, SetPhase};
 use core::ffi::c_void;
+use core::marker::PhantomData;
 
 /// One typed get/set pair of a standard, as its C API passes the values.
 pub trait ValueType {
@@ -15,10 +16,8 @@ pub trait ValueType {
     type Out: Copy;
     /// What the set function reads.
     type In: Copy + core::fmt::Display;
-    /// The type as messages name it ("Real", "Float64").
-    const NAME: &'static str;
-    const GET: &'static str;
-    const SET: &'static str;
+    /// Its name and its functions' names.
+    type Names: TypeNames;
     /// Whether a table variable of this base type is read and written with this type.
     fn matches(t: BaseType) -> bool;
     /// The value of `vr`, or `None` if it has no value of this type.
@@ -33,6 +32,149 @@ pub trait ValueType {
     /// it.
     fn declared(_x: f64) -> Option<Self::Out> {
         None
+    }
+}
+
+/// The names one standard gives a typed get/set pair, for its messages (made by
+/// [`type_names!`](crate::type_names)).
+pub trait TypeNames {
+    /// The type ("Real", "Float64").
+    const NAME: &'static str;
+    const GET: &'static str;
+    const SET: &'static str;
+}
+
+/// `type_names!("fmi2": RealNames = "Real", ...)`: for each type, a marker naming its get and
+/// set functions (`fmi2GetReal`, `fmi2SetReal`), for the value types of this module.
+#[macro_export]
+macro_rules! type_names {
+    ($prefix:literal: $($(#[$doc:meta])* $marker:ident = $name:literal),* $(,)?) => {$(
+        $(#[$doc])*
+        pub enum $marker {}
+        impl $crate::instance::values::TypeNames for $marker {
+            const NAME: &'static str = $name;
+            const GET: &'static str = concat!($prefix, "Get", $name);
+            const SET: &'static str = concat!($prefix, "Set", $name);
+        }
+    )*};
+}
+
+/// A standard's C boolean in its get (`Out`) or set (`In`) functions.
+pub trait CBoolean: Copy + core::fmt::Display {
+    fn from_bool(b: bool) -> Self;
+    /// Non-zero is true.
+    fn is_true(self) -> bool;
+}
+
+impl CBoolean for i32 {
+    fn from_bool(b: bool) -> Self {
+        i32::from(b)
+    }
+    fn is_true(self) -> bool {
+        self != 0
+    }
+}
+
+impl CBoolean for u8 {
+    fn from_bool(b: bool) -> Self {
+        u8::from(b)
+    }
+    fn is_true(self) -> bool {
+        self != 0
+    }
+}
+
+impl CBoolean for bool {
+    fn from_bool(b: bool) -> Self {
+        b
+    }
+    fn is_true(self) -> bool {
+        self
+    }
+}
+
+/// The Reals of the table (FMI 2.0 Real, FMI 3.0 Float64), `time` where the standard reads it,
+/// and the Reals declared beside the table.
+pub struct Float64<N>(PhantomData<N>);
+
+/// The Integers of the table (FMI 2.0 Integer, FMI 3.0 Int32); with `ENUMERATIONS`, the
+/// enumerations too (FMI 2.0 reads and writes them as Integer).
+pub struct Int32<N, const ENUMERATIONS: bool>(PhantomData<N>);
+
+/// The enumerations, whose values are 32-bit in the table, as 64-bit integers (FMI 3.0 Int64):
+/// a value beyond 32 bits does not fit.
+pub struct Int64<N>(PhantomData<N>);
+
+/// The Booleans of the table, as the standard's C types carry them.
+pub struct Boolean<N, Out, In>(PhantomData<(N, Out, In)>);
+
+impl<N: TypeNames> ValueType for Float64<N> {
+    type Out = f64;
+    type In = f64;
+    type Names = N;
+    fn matches(t: BaseType) -> bool {
+        t == BaseType::Real
+    }
+    fn read<V: VariableValues>(values: &V, vr: u32) -> Option<f64> {
+        values.real(vr)
+    }
+    fn value(x: f64) -> Option<Value> {
+        Some(Value::Real(x))
+    }
+    fn time(t: f64) -> Option<f64> {
+        Some(t)
+    }
+    fn declared(x: f64) -> Option<f64> {
+        Some(x)
+    }
+}
+
+impl<N: TypeNames, const ENUMERATIONS: bool> ValueType for Int32<N, ENUMERATIONS> {
+    type Out = i32;
+    type In = i32;
+    type Names = N;
+    fn matches(t: BaseType) -> bool {
+        match t {
+            BaseType::Integer => true,
+            BaseType::Enumeration(_) => ENUMERATIONS,
+            _ => false,
+        }
+    }
+    fn read<V: VariableValues>(values: &V, vr: u32) -> Option<i32> {
+        values.integer(vr)
+    }
+    fn value(x: i32) -> Option<Value> {
+        Some(Value::Integer(x))
+    }
+}
+
+impl<N: TypeNames> ValueType for Int64<N> {
+    type Out = i64;
+    type In = i64;
+    type Names = N;
+    fn matches(t: BaseType) -> bool {
+        matches!(t, BaseType::Enumeration(_))
+    }
+    fn read<V: VariableValues>(values: &V, vr: u32) -> Option<i64> {
+        values.integer(vr).map(i64::from)
+    }
+    fn value(x: i64) -> Option<Value> {
+        i32::try_from(x).ok().map(Value::Integer)
+    }
+}
+
+impl<N: TypeNames, Out: CBoolean, In: CBoolean> ValueType for Boolean<N, Out, In> {
+    type Out = Out;
+    type In = In;
+    type Names = N;
+    fn matches(t: BaseType) -> bool {
+        t == BaseType::Boolean
+    }
+    fn read<V: VariableValues>(values: &V, vr: u32) -> Option<Out> {
+        values.boolean(vr).map(Out::from_bool)
+    }
+    fn value(b: In) -> Option<Value> {
+        Some(Value::Boolean(b.is_true()))
     }
 }
 
@@ -109,7 +251,7 @@ impl<S: Standard, M: Model> Instance<S, M> {
     /// Checks one value of a set: a variable of this type, settable in this state, of the
     /// table's type, finite and in range.
     fn check_set<T: ValueType>(&self, r: u32, x: T::In) -> Result<(Value, bool), Status> {
-        let function = T::SET;
+        let function = T::Names::SET;
         if S::TIME_VALUE_REFERENCE == Some(r) {
             return Err(self.fail(
                 function,
@@ -117,7 +259,7 @@ impl<S: Standard, M: Model> Instance<S, M> {
                 &format!("cannot set time (value reference {r}): it is the independent variable"),
             ));
         }
-        let v = self.variable(function, r, T::NAME, T::matches)?;
+        let v = self.variable(function, r, T::Names::NAME, T::matches)?;
         if !self.settable(v) {
             return Err(self.refuse_set(function, v));
         }
@@ -157,7 +299,7 @@ impl<S: Standard, M: Model> Instance<S, M> {
                 format!(
                     "value reference {r} is of type {}, not {}",
                     S::type_name(BaseType::Real),
-                    T::NAME
+                    T::Names::NAME
                 )
             })
         }))
@@ -165,7 +307,7 @@ impl<S: Standard, M: Model> Instance<S, M> {
 
     /// Reads `refs` into `out`.
     pub fn get_values<T: ValueType>(&mut self, refs: &[u32], out: &mut [T::Out]) -> Status {
-        let function = T::GET;
+        let function = T::Names::GET;
         self.refresh();
         for (r, slot) in refs.iter().zip(out.iter_mut()) {
             match self.value_of::<T>(*r) {
@@ -173,13 +315,13 @@ impl<S: Standard, M: Model> Instance<S, M> {
                 Some(Err(message)) => return self.fail(function, Status::Error, &message),
                 None => {
                     // The table lookup is needed only to say why `r` is refused.
-                    if let Err(status) = self.variable(function, *r, T::NAME, T::matches) {
+                    if let Err(status) = self.variable(function, *r, T::Names::NAME, T::matches) {
                         return status;
                     }
                     return self.fail(
                         function,
                         Status::Error,
-                        &format!("value reference {r} has no {} value", T::NAME),
+                        &format!("value reference {r} has no {} value", T::Names::NAME),
                     );
                 }
             }
@@ -192,7 +334,7 @@ impl<S: Standard, M: Model> Instance<S, M> {
     /// stepping that the model's check refuses restores every value of the call. So a refused
     /// call changes nothing.
     pub fn set_values<T: ValueType>(&mut self, refs: &[u32], values: &[T::In]) -> Status {
-        let function = T::SET;
+        let function = T::Names::SET;
         let mut tunes = false;
         for (r, x) in refs.iter().zip(values) {
             match self.check_set::<T>(*r, *x) {
@@ -218,7 +360,7 @@ impl<S: Standard, M: Model> Instance<S, M> {
                 return self.fail(
                     function,
                     Status::Error,
-                    &format!("value reference {r} has no {} slot", T::NAME),
+                    &format!("value reference {r} has no {} slot", T::Names::NAME),
                 );
             }
         }
@@ -272,9 +414,9 @@ pub unsafe fn get<S: Standard, M: Model, T: ValueType>(
 ) -> Status {
     // SAFETY: `c` as the caller's contract says.
     let instance = unsafe { instance_mut::<S, M>(c) };
-    run(instance, T::GET, allowed, |inst| {
+    run(instance, T::Names::GET, allowed, |inst| {
         let null = vr.is_null() || value.is_null();
-        if let Err(status) = check_arrays(inst, T::GET, null, nvr, n_values) {
+        if let Err(status) = check_arrays(inst, T::Names::GET, null, nvr, n_values) {
             return status;
         }
         // SAFETY: both arrays hold `nvr` elements (the caller's contract), checked
@@ -298,9 +440,9 @@ pub unsafe fn set<S: Standard, M: Model, T: ValueType>(
 ) -> Status {
     // SAFETY: `c` as the caller's contract says.
     let instance = unsafe { instance_mut::<S, M>(c) };
-    run(instance, T::SET, allowed, |inst| {
+    run(instance, T::Names::SET, allowed, |inst| {
         let null = vr.is_null() || value.is_null();
-        if let Err(status) = check_arrays(inst, T::SET, null, nvr, n_values) {
+        if let Err(status) = check_arrays(inst, T::Names::SET, null, nvr, n_values) {
             return status;
         }
         // SAFETY: both arrays hold `nvr` elements (the caller's contract), checked non-null.

@@ -3,7 +3,6 @@
 
 use crate::ffi::{Fmi2CallbackFunctions, Fmi2Status};
 use core::ffi::CStr;
-use fmi_core::log_filter::LogFilter;
 use fmi_core::message::{Format, MESSAGE_CAPACITY, c_message};
 
 /// The category a message of this status is logged under.
@@ -15,12 +14,6 @@ pub fn category_name(status: Fmi2Status) -> &'static CStr {
         Fmi2Status::Error => c"logStatusError",
         Fmi2Status::Fatal => c"logStatusFatal",
     }
-}
-
-/// At fmi2Instantiate: every category as `loggingOn` says (errors are reported regardless, see
-/// `fmi_core::log_filter`).
-pub const fn initial_filter(logging_on: bool) -> LogFilter {
-    LogFilter::at_instantiation(logging_on)
 }
 
 /// Calls the master's logger, if any. `%` is doubled because masters format the message with

@@ -7,13 +7,11 @@
 //! cover only the pointer operations. Each body runs in the core's frame, so a panic becomes
 //! fmi2Fatal with a log message instead of unwinding into C.
 
-pub mod fmu_state;
 pub mod log;
 pub mod model_exchange;
 pub mod unsupported;
 pub mod values;
 
-pub use fmu_state::*;
 pub use model_exchange::*;
 pub use unsupported::*;
 pub use values::*;
@@ -22,13 +20,12 @@ use crate::ffi::*;
 use core::ffi::{CStr, c_char};
 use fmi_core::description::BaseType;
 use fmi_core::instance::{self as core_instance, Instantiation, ModelExchangeHooks, Standard};
-use fmi_core::log_filter::{LogFilter, Severity};
 use fmi_core::model::Model;
 use fmi_core::panics;
 use fmi_core::raw::{slice, text};
 use fmi_core::resource::file_uri_to_path;
 use fmi_core::{Interface, Status};
-use log::{emit, initial_filter};
+use log::emit;
 use std::ffi::CString;
 
 pub use fmi_core::State;
@@ -43,6 +40,8 @@ impl Standard for Fmi2 {
     const FMU_STATE: &'static str = "FMUstate";
     const SET_FMU_STATE: &'static str = "fmi2SetFMUstate";
     const NULL_ARRAYS: &'static str = "vr[] or value[] is NULL";
+    const NOT_MODEL_EXCHANGE: Option<&'static str> =
+        Some("this instance was instantiated as fmi2CoSimulation, not fmi2ModelExchange");
 
     /// FMI 2.0 calls Step Mode stepComplete.
     fn state_name(state: State) -> &'static str {
@@ -59,14 +58,6 @@ impl Standard for Fmi2 {
             BaseType::Enumeration(_) => "Enumeration (read and written as Integer)",
             BaseType::Boolean => "Boolean",
         }
-    }
-
-    fn initial_filter(logging_on: bool) -> LogFilter {
-        initial_filter(logging_on)
-    }
-
-    fn passes(filter: &LogFilter, status: Status) -> bool {
-        filter.passes(Severity::of(status))
     }
 
     fn emit(callbacks: &Fmi2CallbackFunctions, name: &CStr, status: Status, message: &str) {
@@ -130,16 +121,6 @@ pub mod mask {
         | Terminated.bit()
         | Error.bit();
     pub const GET_NOMINALS: u16 = Instantiated.bit() | GET_CONTINUOUS;
-}
-
-/// The instance behind a component, or `None` for null.
-///
-/// # Safety
-/// `c` is null or a pointer returned by fmi2Instantiate of `M`, not yet freed, and not used by
-/// another call at the same time (the standard's rule for one instance).
-unsafe fn component<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Instance<M>> {
-    // SAFETY: by the contract above.
-    unsafe { core_instance::instance_mut::<Fmi2, M>(c) }
 }
 
 /// The core's frame (`fmi_core::instance::run`), answering with the FMI 2.0 status.
@@ -334,7 +315,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> Fmi2Status {
     const F: &str = "fmi2SetDebugLogging";
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { component::<M>(c) };
+    let instance = unsafe { core_instance::instance_mut::<Fmi2, M>(c) };
     run(instance, F, mask::SET_DEBUG_LOGGING, |inst| {
         if n_categories > 0 && categories.is_null() {
             return inst.fail(F, Status::Error, "categories[] is NULL");
@@ -373,7 +354,7 @@ pub unsafe fn setup_experiment<M: Model>(
 ) -> Fmi2Status {
     const F: &str = "fmi2SetupExperiment";
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { component::<M>(c) };
+    let instance = unsafe { core_instance::instance_mut::<Fmi2, M>(c) };
     run(instance, F, mask::INSTANTIATED, |inst| {
         inst.set_start_time(F, start_time)
             .err()
@@ -386,47 +367,13 @@ pub unsafe fn setup_experiment<M: Model>(
 pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
     let f = "fmi2EnterInitializationMode";
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { component::<M>(c) };
+    let instance = unsafe { core_instance::instance_mut::<Fmi2, M>(c) };
     run(
         instance,
         f,
         mask::INSTANTIATED,
         Instance::enter_initialization_mode,
     )
-}
-
-/// # Safety
-/// `c` as the standard specifies.
-pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    const F: &str = "fmi2ExitInitializationMode";
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { component::<M>(c) };
-    run(instance, F, mask::INITIALIZATION_MODE, |inst| {
-        inst.exit_initialization_mode(F)
-    })
-}
-
-/// # Safety
-/// `c` as the standard specifies.
-pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { component::<M>(c) };
-    run(
-        instance,
-        "fmi2Terminate",
-        mask::TERMINATE,
-        Instance::terminate,
-    )
-}
-
-/// fmi2Reset: back to the state right after fmi2Instantiate, every variable at its start value.
-///
-/// # Safety
-/// `c` as the standard specifies.
-pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { component::<M>(c) };
-    run(instance, "fmi2Reset", mask::FREE_INSTANCE, Instance::reset)
 }
 
 /// fmi2DoStep. Allocation-free on the success path.
@@ -441,7 +388,7 @@ pub unsafe fn do_step<M: Model>(
 ) -> Fmi2Status {
     const F: &str = "fmi2DoStep";
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { component::<M>(c) };
+    let instance = unsafe { core_instance::instance_mut::<Fmi2, M>(c) };
     run(instance, F, mask::DO_STEP, |inst| inst.do_step(F, t, h))
 }
 
@@ -458,7 +405,7 @@ unsafe fn status_query<M: Model>(
     write: impl FnOnce(&Instance<M>, Fmi2StatusKind) -> bool,
 ) -> Fmi2Status {
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { component::<M>(c) };
+    let instance = unsafe { core_instance::instance_mut::<Fmi2, M>(c) };
     run(instance, function, mask::GET_STATUS, |inst| {
         if write(inst, kind) {
             Status::Ok

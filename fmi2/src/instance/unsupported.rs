@@ -1,7 +1,7 @@
 //! The functions whose capability the layer declares absent (`capabilities`, the declaration
 //! the XML is written from): each call says why it is refused, with the attribute.
 
-use super::{Fmi2, component, mask, run};
+use super::{Fmi2, mask, run};
 use crate::capabilities::{
     CAN_INTERPOLATE_INPUTS, MAX_OUTPUT_DERIVATIVE_ORDER, PROVIDES_DIRECTIONAL_DERIVATIVE,
 };
@@ -81,7 +81,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
 /// `c` as the standard specifies.
 pub unsafe fn cancel_step<M: Model>(c: Fmi2Component) -> Fmi2Status {
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { component::<M>(c) };
+    let instance = unsafe { core_instance::instance_mut::<Fmi2, M>(c) };
     run(instance, "fmi2CancelStep", mask::CANCEL_STEP, |_| {
         Status::Error
     })

@@ -3,72 +3,17 @@
 
 use super::{Fmi2, mask};
 use crate::ffi::*;
-use fmi_core::description::{BaseType, Value};
 use fmi_core::instance::values::{self as core_values, ValueType};
-use fmi_core::model::{Model, VariableValues};
+use fmi_core::model::Model;
+
+fmi_core::type_names!("fmi2": RealNames = "Real", IntegerNames = "Integer", BooleanNames = "Boolean");
 
 /// fmi2Real.
-pub enum Real {}
+pub type Real = core_values::Float64<RealNames>;
 /// fmi2Integer, also for enumerations.
-pub enum Integer {}
+pub type Integer = core_values::Int32<IntegerNames, true>;
 /// fmi2Boolean.
-pub enum Boolean {}
-
-impl ValueType for Real {
-    type Out = f64;
-    type In = f64;
-    const NAME: &'static str = "Real";
-    const GET: &'static str = "fmi2GetReal";
-    const SET: &'static str = "fmi2SetReal";
-    fn matches(t: BaseType) -> bool {
-        t == BaseType::Real
-    }
-    fn read<V: VariableValues>(values: &V, vr: u32) -> Option<f64> {
-        values.real(vr)
-    }
-    fn value(x: f64) -> Option<Value> {
-        Some(Value::Real(x))
-    }
-    fn declared(x: f64) -> Option<f64> {
-        Some(x)
-    }
-}
-
-impl ValueType for Integer {
-    type Out = Fmi2Integer;
-    type In = Fmi2Integer;
-    const NAME: &'static str = "Integer";
-    const GET: &'static str = "fmi2GetInteger";
-    const SET: &'static str = "fmi2SetInteger";
-    fn matches(t: BaseType) -> bool {
-        matches!(t, BaseType::Integer | BaseType::Enumeration(_))
-    }
-    fn read<V: VariableValues>(values: &V, vr: u32) -> Option<Fmi2Integer> {
-        values.integer(vr)
-    }
-    fn value(x: Fmi2Integer) -> Option<Value> {
-        Some(Value::Integer(x))
-    }
-}
-
-impl ValueType for Boolean {
-    type Out = Fmi2Boolean;
-    type In = Fmi2Boolean;
-    const NAME: &'static str = "Boolean";
-    const GET: &'static str = "fmi2GetBoolean";
-    const SET: &'static str = "fmi2SetBoolean";
-    fn matches(t: BaseType) -> bool {
-        t == BaseType::Boolean
-    }
-    fn read<V: VariableValues>(values: &V, vr: u32) -> Option<Fmi2Boolean> {
-        values
-            .boolean(vr)
-            .map(|b| if b { FMI2_TRUE } else { FMI2_FALSE })
-    }
-    fn value(x: Fmi2Boolean) -> Option<Value> {
-        Some(Value::Boolean(x != FMI2_FALSE))
-    }
-}
+pub type Boolean = core_values::Boolean<BooleanNames, Fmi2Boolean, Fmi2Boolean>;
 
 /// fmi2GetReal, fmi2GetInteger, fmi2GetBoolean.
 ///
@@ -120,30 +65,6 @@ pub unsafe fn no_strings<M: Model>(
     }
     .into()
 }
-
-/// A typed `fmi2Get<Type>` or `fmi2Set<Type>` with the standard's signature.
-macro_rules! typed {
-    ($name:ident = $body:ident::<$t:ty>($values:ty)) => {
-        /// # Safety
-        /// As the standard specifies.
-        pub unsafe fn $name<M: Model>(
-            c: Fmi2Component,
-            vr: *const Fmi2ValueReference,
-            nvr: usize,
-            value: $values,
-        ) -> Fmi2Status {
-            // SAFETY: the arrays as this function's contract says.
-            unsafe { $body::<M, $t>(c, vr, nvr, value) }
-        }
-    };
-}
-
-typed!(get_real = get::<Real>(*mut f64));
-typed!(get_integer = get::<Integer>(*mut Fmi2Integer));
-typed!(get_boolean = get::<Boolean>(*mut Fmi2Boolean));
-typed!(set_real = set::<Real>(*const f64));
-typed!(set_integer = set::<Integer>(*const Fmi2Integer));
-typed!(set_boolean = set::<Boolean>(*const Fmi2Boolean));
 
 /// # Safety
 /// As the standard specifies.

@@ -14,19 +14,16 @@ use crate::model_exchange::ContinuousModel;
 use core::ffi::{CStr, c_char};
 use fmi_core::description::BaseType;
 use fmi_core::instance::{self as core_instance, Instantiation, ModelExchangeHooks, Standard};
-use fmi_core::log_filter::{LogFilter, Severity};
 use fmi_core::panics;
 use fmi_core::raw::{slice, text};
 use fmi_core::{Interface, Status};
 use std::path::PathBuf;
 
-mod fmu_state;
 mod log;
 mod model_exchange;
 mod unsupported;
 mod values;
 
-pub use fmu_state::*;
 pub use model_exchange::*;
 pub use unsupported::*;
 pub use values::*;
@@ -66,21 +63,11 @@ impl Standard for Fmi3 {
         }
     }
 
-    /// The enabled log categories: all of them with `loggingOn`, none without (FMI 3.0: then
-    /// only errors are logged), changed by fmi3SetDebugLogging.
-    fn initial_filter(logging_on: bool) -> LogFilter {
-        LogFilter::at_instantiation(logging_on)
-    }
-
-    fn passes(filter: &LogFilter, status: Status) -> bool {
-        filter.passes(Severity::of(status))
-    }
-
     fn emit(callbacks: &Callbacks, _name: &CStr, status: Status, message: &str) {
         emit(
             callbacks.log_message,
             callbacks.environment,
-            status.into(),
+            status,
             message,
         );
     }
@@ -134,29 +121,6 @@ pub mod mask {
         | Terminated.bit()
         | Error.bit();
     pub const GET_NOMINALS: u16 = Instantiated.bit() | GET_CONTINUOUS;
-}
-
-/// The instance behind an `fmi3Instance`, or `None` for null.
-///
-/// # Safety
-/// `c` is null or a pointer returned by one of the fmi3Instantiate functions of `M`, not yet
-/// freed, and not used by another call at the same time (the standard's rule for one instance).
-pub(crate) unsafe fn instance_mut<'a, M: Fmi3Model>(
-    c: Fmi3Instance,
-) -> Option<&'a mut Instance<M>> {
-    // SAFETY: by the contract above.
-    unsafe { core_instance::instance_mut::<Fmi3, M>(c) }
-}
-
-/// The core's frame (`fmi_core::instance::run`), answering with the FMI 3.0 status.
-#[inline]
-pub(crate) fn with_instance<M: Fmi3Model>(
-    instance: Option<&mut Instance<M>>,
-    function: &str,
-    allowed: u16,
-    body: impl FnOnce(&mut Instance<M>) -> Status,
-) -> Fmi3Status {
-    core_instance::run(instance, function, allowed, body).into()
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -366,8 +330,8 @@ pub unsafe fn set_debug_logging<M: Fmi3Model>(
 ) -> Fmi3Status {
     const F: &str = "fmi3SetDebugLogging";
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(instance, F, mask::ANY, |inst| {
+    let instance = unsafe { core_instance::instance_mut::<Fmi3, M>(c) };
+    core_instance::run(instance, F, mask::ANY, |inst| {
         if n_categories > 0 && categories.is_null() {
             return inst.fail(F, Status::Error, "categories[] is NULL");
         }
@@ -401,50 +365,13 @@ pub unsafe fn enter_initialization_mode<M: Fmi3Model>(
 ) -> Fmi3Status {
     const F: &str = "fmi3EnterInitializationMode";
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(instance, F, mask::INSTANTIATED, |inst| {
+    let instance = unsafe { core_instance::instance_mut::<Fmi3, M>(c) };
+    core_instance::run(instance, F, mask::INSTANTIATED, |inst| {
         match inst.set_start_time(F, start_time) {
             Ok(()) => inst.enter_initialization_mode(),
             Err(status) => status,
         }
     })
-}
-
-/// fmi3ExitInitializationMode: to Step Mode, Event Mode or Clock Activation Mode, as the
-/// interface says.
-///
-/// # Safety
-/// `c` as for `instance_mut`.
-pub unsafe fn exit_initialization_mode<M: Fmi3Model>(c: Fmi3Instance) -> Fmi3Status {
-    const F: &str = "fmi3ExitInitializationMode";
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(instance, F, mask::INITIALIZATION_MODE, |inst| {
-        inst.exit_initialization_mode(F)
-    })
-}
-
-/// # Safety
-/// `c` as for `instance_mut`.
-pub unsafe fn terminate<M: Fmi3Model>(c: Fmi3Instance) -> Fmi3Status {
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(
-        instance,
-        "fmi3Terminate",
-        mask::TERMINATE,
-        Instance::terminate,
-    )
-}
-
-/// fmi3Reset: back to the state right after instantiation, every variable at its start value.
-///
-/// # Safety
-/// `c` as for `instance_mut`.
-pub unsafe fn reset<M: Fmi3Model>(c: Fmi3Instance) -> Fmi3Status {
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(instance, "fmi3Reset", mask::ANY, Instance::reset)
 }
 
 /// fmi3DoStep. Allocation-free on the success path. A discarded step leaves the instance in
@@ -474,8 +401,8 @@ pub unsafe fn do_step<M: Fmi3Model>(
         }
     }
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(instance, F, mask::STEP_MODE, |inst| {
+    let instance = unsafe { core_instance::instance_mut::<Fmi3, M>(c) };
+    core_instance::run(instance, F, mask::STEP_MODE, |inst| {
         if event_handling_needed.is_null()
             || terminate_simulation.is_null()
             || early_return.is_null()

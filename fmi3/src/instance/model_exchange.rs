@@ -1,27 +1,13 @@
-//! The FMI 3.0 Model Exchange functions, over a `ContinuousModel` and the core's bodies
-//! (`fmi_core::instance::model_exchange`): the importer's solver sets time and states and
-//! reads derivatives and event indicators.
+//! The FMI 3.0 Model Exchange functions of its own signatures, over a `ContinuousModel`; the
+//! others are the core's bodies (`fmi_core::instance::model_exchange`), forwarded by
+//! `export_fmi3!`.
 
-use super::{State, instance_mut, mask, with_instance};
+use super::{Fmi3, mask};
 use crate::Fmi3Model;
 use crate::ffi::*;
-use crate::model_exchange::{Array, ContinuousModel};
+use crate::model_exchange::ContinuousModel;
 use fmi_core::Status;
-
-/// fmi3EnterEventMode: from Continuous-Time Mode.
-///
-/// # Safety
-/// `c` as for `instance_mut`.
-pub unsafe fn enter_event_mode<M: ContinuousModel + Fmi3Model>(c: Fmi3Instance) -> Fmi3Status {
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(
-        instance,
-        "fmi3EnterEventMode",
-        mask::CONTINUOUS_TIME_MODE,
-        |inst| inst.enter_mode(State::EventMode),
-    )
-}
+use fmi_core::instance as core_instance;
 
 /// fmi3UpdateDiscreteStates: the model's event action; no further event iteration, no time
 /// events.
@@ -39,8 +25,8 @@ pub unsafe fn update_discrete_states<M: ContinuousModel + Fmi3Model>(
 ) -> Fmi3Status {
     const F: &str = "fmi3UpdateDiscreteStates";
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(instance, F, mask::EVENT_MODE, |inst| {
+    let instance = unsafe { core_instance::instance_mut::<Fmi3, M>(c) };
+    core_instance::run(instance, F, mask::EVENT_MODE, |inst| {
         let flags = [
             discrete_states_need_update,
             terminate_simulation,
@@ -66,21 +52,6 @@ pub unsafe fn update_discrete_states<M: ContinuousModel + Fmi3Model>(
     })
 }
 
-/// # Safety
-/// `c` as for `instance_mut`.
-pub unsafe fn enter_continuous_time_mode<M: ContinuousModel + Fmi3Model>(
-    c: Fmi3Instance,
-) -> Fmi3Status {
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(
-        instance,
-        "fmi3EnterContinuousTimeMode",
-        mask::EVENT_MODE,
-        |inst| inst.enter_mode(State::ContinuousTimeMode),
-    )
-}
-
 /// fmi3CompletedIntegratorStep: nothing to do (needsCompletedIntegratorStep="false").
 ///
 /// # Safety
@@ -93,8 +64,8 @@ pub unsafe fn completed_integrator_step<M: ContinuousModel + Fmi3Model>(
 ) -> Fmi3Status {
     const F: &str = "fmi3CompletedIntegratorStep";
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(instance, F, mask::CONTINUOUS_TIME_MODE, |inst| {
+    let instance = unsafe { core_instance::instance_mut::<Fmi3, M>(c) };
+    core_instance::run(instance, F, mask::CONTINUOUS_TIME_MODE, |inst| {
         if enter_event_mode.is_null() || terminate_simulation.is_null() {
             return inst.fail(
                 F,
@@ -112,103 +83,6 @@ pub unsafe fn completed_integrator_step<M: ContinuousModel + Fmi3Model>(
     })
 }
 
-/// # Safety
-/// `c` as for `instance_mut`.
-pub unsafe fn set_time<M: ContinuousModel + Fmi3Model>(c: Fmi3Instance, time: f64) -> Fmi3Status {
-    const F: &str = "fmi3SetTime";
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(instance, F, mask::SET_TIME, |i| i.set_model_time(F, time))
-}
-
-/// Non-finite states are refused (fmi3Discard: the solver may retry with a smaller step), and
-/// the states are left as they were.
-///
-/// # Safety
-/// `c` as for `instance_mut`; `x` valid for `n` elements.
-pub unsafe fn set_continuous_states<M: ContinuousModel + Fmi3Model>(
-    c: Fmi3Instance,
-    x: *const f64,
-    n: usize,
-) -> Fmi3Status {
-    const F: &str = "fmi3SetContinuousStates";
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(instance, F, mask::CONTINUOUS_TIME_MODE, |inst| {
-        // SAFETY: `x` holds `n` elements (this function's contract).
-        unsafe { inst.set_continuous_states(F, x, n) }
-    })
-}
-
-/// The body of the functions that fill an array from the model: derivatives, event indicators,
-/// states, nominals. A non-finite result is fmi3Error with the element named, never a silent NaN.
-///
-/// # Safety
-/// `c` as for `instance_mut`; `out` valid for `n` elements.
-unsafe fn fill<M: ContinuousModel + Fmi3Model>(
-    c: Fmi3Instance,
-    function: &'static str,
-    allowed: u16,
-    array: Array,
-    out: *mut f64,
-    n: usize,
-) -> Fmi3Status {
-    // SAFETY: `c` as the standard specifies (the caller's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(instance, function, allowed, |inst| {
-        // SAFETY: `out` holds `n` elements (the caller's contract).
-        unsafe { inst.fill(function, array, out, n) }
-    })
-}
-
-/// # Safety
-/// `dx` valid for `n` elements.
-pub unsafe fn get_continuous_state_derivatives<M: ContinuousModel + Fmi3Model>(
-    c: Fmi3Instance,
-    dx: *mut f64,
-    n: usize,
-) -> Fmi3Status {
-    let (f, allowed) = ("fmi3GetContinuousStateDerivatives", mask::GET_CONTINUOUS);
-    // SAFETY: `c` and the array as this function's contract says.
-    unsafe { fill::<M>(c, f, allowed, Array::Derivatives, dx, n) }
-}
-
-/// # Safety
-/// `z` valid for `n` elements.
-pub unsafe fn get_event_indicators<M: ContinuousModel + Fmi3Model>(
-    c: Fmi3Instance,
-    z: *mut f64,
-    n: usize,
-) -> Fmi3Status {
-    let (f, allowed) = ("fmi3GetEventIndicators", mask::GET_CONTINUOUS);
-    // SAFETY: `c` and the array as this function's contract says.
-    unsafe { fill::<M>(c, f, allowed, Array::EventIndicators, z, n) }
-}
-
-/// # Safety
-/// `x` valid for `n` elements.
-pub unsafe fn get_continuous_states<M: ContinuousModel + Fmi3Model>(
-    c: Fmi3Instance,
-    x: *mut f64,
-    n: usize,
-) -> Fmi3Status {
-    let (f, allowed) = ("fmi3GetContinuousStates", mask::GET_CONTINUOUS);
-    // SAFETY: `c` and the array as this function's contract says.
-    unsafe { fill::<M>(c, f, allowed, Array::States, x, n) }
-}
-
-/// # Safety
-/// `nominals` valid for `n` elements.
-pub unsafe fn get_nominals_of_continuous_states<M: ContinuousModel + Fmi3Model>(
-    c: Fmi3Instance,
-    nominals: *mut f64,
-    n: usize,
-) -> Fmi3Status {
-    let (f, allowed) = ("fmi3GetNominalsOfContinuousStates", mask::GET_NOMINALS);
-    // SAFETY: `c` and the array as this function's contract says.
-    unsafe { fill::<M>(c, f, allowed, Array::Nominals, nominals, n) }
-}
-
 /// fmi3GetNumberOfContinuousStates / fmi3GetNumberOfEventIndicators.
 ///
 /// # Safety
@@ -220,8 +94,8 @@ pub unsafe fn get_number_of<M: ContinuousModel + Fmi3Model>(
     count: usize,
 ) -> Fmi3Status {
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { instance_mut::<M>(c) };
-    with_instance(instance, function, mask::ANY, |inst| {
+    let instance = unsafe { core_instance::instance_mut::<Fmi3, M>(c) };
+    core_instance::run(instance, function, mask::ANY, |inst| {
         if n.is_null() {
             return inst.fail(function, Status::Error, "the out argument is NULL");
         }

@@ -13,5 +13,5 @@ use fmi_core::instance as core_instance;
 pub unsafe fn unsupported<M: Fmi3Model>(c: Fmi3Instance, function: &str, why: &str) -> Fmi3Status {
     let why = format!("not supported: {why}");
     // SAFETY: `c` as the standard specifies (this function's contract).
-    unsafe { core_instance::unsupported::<Fmi3, M>(c, function, mask::ANY, &why) }.into()
+    unsafe { core_instance::unsupported::<Fmi3, M>(c, function, mask::ANY, &why) }
 }
