@@ -13,11 +13,13 @@ pub mod bode;
 pub mod clocked;
 pub mod coupling;
 pub mod fmu;
+pub mod gauss_seidel;
 pub mod ident;
 pub mod linalg;
 pub mod mapping;
 pub mod metrics;
 pub mod scenarios;
+pub mod system;
 
 pub type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error + Send + Sync>>;
 

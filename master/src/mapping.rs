@@ -304,13 +304,13 @@ fn attr(e: &BytesStart, key: &str) -> Result<Option<String>> {
 fn attr_f64(e: &BytesStart, key: &str, default: f64) -> Result<f64> {
     match attr(e, key)? {
         None => Ok(default),
-        Some(s) => s
-            .trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|x| x.is_finite())
-            .ok_or_else(|| format!("{key}=\"{s}\" is not a finite number").into()),
+        Some(s) => finite(&s).ok_or_else(|| format!("{key}=\"{s}\" is not a finite number").into()),
     }
+}
+
+/// An XML attribute's number: a finite f64, surrounding blanks allowed.
+pub(crate) fn finite(text: &str) -> Option<f64> {
+    text.trim().parse::<f64>().ok().filter(|x| x.is_finite())
 }
 
 /// The modelDescription.xml of a packed FMU: every variable's type, causality and range.

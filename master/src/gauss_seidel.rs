@@ -1,0 +1,199 @@
+//! An SSP system's components as one plant: Co-Simulation slaves stepped Gauss-Seidel in the
+//! order [`Flat`] gives, each component's inputs set from the newest outputs of the components
+//! before it (and, across a delayed connection, from the previous communication step).
+//!
+//! The value references, the buffers and the order are resolved once in [`SystemSlave::new`];
+//! a step allocates nothing.
+
+use crate::Result;
+use crate::coupling::transform;
+use crate::fmu::{Fmu, Slave};
+use crate::mapping::{Port, model_variables, typed};
+use crate::system::{Flat, Source};
+
+/// Where an input's value is read: a slot of a component's outputs or of the top inputs.
+#[derive(Clone, Debug)]
+struct Feed {
+    component: Option<usize>,
+    slot: usize,
+    transformation: Port,
+}
+
+struct Member {
+    slave: Slave,
+    input_vrs: Vec<u32>,
+    feeds: Vec<Feed>,
+    inputs: Vec<f64>,
+    /// The outputs something reads, and their newest values.
+    output_vrs: Vec<u32>,
+    outputs: Vec<f64>,
+}
+
+/// A system of Co-Simulation slaves with the interface of one plant: inputs and outputs are the
+/// top system's connectors.
+pub struct SystemSlave {
+    members: Vec<Member>,
+    input_names: Vec<String>,
+    inputs: Vec<f64>,
+    output_names: Vec<String>,
+    output_feeds: Vec<Feed>,
+}
+
+fn index_of(names: &[String], name: &str, what: &str) -> Result<usize> {
+    names.iter().position(|n| n == name).ok_or_else(|| {
+        format!(
+            "the system has no {what} connector `{name}`; it has: {}",
+            names.join(", ")
+        )
+        .into()
+    })
+}
+
+impl SystemSlave {
+    /// Loads every component's FMU, instantiates it as `<label>.<path>` and sets its bound
+    /// parameters (their types from its modelDescription.xml).
+    pub fn new(flat: &Flat, label: &str) -> Result<SystemSlave> {
+        let mut input_names: Vec<String> = Vec::new();
+        let mut wanted: Vec<Vec<String>> = vec![Vec::new(); flat.components.len()];
+        let mut feed = |source: &Source, wanted: &mut Vec<Vec<String>>| -> Feed {
+            let names = match source.component {
+                Some(c) => &mut wanted[c],
+                None => &mut input_names,
+            };
+            let slot = match names.iter().position(|n| *n == source.connector) {
+                Some(slot) => slot,
+                None => {
+                    names.push(source.connector.clone());
+                    names.len() - 1
+                }
+            };
+            Feed {
+                component: source.component,
+                slot,
+                transformation: Port {
+                    name: source.connector.clone(),
+                    gain: source.factor,
+                    offset: source.offset,
+                },
+            }
+        };
+        let feeds: Vec<Vec<Feed>> = flat
+            .components
+            .iter()
+            .map(|c| c.inputs.iter().map(|(_, s)| feed(s, &mut wanted)).collect())
+            .collect();
+        let output_feeds: Vec<Feed> = flat
+            .outputs
+            .iter()
+            .map(|(_, s)| feed(s, &mut wanted))
+            .collect();
+        let mut members = Vec::with_capacity(flat.components.len());
+        for ((component, feeds), wanted) in flat.components.iter().zip(feeds).zip(wanted) {
+            let fmu = Fmu::load(&component.source)
+                .map_err(|e| format!("component {}: {e}", component.path))?;
+            let vars = model_variables(&component.source)?;
+            let mut slave = fmu.instantiate(&format!("{label}.{}", component.path))?;
+            let who = format!("component {}", component.path);
+            for (name, value) in typed(&component.parameters, &vars, &who)? {
+                slave.set(&name, value)?;
+            }
+            let vr = |name: &str| -> Result<u32> {
+                fmu.vr(name)
+                    .map_err(|e| format!("component {}: {e}", component.path).into())
+            };
+            members.push(Member {
+                slave,
+                input_vrs: component
+                    .inputs
+                    .iter()
+                    .map(|(n, _)| vr(n))
+                    .collect::<Result<_>>()?,
+                inputs: vec![0.0; feeds.len()],
+                feeds,
+                output_vrs: wanted.iter().map(|n| vr(n)).collect::<Result<_>>()?,
+                outputs: vec![0.0; wanted.len()],
+            });
+        }
+        Ok(SystemSlave {
+            members,
+            inputs: vec![0.0; input_names.len()],
+            input_names,
+            output_names: flat.outputs.iter().map(|(n, _)| n.clone()).collect(),
+            output_feeds,
+        })
+    }
+
+    /// The index of a top input connector, for [`SystemSlave::set_input`].
+    pub fn input(&self, name: &str) -> Result<usize> {
+        index_of(&self.input_names, name, "connected input")
+    }
+
+    /// The index of a top output connector, for [`SystemSlave::output`].
+    pub fn output_index(&self, name: &str) -> Result<usize> {
+        index_of(&self.output_names, name, "output")
+    }
+
+    pub fn set_input(&mut self, index: usize, value: f64) {
+        self.inputs[index] = value;
+    }
+
+    /// A top output's newest value.
+    pub fn output(&self, index: usize) -> f64 {
+        self.read(&self.output_feeds[index])
+    }
+
+    fn read(&self, feed: &Feed) -> f64 {
+        let x = match feed.component {
+            Some(c) => self.members[c].outputs[feed.slot],
+            None => self.inputs[feed.slot],
+        };
+        transform(&feed.transformation, x)
+    }
+
+    /// Sets member `m`'s inputs from the newest values of their sources.
+    fn feed(&mut self, m: usize) -> Result {
+        for k in 0..self.members[m].feeds.len() {
+            let value = self.read(&self.members[m].feeds[k]);
+            self.members[m].inputs[k] = value;
+        }
+        let member = &mut self.members[m];
+        member.slave.set_reals(&member.input_vrs, &member.inputs)
+    }
+
+    fn collect(&mut self, m: usize) -> Result {
+        let member = &mut self.members[m];
+        member
+            .slave
+            .get_reals(&member.output_vrs, &mut member.outputs)
+    }
+
+    /// Set-up and initialization, in the stepping order: each component's inputs come from the
+    /// initial outputs of the components before it.
+    pub fn initialize(&mut self, start: f64, stop: f64) -> Result {
+        for m in 0..self.members.len() {
+            self.members[m].slave.setup_experiment(start, stop)?;
+            self.members[m].slave.enter_initialization_mode()?;
+            self.feed(m)?;
+            self.members[m].slave.exit_initialization_mode()?;
+            self.collect(m)?;
+        }
+        Ok(())
+    }
+
+    /// One communication step from `t` to `t + h`, Gauss-Seidel.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result {
+        for m in 0..self.members.len() {
+            self.feed(m)?;
+            self.members[m].slave.do_step(t, h)?;
+            self.collect(m)?;
+        }
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> Result {
+        for member in &mut self.members {
+            member.slave.terminate()?;
+        }
+        Ok(())
+    }
+}

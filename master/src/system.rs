@@ -1,0 +1,1013 @@
+//! A plant that is an SSP 1.0 system: a `.ssp` archive or a folder with `SystemStructure.ssd`.
+//!
+//! What is read: FMU components (`application/x-fmu-sharedlibrary`, Co-Simulation), nested
+//! `ssd:System` elements to any depth with their connectors, connections between components and
+//! to and from system connectors (an absent `startElement`/`endElement` is the enclosing system),
+//! `ssc:LinearTransformation` on any connection, ParameterBindings at every level, inline or in
+//! `.ssv` files, with `prefix` (prepended to the names of the source's parameters, so a set
+//! written for a component applies at a system level with `prefix="component."`), and
+//! `ssd:DefaultExperiment`. Whatever else changes the meaning of a system (other mapping
+//! transformations, signal dictionaries, parameter mappings, unit definitions, Model Exchange
+//! components, nested `.ssd` sources) is refused with a message naming the element; geometry,
+//! annotations and metadata change nothing and are skipped.
+//!
+//! [`Flat`] resolves the tree into what a master couples: the components under their qualified
+//! names (`outer.inner.component`), every component input's source (another component's output
+//! or an input connector of the top system) with the transformations on the way composed, the
+//! top system's outputs, the parameters of each component (an outer binding overrides an inner
+//! one), and an order in which a Gauss-Seidel master steps them.
+
+use crate::Result;
+use crate::mapping::{finite, read_ssv};
+use quick_xml::events::{BytesStart, Event};
+use std::collections::{BTreeSet, HashMap};
+use std::path::{Path, PathBuf};
+
+/// One XML element: its local name, attributes (local names) and child elements.
+#[derive(Debug)]
+struct Node {
+    name: String,
+    attrs: Vec<(String, String)>,
+    children: Vec<Node>,
+}
+
+impl Node {
+    fn attr(&self, key: &str) -> Option<&str> {
+        self.attrs
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
+    }
+
+    fn need(&self, key: &str) -> Result<&str> {
+        self.attr(key)
+            .ok_or_else(|| format!("<{}> needs {key}=\"...\"", self.name).into())
+    }
+
+    fn number(&self, key: &str, default: f64) -> Result<f64> {
+        match self.attr(key) {
+            None => Ok(default),
+            Some(s) => finite(s).ok_or_else(|| {
+                format!("<{} {key}=\"{s}\">: not a finite number", self.name).into()
+            }),
+        }
+    }
+
+    fn children_named<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a Node> + 'a {
+        self.children.iter().filter(move |c| c.name == name)
+    }
+}
+
+fn start_node(e: &BytesStart) -> Result<Node> {
+    let mut attrs = Vec::new();
+    for a in e.attributes() {
+        let a = a?;
+        let key = String::from_utf8_lossy(a.key.local_name().as_ref()).into_owned();
+        attrs.push((key, a.unescape_value()?.into_owned()));
+    }
+    Ok(Node {
+        name: String::from_utf8_lossy(e.local_name().as_ref()).into_owned(),
+        attrs,
+        children: Vec::new(),
+    })
+}
+
+/// The element tree of an XML document (text content is not needed by SSD or SSV).
+fn parse_tree(xml: &str) -> Result<Node> {
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let mut stack: Vec<Node> = Vec::new();
+    loop {
+        match reader.read_event()? {
+            Event::Start(e) => stack.push(start_node(&e)?),
+            Event::Empty(e) => {
+                let node = start_node(&e)?;
+                match stack.last_mut() {
+                    Some(parent) => parent.children.push(node),
+                    None => return Ok(node),
+                }
+            }
+            Event::End(_) => {
+                let node = stack.pop().ok_or("an end tag without a start")?;
+                match stack.last_mut() {
+                    Some(parent) => parent.children.push(node),
+                    None => return Ok(node),
+                }
+            }
+            Event::Eof => return Err("the document ends inside an element".into()),
+            _ => {}
+        }
+    }
+}
+
+/// Children that change nothing a master computes.
+const SKIPPED: &[&str] = &[
+    "Annotations",
+    "ElementGeometry",
+    "SystemGeometry",
+    "GraphicalElements",
+    "ConnectorGeometry",
+    "ConnectionGeometry",
+    "MetaData",
+];
+
+fn refuse(node: &Node, inside: &str) -> Result {
+    Err(refusal(node, inside))
+}
+
+fn refusal(node: &Node, inside: &str) -> Box<dyn std::error::Error + Send + Sync> {
+    let what = match node.name.as_str() {
+        "SignalDictionaries" | "SignalDictionaryReference" => {
+            "signal dictionaries are not supported: connect the signals directly"
+        }
+        "ParameterMapping" => {
+            "parameter mappings are not supported: give the parameters their connectors' names"
+        }
+        "BooleanMappingTransformation"
+        | "IntegerMappingTransformation"
+        | "EnumerationMappingTransformation" => {
+            "only LinearTransformation is supported on a connection"
+        }
+        "Units" | "Unit" => {
+            "unit conversion is not supported yet: convert with a LinearTransformation and \
+             suppressUnitConversion=\"true\""
+        }
+        _ => "not an element this reader knows",
+    };
+    format!("<{}> in {inside}: {what}", node.name).into()
+}
+
+/// A connector of a component or a system.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Connector {
+    pub name: String,
+    /// `input`, `output`, `parameter`, `calculatedParameter` or `inout`.
+    pub kind: String,
+}
+
+/// One end of a connection: a connector of an element of the system, or of the system itself.
+#[derive(Clone, Debug, PartialEq)]
+pub struct End {
+    pub element: Option<String>,
+    pub connector: String,
+}
+
+/// A connection with its linear transformation (`end = factor · start + offset`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Connection {
+    pub start: End,
+    pub end: End,
+    pub factor: f64,
+    pub offset: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Component {
+    pub name: String,
+    pub source: PathBuf,
+    pub connectors: Vec<Connector>,
+    /// (name, value as text) in binding order, the prefixes applied.
+    pub parameters: Vec<(String, String)>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Element {
+    Component(Component),
+    System(System),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct System {
+    pub name: String,
+    pub connectors: Vec<Connector>,
+    pub elements: Vec<Element>,
+    pub connections: Vec<Connection>,
+    /// (name relative to this system, value as text) in binding order, the prefixes applied.
+    pub parameters: Vec<(String, String)>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct DefaultExperiment {
+    pub start: f64,
+    pub stop: Option<f64>,
+}
+
+/// A `SystemStructure.ssd`, its sources resolved against the folder it lies in.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SystemDescription {
+    pub name: String,
+    pub system: System,
+    pub default_experiment: Option<DefaultExperiment>,
+}
+
+impl SystemDescription {
+    /// Reads a `.ssd` file, or a folder's `SystemStructure.ssd`.
+    pub fn read(path: &Path) -> Result<SystemDescription> {
+        let ssd = if path.is_dir() {
+            path.join("SystemStructure.ssd")
+        } else {
+            path.to_path_buf()
+        };
+        let text = std::fs::read_to_string(&ssd)
+            .map_err(|e| format!("cannot read {}: {e}", ssd.display()))?;
+        let dir = ssd.parent().unwrap_or(Path::new("."));
+        SystemDescription::parse(&text, dir).map_err(|e| format!("{}: {e}", ssd.display()).into())
+    }
+
+    /// Parses SSD text; `dir` is where its `source`s are relative to.
+    pub fn parse(text: &str, dir: &Path) -> Result<SystemDescription> {
+        let root = parse_tree(text)?;
+        if root.name != "SystemStructureDescription" {
+            return Err(format!("<{}> is not an ssd:SystemStructureDescription", root.name).into());
+        }
+        let mut system = None;
+        let mut default_experiment = None;
+        for child in &root.children {
+            match child.name.as_str() {
+                "System" => system = Some(read_system(child, dir)?),
+                "DefaultExperiment" => {
+                    let start = child.number("startTime", 0.0)?;
+                    let stop = child
+                        .attr("stopTime")
+                        .map(|_| child.number("stopTime", 0.0))
+                        .transpose()?;
+                    if stop.is_some_and(|s| s <= start) {
+                        return Err(format!(
+                            "<DefaultExperiment>: stopTime {stop:?} must follow startTime {start}"
+                        )
+                        .into());
+                    }
+                    default_experiment = Some(DefaultExperiment { start, stop });
+                }
+                "Enumerations" => {}
+                n if SKIPPED.contains(&n) => {}
+                _ => refuse(child, "the system structure description")?,
+            }
+        }
+        Ok(SystemDescription {
+            name: root.attr("name").unwrap_or_default().to_string(),
+            system: system.ok_or("the description has no <ssd:System>")?,
+            default_experiment,
+        })
+    }
+}
+
+fn read_connectors(node: &Node, inside: &str) -> Result<Vec<Connector>> {
+    let mut out = Vec::new();
+    for c in &node.children {
+        if c.name != "Connector" {
+            refuse(c, inside)?;
+        }
+        for t in &c.children {
+            if t.attr("unit").is_some() && t.name == "Real" {
+                // A unit on a connector alone converts nothing: without unit definitions
+                // (refused above) the values pass unchanged, as the tool that wrote them meant.
+            } else if !matches!(
+                t.name.as_str(),
+                "Real" | "Integer" | "Boolean" | "String" | "Enumeration" | "Binary"
+            ) && !SKIPPED.contains(&t.name.as_str())
+            {
+                refuse(t, &format!("connector {}", c.need("name")?))?;
+            }
+        }
+        out.push(Connector {
+            name: c.need("name")?.to_string(),
+            kind: c.need("kind")?.to_string(),
+        });
+    }
+    Ok(out)
+}
+
+/// The parameters of ParameterBindings: (name with the binding's prefix, value as text).
+fn read_bindings(node: &Node, dir: &Path, inside: &str) -> Result<Vec<(String, String)>> {
+    let mut out = Vec::new();
+    for b in &node.children {
+        if b.name != "ParameterBinding" {
+            refuse(b, inside)?;
+            continue;
+        }
+        let prefix = b.attr("prefix").unwrap_or_default();
+        let mut set = Vec::new();
+        if let Some(source) = b.attr("source") {
+            if source.starts_with('#') {
+                return Err(format!(
+                    "<ParameterBinding source=\"{source}\"> in {inside}: a reference into the \
+                     document is not supported; give the .ssv file or the values inline"
+                )
+                .into());
+            }
+            set.extend(read_ssv(&dir.join(source))?);
+        }
+        for c in &b.children {
+            match c.name.as_str() {
+                "ParameterValues" => {
+                    for p in c.children_named("ParameterSet") {
+                        set.extend(inline_parameter_set(p)?);
+                    }
+                }
+                n if SKIPPED.contains(&n) => {}
+                _ => refuse(c, inside)?,
+            }
+        }
+        out.extend(set.into_iter().map(|(n, v)| (format!("{prefix}{n}"), v)));
+    }
+    Ok(out)
+}
+
+fn inline_parameter_set(set: &Node) -> Result<Vec<(String, String)>> {
+    let mut out = Vec::new();
+    for list in set.children_named("Parameters") {
+        for p in list.children_named("Parameter") {
+            let name = p.need("name")?;
+            let value = p
+                .children
+                .iter()
+                .find_map(|v| v.attr("value"))
+                .ok_or_else(|| format!("<Parameter name=\"{name}\"> has no value"))?;
+            out.push((name.to_string(), value.to_string()));
+        }
+    }
+    Ok(out)
+}
+
+fn read_end(node: &Node, side: &str) -> Result<End> {
+    Ok(End {
+        element: node.attr(&format!("{side}Element")).map(str::to_string),
+        connector: node.need(&format!("{side}Connector"))?.to_string(),
+    })
+}
+
+fn read_system(node: &Node, dir: &Path) -> Result<System> {
+    let name = node.need("name")?.to_string();
+    let inside = format!("system {name}");
+    let mut system = System {
+        name,
+        connectors: Vec::new(),
+        elements: Vec::new(),
+        connections: Vec::new(),
+        parameters: Vec::new(),
+    };
+    for child in &node.children {
+        match child.name.as_str() {
+            "Connectors" => system.connectors = read_connectors(child, &inside)?,
+            "ParameterBindings" => system.parameters = read_bindings(child, dir, &inside)?,
+            "Elements" => {
+                for e in &child.children {
+                    system.elements.push(match e.name.as_str() {
+                        "Component" => Element::Component(read_component(e, dir)?),
+                        "System" => Element::System(read_system(e, dir)?),
+                        _ => return Err(refusal(e, &inside)),
+                    });
+                }
+            }
+            "Connections" => {
+                for c in &child.children {
+                    if c.name != "Connection" {
+                        refuse(c, &inside)?;
+                    }
+                    let mut connection = Connection {
+                        start: read_end(c, "start")?,
+                        end: read_end(c, "end")?,
+                        factor: 1.0,
+                        offset: 0.0,
+                    };
+                    for t in &c.children {
+                        match t.name.as_str() {
+                            "LinearTransformation" => {
+                                connection.factor = t.number("factor", 1.0)?;
+                                connection.offset = t.number("offset", 0.0)?;
+                            }
+                            n if SKIPPED.contains(&n) => {}
+                            _ => refuse(t, &inside)?,
+                        }
+                    }
+                    system.connections.push(connection);
+                }
+            }
+            n if SKIPPED.contains(&n) => {}
+            _ => refuse(child, &inside)?,
+        }
+    }
+    Ok(system)
+}
+
+fn read_component(node: &Node, dir: &Path) -> Result<Component> {
+    let name = node.need("name")?.to_string();
+    let inside = format!("component {name}");
+    let kind = node
+        .attr("type")
+        .unwrap_or("application/x-fmu-sharedlibrary");
+    if kind != "application/x-fmu-sharedlibrary" {
+        return Err(format!(
+            "<Component name=\"{name}\" type=\"{kind}\">: only FMUs \
+             (application/x-fmu-sharedlibrary) are supported; put a nested system inline"
+        )
+        .into());
+    }
+    if node.attr("implementation") == Some("ModelExchange") {
+        return Err(format!(
+            "<Component name=\"{name}\" implementation=\"ModelExchange\">: Model Exchange is not \
+             supported yet; use the FMU's Co-Simulation interface (implementation=\"CoSimulation\")"
+        )
+        .into());
+    }
+    let mut component = Component {
+        source: dir.join(node.need("source")?),
+        name,
+        connectors: Vec::new(),
+        parameters: Vec::new(),
+    };
+    for child in &node.children {
+        match child.name.as_str() {
+            "Connectors" => component.connectors = read_connectors(child, &inside)?,
+            "ParameterBindings" => component.parameters = read_bindings(child, dir, &inside)?,
+            n if SKIPPED.contains(&n) => {}
+            _ => refuse(child, &inside)?,
+        }
+    }
+    Ok(component)
+}
+
+/// A value's way from its source to where it is used: `factor · source + offset`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Source {
+    /// The index of the component in [`Flat::components`], or `None` for an input connector of
+    /// the top system.
+    pub component: Option<usize>,
+    pub connector: String,
+    pub factor: f64,
+    pub offset: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlatComponent {
+    /// `system.inner.component`, the top system's name left out.
+    pub path: String,
+    pub source: PathBuf,
+    /// (variable, value as text), the outermost binding last so that it wins.
+    pub parameters: Vec<(String, String)>,
+    /// (input connector, where its value comes from), for every connection that ends at the
+    /// component; an input nothing is connected to keeps its start value.
+    pub inputs: Vec<(String, Source)>,
+}
+
+/// A system resolved for a master (see the module's documentation).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Flat {
+    /// In Gauss-Seidel order: every component after the components its inputs come from,
+    /// except across the connections in `delayed`.
+    pub components: Vec<FlatComponent>,
+    /// The top system's output connectors and their sources.
+    pub outputs: Vec<(String, Source)>,
+    /// Feedback loops broken: (component path, input connector) that gets the value of the
+    /// previous communication step.
+    pub delayed: Vec<(String, String)>,
+}
+
+/// Where every connection in the tree ends: (qualified end) → (qualified start, factor, offset).
+type Wiring = HashMap<(String, String), (String, String, f64, f64)>;
+
+fn qualify(path: &str, element: Option<&str>) -> String {
+    match (path.is_empty(), element) {
+        (_, None) => path.to_string(),
+        (true, Some(e)) => e.to_string(),
+        (false, Some(e)) => format!("{path}.{e}"),
+    }
+}
+
+fn collect(
+    system: &System,
+    path: &str,
+    wiring: &mut Wiring,
+    components: &mut Vec<FlatComponent>,
+    systems: &mut Vec<String>,
+    bindings: &mut Vec<(usize, String, String)>,
+    depth: usize,
+) -> Result {
+    systems.push(path.to_string());
+    for (name, value) in &system.parameters {
+        bindings.push((depth, qualify(path, Some(name)), value.clone()));
+    }
+    for c in &system.connections {
+        let end = (
+            qualify(path, c.end.element.as_deref()),
+            c.end.connector.clone(),
+        );
+        let start = (
+            qualify(path, c.start.element.as_deref()),
+            c.start.connector.clone(),
+        );
+        if wiring
+            .insert(end.clone(), (start.0, start.1, c.factor, c.offset))
+            .is_some()
+        {
+            return Err(format!(
+                "{}.{} is the end of two connections in system {}",
+                end.0, end.1, system.name
+            )
+            .into());
+        }
+    }
+    for element in &system.elements {
+        match element {
+            Element::Component(c) => {
+                let p = qualify(path, Some(&c.name));
+                for (name, value) in &c.parameters {
+                    bindings.push((depth + 1, format!("{p}.{name}"), value.clone()));
+                }
+                components.push(FlatComponent {
+                    path: p,
+                    source: c.source.clone(),
+                    parameters: Vec::new(),
+                    inputs: Vec::new(),
+                });
+            }
+            Element::System(s) => collect(
+                s,
+                &qualify(path, Some(&s.name)),
+                wiring,
+                components,
+                systems,
+                bindings,
+                depth + 1,
+            )?,
+        }
+    }
+    Ok(())
+}
+
+/// A qualified connector for a message: `axis.valve.i`, or `command of the top system`.
+fn describe(at: &(String, String)) -> String {
+    if at.0.is_empty() {
+        format!("{} of the top system", at.1)
+    } else {
+        format!("{}.{}", at.0, at.1)
+    }
+}
+
+fn placeholder() -> Source {
+    Source {
+        component: None,
+        connector: String::new(),
+        factor: 1.0,
+        offset: 0.0,
+    }
+}
+
+/// `outer ∘ inner`: the transformation of a value that passes `inner` first. The identity on
+/// either side is skipped, so a chain of plain connections passes the value bit for bit.
+fn compose(inner: (f64, f64), outer: (f64, f64)) -> (f64, f64) {
+    let identity = |t: (f64, f64)| t == (1.0, 0.0);
+    if identity(inner) {
+        outer
+    } else if identity(outer) {
+        inner
+    } else {
+        (outer.0 * inner.0, outer.0 * inner.1 + outer.1)
+    }
+}
+
+impl Flat {
+    pub fn new(description: &SystemDescription) -> Result<Flat> {
+        let top = &description.system;
+        let mut wiring = Wiring::new();
+        let mut components = Vec::new();
+        let mut systems = Vec::new();
+        let mut bindings = Vec::new();
+        collect(
+            top,
+            "",
+            &mut wiring,
+            &mut components,
+            &mut systems,
+            &mut bindings,
+            0,
+        )?;
+        let index: HashMap<String, usize> = components
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (c.path.clone(), i))
+            .collect();
+        // Follows a value back through system connectors to a component output or a top input.
+        let trace = |mut at: (String, String)| -> Result<Source> {
+            let (mut factor, mut offset) = (1.0, 0.0);
+            let asked = describe(&at);
+            for _ in 0..=wiring.len() {
+                let Some((element, connector, f, o)) = wiring.get(&at) else {
+                    if at.0.is_empty() && top.connectors.iter().any(|c| c.name == at.1) {
+                        return Ok(Source {
+                            component: None,
+                            connector: at.1,
+                            factor,
+                            offset,
+                        });
+                    }
+                    return Err(format!(
+                        "{asked} is connected to {}, which is connected to nothing",
+                        describe(&at)
+                    )
+                    .into());
+                };
+                (factor, offset) = compose((*f, *o), (factor, offset));
+                if let Some(&i) = index.get(element) {
+                    return Ok(Source {
+                        component: Some(i),
+                        connector: connector.clone(),
+                        factor,
+                        offset,
+                    });
+                }
+                if !systems.contains(element) {
+                    return Err(format!(
+                        "the connection to {} starts at {element}.{connector}: no such element",
+                        describe(&at)
+                    )
+                    .into());
+                }
+                at = (element.clone(), connector.clone());
+            }
+            Err(format!("{asked}: the connections through system connectors form a cycle").into())
+        };
+        for (end, _) in wiring.iter() {
+            if let Some(&i) = index.get(&end.0) {
+                components[i].inputs.push((end.1.clone(), placeholder()));
+            }
+        }
+        for c in &mut components {
+            c.inputs.sort_by(|a, b| a.0.cmp(&b.0));
+            for (name, source) in &mut c.inputs {
+                *source = trace((c.path.clone(), name.clone()))?;
+            }
+        }
+        let outputs = top
+            .connectors
+            .iter()
+            .filter(|c| c.kind == "output")
+            .map(|c| Ok((c.name.clone(), trace((String::new(), c.name.clone()))?)))
+            .collect::<Result<Vec<_>>>()?;
+        // Parameters: the innermost bindings first, so that an outer one overrides them.
+        bindings.sort_by_key(|b| std::cmp::Reverse(b.0));
+        for (_, name, value) in bindings {
+            let owner = components
+                .iter_mut()
+                .filter(|c| name.starts_with(&format!("{}.", c.path)))
+                .max_by_key(|c| c.path.len())
+                .ok_or_else(|| format!("parameter {name}: no component of that name"))?;
+            let variable = name[owner.path.len() + 1..].to_string();
+            owner.parameters.push((variable, value));
+        }
+        let (order, delayed) = gauss_seidel_order(&components);
+        let renumber: HashMap<usize, usize> = order
+            .iter()
+            .enumerate()
+            .map(|(new, &old)| (old, new))
+            .collect();
+        let fix = |s: &mut Source| s.component = s.component.map(|i| renumber[&i]);
+        let mut ordered: Vec<FlatComponent> =
+            order.iter().map(|&i| components[i].clone()).collect();
+        for c in &mut ordered {
+            for (_, s) in &mut c.inputs {
+                fix(s);
+            }
+        }
+        let mut outputs = outputs;
+        for (_, s) in &mut outputs {
+            fix(s);
+        }
+        let delayed = delayed
+            .into_iter()
+            .map(|(i, input)| (components[i].path.clone(), input))
+            .collect();
+        Ok(Flat {
+            components: ordered,
+            outputs,
+            delayed,
+        })
+    }
+}
+
+/// The order to step the components in: each after the components it takes inputs from (a
+/// depth-first topological order, stable in the order of the description). A connection that
+/// closes a loop is delayed by one communication step; the first one found on the way is the
+/// one broken, and it is named.
+fn gauss_seidel_order(components: &[FlatComponent]) -> (Vec<usize>, Vec<(usize, String)>) {
+    #[derive(Clone, Copy, PartialEq)]
+    enum Mark {
+        New,
+        Open,
+        Done,
+    }
+    let mut mark = vec![Mark::New; components.len()];
+    let mut order = Vec::with_capacity(components.len());
+    let mut delayed = BTreeSet::new();
+    fn visit(
+        i: usize,
+        components: &[FlatComponent],
+        mark: &mut [Mark],
+        order: &mut Vec<usize>,
+        delayed: &mut BTreeSet<(usize, String)>,
+    ) {
+        mark[i] = Mark::Open;
+        for (input, source) in &components[i].inputs {
+            if let Some(j) = source.component {
+                match mark[j] {
+                    Mark::New => visit(j, components, mark, order, delayed),
+                    Mark::Open => {
+                        delayed.insert((i, input.clone()));
+                    }
+                    Mark::Done => {}
+                }
+            }
+        }
+        mark[i] = Mark::Done;
+        order.push(i);
+    }
+    for i in 0..components.len() {
+        if mark[i] == Mark::New {
+            visit(i, components, &mut mark, &mut order, &mut delayed);
+        }
+    }
+    (order, delayed.into_iter().collect())
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used, clippy::panic)]
+    use super::*;
+
+    /// A valve and a cylinder in a subsystem, the way a system tool writes them: the command
+    /// enters the top system, passes the subsystem's connector and a LinearTransformation (V to
+    /// mA), the position leaves through both, parameters bound at three levels.
+    const NESTED: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="vendor">
+  <ssd:System name="top">
+    <ssd:Connectors>
+      <ssd:Connector name="command" kind="input"><ssc:Real unit="V"/></ssd:Connector>
+      <ssd:Connector name="position" kind="output"/>
+    </ssd:Connectors>
+    <ssd:ParameterBindings>
+      <ssd:ParameterBinding prefix="axis.valve."><ssd:ParameterValues>
+        <ssv:ParameterSet version="1.0" name="outer"><ssv:Parameters>
+          <ssv:Parameter name="gain"><ssv:Real value="3"/></ssv:Parameter>
+        </ssv:Parameters></ssv:ParameterSet>
+      </ssd:ParameterValues></ssd:ParameterBinding>
+    </ssd:ParameterBindings>
+    <ssd:Elements>
+      <ssd:System name="axis">
+        <ssd:Connectors>
+          <ssd:Connector name="i_cmd" kind="input"/>
+          <ssd:Connector name="x" kind="output"/>
+        </ssd:Connectors>
+        <ssd:ParameterBindings>
+          <ssd:ParameterBinding><ssd:ParameterValues>
+            <ssv:ParameterSet version="1.0" name="mid"><ssv:Parameters>
+              <ssv:Parameter name="valve.gain"><ssv:Real value="2"/></ssv:Parameter>
+              <ssv:Parameter name="cylinder.mass"><ssv:Real value="20"/></ssv:Parameter>
+            </ssv:Parameters></ssv:ParameterSet>
+          </ssd:ParameterValues></ssd:ParameterBinding>
+        </ssd:ParameterBindings>
+        <ssd:Elements>
+          <ssd:Component name="cylinder" source="resources/cylinder.fmu" implementation="CoSimulation">
+            <ssd:Connectors>
+              <ssd:Connector name="q" kind="input"/>
+              <ssd:Connector name="x" kind="output"/>
+              <ssd:Connector name="p" kind="output"/>
+            </ssd:Connectors>
+          </ssd:Component>
+          <ssd:Component name="valve" source="resources/valve.fmu">
+            <ssd:Connectors>
+              <ssd:Connector name="i" kind="input"/>
+              <ssd:Connector name="p" kind="input"/>
+              <ssd:Connector name="q" kind="output"/>
+            </ssd:Connectors>
+            <ssd:ParameterBindings>
+              <ssd:ParameterBinding><ssd:ParameterValues>
+                <ssv:ParameterSet version="1.0" name="inner"><ssv:Parameters>
+                  <ssv:Parameter name="gain"><ssv:Real value="1"/></ssv:Parameter>
+                  <ssv:Parameter name="dead_band"><ssv:Real value="0.1"/></ssv:Parameter>
+                </ssv:Parameters></ssv:ParameterSet>
+              </ssd:ParameterValues></ssd:ParameterBinding>
+            </ssd:ParameterBindings>
+            <ssd:ElementGeometry x1="0" y1="0" x2="1" y2="1"/>
+          </ssd:Component>
+        </ssd:Elements>
+        <ssd:Connections>
+          <ssd:Connection startConnector="i_cmd" endElement="valve" endConnector="i">
+            <ssc:LinearTransformation factor="80" offset="2"/>
+          </ssd:Connection>
+          <ssd:Connection startElement="valve" startConnector="q" endElement="cylinder" endConnector="q"/>
+          <ssd:Connection startElement="cylinder" startConnector="p" endElement="valve" endConnector="p"/>
+          <ssd:Connection startElement="cylinder" startConnector="x" endConnector="x"/>
+        </ssd:Connections>
+      </ssd:System>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startConnector="command" endElement="axis" endConnector="i_cmd">
+        <ssc:LinearTransformation factor="0.5" offset="1"/>
+      </ssd:Connection>
+      <ssd:Connection startElement="axis" startConnector="x" endConnector="position">
+        <ssc:LinearTransformation factor="1000"/>
+      </ssd:Connection>
+    </ssd:Connections>
+    <ssd:Annotations/>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="4"/>
+</ssd:SystemStructureDescription>"#;
+
+    fn flat() -> Flat {
+        Flat::new(&SystemDescription::parse(NESTED, Path::new("/d")).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn reads_nested_systems_connectors_and_the_default_experiment() {
+        let d = SystemDescription::parse(NESTED, Path::new("/d")).unwrap();
+        assert_eq!(d.name, "vendor");
+        assert_eq!(
+            d.default_experiment,
+            Some(DefaultExperiment {
+                start: 0.0,
+                stop: Some(4.0)
+            })
+        );
+        let Element::System(axis) = &d.system.elements[0] else {
+            panic!("axis is a system")
+        };
+        assert_eq!(axis.connectors.len(), 2);
+        let Element::Component(valve) = &axis.elements[1] else {
+            panic!("valve is a component")
+        };
+        assert_eq!(valve.source, PathBuf::from("/d/resources/valve.fmu"));
+        assert_eq!(
+            d.system.parameters,
+            vec![("axis.valve.gain".into(), "3".into())]
+        );
+    }
+
+    #[test]
+    fn resolves_sources_through_system_connectors_composing_transformations() {
+        let f = flat();
+        let paths: Vec<&str> = f.components.iter().map(|c| c.path.as_str()).collect();
+        // The valve's flow feeds the cylinder, whose pressure feeds the valve back: a loop,
+        // broken at the valve's pressure input (found first from the cylinder, the first
+        // component of the description), so the valve steps first on the pressure of the
+        // previous step and the cylinder then on the valve's new flow.
+        assert_eq!(paths, ["axis.valve", "axis.cylinder"]);
+        assert_eq!(f.delayed, vec![("axis.valve".into(), "p".into())]);
+        let valve = &f.components[0];
+        // command → ×0.5 + 1 → axis.i_cmd → ×80 + 2 → valve.i: 40·command + 82.
+        assert_eq!(
+            valve.inputs[0],
+            (
+                "i".to_string(),
+                Source {
+                    component: None,
+                    connector: "command".into(),
+                    factor: 40.0,
+                    offset: 82.0
+                }
+            )
+        );
+        assert_eq!(valve.inputs[1].1.component, Some(1));
+        assert_eq!(f.components[1].inputs[0].1.component, Some(0));
+        assert_eq!(
+            f.outputs,
+            vec![(
+                "position".to_string(),
+                Source {
+                    component: Some(1),
+                    connector: "x".into(),
+                    factor: 1000.0,
+                    offset: 0.0
+                }
+            )]
+        );
+    }
+
+    #[test]
+    fn an_outer_binding_overrides_an_inner_one() {
+        let f = flat();
+        let valve = &f.components[0];
+        let gain: Vec<&str> = valve
+            .parameters
+            .iter()
+            .filter(|(n, _)| n == "gain")
+            .map(|(_, v)| v.as_str())
+            .collect();
+        assert_eq!(
+            gain,
+            ["1", "2", "3"],
+            "set in this order: the outermost wins"
+        );
+        assert!(
+            valve
+                .parameters
+                .contains(&("dead_band".into(), "0.1".into()))
+        );
+        assert_eq!(
+            f.components[1].parameters,
+            vec![("mass".into(), "20".into())]
+        );
+    }
+
+    #[test]
+    fn what_is_not_supported_is_refused_naming_the_element() {
+        let refused = |from: &str, to: &str| {
+            assert!(NESTED.contains(from), "{from}");
+            let text = NESTED.replacen(from, to, 1);
+            let d = SystemDescription::parse(&text, Path::new("/d"));
+            d.and_then(|d| Flat::new(&d)).unwrap_err().to_string()
+        };
+        let e = refused(
+            r#"<ssc:LinearTransformation factor="1000"/>"#,
+            r#"<ssc:BooleanMappingTransformation/>"#,
+        );
+        assert!(
+            e.contains("<BooleanMappingTransformation> in system top"),
+            "{e}"
+        );
+        let e = refused(r#"<ssd:Annotations/>"#, r#"<ssd:SignalDictionaries/>"#);
+        assert!(
+            e.contains("<SignalDictionaries> in system top: signal dictionaries"),
+            "{e}"
+        );
+        let e = refused(
+            r#"implementation="CoSimulation""#,
+            r#"implementation="ModelExchange""#,
+        );
+        assert!(
+            e.contains(r#"<Component name="cylinder" implementation="ModelExchange">"#),
+            "{e}"
+        );
+        let e = refused(
+            r#"<ssd:DefaultExperiment startTime="0" stopTime="4"/>"#,
+            r#"<ssd:Units/>"#,
+        );
+        assert!(
+            e.contains("<Units> in the system structure description: unit conversion"),
+            "{e}"
+        );
+        let e = refused(
+            r#"startElement="cylinder" startConnector="x" endConnector="x""#,
+            r#"startElement="pump" startConnector="x" endConnector="x""#,
+        );
+        assert!(
+            e.contains("axis.x starts at axis.pump.x: no such element"),
+            "{e}"
+        );
+        let e = refused(
+            r#"<ssv:Parameter name="cylinder.mass">"#,
+            r#"<ssv:Parameter name="piston.mass">"#,
+        );
+        assert!(
+            e.contains("parameter axis.piston.mass: no component of that name"),
+            "{e}"
+        );
+        let e = refused(
+            r#"<ssd:Connection startConnector="command" endElement="axis" endConnector="i_cmd">"#,
+            r#"<ssd:Connection startConnector="cmd" endElement="axis" endConnector="i_cmd">"#,
+        );
+        assert!(
+            e.contains("axis.valve.i is connected to cmd of the top system, which is connected"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn parameter_sets_in_ssv_files_take_the_bindings_prefix() {
+        let dir = std::env::temp_dir().join(format!("system_test_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("valve.ssv"),
+            r#"<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="v"><ssv:Parameters>
+            <ssv:Parameter name="dead_band"><ssv:Real value="0.25"/></ssv:Parameter>
+            </ssv:Parameters></ssv:ParameterSet>"#,
+        )
+        .unwrap();
+        let text = NESTED.replacen(
+            r#"<ssd:ParameterBinding prefix="axis.valve.">"#,
+            r#"<ssd:ParameterBinding source="valve.ssv" prefix="axis.valve."/><ssd:ParameterBinding prefix="axis.valve.">"#,
+            1,
+        );
+        std::fs::write(dir.join("SystemStructure.ssd"), text).unwrap();
+        let f = Flat::new(&SystemDescription::read(&dir).unwrap()).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        let valve = &f.components[0];
+        assert_eq!(valve.source, dir.join("resources/valve.fmu"));
+        let dead_band: Vec<&str> = valve
+            .parameters
+            .iter()
+            .filter(|(n, _)| n == "dead_band")
+            .map(|(_, v)| v.as_str())
+            .collect();
+        assert_eq!(dead_band, ["0.1", "0.25"]);
+    }
+
+    #[test]
+    fn a_chain_of_plain_connections_passes_values_bit_for_bit() {
+        assert_eq!(compose((1.0, 0.0), (1.0, 0.0)), (1.0, 0.0));
+        assert_eq!(compose((2.0, 0.5), (1.0, 0.0)), (2.0, 0.5));
+        assert_eq!(compose((1.0, 0.0), (3.0, -1.0)), (3.0, -1.0));
+        assert_eq!(compose((2.0, 1.0), (3.0, -1.0)), (6.0, 2.0));
+    }
+}
