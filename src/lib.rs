@@ -24,6 +24,7 @@ pub use tsmcspo_control::{laws, reference, sampler, spo};
 
 mod generated {
     include!(concat!(env!("OUT_DIR"), "/values.rs"));
+    include!(concat!(env!("OUT_DIR"), "/fmi2.rs"));
 }
 pub use generated::{GUID, MODEL_DESCRIPTION_XML, Values, enums, vr};
 
@@ -204,7 +205,7 @@ impl Model for Controller {
     }
 
     /// What the table's ranges cannot say (`check_parameters` checks every row against its
-    /// `min`/`max` and enumeration before this).
+    /// `min`/`max` and a selector's values before this).
     fn check_relations(&self) -> Result<(), ModelError> {
         let v = &self.values;
         require(

@@ -9,7 +9,12 @@
 //! - linux64 for glibc 2.17: `cargo-zigbuild` (`cargo install`), with zig from the venv;
 //! - win64: the `x86_64-pc-windows-gnu` standard library (rustup's target when installed, else
 //!   Debian's `rustc-web` + `rust-web-src`, built with `-Z build-std`) and the mingw-w64 linker;
-//! - for the tests of the win64 binaries: Wine.
+//! - for the tests of the win64 binaries: Wine;
+//! - for the tests in the SSP masters OSP libcosim and Ecos (`libcosimpy`, `ecospy` in the venv):
+//!   Debian's `libtbb12`, which Ecos's library links against;
+//! - aarch64-linux (FMI 3.0): Debian's rustc-web with `-Z build-std`, zig; its test runs under
+//!   `qemu-aarch64` (qemu-user, libc6-arm64-cross);
+//! - the Cortex-M firmware (`cargo xtask embedded`): binutils-arm-none-eabi, qemu-system-arm.
 //!
 //! Debian packages are installed with apt-get when running as root, else named in a clear error.
 
@@ -364,7 +369,10 @@ fn cross_packages() -> Vec<&'static str> {
     if !runs(MINGW_GCC, &["--version"]) {
         packages.push("gcc-mingw-w64-x86-64");
     }
-    if windows_std().is_none() {
+    // aarch64-linux builds std from Debian's sources whatever provides the Windows std.
+    if windows_std().is_none()
+        || !(Path::new(DEBIAN_RUSTC).exists() && Path::new(DEBIAN_RUST_SOURCES).is_dir())
+    {
         packages.extend(["rustc-web", "rust-web-src"]);
     }
     packages
@@ -375,6 +383,15 @@ fn wine_packages() -> Vec<&'static str> {
         Vec::new()
     } else {
         vec!["wine", "wine64"]
+    }
+}
+
+/// Ecos (`ecospy`) loads Intel TBB's runtime, which its wheel does not carry.
+fn ssp_master_packages() -> Vec<&'static str> {
+    if runs("dpkg", &["-s", "libtbb12"]) {
+        Vec::new()
+    } else {
+        vec!["libtbb12"]
     }
 }
 
@@ -410,14 +427,60 @@ pub fn ensure_cross_toolchains() -> Result {
     Ok(())
 }
 
+/// The controller core on a Cortex-M4F (`cargo xtask embedded`): Debian's rustc with the
+/// library sources (`-Z build-std`), binutils' ld for ARM (Debian's rustc has no rust-lld), QEMU
+/// with the MPS2 boards.
+fn embedded_packages() -> Vec<&'static str> {
+    let mut packages = Vec::new();
+    if !Path::new(DEBIAN_RUSTC).exists() || !Path::new(DEBIAN_RUST_SOURCES).is_dir() {
+        packages.extend(["rustc-web", "rust-web-src"]);
+    }
+    if !runs("arm-none-eabi-ld", &["--version"]) {
+        packages.push("binutils-arm-none-eabi");
+    }
+    if !runs("arm-none-eabi-size", &["--version"]) {
+        packages.push("binutils-arm-none-eabi");
+    }
+    if !runs("qemu-system-arm", &["--version"]) {
+        packages.push("qemu-system-arm");
+    }
+    packages.dedup();
+    packages
+}
+
+/// The aarch64 Linux binaries' test (tests/c_master.rs): qemu-user runs the cross-compiled C
+/// master with Debian's arm64 glibc.
+fn aarch64_packages() -> Vec<&'static str> {
+    let mut packages = Vec::new();
+    if !runs("qemu-aarch64", &["--version"]) {
+        packages.push("qemu-user");
+    }
+    if !Path::new("/usr/aarch64-linux-gnu/lib").is_dir() {
+        packages.push("libc6-arm64-cross");
+    }
+    packages
+}
+
+pub fn ensure_embedded_toolchain() -> Result {
+    apt_install(
+        &embedded_packages(),
+        "building and running the Cortex-M firmware",
+    )
+}
+
 /// Everything, with one apt-get call: `cargo xtask setup`, and the start of `cargo xtask test`.
 pub fn setup() -> Result {
     let mut packages = cross_packages();
     packages.extend(wine_packages());
+    packages.extend(ssp_master_packages());
     packages.extend(trace_packages());
+    packages.extend(embedded_packages());
+    packages.extend(aarch64_packages());
+    packages.sort();
+    packages.dedup();
     apt_install(
         &packages,
-        "building and testing binaries/win64, tracing study workers",
+        "building and testing binaries/win64, running the SSP masters, tracing study workers, the Cortex-M firmware",
     )?;
     ensure_cross_toolchains()?;
     ensure_libclang()?;
@@ -429,6 +492,8 @@ pub fn run_all_tests() -> Result {
     setup()?;
     let python = venv_python();
     crate::ssp::write_ssp(&build_and_pack()?)?;
+    // The firmware tests/embedded.rs runs in QEMU against the FMU's closed loop.
+    crate::embedded::build_firmware()?;
     run(cargo().args(["test", "--workspace", "--all-features"]))?;
     run(cargo().args([
         "clippy",
@@ -453,6 +518,9 @@ pub fn run_all_tests() -> Result {
     if !status.success() {
         return Err(format!("pytest fmu-test failed with {status}").into());
     }
+    // The README's first command as a newcomer types it: this host's FMUs, the paper's loop,
+    // Table 2 (the next `cargo xtask fmu` packs every platform again).
+    crate::demo::demo(&[])?;
     println!("xtask: all tests passed");
     Ok(())
 }

@@ -3,11 +3,11 @@
 //! element (the same in FMI 2.0 and FMI 3.0).
 
 use super::TableError;
-use fmi_core::description::{
+use crate::description::{
     BaseType, Causality, DefaultExperiment, EnumerationType, Initial, LOG_CATEGORIES, Unit, Value,
     Variability, Variable,
 };
-use fmi_core::model_exchange::ContinuousState;
+use crate::model_exchange::ContinuousState;
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 
@@ -194,7 +194,7 @@ pub fn variable_attrs(v: &Variable) -> Vec<(&'static str, String)> {
     attrs(&[
         ("name", some(v.name)),
         ("valueReference", some(v.value_reference.to_string())),
-        ("description", some(v.description)),
+        ("description", some(v.described(false))),
         ("causality", some(causality_text(v.causality))),
         ("variability", some(variability_text(v.variability))),
         ("initial", v.initial.map(|i| initial_text(i).to_string())),

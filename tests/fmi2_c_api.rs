@@ -1,4 +1,4 @@
-//! The FMI layer's contract through the C ABI of the packed controller FMU: instantiation
+//! The FMI 2.0 C API of the packed controller FMU, its contract call by call: instantiation
 //! checks, logging, get/set rules, non-finite values, FMU-state (de)serialization, reset.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -260,7 +260,7 @@ fn set_rules_follow_causality_variability_and_state() {
 }
 
 #[test]
-fn enumerations_outside_their_items_are_refused() {
+fn selectors_outside_their_values_are_refused() {
     let raw = Raw::load("tsmcspo");
     let c = raw.instantiate();
     let vr = [raw.vr("controller")];
@@ -272,7 +272,7 @@ fn enumerations_outside_their_items_are_refused() {
         );
         assert!(
             raw.captured
-                .contains(&format!("controller = {bad} is not an item"))
+                .contains(&format!("controller = {bad} is not one of its values: it must be 1 (SMC), 2 (SMCSPO), 3 (TSMC), 4 (TSMCSPO)"))
         );
         unsafe { raw.lib.fmi2Reset(c) };
     }
