@@ -16,7 +16,6 @@ pub struct Unpacked {
 impl Unpacked {
     /// Checks the description first, so that a refused FMU is not unpacked.
     pub fn new(path: &Path) -> Result<Unpacked> {
-        static UNPACKED: AtomicU64 = AtomicU64::new(0);
         let archive = std::fs::File::open(path)
             .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
         let mut zip = zip::ZipArchive::new(archive)
@@ -27,15 +26,7 @@ impl Unpacked {
             .read_to_string(&mut xml)?;
         let description = ModelDescription::parse(&xml)
             .map_err(|e| format!("cannot import {}: {e}", path.display()))?;
-        let stem = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let dir = std::env::temp_dir().join(format!(
-            "closed-loop-{}-{}-{stem}",
-            std::process::id(),
-            UNPACKED.fetch_add(1, Ordering::Relaxed)
-        ));
+        let dir = fresh_dir(path);
         zip.extract(&dir)
             .map_err(|e| format!("unpacking {}: {e}", path.display()))?;
         Ok(Unpacked {
@@ -77,6 +68,21 @@ impl Unpacked {
     pub fn resource_uri(&self) -> String {
         file_uri(&self.dir.join("resources"))
     }
+}
+
+/// A temporary folder of this process to unpack the archive at `path` into, named after it
+/// and unique (a counter), not yet created.
+pub fn fresh_dir(path: &Path) -> PathBuf {
+    static UNPACKED: AtomicU64 = AtomicU64::new(0);
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    std::env::temp_dir().join(format!(
+        "closed-loop-{}-{}-{stem}",
+        std::process::id(),
+        UNPACKED.fetch_add(1, Ordering::Relaxed)
+    ))
 }
 
 impl Drop for Unpacked {

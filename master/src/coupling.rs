@@ -19,6 +19,7 @@
 use crate::Result;
 use crate::fmu::{Fmu, Slave, Value};
 use crate::mapping::{Mapping, Port, VELOCITY_FILTER};
+use crate::plant::{PlantInstance, PlantModel};
 use std::io::Write;
 use std::path::Path;
 
@@ -248,9 +249,9 @@ pub fn transform(port: &Port, x: f64) -> f64 {
 }
 
 /// The two slaves of one loop, with the value references resolved once.
-struct Coupled {
+struct Coupled<'a> {
     controller: Slave,
-    plant: Slave,
+    plant: Box<dyn PlantInstance + 'a>,
     mapping: Mapping,
     /// plant: truth (exact position), position, velocity (the position again when missing),
     /// the measured position recorded in the trace
@@ -273,22 +274,28 @@ fn setup(slave: &mut Slave, params: &[(String, Value)], t_end: f64) -> Result {
     slave.setup_experiment(0.0, t_end)
 }
 
-impl Coupled {
-    fn new(controller_fmu: &Fmu, plant_fmu: &Fmu, cfg: &LoopConfig) -> Result<Coupled> {
+impl<'a> Coupled<'a> {
+    fn new(
+        controller_fmu: &Fmu,
+        plant_model: &'a dyn PlantModel,
+        cfg: &LoopConfig,
+    ) -> Result<Coupled<'a>> {
         let mut controller = controller_fmu.instantiate(&format!("controller_{}", cfg.label))?;
-        let mut plant = plant_fmu.instantiate(&format!("plant_{}", cfg.label))?;
+        let mut plant = plant_model.new_instance(&format!("plant_{}", cfg.label))?;
         setup(&mut controller, &cfg.controller, cfg.t_end)?;
-        setup(&mut plant, &cfg.plant, cfg.t_end)?;
+        for (name, v) in &cfg.plant {
+            plant.set(name, *v)?;
+        }
         let mapping = cfg.mapping();
-        let position = plant_fmu.vr(&mapping.position.name)?;
+        let position = plant.output(&mapping.position.name)?;
         let plant_out = [
-            plant_fmu.vr(&mapping.truth().name)?,
+            plant.output(&mapping.truth().name)?,
             position,
             match &mapping.velocity {
-                Some(v) => plant_fmu.vr(&v.name)?,
+                Some(v) => plant.output(&v.name)?,
                 None => position,
             },
-            plant_fmu.vr(&mapping.measured().name)?,
+            plant.output(&mapping.measured().name)?,
         ];
         let ctrl_in = [controller_fmu.vr("theta")?, controller_fmu.vr("omega")?];
         let ctrl_ref = [
@@ -314,7 +321,7 @@ impl Coupled {
                 Err(_) => ctrl_missing[i] = true,
             }
         }
-        let plant_u = plant_fmu.vr(&mapping.input.name)?;
+        let plant_u = plant.input(&mapping.input.name)?;
         Ok(Coupled {
             controller,
             plant,
@@ -371,8 +378,12 @@ impl Measure {
 
 /// Runs one closed loop from t = 0 to `t_end` and returns its trace. A plant output that is
 /// not finite ends the run there (the trace keeps the rows before it and says so in `stopped`).
-pub fn run_loop(controller_fmu: &Fmu, plant_fmu: &Fmu, cfg: &LoopConfig) -> Result<Trace> {
-    let mut c = Coupled::new(controller_fmu, plant_fmu, cfg)?;
+pub fn run_loop(
+    controller_fmu: &Fmu,
+    plant_model: &dyn PlantModel,
+    cfg: &LoopConfig,
+) -> Result<Trace> {
+    let mut c = Coupled::new(controller_fmu, plant_model, cfg)?;
     let n = (cfg.t_end / cfg.h).round() as usize;
     let mut trace = Trace {
         label: cfg.label.clone(),
@@ -381,10 +392,9 @@ pub fn run_loop(controller_fmu: &Fmu, plant_fmu: &Fmu, cfg: &LoopConfig) -> Resu
     };
     let mut measure = Measure::new(cfg.h);
     // Initialization: the plant first (its outputs at t = 0 are the controller's first inputs).
-    c.plant.enter_initialization_mode()?;
-    c.plant.exit_initialization_mode()?;
+    c.plant.initialize(0.0, cfg.t_end)?;
     let mut y = [0.0; 4];
-    c.plant.get_reals(&c.plant_out, &mut y)?;
+    c.plant.get_outputs(&c.plant_out, &mut y)?;
     c.controller.enter_initialization_mode()?;
     let mut meas = measure.of(&c.mapping, &y);
     c.controller.set_reals(&c.ctrl_in, &meas[1..3])?;
@@ -400,7 +410,7 @@ pub fn run_loop(controller_fmu: &Fmu, plant_fmu: &Fmu, cfg: &LoopConfig) -> Resu
     }
     for k in 0..n {
         let t = k as f64 * cfg.h;
-        c.plant.get_reals(&c.plant_out, &mut y)?;
+        c.plant.get_outputs(&c.plant_out, &mut y)?;
         if k > 0 {
             meas = measure.of(&c.mapping, &y);
         }
@@ -426,7 +436,7 @@ pub fn run_loop(controller_fmu: &Fmu, plant_fmu: &Fmu, cfg: &LoopConfig) -> Resu
             Coupling::Jacobi => core::mem::replace(&mut u_late[0], out[0]),
         };
         c.plant
-            .set_reals(&[c.plant_u], &[transform(&c.mapping.input, u)])?;
+            .set_inputs(&[c.plant_u], &[transform(&c.mapping.input, u)])?;
         c.plant.do_step(t, cfg.h)?;
         trace.rows.push([
             t,

@@ -7,8 +7,9 @@
 
 use crate::Result;
 use crate::coupling::transform;
-use crate::fmu::{Fmu, Slave};
-use crate::mapping::{Port, model_variables, typed};
+use crate::fmu::{Fmu, Slave, Value};
+use crate::mapping::{Port, typed, var_infos};
+use crate::plant::PlantInstance;
 use crate::system::{Flat, Source};
 
 /// Where an input's value is read: a slot of a component's outputs or of the top inputs.
@@ -20,6 +21,7 @@ struct Feed {
 }
 
 struct Member {
+    path: String,
     slave: Slave,
     input_vrs: Vec<u32>,
     feeds: Vec<Feed>,
@@ -35,6 +37,9 @@ pub struct SystemSlave {
     members: Vec<Member>,
     input_names: Vec<String>,
     inputs: Vec<f64>,
+    /// Whether the master has set each input yet: in initialization an input it has not set
+    /// leaves the component's own start value in place.
+    input_set: Vec<bool>,
     output_names: Vec<String>,
     output_feeds: Vec<Feed>,
 }
@@ -53,6 +58,20 @@ impl SystemSlave {
     /// Loads every component's FMU, instantiates it as `<label>.<path>` and sets its bound
     /// parameters (their types from its modelDescription.xml).
     pub fn new(flat: &Flat, label: &str) -> Result<SystemSlave> {
+        let fmus = flat
+            .components
+            .iter()
+            .map(|c| Fmu::load(&c.source).map_err(|e| format!("component {}: {e}", c.path).into()))
+            .collect::<Result<Vec<Fmu>>>()?;
+        SystemSlave::of(flat, &fmus, label)
+    }
+
+    /// As [`SystemSlave::new`], with the components' FMUs loaded already (`fmus[i]` is
+    /// `flat.components[i]`'s).
+    pub fn of(flat: &Flat, fmus: &[Fmu], label: &str) -> Result<SystemSlave> {
+        if fmus.len() != flat.components.len() {
+            return Err("SystemSlave::of: one FMU per component".into());
+        }
         let mut input_names: Vec<String> = Vec::new();
         let mut wanted: Vec<Vec<String>> = vec![Vec::new(); flat.components.len()];
         let mut feed = |source: &Source, wanted: &mut Vec<Vec<String>>| -> Feed {
@@ -88,10 +107,10 @@ impl SystemSlave {
             .map(|(_, s)| feed(s, &mut wanted))
             .collect();
         let mut members = Vec::with_capacity(flat.components.len());
-        for ((component, feeds), wanted) in flat.components.iter().zip(feeds).zip(wanted) {
-            let fmu = Fmu::load(&component.source)
-                .map_err(|e| format!("component {}: {e}", component.path))?;
-            let vars = model_variables(&component.source)?;
+        for (((component, feeds), wanted), fmu) in
+            flat.components.iter().zip(feeds).zip(wanted).zip(fmus)
+        {
+            let vars = var_infos(fmu.description());
             let mut slave = fmu.instantiate(&format!("{label}.{}", component.path))?;
             let who = format!("component {}", component.path);
             for (name, value) in typed(&component.parameters, &vars, &who)? {
@@ -102,6 +121,7 @@ impl SystemSlave {
                     .map_err(|e| format!("component {}: {e}", component.path).into())
             };
             members.push(Member {
+                path: component.path.clone(),
                 slave,
                 input_vrs: component
                     .inputs
@@ -117,6 +137,7 @@ impl SystemSlave {
         Ok(SystemSlave {
             members,
             inputs: vec![0.0; input_names.len()],
+            input_set: vec![false; input_names.len()],
             input_names,
             output_names: flat.outputs.iter().map(|(n, _)| n.clone()).collect(),
             output_feeds,
@@ -135,6 +156,7 @@ impl SystemSlave {
 
     pub fn set_input(&mut self, index: usize, value: f64) {
         self.inputs[index] = value;
+        self.input_set[index] = true;
     }
 
     /// A top output's newest value.
@@ -168,16 +190,40 @@ impl SystemSlave {
     }
 
     /// Set-up and initialization, in the stepping order: each component's inputs come from the
-    /// initial outputs of the components before it.
+    /// initial outputs of the components before it, and from the inputs the master has set.
     pub fn initialize(&mut self, start: f64, stop: f64) -> Result {
         for m in 0..self.members.len() {
             self.members[m].slave.setup_experiment(start, stop)?;
             self.members[m].slave.enter_initialization_mode()?;
-            self.feed(m)?;
+            let (mut vrs, mut values) = (Vec::new(), Vec::new());
+            for (k, feed) in self.members[m].feeds.iter().enumerate() {
+                if feed.component.is_some() || self.input_set[feed.slot] {
+                    vrs.push(self.members[m].input_vrs[k]);
+                    values.push(self.read(feed));
+                }
+            }
+            self.members[m].slave.set_reals(&vrs, &values)?;
             self.members[m].slave.exit_initialization_mode()?;
             self.collect(m)?;
         }
         Ok(())
+    }
+
+    /// A component's parameter under its qualified name (`axis.valve.gain`), before
+    /// initialization.
+    pub fn set_parameter(&mut self, name: &str, value: Value) -> Result {
+        let member = self
+            .members
+            .iter_mut()
+            .filter(|m| {
+                name.len() > m.path.len()
+                    && name.starts_with(m.path.as_str())
+                    && name.as_bytes()[m.path.len()] == b'.'
+            })
+            .max_by_key(|m| m.path.len())
+            .ok_or_else(|| format!("parameter {name}: the system has no component of that name"))?;
+        let variable = &name[member.path.len() + 1..];
+        member.slave.set(variable, value)
     }
 
     /// One communication step from `t` to `t + h`, Gauss-Seidel.
@@ -195,5 +241,52 @@ impl SystemSlave {
             member.slave.terminate()?;
         }
         Ok(())
+    }
+}
+
+impl PlantInstance for SystemSlave {
+    fn set(&mut self, name: &str, value: Value) -> Result {
+        self.set_parameter(name, value)
+    }
+    fn input(&self, name: &str) -> Result<u32> {
+        Ok(SystemSlave::input(self, name)? as u32)
+    }
+    fn output(&self, name: &str) -> Result<u32> {
+        Ok(self.output_index(name)? as u32)
+    }
+    fn initialize(&mut self, start: f64, stop: f64) -> Result {
+        SystemSlave::initialize(self, start, stop)
+    }
+    fn set_inputs(&mut self, inputs: &[u32], values: &[f64]) -> Result {
+        if inputs.len() != values.len() {
+            return Err("set_inputs: handles and values differ in length".into());
+        }
+        for (&i, &v) in inputs.iter().zip(values) {
+            let i = i as usize;
+            if i >= self.inputs.len() {
+                return Err(format!("set_inputs: no input handle {i}").into());
+            }
+            self.set_input(i, v);
+        }
+        Ok(())
+    }
+    fn get_outputs(&mut self, outputs: &[u32], values: &mut [f64]) -> Result {
+        if outputs.len() != values.len() {
+            return Err("get_outputs: handles and values differ in length".into());
+        }
+        for (&i, v) in outputs.iter().zip(values.iter_mut()) {
+            let i = i as usize;
+            if i >= self.output_feeds.len() {
+                return Err(format!("get_outputs: no output handle {i}").into());
+            }
+            *v = self.output(i);
+        }
+        Ok(())
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Result {
+        SystemSlave::do_step(self, t, h)
+    }
+    fn terminate(&mut self) -> Result {
+        SystemSlave::terminate(self)
     }
 }

@@ -49,9 +49,10 @@
 
 use crate::Result;
 use crate::coupling::transform;
-use crate::fmu::{Fmu, Value};
+use crate::fmu::Value;
 use crate::linalg::{LeastSquares, least_squares};
 use crate::mapping::Mapping;
+use crate::plant::PlantModel;
 
 /// The excitation experiment's settings.
 #[derive(Clone, Debug)]
@@ -247,38 +248,40 @@ pub struct Record {
 }
 
 /// Runs the excitation on the plant FMU (its parameters `params` set first).
-pub fn excite(plant: &Fmu, params: &[(String, Value)], ex: &Excitation) -> Result<Record> {
+pub fn excite(
+    plant: &dyn PlantModel,
+    params: &[(String, Value)],
+    ex: &Excitation,
+) -> Result<Record> {
     excite_mapped(plant, &Mapping::hydraulic_servo(false), params, ex)
 }
 
 /// The excitation through a mapping: u in the controller's unit, θ its mapped position.
 pub fn excite_mapped(
-    plant: &Fmu,
+    plant: &dyn PlantModel,
     mapping: &Mapping,
     params: &[(String, Value)],
     ex: &Excitation,
 ) -> Result<Record> {
-    let mut p = plant.instantiate("identify")?;
+    let mut p = plant.new_instance("identify")?;
     for (name, v) in params {
         p.set(name, *v)?;
     }
-    p.setup_experiment(0.0, ex.duration)?;
-    p.enter_initialization_mode()?;
-    p.exit_initialization_mode()?;
-    let vr_theta = plant.vr(&mapping.position.name)?;
-    let vr_u = plant.vr(&mapping.input.name)?;
+    let vr_theta = p.output(&mapping.position.name)?;
+    let vr_u = p.input(&mapping.input.name)?;
+    p.initialize(0.0, ex.duration)?;
     let n = (ex.duration / ex.h).round() as usize;
     let mut rng = SplitMix(ex.seed);
     let mut theta = Vec::with_capacity(n + 1);
     let mut u = Vec::with_capacity(n);
     let mut y = [0.0];
-    p.get_reals(&[vr_theta], &mut y)?;
+    p.get_outputs(&[vr_theta], &mut y)?;
     let theta0 = transform(&mapping.position, y[0]);
     let mut level = ex.amplitude;
     let mut hold = 0usize;
     for k in 0..n {
         let t = k as f64 * ex.h;
-        p.get_reals(&[vr_theta], &mut y)?;
+        p.get_outputs(&[vr_theta], &mut y)?;
         let th = transform(&mapping.position, y[0]);
         if !th.is_finite() {
             return Err(format!(
@@ -299,10 +302,10 @@ pub fn excite_mapped(
         hold -= 1;
         let uk = ex.offset + level + ex.kp * (theta0 - th);
         u.push(uk);
-        p.set_reals(&[vr_u], &[transform(&mapping.input, uk)])?;
+        p.set_inputs(&[vr_u], &[transform(&mapping.input, uk)])?;
         p.do_step(t, ex.h)?;
     }
-    p.get_reals(&[vr_theta], &mut y)?;
+    p.get_outputs(&[vr_theta], &mut y)?;
     theta.push(transform(&mapping.position, y[0]));
     p.terminate()?;
     Ok(Record { h: ex.h, u, theta })
@@ -534,7 +537,7 @@ pub struct Window {
 /// The step experiment and fit of [`Steady`] (the plant's parameters `params` set first;
 /// `stiffness` [V/rad] from the PRBS fit).
 pub fn steady_gains(
-    plant: &Fmu,
+    plant: &dyn PlantModel,
     params: &[(String, Value)],
     ex: &Excitation,
     stiffness: f64,
@@ -552,7 +555,7 @@ pub fn steady_gains(
 /// The step experiment's settled windows, through a mapping, each step held `hold_s` seconds
 /// and its last `hold_s`·STEP_WINDOW/STEP_HOLD seconds averaged.
 pub fn step_windows(
-    plant: &Fmu,
+    plant: &dyn PlantModel,
     mapping: &Mapping,
     params: &[(String, Value)],
     ex: &Excitation,
@@ -562,17 +565,15 @@ pub fn step_windows(
     let hold = (hold_s / ex.h).round() as usize;
     let window = (hold_s * STEP_WINDOW / STEP_HOLD / ex.h).round() as usize;
     let duration = levels.len() as f64 * hold_s;
-    let mut p = plant.instantiate("identify_steps")?;
+    let mut p = plant.new_instance("identify_steps")?;
     for (name, v) in params {
         p.set(name, *v)?;
     }
-    p.setup_experiment(0.0, duration)?;
-    p.enter_initialization_mode()?;
-    p.exit_initialization_mode()?;
-    let vr_theta = plant.vr(&mapping.position.name)?;
-    let vr_u = plant.vr(&mapping.input.name)?;
+    let vr_theta = p.output(&mapping.position.name)?;
+    let vr_u = p.input(&mapping.input.name)?;
+    p.initialize(0.0, duration)?;
     let mut y = [0.0];
-    p.get_reals(&[vr_theta], &mut y)?;
+    p.get_outputs(&[vr_theta], &mut y)?;
     let mut th = transform(&mapping.position, y[0]);
     let theta0 = th;
     let mut out = Vec::new();
@@ -587,9 +588,9 @@ pub fn step_windows(
                 sum += th;
                 count += 1;
             }
-            p.set_reals(&[vr_u], &[transform(&mapping.input, u)])?;
+            p.set_inputs(&[vr_u], &[transform(&mapping.input, u)])?;
             p.do_step(k as f64 * ex.h, ex.h)?;
-            p.get_reals(&[vr_theta], &mut y)?;
+            p.get_outputs(&[vr_theta], &mut y)?;
             th = transform(&mapping.position, y[0]);
             k += 1;
         }
@@ -664,7 +665,11 @@ pub fn through_deadband(u: f64, db: f64) -> f64 {
 
 /// Excites the plant FMU and fits J1, D1.
 /// Also runs the step experiment for the direction split at steady velocity ([`Steady`]).
-pub fn identify(plant: &Fmu, params: &[(String, Value)], ex: &Excitation) -> Result<Identified> {
+pub fn identify(
+    plant: &dyn PlantModel,
+    params: &[(String, Value)],
+    ex: &Excitation,
+) -> Result<Identified> {
     let mut id = fit(&excite(plant, params, ex)?)?;
     id.steady = Some(steady_gains(plant, params, ex, id.stiffness)?);
     Ok(id)
@@ -706,7 +711,7 @@ pub fn lambda_d_for(ts: f64) -> f64 {
 /// steps show one (then the PRBS fit again with the command the valve passes), the
 /// recommendation and its verdict.
 pub fn identify_mapped(
-    plant: &Fmu,
+    plant: &dyn PlantModel,
     mapping: &Mapping,
     params: &[(String, Value)],
     ex: &Excitation,

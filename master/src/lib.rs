@@ -19,6 +19,7 @@ pub mod ident;
 pub mod linalg;
 pub mod mapping;
 pub mod metrics;
+pub mod plant;
 pub mod replay;
 pub mod scenarios;
 pub mod system;

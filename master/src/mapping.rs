@@ -291,6 +291,24 @@ pub fn typed(
         .collect()
 }
 
+/// `x` as a value of the variable `name` in `vars`: Real, or Integer/Enumeration when `x` is
+/// a whole number (a study file writes both as numbers).
+pub fn value_of(vars: &HashMap<String, VarInfo>, name: &str, x: f64, who: &str) -> Result<Value> {
+    let info = vars
+        .get(name)
+        .ok_or_else(|| format!("the {who} has no variable named `{name}`"))?;
+    match info.kind.as_str() {
+        "Real" => Ok(Value::Real(x)),
+        "Integer" | "Enumeration" if x.fract() == 0.0 && x.abs() <= f64::from(i32::MAX) => {
+            Ok(Value::Int(x as i32))
+        }
+        "Integer" | "Enumeration" => {
+            Err(format!("`{name}` is an Integer or Enumeration; {x} is not a whole number").into())
+        }
+        _ => Err(format!("`{name}` is neither Real, Integer nor Enumeration").into()),
+    }
+}
+
 fn attr(e: &BytesStart, key: &str) -> Result<Option<String>> {
     for a in e.attributes() {
         let a = a?;
@@ -323,7 +341,8 @@ pub fn parse_model_variables(xml: &str) -> Result<HashMap<String, VarInfo>> {
     Ok(var_infos(&ModelDescription::parse(xml)?))
 }
 
-fn var_infos(d: &ModelDescription) -> HashMap<String, VarInfo> {
+/// The variables of a checked model description.
+pub fn var_infos(d: &ModelDescription) -> HashMap<String, VarInfo> {
     d.variables
         .iter()
         .map(|v| {

@@ -461,6 +461,11 @@ pub struct Flat {
     /// Feedback loops broken: (component path, input connector) that gets the value of the
     /// previous communication step.
     pub delayed: Vec<(String, String)>,
+    /// The inputs the master sets: the top system's input connectors, then the connectors it
+    /// was asked to drive ([`Flat::with_ports`]) under their qualified names.
+    pub inputs: Vec<String>,
+    /// What was reinterpreted or replaced on the way, for the user.
+    pub notes: Vec<String>,
 }
 
 /// Where every connection in the tree ends: (qualified end) → (qualified start, factor, offset).
@@ -566,8 +571,33 @@ fn compose(inner: (f64, f64), outer: (f64, f64)) -> (f64, f64) {
     }
 }
 
+/// A connector named by the master: a connector of the top system (`command`), else the
+/// qualified connector of an element inside it (`axis.valve.i`, `axis.x`).
+fn locate(top: &System, name: &str) -> (String, String) {
+    if top.connectors.iter().any(|c| c.name == name) {
+        return (String::new(), name.to_string());
+    }
+    match name.rsplit_once('.') {
+        Some((element, connector)) => (element.to_string(), connector.to_string()),
+        None => (String::new(), name.to_string()),
+    }
+}
+
 impl Flat {
+    /// The system as its connectors give it: the top inputs in, the top outputs out.
     pub fn new(description: &SystemDescription) -> Result<Flat> {
+        Flat::with_ports(description, &[], &[])
+    }
+
+    /// The system with the master's ports: `drive` names connectors the master sets (a top
+    /// input, or any component or system connector inside; a connection that ended there, a
+    /// stimulus, is removed and a note says so), `read` names connectors it reads besides the
+    /// top outputs (a component's output, or a system connector inside).
+    pub fn with_ports(
+        description: &SystemDescription,
+        drive: &[String],
+        read: &[String],
+    ) -> Result<Flat> {
         let top = &description.system;
         let mut wiring = Wiring::new();
         let mut components = Vec::new();
@@ -587,12 +617,57 @@ impl Flat {
             .enumerate()
             .map(|(i, c)| (c.path.clone(), i))
             .collect();
+        let mut notes = Vec::new();
+        let mut driven: HashMap<(String, String), String> = HashMap::new();
+        for name in drive {
+            let at = locate(top, name);
+            if !at.0.is_empty() && !index.contains_key(&at.0) && !systems.contains(&at.0) {
+                return Err(format!(
+                    "the master's input {name}: the system has no element {}",
+                    at.0
+                )
+                .into());
+            }
+            if at.0.is_empty() && !top.connectors.iter().any(|c| c.name == at.1) {
+                return Err(format!(
+                    "the master's input {name}: the top system has no such connector"
+                )
+                .into());
+            }
+            if let Some((element, connector, _, _)) = wiring.remove(&at) {
+                notes.push(format!(
+                    "{name}: the connection from {} into it is replaced by the master's input",
+                    describe(&(element, connector))
+                ));
+            }
+            if let Some(&i) = index.get(&at.0) {
+                components[i].inputs.push((at.1.clone(), placeholder()));
+            }
+            driven.insert(at, name.clone());
+        }
         // Follows a value back through system connectors to a component output or a top input.
         let trace = |mut at: (String, String)| -> Result<Source> {
             let (mut factor, mut offset) = (1.0, 0.0);
             let asked = describe(&at);
             for _ in 0..=wiring.len() {
+                if let Some(name) = driven.get(&at) {
+                    return Ok(Source {
+                        component: None,
+                        connector: name.clone(),
+                        factor,
+                        offset,
+                    });
+                }
                 let Some((element, connector, f, o)) = wiring.get(&at) else {
+                    if let Some(&i) = index.get(&at.0) {
+                        // A component's own output, read by the master.
+                        return Ok(Source {
+                            component: Some(i),
+                            connector: at.1,
+                            factor,
+                            offset,
+                        });
+                    }
                     if at.0.is_empty() && top.connectors.iter().any(|c| c.name == at.1) {
                         return Ok(Source {
                             component: None,
@@ -638,12 +713,37 @@ impl Flat {
                 *source = trace((c.path.clone(), name.clone()))?;
             }
         }
-        let outputs = top
+        let mut outputs = top
             .connectors
             .iter()
             .filter(|c| c.kind == "output")
             .map(|c| Ok((c.name.clone(), trace((String::new(), c.name.clone()))?)))
             .collect::<Result<Vec<_>>>()?;
+        for name in read {
+            if outputs.iter().any(|(n, _)| n == name) {
+                continue;
+            }
+            let at = locate(top, name);
+            if !at.0.is_empty() && !index.contains_key(&at.0) && !systems.contains(&at.0) {
+                return Err(format!(
+                    "the master's output {name}: the system has no element {}",
+                    at.0
+                )
+                .into());
+            }
+            outputs.push((name.clone(), trace(at)?));
+        }
+        let mut inputs: Vec<String> = top
+            .connectors
+            .iter()
+            .filter(|c| c.kind == "input")
+            .map(|c| c.name.clone())
+            .collect();
+        for name in drive {
+            if !inputs.contains(name) {
+                inputs.push(name.clone());
+            }
+        }
         // Parameters: the innermost bindings first, so that an outer one overrides them.
         bindings.sort_by_key(|b| std::cmp::Reverse(b.0));
         for (_, name, value) in bindings {
@@ -669,7 +769,6 @@ impl Flat {
                 fix(s);
             }
         }
-        let mut outputs = outputs;
         for (_, s) in &mut outputs {
             fix(s);
         }
@@ -681,6 +780,8 @@ impl Flat {
             components: ordered,
             outputs,
             delayed,
+            inputs,
+            notes,
         })
     }
 }

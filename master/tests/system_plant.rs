@@ -10,55 +10,10 @@ use closed_loop::system::{Flat, SystemDescription};
 use closed_loop::{Fmu, Value};
 use std::path::{Path, PathBuf};
 
-const SSD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
-  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="wrapped">
-  <ssd:System name="plant">
-    <ssd:Connectors>
-      <ssd:Connector name="command" kind="input"><ssc:Real unit="V"/></ssd:Connector>
-      <ssd:Connector name="angle" kind="output"/>
-      <ssd:Connector name="rate" kind="output"/>
-    </ssd:Connectors>
-    <ssd:ParameterBindings>
-      <ssd:ParameterBinding source="servo.ssv" prefix="servo.hydraulic."/>
-    </ssd:ParameterBindings>
-    <ssd:Elements>
-      <ssd:System name="servo">
-        <ssd:Connectors>
-          <ssd:Connector name="u_half" kind="input"/>
-          <ssd:Connector name="theta" kind="output"/>
-          <ssd:Connector name="omega" kind="output"/>
-        </ssd:Connectors>
-        <ssd:Elements>
-          <ssd:Component name="hydraulic" source="resources/hydraulic_servo.fmu" implementation="CoSimulation"/>
-        </ssd:Elements>
-        <ssd:Connections>
-          <ssd:Connection startConnector="u_half" endElement="hydraulic" endConnector="u">
-            <ssc:LinearTransformation factor="2"/>
-          </ssd:Connection>
-          <ssd:Connection startElement="hydraulic" startConnector="theta" endConnector="theta"/>
-          <ssd:Connection startElement="hydraulic" startConnector="omega" endConnector="omega"/>
-        </ssd:Connections>
-      </ssd:System>
-    </ssd:Elements>
-    <ssd:Connections>
-      <ssd:Connection startConnector="command" endElement="servo" endConnector="u_half">
-        <ssc:LinearTransformation factor="0.5"/>
-      </ssd:Connection>
-      <ssd:Connection startElement="servo" startConnector="theta" endConnector="angle"/>
-      <ssd:Connection startElement="servo" startConnector="omega" endConnector="rate"/>
-    </ssd:Connections>
-  </ssd:System>
-  <ssd:DefaultExperiment startTime="0" stopTime="1"/>
-</ssd:SystemStructureDescription>"#;
+/// The own plant wrapped: `fmu-test/systems/wrapped_servo` (its FMU copied in by the tests).
+const SSD: &str = include_str!("../../fmu-test/systems/wrapped_servo/SystemStructure.ssd");
 
-const SSV: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="servo">
-  <ssv:Parameters>
-    <ssv:Parameter name="model"><ssv:Integer value="2"/></ssv:Parameter>
-    <ssv:Parameter name="beta_e"><ssv:Real value="5e8"/></ssv:Parameter>
-  </ssv:Parameters>
-</ssv:ParameterSet>"#;
+const SSV: &str = include_str!("../../fmu-test/systems/wrapped_servo/servo.ssv");
 
 const H: f64 = 0.002;
 const STEPS: usize = 500;
@@ -165,4 +120,199 @@ fn an_unknown_connector_is_refused_with_the_ones_there_are() {
         e.contains("no connected input connector `u`; it has: command"),
         "{e}"
     );
+}
+
+/// The wrapped plant with a stimulus: a second plant component whose angle drives the
+/// servo's command input inside. The command line names that input, so the stimulus's
+/// connection is replaced by the controller's command (and the output says so).
+const STIMULATED: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="stimulated">
+  <ssd:System name="plant">
+    <ssd:Connectors>
+      <ssd:Connector name="angle" kind="output"/>
+      <ssd:Connector name="rate" kind="output"/>
+    </ssd:Connectors>
+    <ssd:Elements>
+      <ssd:Component name="stimulus" source="resources/hydraulic_servo.fmu"/>
+      <ssd:Component name="hydraulic" source="resources/hydraulic_servo.fmu">
+        <ssd:ParameterBindings>
+          <ssd:ParameterBinding source="servo.ssv"/>
+        </ssd:ParameterBindings>
+      </ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="stimulus" startConnector="theta" endElement="hydraulic" endConnector="u"/>
+      <ssd:Connection startElement="hydraulic" startConnector="theta" endConnector="angle"/>
+      <ssd:Connection startElement="hydraulic" startConnector="omega" endConnector="rate"/>
+    </ssd:Connections>
+  </ssd:System>
+</ssd:SystemStructureDescription>"#;
+
+/// Runs `closed-loop ARGS`; returns its output, stdout and stderr.
+fn closed_loop(args: &[&str]) -> String {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_closed-loop"))
+        .args(args)
+        .output()
+        .unwrap();
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "closed-loop {args:?} failed:\n{text}");
+    text
+}
+
+/// Packs the files under `dir` into an SSP archive at `ssp` (entry names relative to `dir`).
+fn pack(dir: &Path, ssp: &Path, extra: Option<&str>) {
+    use std::io::Write;
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(ssp).unwrap());
+    let options = zip::write::SimpleFileOptions::default();
+    for name in [
+        "SystemStructure.ssd",
+        "servo.ssv",
+        "resources/hydraulic_servo.fmu",
+    ] {
+        zip.start_file(name, options).unwrap();
+        zip.write_all(&std::fs::read(dir.join(name)).unwrap())
+            .unwrap();
+    }
+    if let Some(evil) = extra {
+        zip.start_file(evil, options).unwrap();
+        zip.write_all(b"outside").unwrap();
+    }
+    zip.finish().unwrap();
+}
+
+/// `identify` and then `loop` (with the controller identify recommends) on the plant FMU alone
+/// and on the same plant as a system (a folder, an .ssp archive, and with a stimulus replaced)
+/// give the same identification and the same trace, bit for bit.
+#[test]
+fn loop_and_identify_on_a_system_match_the_fmu_alone_bit_for_bit() {
+    let dir = closed_loop::target_dir()
+        .join("system-plant")
+        .join("loop_and_identify");
+    let _ = std::fs::remove_dir_all(&dir);
+    let wrapped = dir.join("wrapped");
+    fixture(&wrapped);
+    let stimulated = dir.join("stimulated");
+    fixture(&stimulated);
+    std::fs::write(stimulated.join("SystemStructure.ssd"), STIMULATED).unwrap();
+    let ssp = dir.join("wrapped.ssp");
+    pack(&wrapped, &ssp, None);
+    let fmu = plant_fmu();
+    let run = |plant: &Path, mapping: &[&str], name: &str| -> (String, Vec<u8>) {
+        let out = dir.join(name);
+        let mut args = vec![
+            "loop",
+            "--plant",
+            plant.to_str().unwrap(),
+            "--t-end",
+            "3",
+            "--no-plots",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(mapping);
+        let text = closed_loop(&args);
+        (text, std::fs::read(out.join("loop.csv")).unwrap())
+    };
+    let (alone_text, alone) = run(
+        &fmu,
+        &["--param", "model=2", "--param", "beta_e=5e8"],
+        "alone",
+    );
+    let system_mapping = [
+        "--input",
+        "command",
+        "--position",
+        "angle",
+        "--velocity",
+        "rate",
+    ];
+    let (folder_text, folder) = run(&wrapped, &system_mapping, "folder");
+    let (archive_text, archive) = run(&ssp, &system_mapping, "archive");
+    let (stimulus_text, stimulus) = run(
+        &stimulated,
+        &[
+            "--input",
+            "hydraulic.u",
+            "--position",
+            "angle",
+            "--velocity",
+            "rate",
+        ],
+        "stimulus",
+    );
+    // The identification's recommendation, as printed, is the same through every way in.
+    let recommended = |text: &str| -> String {
+        text.lines()
+            .filter(|l| l.contains("J1 =") || l.contains("D1 ="))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert!(!recommended(&alone_text).is_empty(), "{alone_text}");
+    for (text, trace, what) in [
+        (&folder_text, &folder, "folder"),
+        (&archive_text, &archive, "archive"),
+        (&stimulus_text, &stimulus, "stimulus"),
+    ] {
+        assert_eq!(
+            recommended(text),
+            recommended(&alone_text),
+            "{what}:\n{text}"
+        );
+        assert!(
+            trace == &alone,
+            "{what}: the trace differs from the FMU alone's"
+        );
+    }
+    assert!(
+        folder_text.contains("plant system") && folder_text.contains("servo.hydraulic"),
+        "{folder_text}"
+    );
+    assert!(
+        stimulus_text.contains(
+            "hydraulic.u: the connection from stimulus.theta into it is replaced by the master's input"
+        ),
+        "{stimulus_text}"
+    );
+    // The loop moved the plant (the trace is not a constant).
+    let rows = String::from_utf8(alone.clone()).unwrap();
+    assert!(rows.lines().count() > 1000, "{} rows", rows.lines().count());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_archive_entry_outside_its_folder_is_refused() {
+    let dir = closed_loop::target_dir()
+        .join("system-plant")
+        .join("outside");
+    let _ = std::fs::remove_dir_all(&dir);
+    let wrapped = dir.join("wrapped");
+    fixture(&wrapped);
+    for (n, evil) in [
+        "../escaped.txt",
+        "/tmp/absolute.txt",
+        "resources/../../up.txt",
+        "..\\backslash.txt",
+        "C:/drive.txt",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let ssp = dir.join(format!("evil{n}.ssp"));
+        pack(&wrapped, &ssp, Some(evil));
+        let e = closed_loop::plant::SystemPlant::load(&ssp, &Default::default())
+            .err()
+            .expect("refused")
+            .to_string();
+        assert!(
+            e.contains(&format!("the entry `{evil}` would land outside")),
+            "{e}"
+        );
+    }
+    assert!(!dir.join("escaped.txt").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
 }

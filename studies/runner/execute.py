@@ -16,6 +16,7 @@ import time
 import zipfile
 
 from . import tasks
+from . import spec
 from .spec import ROOT
 
 METRICS = ["max_error", "t_max_error", "steady_state", "max_u", "settling_time"]
@@ -120,15 +121,24 @@ def _shipped_by_value(module):
 
 def study_archive(exe, fmus):
     """The files a worker needs, as one zip archive (bytes), their content hash and where each
-    role lies inside: the batch binary (executable), the controller FMU and the plant FMU under
-    their own names. Built in memory with fixed time stamps, so equal files give equal bytes."""
-    files = {"batch": ("bin/" + os.path.basename(exe), exe, True)}
+    role lies inside: the batch binary (executable), the controller FMU and the plant (an FMU or
+    an .ssp under its own name, a system folder with all its files). Built in memory with fixed time stamps, so equal files give equal bytes."""
+    roles = {"batch": "bin/" + os.path.basename(exe)}
+    packed = [(roles["batch"], exe, True)]
     for role, path in sorted(fmus.items()):
-        files[role] = (f"{role}/{os.path.basename(path)}", path, False)
+        if spec.is_system(path) and not path.lower().endswith(".ssp"):
+            # A system folder (or an .ssd's folder) travels whole, under the folder's name.
+            folder = spec.system_folder(path)
+            base = f"{role}/{os.path.basename(os.path.abspath(folder))}"
+            packed += [(f"{base}/{name}", full, False) for name, full in spec.folder_files(folder)]
+            roles[role] = base if os.path.isdir(path) else f"{base}/{os.path.basename(path)}"
+        else:
+            roles[role] = f"{role}/{os.path.basename(path)}"
+            packed.append((roles[role], path, False))
     entries = []
     buffer = io.BytesIO()
     with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as z:
-        for name, path, executable in sorted(files.values()):
+        for name, path, executable in sorted(packed):
             with open(path, "rb") as f:
                 data = f.read()
             info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
@@ -137,7 +147,7 @@ def study_archive(exe, fmus):
             z.writestr(info, data)
             entries.append((name, executable, data))
     key = tasks.content_key(entries)
-    return buffer.getvalue(), key, {role: name for role, (name, _, _) in files.items()}
+    return buffer.getvalue(), key, roles
 
 
 def _client(workers, scheduler):
@@ -197,7 +207,7 @@ def run_study(study, out, workers=None, scheduler=None, chunk_size=None, progres
             mode = "(nothing to do)"
         elif n_workers == 0 and not scheduler:
             for c in chunks:
-                record(tasks.run_chunk(*args, c))
+                record(tasks.run_chunk(*args, c, study.mapping))
             mode = "serially"
         else:
             from distributed import as_completed
@@ -214,7 +224,7 @@ def run_study(study, out, workers=None, scheduler=None, chunk_size=None, progres
                 client.wait_for_workers(1, timeout=60)
                 start = bar.start = time.monotonic()
                 futures = [client.submit(shipped["run_shipped_chunk"], plugin_name, c,
-                                         pure=False, retries=1)
+                                         study.mapping, pure=False, retries=1)
                            for c in chunks]
                 for future in as_completed(futures):
                     record(future.result())

@@ -113,7 +113,8 @@ def worst_runs(study, runs, rows, out, plots=True):
         row = max(mine, key=lambda r: r["max_error"])
         run = dict(runs[row["run"]]["batch"])
         run["trace"] = os.path.join(out, f"worst_{law}.csv")
-        tasks.run_chunk(batch_exe(), study.fmus["controller"], study.fmus["plant"], [run])
+        tasks.run_chunk(batch_exe(), study.fmus["controller"], study.fmus["plant"], [run],
+                        study.mapping)
         worst[law] = row
         if plots:
             _plot_trace(run["trace"], f"{law}, worst run #{row['run']}: " + ", ".join(

@@ -10,8 +10,13 @@ parameters = { reference = 1, u_max = 10.0, J1 = 1.240853e-2, D1 = 8.292013 }
 
 [plant]                             # fmu defaults to target/fmu/hydraulic_servo.fmu
 parameters = { model = 2 }
-# fmu = "vendor.fmu" (relative to this file); a vendor plant's variable mapping goes in
-# [plant.mapping] (reserved: our plant's names are used as they are today)
+# fmu = "vendor.fmu" (relative to this file), or an SSP system: "vendor.ssp", a folder with
+# SystemStructure.ssd, or an .ssd file; a system's parameters are named by their path
+# ("plant.axis.valve.gain"). Another plant's connectors, in the command line's form:
+# [plant.mapping]
+# input = "command:80:2"            # NAME[:GAIN[:OFFSET]]: plant input = GAIN*u + OFFSET
+# position = "axis.cylinder.x:2"    # NAME[:GAIN]: theta = GAIN*output
+# velocity = "axis.cylinder.v:2"    # optional
 
 [scenario]
 t_end = 40.0        # s
@@ -232,17 +237,57 @@ def _evaluate(tree, params, where):
     return value
 
 
+def is_system(path):
+    """Whether the plant at `path` is an SSP system (an .ssp, an .ssd, or a folder)."""
+    return os.path.isdir(path) or path.lower().endswith((".ssp", ".ssd"))
+
+
+def system_folder(path):
+    """The folder a system's files lie in: the folder itself, or an .ssd's folder (an .ssp is
+    one file)."""
+    return path if os.path.isdir(path) else os.path.dirname(path)
+
+
 def _start_values(path):
+    if is_system(path):
+        # The system's own resolution (bindings at every level, qualified names) is the batch
+        # command's: ask it rather than rebuild it here.
+        import subprocess
+        from .execute import batch_exe
+        done = subprocess.run([batch_exe(), "--variables", path], capture_output=True, text=True)
+        if done.returncode != 0:
+            raise StudyError(f"{path}: {done.stderr.strip()}")
+        return json.loads(done.stdout)
     from fmpy import read_model_description
     return {v.name: v.start for v in read_model_description(path).modelVariables}
 
 
 def _file_digest(path):
+    """sha256 of a file; of a system given as a folder or an .ssd, of every file of its folder
+    (names and bytes, in sorted order)."""
     h = hashlib.sha256()
+    if path.lower().endswith(".ssd") or os.path.isdir(path):
+        h.update(os.path.basename(path).encode() + b"\0")
+        for name, full in folder_files(system_folder(path)):
+            h.update(name.encode() + b"\0")
+            with open(full, "rb") as f:
+                h.update(hashlib.sha256(f.read()).digest())
+        return h.hexdigest()
     with open(path, "rb") as f:
         for block in iter(lambda: f.read(1 << 20), b""):
             h.update(block)
     return h.hexdigest()
+
+
+def folder_files(folder):
+    """(name relative to `folder` with / separators, full path) of every file under it, sorted."""
+    out = []
+    for here, dirs, files in os.walk(folder):
+        dirs.sort()
+        for f in files:
+            full = os.path.join(here, f)
+            out.append((os.path.relpath(full, folder).replace(os.sep, "/"), full))
+    return sorted(out)
 
 
 class Study:
@@ -277,10 +322,20 @@ class Study:
                 hint = "" if given else " (run `cargo xtask fmu` first)"
                 raise StudyError(f"{side}.fmu: {fmu} does not exist{hint}")
             self.fmus[side] = os.path.abspath(fmu)
-        self.mapping = data.get("plant", {}).get("mapping", {})
-        if any(k != v for k, v in self.mapping.items()):
-            raise StudyError("plant.mapping: renaming a vendor plant's variables is not supported "
-                             "yet; give our names (u, theta, theta_meas, omega) or wrap the FMU")
+        self.mapping = data.get("plant", {}).get("mapping") or None
+        if self.mapping is not None:
+            if not isinstance(self.mapping, dict):
+                raise StudyError("[plant.mapping] must be a table")
+            unknown = set(self.mapping) - {"input", "position", "velocity"}
+            if unknown:
+                raise StudyError(f"plant.mapping: unknown key(s) {sorted(unknown)}; "
+                                 "input, position and velocity are known")
+            for key in ("input", "position"):
+                if key not in self.mapping:
+                    raise StudyError(f"plant.mapping needs {key} = \"NAME[:GAIN...]\"")
+            for key, value in self.mapping.items():
+                if not isinstance(value, str) or not value:
+                    raise StudyError(f"plant.mapping.{key} = {value!r}: a NAME[:GAIN[:OFFSET]] string")
         self.fixed = {side: dict(data.get(side, {}).get("parameters", {}))
                       for side in ("controller", "plant")}
         for side, params in self.fixed.items():
@@ -356,8 +411,10 @@ class Study:
                         "unstable_deg": float(self.scenario["unstable_deg"]),
                         "controller": params["controller"], "plant": params["plant"],
                     }
-                    key = json.dumps({"fmus": self.digests, **batch}, sort_keys=True,
-                                     allow_nan=False)
+                    identity = {"fmus": self.digests, **batch}
+                    if self.mapping is not None:
+                        identity["mapping"] = self.mapping
+                    key = json.dumps(identity, sort_keys=True, allow_nan=False)
                     batch["id"] = hashlib.sha256(key.encode()).hexdigest()[:20]
                     out.append({"index": len(out), "law": law, "varied": varied, "batch": batch})
         return out

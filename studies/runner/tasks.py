@@ -27,10 +27,13 @@ CACHE_ENV = "TSMCSPO_STUDY_CACHE"
 CACHE_NAME = "tsmcspo-study-cache"
 
 
-def run_chunk(batch_exe, controller_fmu, plant_fmu, runs):
+def run_chunk(batch_exe, controller_fmu, plant_fmu, runs, plant_mapping=None):
     """Runs `runs` (batch inputs with an `id`) in one `closed-loop-batch` process; returns one
-    result dict per run, in order. A chunk the batch command refuses raises RuntimeError."""
-    chunk = {"controller_fmu": controller_fmu, "plant_fmu": plant_fmu, "runs": runs}
+    result dict per run, in order. The plant is one FMU or an SSP system; `plant_mapping` names
+    its connectors (None: the own plant's). A chunk the batch command refuses raises
+    RuntimeError."""
+    chunk = {"controller_fmu": controller_fmu, "plant_fmu": plant_fmu,
+             "plant_mapping": plant_mapping, "runs": runs}
     timeout = STARTUP_SECONDS + sum(SECONDS_PER_SIMULATED_SECOND * r["t_end"] for r in runs)
     try:
         done = subprocess.run([batch_exe], input=json.dumps(chunk, allow_nan=False),
@@ -149,12 +152,12 @@ def study_files_plugin(key, archive, files):
     return StudyFiles()
 
 
-def run_shipped_chunk(plugin_name, runs):
-    """`run_chunk` on a Dask worker, with the batch binary and the FMUs its plugin `plugin_name`
-    unpacked."""
+def run_shipped_chunk(plugin_name, runs, plant_mapping=None):
+    """`run_chunk` on a Dask worker, with the batch binary and the FMUs (or the plant's system
+    folder) its plugin `plugin_name` unpacked."""
     from distributed import get_worker
     plugin = get_worker().plugins.get(plugin_name)
     if plugin is None or plugin.paths is None:
         raise RuntimeError(f"worker has not unpacked the study files ({plugin_name})")
     p = plugin.paths
-    return run_chunk(p["batch"], p["controller"], p["plant"], runs)
+    return run_chunk(p["batch"], p["controller"], p["plant"], runs, plant_mapping)

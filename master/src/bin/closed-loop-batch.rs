@@ -3,7 +3,11 @@
 //! does (the same [`run_loop`]); the FMUs are unzipped once per chunk, not once per run.
 //!
 //! ```text
-//! stdin:  {"controller_fmu": PATH, "plant_fmu": PATH, "runs": [RUN, ...]}
+//! stdin:  {"controller_fmu": PATH, "plant_fmu": PATH, "plant_mapping": MAPPING | null,
+//!          "runs": [RUN, ...]}
+//!   PATH of the plant: one FMU, or an SSP system (.ssp, .ssd, a folder with SystemStructure.ssd)
+//!   MAPPING = {"input": "NAME[:GAIN[:OFFSET]]", "position": "NAME[:GAIN]", "velocity": ...}
+//!          (absent: the own plant's names u, theta / theta_meas, omega)
 //!   RUN = {"id": "...", "h": 0.002, "t_end": 40.0, "encoder": true,
 //!          "controller": {"controller": 4, "lambda_d": 10.0, ...},
 //!          "plant": {"model": 2, "beta_e": 1e9, ...},
@@ -19,9 +23,12 @@
 //! an FMU that cannot be loaded) fails the whole command. Numbers are printed in Rust's shortest
 //! round-trip form, so the runner reads back exactly the doubles computed here.
 
+use closed_loop::mapping::{Mapping, VarInfo, value_of, var_infos};
 use closed_loop::metrics::{DEG, metrics_window};
+use closed_loop::plant::{PlantModel, Ports, SystemPlant, is_system, load_plant};
 use closed_loop::{Fmu, LoopConfig, Result, Trace, run_loop};
 use serde_json::{Map, Value as Json, json};
+use std::collections::HashMap;
 use std::io::{Read, Write};
 use std::path::Path;
 use std::process::ExitCode;
@@ -66,9 +73,9 @@ fn number(run: &Map<String, Json>, key: &str, default: f64) -> Result<f64> {
     }
 }
 
-/// The parameters of one FMU, typed by its model description.
+/// The parameters of one side, typed by its variables.
 fn parameters(
-    fmu: &Fmu,
+    vars: &HashMap<String, VarInfo>,
     run: &Map<String, Json>,
     key: &str,
 ) -> Result<Vec<(String, closed_loop::Value)>> {
@@ -81,13 +88,23 @@ fn parameters(
             let x = v
                 .as_f64()
                 .ok_or_else(|| format!("{key}.{name} must be a number, not {v}"))?;
-            out.push((name.clone(), fmu.value(name, x)?));
+            out.push((name.clone(), value_of(vars, name, x, key)?));
         }
     }
     Ok(out)
 }
 
-fn config(controller: &Fmu, plant: &Fmu, run: &Map<String, Json>, id: &str) -> Result<LoopConfig> {
+/// The loaded FMUs of a chunk: the controller, the plant (one FMU or a system) with its
+/// mapping, and the variables of both.
+struct Loaded {
+    controller: Fmu,
+    controller_vars: HashMap<String, VarInfo>,
+    plant: Box<dyn PlantModel>,
+    plant_vars: HashMap<String, VarInfo>,
+    mapping: Option<Mapping>,
+}
+
+fn config(loaded: &Loaded, run: &Map<String, Json>, id: &str) -> Result<LoopConfig> {
     let mut cfg = LoopConfig::new(id);
     cfg.h = number(run, "h", 0.002)?;
     cfg.t_end = number(run, "t_end", 40.0)?;
@@ -95,8 +112,9 @@ fn config(controller: &Fmu, plant: &Fmu, run: &Map<String, Json>, id: &str) -> R
         return Err(format!("h = {} and t_end = {} must be > 0", cfg.h, cfg.t_end).into());
     }
     cfg.encoder = run.get("encoder").and_then(Json::as_bool).unwrap_or(false);
-    cfg.controller = parameters(controller, run, "controller")?;
-    cfg.plant = parameters(plant, run, "plant")?;
+    cfg.controller = parameters(&loaded.controller_vars, run, "controller")?;
+    cfg.plant = parameters(&loaded.plant_vars, run, "plant")?;
+    cfg.plant_mapping = loaded.mapping.clone();
     Ok(cfg)
 }
 
@@ -159,14 +177,60 @@ fn summary(trace: &Trace, run: &Map<String, Json>, u_max: f64) -> Result<Json> {
 }
 
 /// One run: its result line, or the error that made it fail.
-fn one_run(controller: &Fmu, plant: &Fmu, run: &Map<String, Json>, u_max: f64) -> Result<Json> {
+fn one_run(loaded: &Loaded, run: &Map<String, Json>, u_max: f64) -> Result<Json> {
     let id = run.get("id").and_then(Json::as_str).unwrap_or("run");
-    let cfg = config(controller, plant, run, id)?;
-    let trace = run_loop(controller, plant, &cfg)?;
+    let cfg = config(loaded, run, id)?;
+    let trace = run_loop(&loaded.controller, loaded.plant.as_ref(), &cfg)?;
     if let Some(path) = run.get("trace").and_then(Json::as_str) {
         trace.write_csv(Path::new(path))?;
     }
     summary(&trace, run, u_max_of(&cfg, u_max))
+}
+
+/// A chunk's `plant_mapping`: {"input": "NAME[:GAIN[:OFFSET]]", "position": "NAME[:GAIN]",
+/// "velocity": "NAME[:GAIN]" (optional)}, the command line's form.
+fn mapping_of(m: &Json) -> Result<Mapping> {
+    let text = |key: &str| -> Result<Option<&str>> {
+        match m.get(key) {
+            None | Some(Json::Null) => Ok(None),
+            Some(Json::String(s)) => Ok(Some(s.as_str())),
+            Some(v) => Err(format!("plant_mapping.{key} must be a string, not {v}").into()),
+        }
+    };
+    let input = text("input")?.ok_or("plant_mapping needs `input`")?;
+    let position = text("position")?.ok_or("plant_mapping needs `position`")?;
+    Mapping::from_cli(input, position, text("velocity")?, &[])
+}
+
+/// `closed-loop-batch --variables PLANT`: the plant's variables with their start values (a
+/// system's bindings applied, under qualified names), as one JSON object, for the study
+/// runner's nominal values.
+fn variables(path: &Path) -> Result {
+    let mut starts = Map::new();
+    if is_system(path) {
+        let system = SystemPlant::load(path, &Ports::default())?;
+        for (c, fmu) in system.flat.components.iter().zip(system.component_fmus()) {
+            for v in &fmu.description().variables {
+                let bound = c.parameters.iter().rev().find(|(n, _)| *n == v.name);
+                let start = bound.map(|(_, s)| s.as_str()).or(v.start.as_deref());
+                starts.insert(format!("{}.{}", c.path, v.name), start_json(start));
+            }
+        }
+    } else {
+        let fmu = Fmu::load(path)?;
+        for v in &fmu.description().variables {
+            starts.insert(v.name.clone(), start_json(v.start.as_deref()));
+        }
+    }
+    println!("{}", Json::Object(starts));
+    Ok(())
+}
+
+fn start_json(start: Option<&str>) -> Json {
+    start
+        .and_then(|s| s.trim().parse::<f64>().ok())
+        .filter(|x| x.is_finite())
+        .map_or(Json::Null, |x| json!(x))
 }
 
 fn batch() -> Result {
@@ -182,8 +246,33 @@ fn batch() -> Result {
             .ok_or_else(|| format!("the chunk needs `{key}`: the path of a .fmu").into())
     };
     let controller = Fmu::load(Path::new(&path("controller_fmu")?))?;
-    let plant = Fmu::load(Path::new(&path("plant_fmu")?))?;
-    let u_max = closed_loop::scenarios::start_value(&controller, "u_max")?;
+    let mapping = match chunk.get("plant_mapping") {
+        None | Some(Json::Null) => None,
+        Some(m) => Some(mapping_of(m)?),
+    };
+    let ports = match &mapping {
+        Some(m) => Ports {
+            drive: vec![m.input.name.clone()],
+            read: std::iter::once(&m.position)
+                .chain(&m.velocity)
+                .map(|p| p.name.clone())
+                .collect(),
+        },
+        // The own plant's names: the command u, theta_meas or theta and omega out.
+        None => Ports {
+            drive: vec!["u".into()],
+            read: ["theta", "theta_meas", "omega"].map(String::from).to_vec(),
+        },
+    };
+    let (plant, _) = load_plant(Path::new(&path("plant_fmu")?), &ports)?;
+    let loaded = Loaded {
+        controller_vars: var_infos(controller.description()),
+        plant_vars: plant.variables(),
+        controller,
+        plant,
+        mapping,
+    };
+    let u_max = closed_loop::scenarios::start_value(&loaded.controller, "u_max")?;
     let runs = chunk
         .get("runs")
         .and_then(Json::as_array)
@@ -195,7 +284,7 @@ fn batch() -> Result {
         let id = run.get("id").cloned().unwrap_or(Json::Null);
         take_messages();
         let start = Instant::now();
-        let result = one_run(&controller, &plant, run, u_max);
+        let result = one_run(&loaded, run, u_max);
         let seconds = start.elapsed().as_secs_f64();
         let mut line = match result {
             Ok(line) => line,
@@ -220,7 +309,15 @@ fn main() -> ExitCode {
     if log::set_logger(&LOGGER).is_ok() {
         log::set_max_level(log::LevelFilter::Warn);
     }
-    match batch() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.as_slice() {
+        [] => batch(),
+        [flag, path] if flag == "--variables" => variables(Path::new(path)),
+        _ => Err(
+            "usage: closed-loop-batch < CHUNK.json, or closed-loop-batch --variables PLANT".into(),
+        ),
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("closed-loop-batch: {e}");

@@ -44,7 +44,7 @@ pub fn identify_through(p: &Plant, ex: &Excitation) -> Result<Recommendation> {
     let m = &p.mapping;
     println!(
         "identify {}: input `{}` = {} * u + {}, position theta = {} * `{}`; velocity: {}",
-        p.fmu.path().display(),
+        p.model.path().display(),
         m.input.name,
         m.input.gain,
         m.input.offset,
@@ -53,10 +53,20 @@ pub fn identify_through(p: &Plant, ex: &Excitation) -> Result<Recommendation> {
         m.velocity_source()
     );
     println!(
-        "  PRBS {} +- {} V with random holds of 1-100 steps, centering feedback {} V/rad, {} s at 2 ms; then steps of +-1, +-2 x {} V around {} V",
-        ex.offset, ex.amplitude, ex.kp, ex.duration, ex.amplitude, ex.offset
+        "  PRBS {} +- {} V with random holds of 1-100 steps, centering feedback {} V/rad, {} s at {} ms; then steps of +-1, +-2 x {} V around {} V",
+        ex.offset,
+        ex.amplitude,
+        ex.kp,
+        ex.duration,
+        p.h * 1e3,
+        ex.amplitude,
+        ex.offset
     );
-    let rec = ident::identify_mapped(&p.fmu, m, &p.params, ex, m.u_max(&p.vars))?;
+    let ex = &Excitation {
+        h: p.h,
+        ..ex.clone()
+    };
+    let rec = ident::identify_mapped(p.model.as_ref(), m, &p.params, ex, m.u_max(&p.vars))?;
     print!("{}", rec.report());
     Ok(rec)
 }

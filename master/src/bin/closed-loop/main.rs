@@ -152,18 +152,25 @@ pub struct PlantArgs {
     /// An SSP .ssd with the connections (and their LinearTransformations) and parameter bindings.
     #[arg(long)]
     ssd: Option<PathBuf>,
-    /// The plant FMU (overrides the .ssd's component source).
+    /// The plant: one FMU (.fmu), or an SSP system (.ssp, .ssd, or a folder with
+    /// SystemStructure.ssd); overrides the .ssd's component source.
     #[arg(long)]
     plant: Option<PathBuf>,
     /// The plant input that receives u: NAME[:GAIN[:OFFSET]] (plant input = GAIN*u + OFFSET).
+    /// In a system: a top input connector, or a connector inside (`axis.valve.i`), whose
+    /// incoming connection (a stimulus) the command replaces.
     #[arg(long)]
     input: Option<String>,
     /// The plant output that is the position: NAME[:GAIN] (theta = GAIN*output); GAIN may be deg.
+    /// In a system: a top output connector or a connector inside (`axis.cylinder.x`).
     #[arg(long)]
     position: Option<String>,
     /// The plant output that is the velocity: NAME[:GAIN]; GAIN may be deg or rpm.
     #[arg(long)]
     velocity: Option<String>,
+    /// The communication step in s (default 0.002, the controller's sample period).
+    #[arg(long)]
+    step: Option<f64>,
     /// A start value for a plant parameter, NAME=VALUE (repeatable).
     #[arg(long = "param")]
     params: Vec<String>,

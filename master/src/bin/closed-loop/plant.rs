@@ -1,19 +1,24 @@
-//! The plant FMU the command line names, with its mapping to the controller and its typed
-//! parameters (`identify` and `loop`).
+//! The plant the command line names (one FMU, or an SSP system), with its mapping to the
+//! controller and its typed parameters (`identify` and `loop`).
 
 use crate::PlantArgs;
 use closed_loop::mapping::{self, Mapping, VarInfo};
-use closed_loop::{Fmu, Result, Value};
+use closed_loop::plant::{PlantModel, Ports, is_system, load_plant};
+use closed_loop::{Result, Value};
 use std::collections::HashMap;
 
-/// A plant resolved from the command line: the FMU, its variables, the mapping and the typed
-/// parameters.
+/// A plant resolved from the command line: the model, its variables, the mapping, the typed
+/// parameters and the communication step.
 pub struct Plant {
-    pub fmu: Fmu,
+    pub model: Box<dyn PlantModel>,
     pub vars: HashMap<String, VarInfo>,
     pub mapping: Mapping,
     pub params: Vec<(String, Value)>,
+    pub h: f64,
 }
+
+/// The step the controller's sample period asks for when the command line names none.
+pub const DEFAULT_STEP: f64 = 0.002;
 
 impl PlantArgs {
     pub fn resolve(&self) -> Result<Plant> {
@@ -46,9 +51,28 @@ impl PlantArgs {
             mapping.plant = Some(p.clone());
         }
         let path = mapping.plant.clone().ok_or(
-            "no plant FMU: give --plant PATH.fmu (or an .ssd whose plant component has a source)",
+            "no plant: give --plant PATH (.fmu, .ssp, .ssd or a folder with SystemStructure.ssd), or an .ssd whose plant component has a source",
         )?;
-        let vars = mapping::model_variables(&path)?;
+        let ports = if is_system(&path) {
+            // A system without the own plant's velocity output `omega` has none by default.
+            if self.input.is_none() && self.ssd.is_none() {
+                mapping.truth = None;
+            }
+            let mut read = vec![mapping.position.name.clone()];
+            read.extend(mapping.velocity.iter().map(|v| v.name.clone()));
+            read.extend(mapping.truth.iter().map(|v| v.name.clone()));
+            Ports {
+                drive: vec![mapping.input.name.clone()],
+                read,
+            }
+        } else {
+            Ports::default()
+        };
+        let (model, notes) = load_plant(&path, &ports)?;
+        for line in &notes {
+            println!("{line}");
+        }
+        let vars = model.variables();
         if mapping
             .measured
             .as_ref()
@@ -58,11 +82,19 @@ impl PlantArgs {
         }
         mapping.check(&vars)?;
         let params = mapping.typed_plant_params(&vars)?;
+        let h = match self.step {
+            Some(h) if h > 0.0 && h.is_finite() => h,
+            Some(h) => {
+                return Err(format!("--step {h}: must be a positive number of seconds").into());
+            }
+            None => DEFAULT_STEP,
+        };
         Ok(Plant {
-            fmu: Fmu::load(&path)?,
+            model,
             vars,
             mapping,
             params,
+            h,
         })
     }
 }

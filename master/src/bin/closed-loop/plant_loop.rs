@@ -25,16 +25,16 @@ pub struct LoopArgs<'a> {
 
 /// The plant's mapped position at its start (fresh instance, after initialization).
 fn start_position(p: &Plant) -> Result<f64> {
-    let mut s = p.fmu.instantiate("start_position")?;
+    let mut s = p.model.new_instance("start_position")?;
     for (name, v) in &p.params {
         s.set(name, *v)?;
     }
-    s.setup_experiment(0.0, 1.0)?;
-    s.enter_initialization_mode()?;
-    s.exit_initialization_mode()?;
-    let y = s.get_real(&p.mapping.position.name)?;
+    let position = s.output(&p.mapping.position.name)?;
+    s.initialize(0.0, 1.0)?;
+    let mut y = [0.0];
+    s.get_outputs(&[position], &mut y)?;
     s.terminate()?;
-    Ok(transform(&p.mapping.position, y))
+    Ok(transform(&p.mapping.position, y[0]))
 }
 
 pub fn loop_cmd(a: &LoopArgs) -> Result {
@@ -65,6 +65,7 @@ pub fn loop_cmd(a: &LoopArgs) -> Result {
     let law = scenarios::law_value(a.law)?;
     let mut cfg = LoopConfig::new("plant_loop");
     cfg.t_end = a.t_end;
+    cfg.h = p.h;
     cfg = cfg
         .controller("controller", Value::Int(law))
         .controller("switching", Value::Int(2))
@@ -111,7 +112,7 @@ pub fn loop_cmd(a: &LoopArgs) -> Result {
         })
         .unwrap_or(1000.0);
     cfg.plant_mapping = Some(p.mapping.clone());
-    let trace = timed_run(&controller, &p.fmu, &cfg)?;
+    let trace = timed_run(&controller, p.model.as_ref(), &cfg)?;
     std::fs::create_dir_all(&a.out)?;
     let csv = a.out.join("loop.csv");
     trace.write_csv(&csv)?;
@@ -119,7 +120,7 @@ pub fn loop_cmd(a: &LoopArgs) -> Result {
     let text = format!(
         "{} on {}: max error 1-25 s {:.5} deg at {:.2} s (start-up {:.5} deg), steady state {:.6} deg, undershoot {:.5} deg, settling {:.2} s, max |u| {:.3} V of u_max {u_max}\n",
         a.law,
-        p.fmu.path().display(),
+        p.model.path().display(),
         m.max_error,
         m.t_max_error,
         m.startup,

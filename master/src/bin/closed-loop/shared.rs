@@ -2,6 +2,7 @@
 
 use closed_loop::ident::{self, Excitation, Identified};
 use closed_loop::metrics::{self, Metrics};
+use closed_loop::plant::PlantModel;
 use closed_loop::{Fmu, LoopConfig, Result, Trace, Value, run_loop};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -19,7 +20,7 @@ pub fn load(dir: &Path, name: &str) -> Result<Fmu> {
 }
 
 /// Runs one loop with a progress line.
-pub fn timed_run(controller: &Fmu, plant: &Fmu, cfg: &LoopConfig) -> Result<Trace> {
+pub fn timed_run(controller: &Fmu, plant: &dyn PlantModel, cfg: &LoopConfig) -> Result<Trace> {
     let start = Instant::now();
     let trace = run_loop(controller, plant, cfg)?;
     let dt = start.elapsed().as_secs_f64();

@@ -1,0 +1,88 @@
+"""Robustness studies on a plant that is an SSP system: a Monte Carlo over a parameter inside the
+nested system (named by its path, its nominal value from the system's own .ssv binding) gives, run
+for run, the rows of the same study on the plant FMU alone, serially and on a LocalCluster that
+gets the system folder and the .ssp archive through Dask.
+"""
+import os
+import shutil
+import sys
+import tomllib
+import zipfile
+
+import pytest
+
+from loop_helpers import ROOT, fmu_path
+
+sys.path.insert(0, os.path.join(ROOT, "studies"))
+from runner import Study, StudyError, run_study  # noqa: E402
+from runner.spec import _start_values  # noqa: E402
+
+SMOKE = os.path.join(ROOT, "studies", "smoke.toml")
+WRAPPED = os.path.join(ROOT, "fmu-test", "systems", "wrapped_servo")
+MAPPING = {"input": "command", "position": "angle", "velocity": "rate"}
+
+
+@pytest.fixture(scope="module")
+def system(tmp_path_factory):
+    """The wrapped plant as a folder and as an .ssp archive."""
+    import subprocess
+    subprocess.run(["cargo", "build", "--quiet", "--release", "-p", "closed-loop",
+                    "--bin", "closed-loop-batch"], cwd=ROOT, check=True)
+    root = tmp_path_factory.mktemp("system")
+    folder = root / "wrapped"
+    shutil.copytree(WRAPPED, folder)
+    os.makedirs(folder / "resources")
+    shutil.copy(fmu_path("hydraulic_servo.fmu"), folder / "resources" / "hydraulic_servo.fmu")
+    ssp = root / "wrapped.ssp"
+    with zipfile.ZipFile(ssp, "w") as z:
+        for name in ("SystemStructure.ssd", "servo.ssv", "resources/hydraulic_servo.fmu"):
+            z.write(folder / name, name)
+    return str(folder), str(ssp)
+
+
+def study_data(plant):
+    """The smoke study's controller and scenario; a Monte Carlo over the oil's bulk modulus."""
+    with open(SMOKE, "rb") as f:
+        data = tomllib.load(f)
+    data["study"]["laws"] = ["TSMCSPO"]
+    data["scenario"].update(t_end=2.0, window=[0.5, 2.0], encoder=False)
+    data["vary"] = {"sample": {"method": "monte_carlo", "n": 4, "seed": 7,
+                               "parameters": {plant: {"relative": 0.3}}}}
+    return data
+
+
+def metrics(rows):
+    keys = ("max_error", "t_max_error", "steady_state", "max_u", "settling_time", "status")
+    return [tuple(r[k] for k in keys) for r in rows]
+
+
+def test_a_monte_carlo_inside_a_nested_system_matches_the_fmu_alone(system, tmp_path):
+    folder, ssp = system
+    alone = study_data("plant.beta_e")
+    alone["plant"]["parameters"] = {"model": 2, "beta_e": 5e8}
+    reference = run_study(Study(SMOKE, alone), str(tmp_path / "alone"), workers=0, progress=False)
+    assert all(r["status"] == "ok" for r in reference), reference
+    inside = study_data("plant.servo.hydraulic.beta_e")
+    inside["plant"] = {"fmu": folder, "parameters": {}, "mapping": MAPPING}
+    study = Study(SMOKE, inside)
+    # The nominal value comes from the system's own binding (servo.ssv, prefix servo.hydraulic.).
+    assert _start_values(folder)["servo.hydraulic.beta_e"] == 5e8
+    rows = run_study(study, str(tmp_path / "folder"), workers=0, progress=False)
+    assert [r["plant.servo.hydraulic.beta_e"] for r in rows] == \
+        [r["plant.beta_e"] for r in reference]
+    assert len({r["plant.beta_e"] for r in reference}) == 4
+    assert metrics(rows) == metrics(reference)
+    # The same study on a LocalCluster: the folder travels through Dask, and so does an .ssp.
+    for plant, name in ((folder, "dask_folder"), (ssp, "dask_ssp")):
+        inside["plant"]["fmu"] = plant
+        shipped = run_study(Study(SMOKE, inside), str(tmp_path / name), workers=1,
+                            progress=False)
+        assert metrics(shipped) == metrics(reference), name
+
+
+def test_a_mapping_with_an_unknown_key_is_refused(system):
+    folder, _ = system
+    data = study_data("plant.servo.hydraulic.beta_e")
+    data["plant"] = {"fmu": folder, "mapping": {**MAPPING, "truth": "angle"}}
+    with pytest.raises(StudyError, match=r"plant.mapping: unknown key\(s\) \['truth'\]"):
+        Study(SMOKE, data)

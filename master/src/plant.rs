@@ -1,0 +1,310 @@
+//! What the loops drive as a plant: one Co-Simulation FMU, or an SSP system of them
+//! ([`SystemPlant`]: a `.ssp` archive, a folder with `SystemStructure.ssd`, or a `.ssd` file).
+//!
+//! [`PlantModel`] is a plant that can be instantiated any number of times (identification runs
+//! several experiments, a study many loops); [`PlantInstance`] is one running plant: its
+//! parameters set by name, its ports resolved to handles once, then initialized, stepped and
+//! read through the handles. A system's variables are its top connectors, the connectors the
+//! master drives or reads, and every component's variables under their qualified names
+//! (`axis.valve.gain`), so a mapping names them and a study varies them as one FMU's.
+
+use crate::Result;
+use crate::archive::fresh_dir;
+use crate::fmu::{Fmu, Slave, Value};
+use crate::gauss_seidel::SystemSlave;
+use crate::mapping::{VarInfo, var_infos};
+use crate::system::{Flat, SystemDescription};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// A plant the loops can instantiate.
+pub trait PlantModel {
+    /// Where it was loaded from, for messages.
+    fn path(&self) -> &Path;
+    /// The variables a mapping may name, with their type, causality and range.
+    fn variables(&self) -> HashMap<String, VarInfo>;
+    /// A new instance, not yet initialized.
+    fn new_instance(&self, name: &str) -> Result<Box<dyn PlantInstance + '_>>;
+}
+
+/// One running plant. Handles come from [`PlantInstance::input`] and
+/// [`PlantInstance::output`]; a step allocates nothing.
+pub trait PlantInstance {
+    /// A parameter's start value, before [`PlantInstance::initialize`].
+    fn set(&mut self, name: &str, value: Value) -> Result;
+    fn input(&self, name: &str) -> Result<u32>;
+    fn output(&self, name: &str) -> Result<u32>;
+    /// Set-up, initialization mode and its end, from `start` to `stop`.
+    fn initialize(&mut self, start: f64, stop: f64) -> Result;
+    fn set_inputs(&mut self, inputs: &[u32], values: &[f64]) -> Result;
+    fn get_outputs(&mut self, outputs: &[u32], values: &mut [f64]) -> Result;
+    fn do_step(&mut self, t: f64, h: f64) -> Result;
+    fn terminate(&mut self) -> Result;
+}
+
+impl PlantModel for Fmu {
+    fn path(&self) -> &Path {
+        Fmu::path(self)
+    }
+    fn variables(&self) -> HashMap<String, VarInfo> {
+        var_infos(self.description())
+    }
+    fn new_instance(&self, name: &str) -> Result<Box<dyn PlantInstance + '_>> {
+        Ok(Box::new(self.instantiate(name)?))
+    }
+}
+
+impl PlantInstance for Slave {
+    fn set(&mut self, name: &str, value: Value) -> Result {
+        Slave::set(self, name, value)
+    }
+    fn input(&self, name: &str) -> Result<u32> {
+        self.vr(name)
+    }
+    fn output(&self, name: &str) -> Result<u32> {
+        self.vr(name)
+    }
+    fn initialize(&mut self, start: f64, stop: f64) -> Result {
+        self.setup_experiment(start, stop)?;
+        self.enter_initialization_mode()?;
+        self.exit_initialization_mode()
+    }
+    fn set_inputs(&mut self, inputs: &[u32], values: &[f64]) -> Result {
+        self.set_reals(inputs, values)
+    }
+    fn get_outputs(&mut self, outputs: &[u32], values: &mut [f64]) -> Result {
+        self.get_reals(outputs, values)
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Result {
+        Slave::do_step(self, t, h)
+    }
+    fn terminate(&mut self) -> Result {
+        Slave::terminate(self)
+    }
+}
+
+/// The connectors of a system the master uses besides its top connectors: the qualified
+/// connectors it drives and reads.
+#[derive(Clone, Debug, Default)]
+pub struct Ports {
+    pub drive: Vec<String>,
+    pub read: Vec<String>,
+}
+
+/// An SSP system as a plant: the description resolved ([`Flat`]) and every component's FMU
+/// loaded once.
+pub struct SystemPlant {
+    path: PathBuf,
+    pub flat: Flat,
+    pub description: SystemDescription,
+    fmus: Vec<Fmu>,
+    variables: HashMap<String, VarInfo>,
+    /// The folder a `.ssp` archive was unpacked into (removed on drop).
+    unpacked: Option<PathBuf>,
+}
+
+impl Drop for SystemPlant {
+    fn drop(&mut self) {
+        if let Some(dir) = &self.unpacked {
+            let _ = std::fs::remove_dir_all(dir);
+        }
+    }
+}
+
+/// Whether `path` names a system (`.ssp`, `.ssd`, or a folder) rather than one FMU.
+pub fn is_system(path: &Path) -> bool {
+    path.is_dir()
+        || path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("ssp") || e.eq_ignore_ascii_case("ssd"))
+}
+
+/// Whether an archive entry's name lands inside the folder it is unpacked into: relative (no
+/// leading `/` or `\\`, no drive letter) and without a `..` component (either separator).
+fn stays_inside(name: &str) -> bool {
+    let bytes = name.as_bytes();
+    let absolute = name.starts_with(['/', '\\'])
+        || (bytes.len() >= 2 && bytes[1] == b':' && bytes[0].is_ascii_alphabetic());
+    !absolute && !name.contains('\0') && name.split(['/', '\\']).all(|part| part != "..")
+}
+
+/// Unpacks a `.ssp` archive into a fresh temporary folder; an entry that would land outside
+/// it (`..`, an absolute path, a drive letter) or a symbolic link is refused before anything
+/// is written.
+fn unpack_ssp(path: &Path) -> Result<PathBuf> {
+    let file =
+        std::fs::File::open(path).map_err(|e| format!("cannot open {}: {e}", path.display()))?;
+    let mut zip = zip::ZipArchive::new(file)
+        .map_err(|e| format!("{} is not an SSP archive: {e}", path.display()))?;
+    for i in 0..zip.len() {
+        let entry = zip.by_index_raw(i)?;
+        if !stays_inside(entry.name()) || entry.is_symlink() {
+            return Err(format!(
+                "{}: the entry `{}` would land outside the archive's folder; refused",
+                path.display(),
+                entry.name()
+            )
+            .into());
+        }
+    }
+    let dir = fresh_dir(path);
+    zip.extract(&dir).map_err(|e| {
+        let _ = std::fs::remove_dir_all(&dir);
+        format!("unpacking {}: {e}", path.display())
+    })?;
+    Ok(dir)
+}
+
+impl SystemPlant {
+    /// Reads the system at `path` (`.ssp`, folder or `.ssd`) with the master's `ports` and
+    /// loads its components.
+    pub fn load(path: &Path, ports: &Ports) -> Result<SystemPlant> {
+        let is_archive = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
+        let unpacked = if is_archive {
+            Some(unpack_ssp(path)?)
+        } else {
+            None
+        };
+        let read_from = unpacked.as_deref().unwrap_or(path);
+        // From here on, the unpacked folder is removed on every way out.
+        let mut plant = SystemPlant {
+            path: path.to_path_buf(),
+            flat: Flat {
+                components: Vec::new(),
+                outputs: Vec::new(),
+                delayed: Vec::new(),
+                inputs: Vec::new(),
+                notes: Vec::new(),
+            },
+            description: SystemDescription::read(read_from)?,
+            fmus: Vec::new(),
+            variables: HashMap::new(),
+            unpacked,
+        };
+        plant.flat = Flat::with_ports(&plant.description, &ports.drive, &ports.read)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        for c in &plant.flat.components {
+            plant
+                .fmus
+                .push(Fmu::load(&c.source).map_err(|e| format!("component {}: {e}", c.path))?);
+        }
+        plant.variables = plant.collect_variables();
+        Ok(plant)
+    }
+
+    /// The components' variables under their qualified names, the inputs the master sets and
+    /// the outputs it reads. A top input's range is the range of the component inputs it
+    /// feeds, taken back through their transformations (the tightest of them).
+    fn collect_variables(&self) -> HashMap<String, VarInfo> {
+        let mut vars = HashMap::new();
+        for (c, fmu) in self.flat.components.iter().zip(&self.fmus) {
+            for (name, info) in var_infos(fmu.description()) {
+                vars.insert(format!("{}.{name}", c.path), info);
+            }
+        }
+        for name in &self.flat.inputs {
+            let mut info = VarInfo {
+                kind: "Real".into(),
+                causality: "input".into(),
+                min: None,
+                max: None,
+            };
+            for c in &self.flat.components {
+                for (input, s) in &c.inputs {
+                    if s.component.is_some() || s.connector != *name {
+                        continue;
+                    }
+                    let Some(target) = vars.get(&format!("{}.{input}", c.path)) else {
+                        continue;
+                    };
+                    let back = |x: f64| (x - s.offset) / s.factor;
+                    let (lo, hi) = match (target.min.map(back), target.max.map(back)) {
+                        (a, b) if s.factor < 0.0 => (b, a),
+                        (a, b) => (a, b),
+                    };
+                    info.min = max_of(info.min, lo);
+                    info.max = min_of(info.max, hi);
+                }
+            }
+            vars.insert(name.clone(), info);
+        }
+        for (name, _) in &self.flat.outputs {
+            vars.entry(name.clone()).or_insert(VarInfo {
+                kind: "Real".into(),
+                causality: "output".into(),
+                min: None,
+                max: None,
+            });
+        }
+        vars
+    }
+
+    /// The components' FMUs, in the order of `flat.components`.
+    pub fn component_fmus(&self) -> &[Fmu] {
+        &self.fmus
+    }
+
+    /// What the master should tell the user about the system: its components in stepping
+    /// order, the loops it breaks and what it reinterpreted.
+    pub fn summary(&self) -> Vec<String> {
+        let order: Vec<&str> = self
+            .flat
+            .components
+            .iter()
+            .map(|c| c.path.as_str())
+            .collect();
+        let mut lines = vec![format!(
+            "plant system {}: {} component(s), stepped Gauss-Seidel in the order {}",
+            self.path.display(),
+            order.len(),
+            order.join(", ")
+        )];
+        for (component, input) in &self.flat.delayed {
+            lines.push(format!(
+                "algebraic loop broken at {component}.{input}: it gets the value of the previous communication step"
+            ));
+        }
+        lines.extend(self.flat.notes.iter().cloned());
+        lines
+    }
+}
+
+fn max_of(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(x), Some(y)) => Some(x.max(y)),
+        (x, None) | (None, x) => x,
+    }
+}
+
+fn min_of(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(x), Some(y)) => Some(x.min(y)),
+        (x, None) | (None, x) => x,
+    }
+}
+
+impl PlantModel for SystemPlant {
+    fn path(&self) -> &Path {
+        &self.path
+    }
+    fn variables(&self) -> HashMap<String, VarInfo> {
+        self.variables.clone()
+    }
+    fn new_instance(&self, name: &str) -> Result<Box<dyn PlantInstance + '_>> {
+        Ok(Box::new(SystemSlave::of(&self.flat, &self.fmus, name)?))
+    }
+}
+
+/// The plant at `path`: a system (`.ssp`, `.ssd`, a folder) with the master's `ports`, or one
+/// FMU. The lines to tell the user come with it (empty for an FMU).
+pub fn load_plant(path: &Path, ports: &Ports) -> Result<(Box<dyn PlantModel>, Vec<String>)> {
+    if is_system(path) {
+        let system = SystemPlant::load(path, ports)?;
+        let summary = system.summary();
+        Ok((Box::new(system), summary))
+    } else {
+        Ok((Box::new(Fmu::load(path)?), Vec::new()))
+    }
+}
