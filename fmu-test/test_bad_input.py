@@ -60,7 +60,8 @@ def test_a_bad_parameter_is_an_error_that_names_it(name, var, value):
 
 @pytest.mark.parametrize("name,var", [("tsmcspo.fmu", "theta"), ("tsmcspo.fmu", "theta_ref"),
                                       ("hydraulic_servo.fmu", "u"), ("hydraulic_servo.fmu", "F_ext"),
-                                      ("valve_amplifier.fmu", "u")])
+                                      ("valve_amplifier.fmu", "u"), ("hydraulic_servo_valve.fmu", "p2"),
+                                      ("hydraulic_servo_cylinder.fmu", "Q2")])
 @pytest.mark.parametrize("bad", [math.inf, -math.inf])
 def test_an_infinite_input_is_refused_and_the_fmu_goes_on(name, var, bad):
     cap = Captured()
@@ -74,6 +75,6 @@ def test_an_infinite_input_is_refused_and_the_fmu_goes_on(name, var, bad):
     assert any(var in m and "not a finite number" in m for _, _, m in cap.messages), cap.messages
     # The refused value was not stored: the next step runs and every output stays finite.
     fmu.doStep(currentCommunicationPoint=0.002, communicationStepSize=0.002)
-    outputs = [v for v, vr in vrs.items() if v in ("u", "theta", "omega", "p1", "p2", "psi_hat", "i_a", "i_b", "u_ramped")]
+    outputs = [v for v, vr in vrs.items() if v in ("u", "theta", "omega", "p1", "p2", "psi_hat", "i_a", "i_b", "u_ramped", "Q1", "Q2")]
     assert all(math.isfinite(x) for x in fmu.getReal([vrs[v] for v in outputs]))
     fmu.freeInstance()

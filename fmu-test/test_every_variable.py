@@ -28,7 +28,7 @@ def shipped_fmus():
     fmu_path("tsmcspo.fmu")  # packs every FMU
     root = os.path.join(target_dir(), "fmu")
     paths = sorted(glob.glob(os.path.join(root, "*.fmu")) + glob.glob(os.path.join(root, "fmi3", "*.fmu")))
-    assert len(paths) >= 7, paths
+    assert len(paths) >= 11, paths
     return paths
 
 

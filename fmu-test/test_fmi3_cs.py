@@ -16,7 +16,7 @@ from fmpy.validation import validate_fmu
 
 from loop_helpers import LAWS, Slave, fmu_path, metrics, script_loop, section4
 
-NAMES = ["tsmcspo", "hydraulic_servo", "valve_amplifier"]
+NAMES = ["tsmcspo", "hydraulic_servo", "valve_amplifier", "hydraulic_servo_valve", "hydraulic_servo_cylinder"]
 
 
 def fmu3_path(name):
@@ -33,7 +33,7 @@ def test_fmi3_fmu_validates(name):
     assert md.fmiVersion == "3.0"
     assert md.coSimulation.modelIdentifier == name
     # The plant declares Model Exchange beside Co-Simulation (test_fmi3_me.py), the sampled
-    # controller and the amplifier Co-Simulation only.
+    # controller, the amplifier and the split plant's halves Co-Simulation only.
     assert (md.modelExchange is not None) == (name == "hydraulic_servo")
     md2 = read_model_description(fmu_path(f"{name}.fmu"))
     # The same table: every FMI 2.0 variable with its value reference, unit and start value,
@@ -89,6 +89,8 @@ CASES = [
     ("hydraulic_servo", {"beta_e": 8e8}, ("u", lambda t: np.where(t < 0.5, 3.0, -3.0))),
     ("valve_amplifier", {"slew_rate": 40.0, "i_jump": 0.05, "u_threshold": 0.2, "dither_amplitude": 0.02},
      ("u", lambda t: 12.0 * np.sin(3.0 * t))),
+    ("hydraulic_servo_valve", {"tau_v": 0.003}, ("u", lambda t: 8.0 * np.sin(5.0 * t))),
+    ("hydraulic_servo_cylinder", {}, ("Q1", lambda t: 2e-5 * np.sin(4.0 * t))),
 ]
 
 

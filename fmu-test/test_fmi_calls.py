@@ -10,7 +10,8 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
 
 from loop_helpers import fmu_path
 
-FMUS = ["tsmcspo.fmu", "hydraulic_servo.fmu", "valve_amplifier.fmu"]
+FMUS = ["tsmcspo.fmu", "hydraulic_servo.fmu", "valve_amplifier.fmu", "hydraulic_servo_valve.fmu",
+        "hydraulic_servo_cylinder.fmu"]
 
 
 class Captured:
@@ -58,7 +59,8 @@ def test_outputs_after_initialization_and_no_step_after_terminate(name):
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
     fmu.exitInitializationMode()
-    out = {"tsmcspo.fmu": "u", "hydraulic_servo.fmu": "theta", "valve_amplifier.fmu": "i_a"}[name]
+    out = {"tsmcspo.fmu": "u", "hydraulic_servo.fmu": "theta", "valve_amplifier.fmu": "i_a",
+           "hydraulic_servo_valve.fmu": "Q1", "hydraulic_servo_cylinder.fmu": "theta"}[name]
     assert math.isfinite(fmu.getReal([vrs[out]])[0])
     fmu.terminate()
     with pytest.raises(Exception):
@@ -67,7 +69,8 @@ def test_outputs_after_initialization_and_no_step_after_terminate(name):
 
 
 @pytest.mark.parametrize("name,var", [("tsmcspo.fmu", "theta"), ("tsmcspo.fmu", "omega"),
-                                      ("hydraulic_servo.fmu", "u"), ("valve_amplifier.fmu", "u")])
+                                      ("hydraulic_servo.fmu", "u"), ("valve_amplifier.fmu", "u"),
+                                      ("hydraulic_servo_valve.fmu", "p1"), ("hydraulic_servo_cylinder.fmu", "Q1")])
 def test_nan_input_is_refused_with_a_message(name, var):
     cap = Captured()
     fmu, vrs = slave(name, captured=cap)

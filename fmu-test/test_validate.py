@@ -5,7 +5,8 @@ from fmpy.validation import validate_fmu
 from loop_helpers import fmu_path
 
 
-@pytest.mark.parametrize("name", ["tsmcspo.fmu", "hydraulic_servo.fmu", "valve_amplifier.fmu"])
+@pytest.mark.parametrize("name", ["tsmcspo.fmu", "hydraulic_servo.fmu", "valve_amplifier.fmu", "hydraulic_servo_valve.fmu",
+                                  "hydraulic_servo_cylinder.fmu"])
 def test_fmu_validates(name):
     problems = validate_fmu(fmu_path(name))
     assert problems == [], problems

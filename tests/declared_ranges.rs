@@ -10,12 +10,10 @@
 mod common;
 mod fmi3_common;
 
-use common::Raw;
+use common::{FMUS, Raw};
 use fmi::fmi2::binding;
 use fmi3_common::Raw3;
 use std::io::Read;
-
-const FMUS: [&str; 3] = ["tsmcspo", "hydraulic_servo", "valve_amplifier"];
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Kind {
@@ -254,10 +252,10 @@ fn fmi3_every_declared_bound_is_accepted_and_the_next_value_refused() {
 const STEPS: usize = 100;
 
 /// The configurations each probe runs in: every control law with both switching functions
-/// (controller), both plant models (plant), the one configuration of the amplifier.
+/// (controller), both plant models (plant), the one configuration of the others.
 fn configurations(fmu: &str) -> Vec<Vec<(&'static str, i32)>> {
     match fmu {
-        "valve_amplifier" => vec![vec![]],
+        "valve_amplifier" | "hydraulic_servo_valve" | "hydraulic_servo_cylinder" => vec![vec![]],
         "tsmcspo" => (1..=4)
             .flat_map(|law| {
                 (1..=2)
@@ -306,7 +304,11 @@ fn run_at(raw: &Raw, fmu: &str, d: &Declared, x: f64, config: &[(&str, i32)]) ->
             let mut y = vec![0.0; outputs.len()];
             for k in 0..STEPS {
                 let t = k as f64 * h;
-                if fmu != "tsmcspo" && d.name != "u" {
+                let commanded = matches!(
+                    fmu,
+                    "hydraulic_servo" | "valve_amplifier" | "hydraulic_servo_valve"
+                );
+                if commanded && d.name != "u" {
                     let u = if k < STEPS / 2 { 10.0 } else { -10.0 };
                     let vr = raw.vr("u");
                     lib.fmi2SetReal(c, &vr, 1, &u);
@@ -354,8 +356,13 @@ fn every_parameter_and_input_computes_at_both_ends_of_its_range() {
             .filter(|d| d.kind == Kind::Real)
             .filter(|d| matches!(d.causality.as_str(), "parameter" | "input"))
             .collect();
-        // The controller and the plant have dozens; the amplifier its command and 7 parameters.
-        let least = if fmu == "valve_amplifier" { 8 } else { 21 };
+        // The controller, the plant and its cylinder have dozens; the amplifier its command and 7
+        // parameters, the plant's valve its 3 inputs and 8 parameters.
+        let least = match fmu {
+            "valve_amplifier" => 8,
+            "hydraulic_servo_valve" => 11,
+            _ => 21,
+        };
         assert!(
             settable.len() >= least,
             "{fmu}: {} real parameters and inputs",

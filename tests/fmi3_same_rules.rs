@@ -392,7 +392,7 @@ fn illegal_call_sequences_are_refused_alike() {
 #[test]
 fn steps_start_where_the_last_one_ended_in_both_standards() {
     use Op::*;
-    for fmu in ["tsmcspo", "hydraulic_servo", "valve_amplifier"] {
+    for fmu in common::FMUS {
         let o = both(
             fmu,
             &[

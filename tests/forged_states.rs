@@ -10,7 +10,7 @@
 mod common;
 mod fmi3_common;
 
-use common::Raw;
+use common::{FMUS, Raw};
 use fmi::fmi2::binding;
 use fmi::fmi3::binding::{fmi3FMUState, fmi3Instance};
 use fmi::traits::FmiImport;
@@ -18,7 +18,6 @@ use fmi3_common::Raw3;
 use std::ffi::c_void;
 use std::ptr::null_mut;
 
-const FMUS: [&str; 3] = ["tsmcspo", "hydraulic_servo", "valve_amplifier"];
 const H: f64 = 0.002;
 /// Steps taken before the state is serialized.
 const STEPS: usize = 20;
@@ -234,11 +233,14 @@ fn forge(bytes: &[u8], at: usize, patch: &[u8]) -> Vec<u8> {
 /// Where the model's own state (after the variables) holds its f64 values, as its `write_state`
 /// writes them: the controller's sampler start and period (then a u64 sample count), observer
 /// state, last angle and held u_bar; the plant's nonlinear and reduced states and step control
-/// (then three u32 counters); the amplifier's command ramp (from, since, target, value).
+/// (then three u32 counters); the amplifier's command ramp (from, since, target, value); the
+/// split valve's spool; the split cylinder's state and step control (then three u32 counters).
 fn internal_f64_offsets(fmu: &str) -> Vec<usize> {
     match fmu {
         "tsmcspo" => vec![0, 8, 24, 32, 40, 48, 56],
         "valve_amplifier" => (0..4).map(|i| 8 * i).collect(),
+        "hydraulic_servo_valve" => vec![0],
+        "hydraulic_servo_cylinder" => (0..6).map(|i| 8 * i).collect(),
         _ => (0..9).map(|i| 8 * i).collect(),
     }
 }
@@ -318,8 +320,13 @@ fn a_nan_anywhere_in_the_model_state_is_refused_or_computes(api: &dyn Api, fmu: 
     let first = payload_start(&api.identity()) + 1 + 16;
     let last = bytes.len() - 8 - 8;
     let values = f64_offsets(fmu);
-    // The layout ends where the payload does: after the last f64, the plant's 3 u32.
-    let tail = if fmu == "hydraulic_servo" { 12 } else { 0 };
+    // The layout ends where the payload does: after the last f64, the 3 u32 of the plant's and
+    // the cylinder's integrator.
+    let tail = if matches!(fmu, "hydraulic_servo" | "hydraulic_servo_cylinder") {
+        12
+    } else {
+        0
+    };
     assert_eq!(first + values.last().unwrap() + 8 + tail, last + 8);
     for at in first..=last {
         api.take_log();

@@ -6,11 +6,10 @@
 
 mod common;
 
+use common::FMUS;
+
 use std::io::Read;
 use std::process::Command;
-
-/// Every FMU `cargo xtask fmu` packs (FMI 2.0 archives; the FMI 3.0 ones beside them).
-const FMUS: [&str; 3] = ["tsmcspo", "hydraulic_servo", "valve_amplifier"];
 
 /// fmi2GetTypesPlatform through fmi2GetStringStatus: the Co-Simulation API of FMI 2.0.
 const FMI2_CS_FUNCTIONS: [&str; 34] = [
@@ -304,6 +303,16 @@ fn fmi3_archives_carry_the_fmi2_binaries_under_their_own_model_identifier() {
         ("tsmcspo_clocked", "tsmcspo", "ScheduledExecution"),
         ("hydraulic_servo", "hydraulic_servo", "CoSimulation"),
         ("valve_amplifier", "valve_amplifier", "CoSimulation"),
+        (
+            "hydraulic_servo_valve",
+            "hydraulic_servo_valve",
+            "CoSimulation",
+        ),
+        (
+            "hydraulic_servo_cylinder",
+            "hydraulic_servo_cylinder",
+            "CoSimulation",
+        ),
     ] {
         let path = fmi3_dir.join(format!("{name}.fmu"));
         let archive = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();

@@ -74,7 +74,7 @@ fn assert_no_leak(what: &str, (growth, cycles): (u64, u64)) {
 #[test]
 fn loading_and_unloading_an_fmu_again_and_again_leaks_nothing() {
     let exe = harness();
-    for fmu in ["tsmcspo", "hydraulic_servo", "valve_amplifier"] {
+    for fmu in common::FMUS {
         // FMI 2.0: the library of the FMI 2.0 archive, with its GUID.
         let raw = common::Raw::load(fmu);
         let dir = std::env::temp_dir().join(format!("reload-{}-{fmu}", std::process::id()));

@@ -9,24 +9,17 @@ fn golden(path: &str) -> std::path::PathBuf {
 }
 
 #[test]
-fn reviewed_fmi2_model_description_is_current() {
-    let result = devtools::golden::check_description(
-        &golden("modelDescription/modelDescription.xml"),
-        valve_amplifier::MODEL_DESCRIPTION_XML,
-        "guid",
-        valve_amplifier::GUID,
-        fmi_core::hash::guid_of,
-    );
-    assert_eq!(result, Ok(()));
-}
-
-#[test]
-fn reviewed_fmi3_model_description_is_current() {
-    let result = devtools::golden::check_description(
-        &golden("modelDescription/fmi3/modelDescription.xml"),
-        valve_amplifier::fmi3_description::MODEL_DESCRIPTION_XML,
-        "instantiationToken",
-        valve_amplifier::fmi3_description::INSTANTIATION_TOKEN,
+fn reviewed_fmi2_and_fmi3_model_descriptions_are_current() {
+    let result = devtools::golden::check_both_descriptions(
+        &golden(""),
+        (
+            valve_amplifier::MODEL_DESCRIPTION_XML,
+            valve_amplifier::GUID,
+        ),
+        (
+            valve_amplifier::fmi3_description::MODEL_DESCRIPTION_XML,
+            valve_amplifier::fmi3_description::INSTANTIATION_TOKEN,
+        ),
         fmi_core::hash::guid_of,
     );
     assert_eq!(result, Ok(()));

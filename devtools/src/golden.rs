@@ -58,6 +58,33 @@ pub fn check_description(
     check_exact(path, xml)
 }
 
+/// Both reviewed copies of an FMU crate's descriptions, as every FMU crate keeps them:
+/// `modelDescription/modelDescription.xml` (FMI 2.0, `guid`) and
+/// `modelDescription/fmi3/modelDescription.xml` (FMI 3.0, `instantiationToken`) under
+/// `crate_dir`, each checked with [`check_description`]. `fmi2` and `fmi3` are (xml, identity).
+pub fn check_both_descriptions(
+    crate_dir: &Path,
+    fmi2: (&str, &str),
+    fmi3: (&str, &str),
+    hash: impl Fn(&str) -> String,
+) -> Result<(), String> {
+    let dir = crate_dir.join("modelDescription");
+    check_description(
+        &dir.join("modelDescription.xml"),
+        fmi2.0,
+        "guid",
+        fmi2.1,
+        &hash,
+    )?;
+    check_description(
+        &dir.join("fmi3").join("modelDescription.xml"),
+        fmi3.0,
+        "instantiationToken",
+        fmi3.1,
+        &hash,
+    )
+}
+
 fn read_or_update(
     path: &Path,
     update: bool,

@@ -51,6 +51,60 @@ pub enum Failure {
     NonFinite { t: f64 },
 }
 
+impl Failure {
+    /// What failed over the communication step [t, t + h], for the master's log.
+    pub fn message(self, t: f64, h: f64) -> String {
+        use fmi_core::Num;
+        let span = format!("integration over [{}, {}] failed", Num(t), Num(t + h));
+        match self {
+            Failure::StepTooSmall { t: tf, h: hs } => format!(
+                "{span} at t = {}: step size {} s below the minimum",
+                Num(tf),
+                Num(hs)
+            ),
+            Failure::TooManySteps { t: tf } => format!(
+                "{span} at t = {}: more than {MAX_STEPS} internal steps (split the step)",
+                Num(tf)
+            ),
+            Failure::NonFinite { t: tf } => format!(
+                "{span} at t = {}: the right-hand side is not finite",
+                Num(tf)
+            ),
+        }
+    }
+}
+
+/// Writes the step control and the counters into an FMU state, as `read_state` reads them.
+pub fn write_state(ctl: &StepControl, stats: &Stats, w: &mut fmi_core::StateWriter) {
+    w.f64(ctl.h);
+    w.f64(ctl.err_old);
+    w.u32(stats.accepted);
+    w.u32(stats.rejected);
+    w.u32(stats.evaluations);
+}
+
+/// Reads what `write_state` wrote; a non-finite or negative step size or error norm is refused.
+pub fn read_state(
+    r: &mut fmi_core::StateReader,
+) -> Result<(StepControl, Stats), fmi_core::StateError> {
+    let ctl = StepControl {
+        h: r.finite("the integrator's step size")?,
+        err_old: r.finite("the integrator's last error")?,
+    };
+    let stats = Stats {
+        accepted: r.u32()?,
+        rejected: r.u32()?,
+        evaluations: r.u32()?,
+    };
+    // A step size and an error norm are never negative.
+    if !(ctl.h >= 0.0 && ctl.err_old >= 0.0) {
+        return Err(fmi_core::StateError::InvalidValue(
+            "the integrator's step control",
+        ));
+    }
+    Ok((ctl, stats))
+}
+
 /// At most this many steps (accepted + rejected) per call.
 pub const MAX_STEPS: u32 = 200_000;
 

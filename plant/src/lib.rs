@@ -6,10 +6,12 @@
 //! - `nonlinear`: model 2, cylinder + link (eq. 25-28);
 //! - `reduced`: model 1, the identified 2nd-order model (eq. 32, 35);
 //! - `integrator`: the DOPRI5 embedded pair with step control;
+//! - `encoder`: the encoder's quantization of theta;
 //! - `continuous`, `state_table`: the same model as a continuous-time model (Model Exchange);
 //! - this file: the glue to the FMI layer (`fmi_core::Model`).
 
 pub mod continuous;
+pub mod encoder;
 pub mod integrator;
 pub mod nonlinear;
 pub mod params;
@@ -29,6 +31,8 @@ use integrator::{Failure, Stats, StepControl, Tolerance};
 use nonlinear::Inputs;
 use params::Params;
 
+pub use encoder::quantize;
+
 /// Model 1 (`model` = 1) and model 2 (`model` = 2, default).
 pub const MODEL_REDUCED: i32 = enums::PlantModel::reduced.value();
 pub const MODEL_NONLINEAR: i32 = enums::PlantModel::nonlinear.value();
@@ -43,18 +47,6 @@ pub struct HydraulicServo {
     yr: [f64; reduced::N],
     ctl: StepControl,
     stats: Stats,
-}
-
-/// `theta` quantized to the encoder resolution (round half up); 0 turns quantization off.
-/// A resolution so fine that θ/resolution overflows (a subnormal quantum) is finer than θ's own
-/// precision: θ is its own reading then, not ±inf.
-pub fn quantize(theta: f64, resolution: f64) -> f64 {
-    if resolution > 0.0 {
-        let reading = resolution * (theta / resolution + 0.5).floor();
-        if reading.is_finite() { reading } else { theta }
-    } else {
-        theta
-    }
 }
 
 impl HydraulicServo {
@@ -197,27 +189,6 @@ impl HydraulicServo {
     }
 }
 
-fn failure_message(f: Failure, t: f64, h: f64) -> String {
-    use fmi_core::Num;
-    let span = format!("integration over [{}, {}] failed", Num(t), Num(t + h));
-    match f {
-        Failure::StepTooSmall { t: tf, h: hs } => format!(
-            "{span} at t = {}: step size {} s below the minimum",
-            Num(tf),
-            Num(hs)
-        ),
-        Failure::TooManySteps { t: tf } => format!(
-            "{span} at t = {}: more than {} internal steps (split the step)",
-            Num(tf),
-            integrator::MAX_STEPS
-        ),
-        Failure::NonFinite { t: tf } => format!(
-            "{span} at t = {}: the right-hand side is not finite",
-            Num(tf)
-        ),
-    }
-}
-
 impl Model for HydraulicServo {
     type Values = Values;
     const DESCRIPTION: &'static fmi_core::ModelDescription = &variables::DESCRIPTION;
@@ -295,34 +266,23 @@ impl Model for HydraulicServo {
                 self.update_outputs();
                 Ok(())
             }
-            Err(f) => Err(ModelError::discard(failure_message(f, t, h))),
+            Err(f) => Err(ModelError::discard(f.message(t, h))),
         }
     }
 
     fn write_state(&self, w: &mut StateWriter) {
         w.f64s(&self.y);
         w.f64s(&self.yr);
-        w.f64(self.ctl.h);
-        w.f64(self.ctl.err_old);
-        w.u32(self.stats.accepted);
-        w.u32(self.stats.rejected);
-        w.u32(self.stats.evaluations);
+        integrator::write_state(&self.ctl, &self.stats, w);
     }
 
     fn read_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
         r.finite_f64s(&mut self.y, "the nonlinear model's state")?;
         r.finite_f64s(&mut self.yr, "the reduced model's state")?;
-        self.ctl.h = r.finite("the integrator's step size")?;
-        self.ctl.err_old = r.finite("the integrator's last error")?;
-        self.stats.accepted = r.u32()?;
-        self.stats.rejected = r.u32()?;
-        self.stats.evaluations = r.u32()?;
+        // (The pressures may be below p_vap: in Model Exchange the importer's solver crosses
+        // the bound before the event projects.)
+        (self.ctl, self.stats) = integrator::read_state(r)?;
         self.params = Params::from_values(&self.values);
-        // A step size and an error norm are never negative. (The pressures may be below p_vap:
-        // in Model Exchange the importer's solver crosses the bound before the event projects.)
-        if !(self.ctl.h >= 0.0 && self.ctl.err_old >= 0.0) {
-            return Err(StateError::InvalidValue("the integrator's step control"));
-        }
         Ok(())
     }
 }

@@ -9,8 +9,8 @@
 //! with V1 = V01 + A1·x_p, V2 = V02 + A2·(L − x_p), θ = (x_p − x_p0)/R (eq. 25),
 //! m_eq = m_piston + J_link/R², F_grav = m_load·g·r_load·cos θ / R, Q1, Q2 from `valve`.
 
-use crate::params::Params;
-use crate::valve;
+use super::params::Params;
+use super::valve;
 
 pub const N: usize = 5;
 pub const X: usize = 0;
@@ -73,22 +73,37 @@ pub fn gravity_force(p: &Params, x: f64) -> f64 {
     p.f_grav0 * libm::cos(p.theta_of_x(x))
 }
 
+/// The cylinder and link part of eq. 27-28: d/dt of (x_p, v_p, P1, P2) for the flows q1, q2
+/// into the chambers. `rhs` feeds it the valve's flows; the split cylinder FMU (plant/cylinder)
+/// takes them as inputs.
+#[inline(always)]
+pub fn cylinder_rhs(
+    p: &Params,
+    f_ext: f64,
+    (x, v, p1, p2): (f64, f64, f64, f64),
+    (q1, q2): (f64, f64),
+) -> [f64; 4] {
+    let (v1, v2) = volumes(p, x);
+    let q_leak = p.ct * (p1 - p2);
+    let f = p.a1 * p1 - p.a2 * p2 - p.b * v - gravity_force(p, x) - f_ext + stop_force(p, x, v);
+    [
+        v,                                                               // eq. 27
+        f * p.inv_m_eq,                                                  // eq. 27
+        p.beta_e * bulk_fraction(p, p1) / v1 * (q1 - p.a1 * v - q_leak), // eq. 28
+        p.beta_e * bulk_fraction(p, p2) / v2 * (q2 + p.a2 * v + q_leak), // eq. 28 (fixed)
+    ]
+}
+
 /// The right-hand side of eq. 27-28 (with the spool lag).
 #[inline(always)]
 pub fn rhs(p: &Params, inp: &Inputs, y: &[f64; N], dy: &mut [f64; N]) {
-    let x = y[X];
-    let v = y[V];
-    let p1 = y[P1];
-    let p2 = y[P2];
     let xv = valve::saturate(y[XV], p.u_sat);
-    let (v1, v2) = volumes(p, x);
-    let (q1, q2) = valve::flows(p, xv, p1, p2);
-    let q_leak = p.ct * (p1 - p2);
-    let f = p.a1 * p1 - p.a2 * p2 - p.b * v - gravity_force(p, x) - inp.f_ext + stop_force(p, x, v);
-    dy[X] = v; // eq. 27
-    dy[V] = f * p.inv_m_eq; // eq. 27
-    dy[P1] = p.beta_e * bulk_fraction(p, p1) / v1 * (q1 - p.a1 * v - q_leak); // eq. 28
-    dy[P2] = p.beta_e * bulk_fraction(p, p2) / v2 * (q2 + p.a2 * v + q_leak); // eq. 28 (fixed)
+    let flows = valve::flows(p, xv, y[P1], y[P2]);
+    let d = cylinder_rhs(p, inp.f_ext, (y[X], y[V], y[P1], y[P2]), flows);
+    dy[X] = d[X];
+    dy[V] = d[V];
+    dy[P1] = d[P1];
+    dy[P2] = d[P2];
     dy[XV] = if p.tau_v > 0.0 {
         (valve::saturate(inp.u, p.u_sat) - y[XV]) / p.tau_v
     } else {
@@ -127,8 +142,9 @@ pub const SCALE: [f64; N] = [1e-2, 1e-2, 1e6, 1e6, 1.0];
 
 /// Keeps the pressures at or above the vapour bound after every accepted step (see
 /// `bulk_fraction`): the chamber pressure cannot fall below p_vap, the missing volume is vapour.
+/// `y` starts with (x_p, v_p, P1, P2): the plant's state or the split cylinder's.
 #[inline(always)]
-pub fn project(p: &Params, y: &mut [f64; N]) {
+pub fn project(p: &Params, y: &mut [f64]) {
     if y[P1] < p.p_vap {
         y[P1] = p.p_vap;
     }

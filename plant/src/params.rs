@@ -1,7 +1,9 @@
 //! The model's parameters in the form the right-hand sides use (derived quantities computed once),
 //! and the parameter checks of fmi2ExitInitializationMode.
 
-use crate::Values;
+// `super`, not `crate`: the split valve and cylinder FMUs (plant/valve, plant/cylinder) compile
+// these equations inside a module of theirs, beside the plant's value struct.
+use super::Values;
 use fmi_core::{ModelError, Num, require};
 
 /// The shortest spool time constant the explicit integrator resolves: it needs steps of about

@@ -2,7 +2,7 @@
 //! turbulent orifice law Q = kv·x_v·√|Δp|·sign(Δp) (the kq·ka·√ΔP·u terms of eq. 28),
 //! regularised near Δp = 0 so that the Jacobian stays finite.
 
-use crate::params::Params;
+use super::params::Params;
 
 /// Regularised signed square root: Δp / (Δp² + dp_reg²)^¼.
 ///
@@ -57,7 +57,7 @@ mod tests {
 
     #[test]
     fn rated_flow() {
-        let v = crate::Values::default();
+        let v = super::super::Values::default();
         let p = Params::from_values(&v);
         // At 10 V and 35 bar across an edge, the flow is 10 l/min.
         let q = p.kv * 10.0 * 35e5f64.sqrt();

@@ -9,6 +9,16 @@ use std::ffi::{CStr, CString, c_char, c_void};
 use std::path::PathBuf;
 use std::sync::{Mutex, OnceLock};
 
+/// Every FMU `cargo xtask fmu` packs, by modelIdentifier (FMI 2.0 archives in target/fmu, the
+/// FMI 3.0 ones in target/fmu/fmi3; the controller's Scheduled Execution FMU aside).
+pub const FMUS: [&str; 5] = [
+    "tsmcspo",
+    "hydraulic_servo",
+    "valve_amplifier",
+    "hydraulic_servo_valve",
+    "hydraulic_servo_cylinder",
+];
+
 /// Packs the FMUs once per test binary (`cargo xtask fmu`; a no-op build when nothing changed)
 /// and returns the path of `target/fmu/<name>.fmu`.
 pub fn fmu_path(name: &str) -> PathBuf {

@@ -30,6 +30,15 @@ pub const FMUS: &[FmuPackage] = &[
         package: "valve_amplifier",
         model_identifier: "valve_amplifier",
     },
+    // The plant split at the valve/cylinder seam (plant/valve, plant/cylinder).
+    FmuPackage {
+        package: "hydraulic_servo_valve",
+        model_identifier: "hydraulic_servo_valve",
+    },
+    FmuPackage {
+        package: "hydraulic_servo_cylinder",
+        model_identifier: "hydraulic_servo_cylinder",
+    },
 ];
 
 pub use devtools::paths::{fmu_dir, target_dir, workspace_root};
