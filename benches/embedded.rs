@@ -20,6 +20,11 @@ fn memory(elf: &std::path::Path) -> (u64, u64) {
         .arg(elf)
         .output()
         .unwrap();
+    assert!(
+        out.status.success(),
+        "arm-none-eabi-size {}: {out:?}",
+        elf.display()
+    );
     let text = String::from_utf8_lossy(&out.stdout);
     let size = |name: &str| -> u64 {
         text.lines()
@@ -36,6 +41,11 @@ fn memory(elf: &std::path::Path) -> (u64, u64) {
 
 fn main() {
     let elf = firmware::firmware_elf();
+    assert!(
+        elf.is_file(),
+        "no firmware at {}: build it first with `cargo xtask embedded`",
+        elf.display()
+    );
     let (flash, ram) = memory(&elf);
     println!(
         "firmware {}: flash {flash} B, static RAM {ram} B (+ stack: the controller is 1 KiB of it)",

@@ -8,7 +8,7 @@
 
 use crate::Result;
 use crate::pack::{Scope, build_and_pack_with, workspace_root};
-use crate::setup::{ensure_libclang, ensure_venv};
+use crate::setup::{VenvUse, ensure_libclang, ensure_venv};
 use std::process::Command;
 
 fn run_master(args: &[String], python: Option<&std::path::Path>) -> Result {
@@ -32,7 +32,7 @@ fn run_master(args: &[String], python: Option<&std::path::Path>) -> Result {
 /// `cargo xtask demo [ARGS]`: Section 4's Table 2, Section 5's analogue, Figure 2, plots.
 pub fn demo(args: &[String]) -> Result {
     ensure_libclang()?;
-    let python = ensure_venv()?;
+    let python = ensure_venv(VenvUse::Plots)?;
     crate::ssp::write_ssp(&build_and_pack_with(Scope::HostOnly)?)?;
     let mut all = vec!["demo".to_string()];
     all.extend(args.iter().cloned());
@@ -58,7 +58,7 @@ pub fn identify(args: &[String]) -> Result {
 /// user's plant FMU, with the demo's metrics and plot.
 pub fn plant_loop(args: &[String]) -> Result {
     ensure_libclang()?;
-    let python = ensure_venv()?;
+    let python = ensure_venv(VenvUse::Plots)?;
     build_and_pack_with(Scope::HostOnly)?;
     let mut all = vec!["loop".to_string()];
     all.extend(args.iter().cloned());

@@ -6,12 +6,14 @@
 //! - `embedded` the controller core on a Cortex-M4F: builds its C library and the test firmware
 //!   for thumbv7em-none-eabihf, replays the FMU's closed loop in QEMU (u bit for bit), measures it
 //! - `setup`    installs what the builds and tests need on a fresh machine (see setup.rs)
-//! - `test`     runs `setup`, then every test
+//! - `test`     runs `setup`, then every test, the demo and every benchmark
+//! - `bench`    every benchmark of `benches/README.md`, as its table shows it
 //! - `demo`     the paper's closed loop end to end
 //! - `identify` fits J1 and D1 of eq. 32 to any plant FMU through a mapping
 //! - `loop`     the closed loop on the user's plant FMU
 //! - `study`    a robustness study (parameter sweep, Monte Carlo) on Dask (studies/)
 
+mod bench;
 mod demo;
 mod embedded;
 mod pack;
@@ -25,7 +27,7 @@ use std::process::ExitCode;
 type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
 
 fn usage() -> &'static str {
-    "usage: cargo xtask <fmu [--host] | embedded | setup | test | demo | identify --plant PATH.fmu | loop --plant PATH.fmu | study FILE --out DIR>\n  fmu also writes target/fmu/hydraulic_servo_tsmcspo.ssp; --host packs this host's binary only"
+    "usage: cargo xtask <fmu [--host] | embedded | setup | test | bench | demo | identify --plant PATH.fmu | loop --plant PATH.fmu | study FILE --out DIR>\n  fmu also writes target/fmu/hydraulic_servo_tsmcspo.ssp; --host packs this host's binary only"
 }
 
 fn main() -> ExitCode {
@@ -43,6 +45,7 @@ fn main() -> ExitCode {
         Some("identify") => demo::identify(&args[1..]),
         Some("loop") => demo::plant_loop(&args[1..]),
         Some("test") => setup::run_all_tests(),
+        Some("bench") => bench::bench(),
         Some("study") => study::study(&args[1..]),
         _ => Err(usage().into()),
     };

@@ -202,7 +202,7 @@ fn ensure_libclang_in(system_dirs: &[PathBuf]) -> Result {
     let library = match find_libclang(system_dirs) {
         Some(dir) => libclang_in(&dir)?,
         None => {
-            let python = ensure_venv()?;
+            let python = ensure_venv(VenvUse::Plots)?;
             let dir = wheel_libclang_dir(&python)?;
             if find_libclang(std::slice::from_ref(&dir)).is_none() {
                 println!(
@@ -299,18 +299,76 @@ pub fn venv_python() -> PathBuf {
     workspace_root().join(".venv").join("bin").join("python")
 }
 
-/// The venv with `fmu-test/requirements.txt`; created or completed when missing.
-pub fn ensure_venv() -> Result<PathBuf> {
+/// What a task takes from the venv.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VenvUse {
+    /// The demo's and `loop`'s plots (and the libclang wheel where the system has none): a
+    /// newcomer's first command downloads matplotlib only, not the test tools.
+    Plots,
+    /// Everything in `fmu-test/requirements.txt`: the tests, studies, cross linking with zig.
+    Everything,
+}
+
+impl VenvUse {
+    /// The import names that must be found, and the requirements.txt packages that give them.
+    fn modules_and_packages(self) -> (&'static [&'static str], Option<&'static [&'static str]>) {
+        match self {
+            Self::Plots => (&["matplotlib"], Some(&["matplotlib"])),
+            Self::Everything => (
+                &[
+                    "fmpy",
+                    "pytest",
+                    "numpy",
+                    "scipy",
+                    "matplotlib",
+                    "distributed",
+                    "pythonfmu",
+                    "ziglang",
+                    "libcosimpy",
+                    "ecospy",
+                ],
+                None,
+            ),
+        }
+    }
+}
+
+/// The lines of a requirements file that a use installs: all of them, or those naming one of
+/// `packages` (so the pins stay in requirements.txt alone).
+pub fn requirement_lines(requirements: &str, packages: Option<&[&str]>) -> Vec<String> {
+    requirements
+        .lines()
+        .map(str::trim)
+        .filter(|line| !line.is_empty() && !line.starts_with('#'))
+        .filter(|line| {
+            packages.is_none_or(|wanted| {
+                let name_end = line
+                    .find(|c: char| {
+                        !(c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.')
+                    })
+                    .unwrap_or(line.len());
+                wanted
+                    .iter()
+                    .any(|w| w.eq_ignore_ascii_case(&line[..name_end]))
+            })
+        })
+        .map(str::to_string)
+        .collect()
+}
+
+/// The venv with `fmu-test/requirements.txt` (or the part of it `usage` needs); created or
+/// completed when missing.
+pub fn ensure_venv(usage: VenvUse) -> Result<PathBuf> {
     let python = venv_python();
     let requirements = workspace_root().join("fmu-test").join("requirements.txt");
+    let (modules, packages) = usage.modules_and_packages();
     // find_spec, not import: quick enough to run before every pack.
     let ready = python.exists()
         && Command::new(&python)
-            .args([
-                "-c",
-                "import importlib.util as u, sys; \
-sys.exit(any(u.find_spec(m) is None for m in ['fmpy', 'pytest', 'numpy', 'scipy', 'matplotlib', 'distributed', 'pythonfmu', 'ziglang']))",
-            ])
+            .arg("-c")
+            .arg(format!(
+                "import importlib.util as u, sys; sys.exit(any(u.find_spec(m) is None for m in {modules:?}))"
+            ))
             .status()
             .is_ok_and(|s| s.success());
     if ready {
@@ -323,9 +381,16 @@ sys.exit(any(u.find_spec(m) is None for m in ['fmpy', 'pytest', 'numpy', 'scipy'
             .arg(workspace_root().join(".venv")))?;
     }
     run(Command::new(&python).args(["-m", "pip", "install", "--quiet", "--upgrade", "pip"]))?;
-    run(Command::new(&python)
-        .args(["-m", "pip", "install", "--quiet", "-r"])
-        .arg(&requirements))?;
+    let mut install = Command::new(&python);
+    install.args(["-m", "pip", "install", "--quiet"]);
+    match packages {
+        None => install.arg("-r").arg(&requirements),
+        Some(_) => install.args(requirement_lines(
+            &std::fs::read_to_string(&requirements)?,
+            packages,
+        )),
+    };
+    run(&mut install)?;
     Ok(python)
 }
 
@@ -423,7 +488,7 @@ fn ensure_cargo_zigbuild() -> Result {
 pub fn ensure_cross_toolchains() -> Result {
     apt_install(&cross_packages(), "building binaries/win64")?;
     ensure_cargo_zigbuild()?;
-    ensure_venv()?;
+    ensure_venv(VenvUse::Everything)?;
     Ok(())
 }
 
@@ -521,6 +586,9 @@ pub fn run_all_tests() -> Result {
     // The README's first command as a newcomer types it: this host's FMUs, the paper's loop,
     // Table 2 (the next `cargo xtask fmu` packs every platform again).
     crate::demo::demo(&[])?;
+    // Every command benches/README.md shows, so none of them rots (the numbers are printed,
+    // not judged).
+    crate::bench::bench()?;
     println!("xtask: all tests passed");
     Ok(())
 }
@@ -529,6 +597,25 @@ pub fn run_all_tests() -> Result {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_plots_take_matplotlib_alone_with_the_pin_of_requirements_txt() {
+        let requirements =
+            std::fs::read_to_string(workspace_root().join("fmu-test/requirements.txt")).unwrap();
+        let plots = requirement_lines(&requirements, VenvUse::Plots.modules_and_packages().1);
+        assert_eq!(plots.len(), 1, "{plots:?}");
+        assert!(
+            plots[0].starts_with("matplotlib") && plots[0] != "matplotlib",
+            "{plots:?}"
+        );
+        let all = requirement_lines(&requirements, None);
+        assert!(all.len() > 8 && all.contains(&plots[0]), "{all:?}");
+        assert!(all.iter().all(|l| !l.starts_with('#')), "{all:?}");
+        assert_eq!(
+            requirement_lines("# c\nNumPy>=1\nnumpyx==2\n\nscipy\n", Some(&["numpy"])),
+            ["NumPy>=1"]
+        );
+    }
 
     #[test]
     fn libclang_file_names_are_the_ones_bindgen_takes() {

@@ -5,7 +5,7 @@
 
 use crate::Result;
 use crate::pack::{build_and_pack, fmu_dir, target_dir, workspace_root};
-use crate::setup::{ensure_libclang, ensure_venv};
+use crate::setup::{VenvUse, ensure_libclang, ensure_venv};
 use std::process::Command;
 
 pub const USAGE: &str = "usage: cargo xtask study FILE.toml --out DIR [--workers N] [--scheduler tcp://HOST:PORT] [--chunk N] [--no-plots]";
@@ -15,7 +15,7 @@ pub fn study(args: &[String]) -> Result {
         return Err(USAGE.into());
     }
     ensure_libclang()?;
-    let python = ensure_venv()?;
+    let python = ensure_venv(VenvUse::Everything)?;
     build_and_pack()?;
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(cargo)

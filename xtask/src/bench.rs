@@ -1,0 +1,115 @@
+//! `cargo xtask bench`: every benchmark as `benches/README.md` shows it. The table's "run"
+//! column is the list: each row's first command is run as written (a `cargo ...` command with
+//! this cargo, `.venv/bin/python ...` with the venv), after what the benchmarks need is built:
+//! the packed FMUs, the release native master, the Cortex-M firmware. `cargo xtask test` ends
+//! with it, so a command the README shows cannot rot; the numbers are printed, not judged
+//! (speed targets are read on an idle machine, never asserted in a test).
+
+use crate::Result;
+use crate::pack::workspace_root;
+use crate::setup::{cargo, run, venv_python};
+use std::process::Command;
+
+/// A benchmark command of the README's table, split into words.
+#[derive(Debug, PartialEq, Eq)]
+pub struct BenchCommand {
+    pub file: String,
+    pub words: Vec<String>,
+}
+
+/// The table rows of `benches/README.md`: `| `file` | `command` ... | what |`.
+pub fn commands(readme: &str) -> std::result::Result<Vec<BenchCommand>, String> {
+    let mut found = Vec::new();
+    for line in readme.lines() {
+        let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+        // "", file, run, what, "" for a table row; skip the header and its rule.
+        if cells.len() < 4 || !cells[1].starts_with('`') {
+            continue;
+        }
+        let code = |cell: &str| cell.split('`').nth(1).map(str::to_string);
+        let file = code(cells[1]).ok_or_else(|| format!("no file in row {line:?}"))?;
+        let command = code(cells[2]).ok_or_else(|| format!("no command for {file}"))?;
+        let words: Vec<String> = command.split_whitespace().map(str::to_string).collect();
+        match words.first().map(String::as_str) {
+            Some("cargo" | ".venv/bin/python") => found.push(BenchCommand { file, words }),
+            _ => {
+                return Err(format!(
+                    "{file}: cannot run {command:?} (cargo or .venv/bin/python)"
+                ));
+            }
+        }
+    }
+    if found.is_empty() {
+        return Err("benches/README.md lists no benchmark".into());
+    }
+    Ok(found)
+}
+
+pub fn bench() -> Result {
+    let root = workspace_root();
+    let readme = std::fs::read_to_string(root.join("benches").join("README.md"))?;
+    let commands = commands(&readme)?;
+    crate::ssp::write_ssp(&crate::pack::build_and_pack()?)?;
+    crate::embedded::build_firmware()?;
+    run(cargo().args(["build", "--release", "-p", "closed-loop"]))?;
+    for c in &commands {
+        let mut command = if c.words[0] == "cargo" {
+            let mut command = cargo();
+            command.args(&c.words[1..]);
+            command
+        } else {
+            let mut command = Command::new(venv_python());
+            command.current_dir(&root).args(&c.words[1..]);
+            command
+        };
+        println!("xtask: benchmark {}", c.file);
+        run(&mut command)?;
+    }
+    println!("xtask: {} benchmarks ran", commands.len());
+    Ok(())
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_row_of_the_benchmark_table_is_a_command_xtask_runs() {
+        let readme =
+            std::fs::read_to_string(workspace_root().join("benches").join("README.md")).unwrap();
+        let commands = commands(&readme).unwrap();
+        // Every benchmark source file has its row.
+        let mut sources: Vec<String> = Vec::new();
+        for (dir, prefix) in [("benches", ""), ("benches/plant", "plant/")] {
+            for entry in std::fs::read_dir(workspace_root().join(dir)).unwrap() {
+                let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+                if name.ends_with(".rs") || name.ends_with(".py") {
+                    sources.push(format!("{prefix}{name}"));
+                }
+            }
+        }
+        sources.sort();
+        let mut listed: Vec<String> = commands.iter().map(|c| c.file.clone()).collect();
+        listed.sort();
+        assert_eq!(listed, sources);
+        assert!(commands.iter().all(|c| c.words.len() >= 2));
+    }
+
+    #[test]
+    fn a_row_with_another_program_is_refused() {
+        let table = "| file | run | what |\n|---|---|---|\n| `x.rs` | `make x` | x |\n";
+        assert!(commands(table).unwrap_err().contains("x.rs"));
+        assert!(commands("no table").is_err());
+        let ok = "| `a.rs` | `cargo bench --bench a -- loop 10` under valgrind | a |\n";
+        assert_eq!(
+            commands(ok).unwrap(),
+            [BenchCommand {
+                file: "a.rs".into(),
+                words: ["cargo", "bench", "--bench", "a", "--", "loop", "10"]
+                    .map(String::from)
+                    .to_vec()
+            }]
+        );
+    }
+}
