@@ -42,6 +42,80 @@ pub const fn table(
     }
 }
 
+/// The variables of the generators' tests, one of each kind: an input and an output in rad, a
+/// tunable gain, a calculated parameter, an enumeration, an Integer and a Boolean parameter.
+pub const EVERY_KIND: &[Variable] = &[
+    Variable::real("x", 0, 1.0, "an input")
+        .input()
+        .unit("rad")
+        .display_unit("deg"),
+    Variable::real("y", 1, 0.0, "an output")
+        .output()
+        .unit("rad"),
+    Variable::real("k", 2, 2.0, "a gain").tunable().min(0.0),
+    Variable::real("k2", 3, 0.0, "derived").calculated_parameter(),
+    Variable::enumeration("mode", 4, "Mode", 1, "a mode").parameter(),
+    Variable::integer("n", 5, 3, "a count").parameter().min(1.0),
+    Variable::boolean("on", 6, true, "a switch").parameter(),
+];
+
+/// The first five of [`EVERY_KIND`] (Reals and the enumeration).
+pub const VARIABLES: &[Variable] = EVERY_KIND.split_at(5).0;
+
+/// The generators' test table "t" over the unit rad and `variables`.
+pub const fn table_of(variables: &'static [Variable]) -> ModelDescription {
+    table("t", "t", &[crate::units::RAD], variables)
+}
+
+/// The variables of the documentation page's tests: a description that needs escaping, and value
+/// references that are not indices.
+pub const PAGE_VARIABLES: &[Variable] = &[
+    Variable::real("x", 7, 1.5, "an \"input\" <x> & more")
+        .input()
+        .unit("rad")
+        .display_unit("deg"),
+    Variable::real("k2", 8, 0.0, "derived").calculated_parameter(),
+    Variable::enumeration("mode", 9, "Mode", 1, "a mode").parameter(),
+];
+
+/// The documentation page's test table, with a name that needs escaping.
+pub const PAGE_TABLE: ModelDescription = table("m<1>", "m", &[], PAGE_VARIABLES);
+
+/// A selector's enumeration: two items whose values are not 1, 2.
+pub const GEAR: EnumerationType = EnumerationType {
+    name: "Gear",
+    items: &[
+        EnumerationItem {
+            name: "low",
+            value: 1,
+            description: "slow",
+        },
+        EnumerationItem {
+            name: "high",
+            value: 3,
+            description: "fast",
+        },
+    ],
+};
+
+/// One selector parameter over [`GEAR`].
+pub const GEARS: &[Variable] = &[Variable::selector("gear", 0, &GEAR, 3, "gear").parameter()];
+
+/// A Model Exchange description over [`VARIABLES`]: the output `y` a continuous state whose
+/// derivative has value reference 10, and one event indicator (11).
+pub const MODEL_EXCHANGE: ModelExchangeDescription = ModelExchangeDescription {
+    states: &[ContinuousState {
+        state: "y",
+        derivative_value_reference: 10,
+        nominal: 1.0,
+    }],
+    event_indicators: &[crate::model_exchange::EventIndicator {
+        name: "z_y",
+        value_reference: 11,
+        description: "y crosses 0",
+    }],
+};
+
 /// State tables over a fixture table with the variables `k` (a parameter) and `y` (value
 /// reference 2 taken), that both standards' generators must refuse, with a word of the reason.
 pub const BAD_STATE_TABLES: [(ModelExchangeDescription, &str); 2] = [

@@ -40,7 +40,7 @@ macro_rules! __fmi2_co_simulation {
             forward!(fmi2Instantiate => i::$instantiate::<M>, (name: Fmi2String, fmu_type: Fmi2Type, guid: Fmi2String, resources: Fmi2String, functions: *const Fmi2CallbackFunctions, visible: Fmi2Boolean, logging_on: Fmi2Boolean) -> C);
             forward!(fmi2FreeInstance => i::free_instance::<M>, (c: C));
             forward!(fmi2SetupExperiment => i::setup_experiment::<M>, (c: C, tol_defined: Fmi2Boolean, tol: f64, start: f64, stop_defined: Fmi2Boolean, stop: f64) -> S);
-            forward!(fmi2EnterInitializationMode => i::enter_initialization_mode::<M>, (c: C) -> S);
+            forward!(fmi2EnterInitializationMode => lifecycle::enter_initialization_mode::<Fmi2, M>[mask::INSTANTIATED], (c: C) -> S);
             forward!(fmi2ExitInitializationMode => lifecycle::exit_initialization_mode::<Fmi2, M>[mask::INITIALIZATION_MODE], (c: C) -> S);
             forward!(fmi2Terminate => lifecycle::terminate::<Fmi2, M>[mask::TERMINATE], (c: C) -> S);
             forward!(fmi2Reset => lifecycle::reset::<Fmi2, M>[mask::FREE_INSTANCE], (c: C) -> S);
@@ -61,7 +61,7 @@ macro_rules! __fmi2_co_simulation {
             forward!(fmi2GetDirectionalDerivative => i::get_directional_derivative::<M>, (c: C, unknown: Vr, n_unknown: usize, known: Vr, n_known: usize, dv_known: *const f64, dv_unknown: *mut f64) -> S);
             forward!(fmi2SetRealInputDerivatives => i::set_real_input_derivatives::<M>, (c: C, vr: Vr, nvr: usize, order: *const Fmi2Integer, value: *const f64) -> S);
             forward!(fmi2GetRealOutputDerivatives => i::get_real_output_derivatives::<M>, (c: C, vr: Vr, nvr: usize, order: *const Fmi2Integer, value: *mut f64) -> S);
-            forward!(fmi2DoStep => i::do_step::<M>, (c: C, t: f64, h: f64, no_set_prior: Fmi2Boolean) -> S);
+            forward!(fmi2DoStep => lifecycle::do_step::<Fmi2, M>[mask::DO_STEP], (c: C, t: f64, h: f64, no_set_prior: Fmi2Boolean) -> S);
             forward!(fmi2CancelStep => i::cancel_step::<M>, (c: C) -> S);
             forward!(fmi2GetStatus => i::get_status::<M>, (c: C, kind: Fmi2StatusKind, value: *mut Fmi2Status) -> S);
             forward!(fmi2GetRealStatus => i::get_real_status::<M>, (c: C, kind: Fmi2StatusKind, value: *mut f64) -> S);

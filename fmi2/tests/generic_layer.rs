@@ -56,10 +56,7 @@ fn instantiate_with(callbacks: &Fmi2CallbackFunctions) -> Fmi2Component {
             0,
         );
         assert!(!c.is_null());
-        assert_eq!(
-            instance::enter_initialization_mode::<Probe>(c),
-            Fmi2Status::Ok
-        );
+        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
         assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
         c
     }
@@ -124,10 +121,7 @@ fn a_panic_in_the_model_is_fatal_not_an_unwind_and_is_logged_with_its_location()
     let mut saved: Fmi2FmuState = std::ptr::null_mut();
     assert_eq!(unsafe { fmi2GetFMUstate(c, &mut saved) }, Fmi2Status::Ok);
     assert_eq!(set(c, 0, 1.0), Fmi2Status::Ok);
-    assert_eq!(
-        unsafe { instance::do_step::<Probe>(c, 0.0, 0.1, 1) },
-        Fmi2Status::Fatal
-    );
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.1, 1) }, Fmi2Status::Fatal);
     assert_eq!(state(c), State::Fatal);
     let logged = LOGGED.with(|l| l.take());
     assert!(
@@ -166,10 +160,7 @@ fn free_instance_frees_the_states_the_master_never_freed() {
 fn a_discarded_step_moves_to_step_failed() {
     let c = instantiate();
     set(c, 0, 2.0);
-    assert_eq!(
-        unsafe { instance::do_step::<Probe>(c, 0.0, 0.1, 1) },
-        Fmi2Status::Discard
-    );
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.1, 1) }, Fmi2Status::Discard);
     assert_eq!(state(c), State::StepFailed);
     let mut t = 0.0;
     assert_eq!(
@@ -201,10 +192,7 @@ fn a_tunable_parameter_failing_the_check_is_restored() {
 fn after_fatal_every_function_but_freeing_is_an_error() {
     let c = instantiate();
     assert_eq!(set(c, 0, 1.0), Fmi2Status::Ok);
-    assert_eq!(
-        unsafe { instance::do_step::<Probe>(c, 0.0, 0.1, 1) },
-        Fmi2Status::Fatal
-    );
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.1, 1) }, Fmi2Status::Fatal);
     let vr = [1u32];
     let mut real = [0.0];
     let mut int = [0];
@@ -224,10 +212,7 @@ fn after_fatal_every_function_but_freeing_is_an_error() {
                 "SetupExperiment",
                 instance::setup_experiment::<Probe>(c, 0, 0.0, 0.0, 0, 0.0),
             ),
-            (
-                "EnterInitializationMode",
-                instance::enter_initialization_mode::<Probe>(c),
-            ),
+            ("EnterInitializationMode", fmi2EnterInitializationMode(c)),
             ("ExitInitializationMode", fmi2ExitInitializationMode(c)),
             ("Terminate", fmi2Terminate(c)),
             ("Reset", fmi2Reset(c)),
@@ -293,7 +278,7 @@ fn after_fatal_every_function_but_freeing_is_an_error() {
                     real.as_mut_ptr(),
                 ),
             ),
-            ("DoStep", instance::do_step::<Probe>(c, 0.1, 0.1, 1)),
+            ("DoStep", fmi2DoStep(c, 0.1, 0.1, 1)),
             ("CancelStep", instance::cancel_step::<Probe>(c)),
             (
                 "GetRealStatus",

@@ -9,9 +9,8 @@ use crate::model_exchange::ModelExchangeDescription;
 use crate::scheduled_execution::ScheduledExecutionDescription;
 use fmi_core::codegen::html::{self, Row};
 use fmi_core::codegen::xml::*;
-use fmi_core::codegen::{Fmu, Generator, TableError};
+use fmi_core::codegen::{Description, Fmu, Generator, TableError};
 use fmi_core::description::*;
-use fmi_core::hash::guid_of;
 use std::fmt::Write as _;
 
 /// The FMI 3.0 element of a table base type: Real is Float64, Integer is Int32.
@@ -24,9 +23,8 @@ pub fn element_name(t: BaseType) -> &'static str {
     }
 }
 
-/// What FMI 3.0 asks beyond the table check both standards share.
-pub fn check(md: &ModelDescription) -> Result<(), TableError> {
-    fmi_core::codegen::check(md)?;
+/// What FMI 3.0 asks of a table beyond the checks both standards share: `time` is its own.
+pub fn check_time(md: &ModelDescription) -> Result<(), TableError> {
     if md
         .variables
         .iter()
@@ -44,13 +42,9 @@ pub fn check(md: &ModelDescription) -> Result<(), TableError> {
     Ok(())
 }
 
-/// What Model Exchange asks of the state table: the checks both standards share, and no
-/// generated value reference on the one of `time`.
-pub fn check_model_exchange(
-    md: &ModelDescription,
-    me: &ModelExchangeDescription,
-) -> Result<(), TableError> {
-    fmi_core::codegen::check_model_exchange(md, me)?;
+/// What FMI 3.0 asks of a Model Exchange description beyond the checks both standards share:
+/// no generated value reference on the one of `time`.
+fn check_time_model_exchange(me: &ModelExchangeDescription) -> Result<(), TableError> {
     let generated = me
         .states
         .iter()
@@ -70,26 +64,27 @@ pub fn check_model_exchange(
     Ok(())
 }
 
-/// The instantiation token: the FNV-1a 128 hash of the FMI 3.0 description rendered with an
-/// empty token, formatted as a UUID. It follows every change of the XML and nothing else.
-pub fn instantiation_token(
-    md: &ModelDescription,
-    me: Option<&ModelExchangeDescription>,
-) -> Result<String, TableError> {
-    Ok(guid_of(&render(md, me, None, "")?))
-}
-
-/// The complete FMI 3.0 modelDescription.xml with its token: `<CoSimulation>`, and
-/// `<ModelExchange>` beside it where the FMU declares Model Exchange (`me`).
-pub fn model_description_xml(
-    md: &ModelDescription,
-    me: Option<&ModelExchangeDescription>,
-) -> Result<String, TableError> {
-    check(md)?;
-    if let Some(me) = me {
-        check_model_exchange(md, me)?;
+/// The FMI 3.0 description of the Co-Simulation FMU, with `<ModelExchange>` beside
+/// `<CoSimulation>` where the FMU declares Model Exchange (`me`); its instantiation token is the
+/// identity (`Description::identity`) of the description rendered with an empty token.
+impl Description for Fmi3 {
+    fn check_more(
+        &self,
+        md: &ModelDescription,
+        me: Option<&ModelExchangeDescription>,
+    ) -> Result<(), TableError> {
+        check_time(md)?;
+        me.map_or(Ok(()), check_time_model_exchange)
     }
-    render(md, me, None, &instantiation_token(md, me)?)
+
+    fn render(
+        &self,
+        md: &ModelDescription,
+        me: Option<&ModelExchangeDescription>,
+        token: &str,
+    ) -> Result<String, TableError> {
+        render(md, me, None, token)
+    }
 }
 
 /// The FMI 3.0 generator: `fmi3/modelDescription.xml`, `fmi3/documentation.html` and `fmi3.rs`
@@ -110,22 +105,14 @@ impl Generator for Fmi3 {
             me,
             fragment,
             out_dir,
-            &model_description_xml(md, me)?,
-            &instantiation_token(md, me)?,
+            &Fmi3.model_description_xml(md, me)?,
+            &Fmi3.identity(md, me)?,
         )?;
         if let Some(se) = fmu.scheduled_execution {
             crate::scheduled_execution_codegen::write(md, se, fragment, out_dir)?;
         }
         Ok(())
     }
-}
-
-/// The attributes of capability flags, in their order.
-fn flag_attrs(flags: &[Flag]) -> Vec<(&'static str, String)> {
-    flags
-        .iter()
-        .map(|f| (f.attribute, f.value.to_string()))
-        .collect()
 }
 
 /// The description of the table's FMU: Co-Simulation, with Model Exchange (`me`), or the
@@ -146,32 +133,13 @@ pub(crate) fn render(
             .is_some()
     };
     let mut x = Xml::new()?;
-    x.start(
-        "fmiModelDescription",
-        &attrs(&[
-            ("fmiVersion", some("3.0")),
-            ("modelName", some(md.model_name)),
-            ("instantiationToken", some(token)),
-            ("description", some(md.description)),
-            ("author", some(md.author)),
-            ("version", some(md.version)),
-            (
-                "generationTool",
-                some(format!("{} fmi3 layer", md.generation_tool)),
-            ),
-            ("variableNamingConvention", some("flat")),
-        ]),
-        false,
-    )?;
+    let description =
+        model_description_attrs(md, "3.0", ("instantiationToken", token), "fmi3 layer");
+    x.start("fmiModelDescription", &description, false)?;
     // What every interface element of these FMUs declares alike, then what it adds.
     let interface = |specific: &[Flag]| {
-        let mut a = attrs(&[(
-            "modelIdentifier",
-            some(se.map_or(md.model_identifier, |se| se.model_identifier)),
-        )]);
-        a.extend(flag_attrs(&capabilities::EVERY_INTERFACE));
-        a.extend(flag_attrs(specific));
-        a
+        let identifier = se.map_or(md.model_identifier, |se| se.model_identifier);
+        interface_attrs(identifier, &[&capabilities::EVERY_INTERFACE, specific])
     };
     if me.is_some() {
         x.start(
@@ -189,18 +157,8 @@ pub(crate) fn render(
             true,
         )?;
     }
-
     unit_definitions(&mut x, md.units)?;
-
-    if md.declared_enumerations().next().is_some() {
-        x.start("TypeDefinitions", &[], false)?;
-        for e in md.declared_enumerations() {
-            x.start("EnumerationType", &attrs(&[("name", some(e.name))]), false)?;
-            enumeration_items(&mut x, e)?;
-            x.end("EnumerationType")?;
-        }
-        x.end("TypeDefinitions")?;
-    }
+    type_definitions(&mut x, md, &["EnumerationType"])?;
 
     // The shared category names; the descriptions speak of FMI 3.0 statuses.
     log_categories(&mut x, "fmi3")?;
@@ -418,30 +376,11 @@ fn write(
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-    use fmi_core::units;
-
-    const VARIABLES: &[Variable] = &[
-        Variable::real("x", 0, 1.0, "an input")
-            .input()
-            .unit("rad")
-            .display_unit("deg"),
-        Variable::real("y", 1, 0.0, "an output")
-            .output()
-            .unit("rad"),
-        Variable::real("k", 2, 2.0, "a gain").tunable().min(0.0),
-        Variable::real("k2", 3, 0.0, "derived").calculated_parameter(),
-        Variable::enumeration("mode", 4, "Mode", 1, "a mode").parameter(),
-        Variable::integer("n", 5, 3, "a count").parameter().min(1.0),
-        Variable::boolean("on", 6, true, "a switch").parameter(),
-    ];
-
-    const fn table(variables: &'static [Variable]) -> ModelDescription {
-        fmi_core::fixture::table("t", "t", &[units::RAD], variables)
-    }
+    use fmi_core::fixture::{EVERY_KIND as VARIABLES, table_of as table};
 
     #[test]
     fn variables_take_the_fmi3_types_and_time_is_the_independent_variable() {
-        let xml = model_description_xml(&table(VARIABLES), None).unwrap();
+        let xml = Fmi3.model_description_xml(&table(VARIABLES), None).unwrap();
         assert!(xml.contains("fmiVersion=\"3.0\""));
         assert!(xml.contains("<Float64 name=\"x\" valueReference=\"0\""));
         assert!(xml.contains("displayUnit=\"deg\""));
@@ -458,7 +397,7 @@ mod tests {
 
     #[test]
     fn model_structure_names_outputs_and_initial_unknowns_by_value_reference() {
-        let xml = model_description_xml(&table(VARIABLES), None).unwrap();
+        let xml = Fmi3.model_description_xml(&table(VARIABLES), None).unwrap();
         assert_eq!(xml.matches("<Output ").count(), 1);
         // y depends on the input x (value reference 0).
         assert!(xml.contains("<Output valueReference=\"1\" dependencies=\"0\"/>"));
@@ -470,30 +409,26 @@ mod tests {
     #[test]
     fn token_follows_the_description_and_differs_from_the_fmi2_guid() {
         const OTHER: &[Variable] = &[Variable::real("x", 0, 1.5, "an input").input().unit("rad")];
-        let a = instantiation_token(&table(VARIABLES), None).unwrap();
-        assert_eq!(a, instantiation_token(&table(VARIABLES), None).unwrap());
-        assert_ne!(a, instantiation_token(&table(OTHER), None).unwrap());
-        assert_ne!(a, fmi2::codegen::guid(&table(VARIABLES), None).unwrap());
-        let xml = model_description_xml(&table(VARIABLES), None).unwrap();
+        let a = Fmi3.identity(&table(VARIABLES), None).unwrap();
+        assert_eq!(a, Fmi3.identity(&table(VARIABLES), None).unwrap());
+        assert_ne!(a, Fmi3.identity(&table(OTHER), None).unwrap());
+        assert_ne!(
+            a,
+            fmi2::codegen::Fmi2
+                .identity(&table(VARIABLES), None)
+                .unwrap()
+        );
+        let xml = Fmi3.model_description_xml(&table(VARIABLES), None).unwrap();
         assert!(xml.contains(&format!("instantiationToken=\"{a}\"")));
     }
 
-    const ME: ModelExchangeDescription = ModelExchangeDescription {
-        states: &[crate::model_exchange::ContinuousState {
-            state: "y",
-            derivative_value_reference: 10,
-            nominal: 0.1,
-        }],
-        event_indicators: &[crate::model_exchange::EventIndicator {
-            name: "z_y",
-            value_reference: 11,
-            description: "y crosses 0",
-        }],
-    };
+    const ME: ModelExchangeDescription = fmi_core::fixture::MODEL_EXCHANGE;
 
     #[test]
     fn model_exchange_adds_derivatives_indicators_and_their_structure() {
-        let xml = model_description_xml(&table(VARIABLES), Some(&ME)).unwrap();
+        let xml = Fmi3
+            .model_description_xml(&table(VARIABLES), Some(&ME))
+            .unwrap();
         assert!(xml.contains("<ModelExchange modelIdentifier=\"t\""));
         assert!(xml.contains("<CoSimulation modelIdentifier=\"t\""));
         assert!(xml.contains("name=\"der(y)\" valueReference=\"10\""));
@@ -502,15 +437,17 @@ mod tests {
         assert!(xml.contains("<InitialUnknown valueReference=\"10\"/>"));
         assert!(xml.contains("<EventIndicator valueReference=\"11\"/>"));
         assert_ne!(
-            instantiation_token(&table(VARIABLES), Some(&ME)).unwrap(),
-            instantiation_token(&table(VARIABLES), None).unwrap()
+            Fmi3.identity(&table(VARIABLES), Some(&ME)).unwrap(),
+            Fmi3.identity(&table(VARIABLES), None).unwrap()
         );
     }
 
     #[test]
     fn bad_state_tables_are_refused_with_the_reason() {
         for (me, reason) in fmi_core::fixture::BAD_STATE_TABLES {
-            let err = check_model_exchange(&table(VARIABLES), &me).unwrap_err();
+            let err = Fmi3
+                .model_description_xml(&table(VARIABLES), Some(&me))
+                .unwrap_err();
             assert!(err.0.contains(reason), "{err}");
         }
     }
@@ -529,7 +466,9 @@ mod tests {
             (RESERVED_NAME, "name time is reserved"),
             (TWICE, "used twice"),
         ] {
-            let err = check(&table(variables)).unwrap_err();
+            let err = Fmi3
+                .model_description_xml(&table(variables), None)
+                .unwrap_err();
             assert!(err.0.contains(reason), "{err}");
         }
     }

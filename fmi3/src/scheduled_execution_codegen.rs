@@ -43,7 +43,8 @@ pub(crate) fn declared<'a>(
 
 /// What the clock asks of the table: a free value reference, a fixed parameter as interval.
 pub fn check(md: &ModelDescription, se: &ScheduledExecutionDescription) -> Result<(), TableError> {
-    crate::codegen::check(md)?;
+    fmi_core::codegen::check(md)?;
+    crate::codegen::check_time(md)?;
     let clock = &se.clock;
     if clock.value_reference == TIME_VALUE_REFERENCE
         || md
@@ -190,6 +191,7 @@ mod tests {
     #![allow(clippy::unwrap_used, clippy::indexing_slicing)]
     use super::*;
     use crate::scheduled_execution::ClockDescription;
+    use fmi_core::codegen::Description;
     use fmi_core::units;
 
     const VARIABLES: &[Variable] = &[
@@ -241,10 +243,7 @@ mod tests {
         assert!(xml.contains("<InitialUnknown valueReference=\"4\""));
         let token = instantiation_token(&TABLE, &se(50, "T", "t_clocked")).unwrap();
         assert!(xml.contains(&format!("instantiationToken=\"{token}\"")));
-        assert_ne!(
-            token,
-            crate::codegen::instantiation_token(&TABLE, None).unwrap()
-        );
+        assert_ne!(token, crate::codegen::Fmi3.identity(&TABLE, None).unwrap());
     }
 
     /// The cells of the page's row of `name`.

@@ -89,7 +89,7 @@ impl Two {
                 1,
             );
             assert!(!c.is_null());
-            assert_eq!(i::enter_initialization_mode::<Probe>(c), Fmi2Status::Ok);
+            assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
             assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
             Two(c)
         }

@@ -148,16 +148,7 @@ mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
 
-    const VARIABLES: &[Variable] = &[
-        Variable::real("x", 7, 1.5, "an \"input\" <x> & more")
-            .input()
-            .unit("rad")
-            .display_unit("deg"),
-        Variable::real("k2", 8, 0.0, "derived").calculated_parameter(),
-        Variable::enumeration("mode", 9, "Mode", 1, "a mode").parameter(),
-    ];
-
-    const TABLE: ModelDescription = crate::fixture::table("m<1>", "m", &[], VARIABLES);
+    const TABLE: ModelDescription = crate::fixture::PAGE_TABLE;
 
     #[test]
     fn a_missing_or_empty_fragment_fails_the_build_with_its_path() {

@@ -41,6 +41,52 @@ pub trait Generator {
     ) -> Result<(), Box<dyn std::error::Error>>;
 }
 
+/// A standard's `modelDescription.xml` of a table: the checks it asks beyond the shared ones,
+/// and the XML with the FMU's identity (FMI 2.0 GUID, FMI 3.0 instantiation token) written in.
+pub trait Description {
+    /// What the standard asks of the table and its Model Exchange description beyond [`check`]
+    /// and [`check_model_exchange`].
+    fn check_more(
+        &self,
+        _md: &ModelDescription,
+        _me: Option<&ModelExchangeDescription>,
+    ) -> Result<(), TableError> {
+        Ok(())
+    }
+
+    /// The description with `identity` written in.
+    fn render(
+        &self,
+        md: &ModelDescription,
+        me: Option<&ModelExchangeDescription>,
+        identity: &str,
+    ) -> Result<String, TableError>;
+
+    /// The identity: the FNV-1a 128 hash of the description rendered with an empty identity,
+    /// formatted as a UUID. It follows every change of the XML and nothing else.
+    fn identity(
+        &self,
+        md: &ModelDescription,
+        me: Option<&ModelExchangeDescription>,
+    ) -> Result<String, TableError> {
+        Ok(crate::hash::guid_of(&self.render(md, me, "")?))
+    }
+
+    /// The complete, checked description with its identity.
+    fn model_description_xml(
+        &self,
+        md: &ModelDescription,
+        me: Option<&ModelExchangeDescription>,
+    ) -> Result<String, TableError> {
+        check(md)?;
+        if let Some(me) = me {
+            check_model_exchange(md, me)?;
+        }
+        self.check_more(md, me)?;
+        self.render(md, me, &self.identity(md, me)?)
+    }
+}
+
 impl Fmu<'_> {
     /// The one call of a build script: checks the declaration, writes `values.rs` (the value
     /// struct and its dispatch) and hands the FMU to each standard's generator.
@@ -516,41 +562,7 @@ fn rust_enumerations(w: &mut String, md: &ModelDescription) {
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-    use crate::units;
-
-    const VARIABLES: &[Variable] = &[
-        Variable::real("x", 0, 1.0, "an input")
-            .input()
-            .unit("rad")
-            .display_unit("deg"),
-        Variable::real("y", 1, 0.0, "an output")
-            .output()
-            .unit("rad"),
-        Variable::real("k", 2, 2.0, "a gain").tunable().min(0.0),
-        Variable::real("k2", 3, 0.0, "derived").calculated_parameter(),
-        Variable::enumeration("mode", 4, "Mode", 1, "a mode").parameter(),
-    ];
-
-    const fn table(variables: &'static [Variable]) -> ModelDescription {
-        crate::fixture::table("t", "t", &[units::RAD], variables)
-    }
-
-    const GEAR: EnumerationType = EnumerationType {
-        name: "Gear",
-        items: &[
-            EnumerationItem {
-                name: "low",
-                value: 1,
-                description: "slow",
-            },
-            EnumerationItem {
-                name: "high",
-                value: 3,
-                description: "fast",
-            },
-        ],
-    };
-    const GEARS: &[Variable] = &[Variable::selector("gear", 0, &GEAR, 3, "gear").parameter()];
+    use crate::fixture::{GEAR, GEARS, VARIABLES, table_of as table};
 
     #[test]
     fn selectors_are_integers_with_their_range_and_values_named() {

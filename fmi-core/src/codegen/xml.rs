@@ -4,8 +4,8 @@
 
 use super::TableError;
 use crate::description::{
-    BaseType, Causality, DefaultExperiment, EnumerationType, Initial, LOG_CATEGORIES, Unit, Value,
-    Variability, Variable,
+    BaseType, Causality, DefaultExperiment, EnumerationType, Flag, Initial, LOG_CATEGORIES,
+    ModelDescription, Unit, Value, Variability, Variable,
 };
 use crate::model_exchange::ContinuousState;
 use quick_xml::Writer;
@@ -144,6 +144,63 @@ impl Xml {
         text.push('\n');
         Ok(text)
     }
+}
+
+/// The attributes of `<fmiModelDescription>` both standards write, in their order: the version,
+/// the model's name, the FMU's identity (FMI 2.0 `guid`, FMI 3.0 `instantiationToken`), the
+/// table's description, author and version, the generation tool with the standard's `layer`.
+pub fn model_description_attrs(
+    md: &ModelDescription,
+    fmi_version: &str,
+    (identity, value): (&'static str, &str),
+    layer: &str,
+) -> Vec<(&'static str, String)> {
+    attrs(&[
+        ("fmiVersion", some(fmi_version)),
+        ("modelName", some(md.model_name)),
+        (identity, some(value)),
+        ("description", some(md.description)),
+        ("author", some(md.author)),
+        ("version", some(md.version)),
+        (
+            "generationTool",
+            some(format!("{} {layer}", md.generation_tool)),
+        ),
+        ("variableNamingConvention", some("flat")),
+    ])
+}
+
+/// The attributes of an interface element (`<CoSimulation>`, ...): `modelIdentifier`, then the
+/// capability flags of each group, in their order.
+pub fn interface_attrs(model_identifier: &str, flags: &[&[Flag]]) -> Vec<(&'static str, String)> {
+    let mut a = attrs(&[("modelIdentifier", some(model_identifier))]);
+    a.extend(
+        flags
+            .iter()
+            .flat_map(|group| group.iter())
+            .map(|f| (f.attribute, f.value.to_string())),
+    );
+    a
+}
+
+/// `<TypeDefinitions>`, if the table declares enumerations: each one's items inside `elements`
+/// (FMI 2.0 `SimpleType`, `Enumeration`; FMI 3.0 `EnumerationType`), the first named after it.
+pub fn type_definitions(x: &mut Xml, md: &ModelDescription, elements: &[&str]) -> XmlResult {
+    if md.declared_enumerations().next().is_none() {
+        return Ok(());
+    }
+    x.start("TypeDefinitions", &[], false)?;
+    for e in md.declared_enumerations() {
+        let mut named = attrs(&[("name", some(e.name))]);
+        for element in elements {
+            x.start(element, &std::mem::take(&mut named), false)?;
+        }
+        enumeration_items(x, e)?;
+        for element in elements.iter().rev() {
+            x.end(element)?;
+        }
+    }
+    x.end("TypeDefinitions")
 }
 
 /// The `<Item>`s of an enumeration type.

@@ -605,6 +605,19 @@ pub unsafe fn call<S: Standard, M: Model>(
     run(instance, function, allowed, body)
 }
 
+/// EnterInitializationMode, where the start time was set before (FMI 2.0 SetupExperiment).
+///
+/// # Safety
+/// As for `instance_mut`.
+pub unsafe fn enter_initialization_mode<S: Standard, M: Model>(
+    c: *mut c_void,
+    function: &str,
+    allowed: u16,
+) -> Status {
+    // SAFETY: by the contract above.
+    unsafe { call::<S, M>(c, function, allowed, Instance::enter_initialization_mode) }
+}
+
 /// ExitInitializationMode: to Step Mode, Event Mode or Clock Activation Mode, as the interface
 /// says.
 ///
@@ -643,6 +656,24 @@ pub unsafe fn terminate<S: Standard, M: Model>(
 pub unsafe fn reset<S: Standard, M: Model>(c: *mut c_void, function: &str, allowed: u16) -> Status {
     // SAFETY: by the contract above.
     unsafe { call::<S, M>(c, function, allowed, Instance::reset) }
+}
+
+/// DoStep of a standard whose DoStep answers with its status alone (FMI 2.0). Allocation-free
+/// on the success path. The promise not to go back before `t` (noSetFMUStatePriorToCurrentPoint)
+/// needs nothing of the instance.
+///
+/// # Safety
+/// As for `instance_mut`.
+pub unsafe fn do_step<S: Standard, M: Model>(
+    c: *mut c_void,
+    function: &str,
+    allowed: u16,
+    t: f64,
+    h: f64,
+    _no_set_prior: impl Copy,
+) -> Status {
+    // SAFETY: by the contract above.
+    unsafe { call::<S, M>(c, function, allowed, |i| i.do_step(function, t, h)) }
 }
 
 /// Refuses a call of a capability the FMU declares absent, after the state check.

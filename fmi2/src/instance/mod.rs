@@ -353,43 +353,11 @@ pub unsafe fn setup_experiment<M: Model>(
     _stop_time: f64,
 ) -> Fmi2Status {
     const F: &str = "fmi2SetupExperiment";
+    let set = |inst: &mut Instance<M>| inst.set_start_time(F, start_time).err();
     // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { core_instance::instance_mut::<Fmi2, M>(c) };
-    run(instance, F, mask::INSTANTIATED, |inst| {
-        inst.set_start_time(F, start_time)
-            .err()
-            .unwrap_or(Status::Ok)
-    })
-}
-
-/// # Safety
-/// `c` as the standard specifies.
-pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    let f = "fmi2EnterInitializationMode";
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { core_instance::instance_mut::<Fmi2, M>(c) };
-    run(
-        instance,
-        f,
-        mask::INSTANTIATED,
-        Instance::enter_initialization_mode,
-    )
-}
-
-/// fmi2DoStep. Allocation-free on the success path.
-///
-/// # Safety
-/// `c` as the standard specifies.
-pub unsafe fn do_step<M: Model>(
-    c: Fmi2Component,
-    t: f64,
-    h: f64,
-    _no_set_prior: Fmi2Boolean,
-) -> Fmi2Status {
-    const F: &str = "fmi2DoStep";
-    // SAFETY: `c` as the standard specifies (this function's contract).
-    let instance = unsafe { core_instance::instance_mut::<Fmi2, M>(c) };
-    run(instance, F, mask::DO_STEP, |inst| inst.do_step(F, t, h))
+    let status =
+        unsafe { core_instance::call(c, F, mask::INSTANTIATED, |i| set(i).unwrap_or(Status::Ok)) };
+    status.into()
 }
 
 /// The status inquiries: only the last successful time and the terminated flag are known;
