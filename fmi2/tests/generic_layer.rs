@@ -36,6 +36,7 @@ unsafe impl GlobalAlloc for PerThread {
 static ALLOCATOR: PerThread = PerThread;
 
 fmi_core::probe_model!(Probe);
+fmi2::export_fmi2!(Probe);
 
 fn instantiate() -> Fmi2Component {
     instantiate_with(&Fmi2CallbackFunctions::without_logger())
@@ -55,14 +56,8 @@ fn instantiate_with(callbacks: &Fmi2CallbackFunctions) -> Fmi2Component {
             0,
         );
         assert!(!c.is_null());
-        assert_eq!(
-            instance::enter_initialization_mode::<Probe>(c),
-            Fmi2Status::Ok
-        );
-        assert_eq!(
-            instance::exit_initialization_mode::<Probe>(c),
-            Fmi2Status::Ok
-        );
+        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
+        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
         c
     }
 }
@@ -124,15 +119,9 @@ fn a_panic_in_the_model_is_fatal_not_an_unwind_and_is_logged_with_its_location()
     });
     let c = instantiate_with(&callbacks);
     let mut saved: Fmi2FmuState = std::ptr::null_mut();
-    assert_eq!(
-        unsafe { instance::get_fmu_state::<Probe>(c, &mut saved) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { fmi2GetFMUstate(c, &mut saved) }, Fmi2Status::Ok);
     assert_eq!(set(c, 0, 1.0), Fmi2Status::Ok);
-    assert_eq!(
-        unsafe { instance::do_step::<Probe>(c, 0.0, 0.1, 1) },
-        Fmi2Status::Fatal
-    );
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.1, 1) }, Fmi2Status::Fatal);
     assert_eq!(state(c), State::Fatal);
     let logged = LOGGED.with(|l| l.take());
     assert!(
@@ -142,12 +131,9 @@ fn a_panic_in_the_model_is_fatal_not_an_unwind_and_is_logged_with_its_location()
         "{logged:?}"
     );
     // Nothing but freeing is allowed after fmi2Fatal: the instance and its FMU states.
-    assert_eq!(unsafe { instance::reset::<Probe>(c) }, Fmi2Status::Error);
+    assert_eq!(unsafe { fmi2Reset(c) }, Fmi2Status::Error);
     assert_eq!(state(c), State::Fatal);
-    assert_eq!(
-        unsafe { instance::free_fmu_state::<Probe>(c, &mut saved) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { fmi2FreeFMUstate(c, &mut saved) }, Fmi2Status::Ok);
     assert!(saved.is_null());
     unsafe { instance::free_instance::<Probe>(c) };
 }
@@ -158,14 +144,11 @@ fn free_instance_frees_the_states_the_master_never_freed() {
     let c = instantiate();
     let mut states = [std::ptr::null_mut(); 3];
     for s in &mut states {
-        assert_eq!(
-            unsafe { instance::get_fmu_state::<Probe>(c, s) },
-            Fmi2Status::Ok
-        );
+        assert_eq!(unsafe { fmi2GetFMUstate(c, s) }, Fmi2Status::Ok);
     }
     // One freed by the master, two left for fmi2FreeInstance.
     assert_eq!(
-        unsafe { instance::free_fmu_state::<Probe>(c, &mut states[0]) },
+        unsafe { fmi2FreeFMUstate(c, &mut states[0]) },
         Fmi2Status::Ok
     );
     assert!(NET.with(Cell::get) > before);
@@ -177,10 +160,7 @@ fn free_instance_frees_the_states_the_master_never_freed() {
 fn a_discarded_step_moves_to_step_failed() {
     let c = instantiate();
     set(c, 0, 2.0);
-    assert_eq!(
-        unsafe { instance::do_step::<Probe>(c, 0.0, 0.1, 1) },
-        Fmi2Status::Discard
-    );
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.1, 1) }, Fmi2Status::Discard);
     assert_eq!(state(c), State::StepFailed);
     let mut t = 0.0;
     assert_eq!(
@@ -188,7 +168,7 @@ fn a_discarded_step_moves_to_step_failed() {
         Fmi2Status::Ok
     );
     assert_eq!(t, 0.0);
-    assert_eq!(unsafe { instance::terminate::<Probe>(c) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi2Terminate(c) }, Fmi2Status::Ok);
     unsafe { instance::free_instance::<Probe>(c) };
 }
 
@@ -212,10 +192,7 @@ fn a_tunable_parameter_failing_the_check_is_restored() {
 fn after_fatal_every_function_but_freeing_is_an_error() {
     let c = instantiate();
     assert_eq!(set(c, 0, 1.0), Fmi2Status::Ok);
-    assert_eq!(
-        unsafe { instance::do_step::<Probe>(c, 0.0, 0.1, 1) },
-        Fmi2Status::Fatal
-    );
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.1, 1) }, Fmi2Status::Fatal);
     let vr = [1u32];
     let mut real = [0.0];
     let mut int = [0];
@@ -235,16 +212,10 @@ fn after_fatal_every_function_but_freeing_is_an_error() {
                 "SetupExperiment",
                 instance::setup_experiment::<Probe>(c, 0, 0.0, 0.0, 0, 0.0),
             ),
-            (
-                "EnterInitializationMode",
-                instance::enter_initialization_mode::<Probe>(c),
-            ),
-            (
-                "ExitInitializationMode",
-                instance::exit_initialization_mode::<Probe>(c),
-            ),
-            ("Terminate", instance::terminate::<Probe>(c)),
-            ("Reset", instance::reset::<Probe>(c)),
+            ("EnterInitializationMode", fmi2EnterInitializationMode(c)),
+            ("ExitInitializationMode", fmi2ExitInitializationMode(c)),
+            ("Terminate", fmi2Terminate(c)),
+            ("Reset", fmi2Reset(c)),
             (
                 "GetReal",
                 instance::get::<Probe, instance::Real>(c, vr.as_ptr(), 1, real.as_mut_ptr()),
@@ -261,22 +232,19 @@ fn after_fatal_every_function_but_freeing_is_an_error() {
                 "SetBoolean",
                 instance::set::<Probe, instance::Boolean>(c, vr.as_ptr(), 1, int.as_ptr()),
             ),
-            (
-                "GetFMUstate",
-                instance::get_fmu_state::<Probe>(c, &mut saved),
-            ),
-            ("SetFMUstate", instance::set_fmu_state::<Probe>(c, saved)),
+            ("GetFMUstate", fmi2GetFMUstate(c, &mut saved)),
+            ("SetFMUstate", fmi2SetFMUstate(c, saved)),
             (
                 "SerializedFMUstateSize",
-                instance::serialized_fmu_state_size::<Probe>(c, saved, &mut size),
+                fmi2SerializedFMUstateSize(c, saved, &mut size),
             ),
             (
                 "SerializeFMUstate",
-                instance::serialize_fmu_state::<Probe>(c, saved, byte.as_mut_ptr(), 8),
+                fmi2SerializeFMUstate(c, saved, byte.as_mut_ptr(), 8),
             ),
             (
                 "DeSerializeFMUstate",
-                instance::de_serialize_fmu_state::<Probe>(c, byte.as_ptr(), 8, &mut saved),
+                fmi2DeSerializeFMUstate(c, byte.as_ptr(), 8, &mut saved),
             ),
             (
                 "GetDirectionalDerivative",
@@ -310,7 +278,7 @@ fn after_fatal_every_function_but_freeing_is_an_error() {
                     real.as_mut_ptr(),
                 ),
             ),
-            ("DoStep", instance::do_step::<Probe>(c, 0.1, 0.1, 1)),
+            ("DoStep", fmi2DoStep(c, 0.1, 0.1, 1)),
             ("CancelStep", instance::cancel_step::<Probe>(c)),
             (
                 "GetRealStatus",
@@ -332,9 +300,6 @@ fn after_fatal_every_function_but_freeing_is_an_error() {
     }
     assert_eq!(calls.len(), 23);
     // Freeing is allowed (a null state is a no-op), and the instance is freed.
-    assert_eq!(
-        unsafe { instance::free_fmu_state::<Probe>(c, &mut saved) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { fmi2FreeFMUstate(c, &mut saved) }, Fmi2Status::Ok);
     unsafe { instance::free_instance::<Probe>(c) };
 }
