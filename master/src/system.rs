@@ -127,10 +127,7 @@ fn refusal(node: &Node, inside: &str) -> Box<dyn std::error::Error + Send + Sync
         | "EnumerationMappingTransformation" => {
             "only LinearTransformation is supported on a connection"
         }
-        "Units" | "Unit" => {
-            "unit conversion is not supported yet: convert with a LinearTransformation and \
-             suppressUnitConversion=\"true\""
-        }
+        "BaseUnit" => "a unit needs exactly one <ssc:BaseUnit>",
         _ => "not an element this reader knows",
     };
     format!("<{}> in {inside}: {what}", node.name).into()
@@ -142,6 +139,56 @@ pub struct Connector {
     pub name: String,
     /// `input`, `output`, `parameter`, `calculatedParameter` or `inout`.
     pub kind: String,
+    /// The unit of a Real connector (`ssc:Real unit`), a name in the description's units.
+    pub unit: Option<String>,
+}
+
+/// A unit of `ssd:Units`: SI value = factor · value + offset, of the dimension `exponents`
+/// (kg, m, s, A, K, mol, cd, rad).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Unit {
+    pub exponents: [i32; 8],
+    pub factor: f64,
+    pub offset: f64,
+}
+
+const BASE_UNITS: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
+
+fn read_units(node: &Node) -> Result<HashMap<String, Unit>> {
+    let mut units = HashMap::new();
+    for u in &node.children {
+        if u.name != "Unit" {
+            refuse(u, "<Units>")?;
+        }
+        let name = u.need("name")?;
+        let inside = format!("<Unit name=\"{name}\">");
+        let mut base = u.children.iter().filter(|b| b.name == "BaseUnit");
+        let (Some(b), None) = (base.next(), base.next()) else {
+            return Err(format!("{inside}: a unit needs exactly one <BaseUnit>").into());
+        };
+        let mut exponents = [0; 8];
+        for (e, key) in exponents.iter_mut().zip(BASE_UNITS) {
+            if let Some(text) = b.attr(key) {
+                *e = text.trim().parse().map_err(|_| {
+                    format!("{inside}: <BaseUnit {key}=\"{text}\"> is not a whole number")
+                })?;
+            }
+        }
+        let factor = b.number("factor", 1.0)?;
+        if factor == 0.0 {
+            return Err(format!("{inside}: a factor of 0").into());
+        }
+        let offset = b.number("offset", 0.0)?;
+        units.insert(
+            name.to_string(),
+            Unit {
+                exponents,
+                factor,
+                offset,
+            },
+        );
+    }
+    Ok(units)
 }
 
 /// One end of a connection: a connector of an element of the system, or of the system itself.
@@ -158,6 +205,8 @@ pub struct Connection {
     pub end: End,
     pub factor: f64,
     pub offset: f64,
+    /// `suppressUnitConversion="true"`: the linear transformation alone, no unit conversion.
+    pub suppress_unit_conversion: bool,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -197,6 +246,8 @@ pub struct SystemDescription {
     pub name: String,
     pub system: System,
     pub default_experiment: Option<DefaultExperiment>,
+    /// `ssd:Units` by name.
+    pub units: HashMap<String, Unit>,
 }
 
 impl SystemDescription {
@@ -221,6 +272,7 @@ impl SystemDescription {
         }
         let mut system = None;
         let mut default_experiment = None;
+        let mut units = HashMap::new();
         for child in &root.children {
             match child.name.as_str() {
                 "System" => system = Some(read_system(child, dir)?),
@@ -238,6 +290,7 @@ impl SystemDescription {
                     }
                     default_experiment = Some(DefaultExperiment { start, stop });
                 }
+                "Units" => units = read_units(child)?,
                 "Enumerations" => {}
                 n if SKIPPED.contains(&n) => {}
                 _ => refuse(child, "the system structure description")?,
@@ -247,6 +300,7 @@ impl SystemDescription {
             name: root.attr("name").unwrap_or_default().to_string(),
             system: system.ok_or("the description has no <ssd:System>")?,
             default_experiment,
+            units,
         })
     }
 }
@@ -257,10 +311,10 @@ fn read_connectors(node: &Node, inside: &str) -> Result<Vec<Connector>> {
         if c.name != "Connector" {
             refuse(c, inside)?;
         }
+        let mut unit = None;
         for t in &c.children {
-            if t.attr("unit").is_some() && t.name == "Real" {
-                // A unit on a connector alone converts nothing: without unit definitions
-                // (refused above) the values pass unchanged, as the tool that wrote them meant.
+            if t.name == "Real" {
+                unit = t.attr("unit").map(str::to_string);
             } else if !matches!(
                 t.name.as_str(),
                 "Real" | "Integer" | "Boolean" | "String" | "Enumeration" | "Binary"
@@ -272,6 +326,7 @@ fn read_connectors(node: &Node, inside: &str) -> Result<Vec<Connector>> {
         out.push(Connector {
             name: c.need("name")?.to_string(),
             kind: c.need("kind")?.to_string(),
+            unit,
         });
     }
     Ok(out)
@@ -285,6 +340,15 @@ fn read_bindings(node: &Node, dir: &Path, inside: &str) -> Result<Vec<(String, S
             refuse(b, inside)?;
             continue;
         }
+        if b.attr("sourceBase") == Some("component") {
+            return Err(format!(
+                "<ParameterBinding sourceBase=\"component\"> in {inside}: a parameter source inside \
+                 the component's FMU is not supported; extract the .ssv and bind it from the SSD"
+            )
+            .into());
+        }
+        // SSP 1.0: the prefix is prepended to every name of the source as it stands ("valve."
+        // carries its own dot).
         let prefix = b.attr("prefix").unwrap_or_default();
         let mut set = Vec::new();
         if let Some(source) = b.attr("source") {
@@ -369,6 +433,8 @@ fn read_system(node: &Node, dir: &Path) -> Result<System> {
                         end: read_end(c, "end")?,
                         factor: 1.0,
                         offset: 0.0,
+                        suppress_unit_conversion: c.attr("suppressUnitConversion") == Some("true")
+                            || c.attr("suppressUnitConversion") == Some("1"),
                     };
                     for t in &c.children {
                         match t.name.as_str() {
@@ -479,35 +545,132 @@ fn qualify(path: &str, element: Option<&str>) -> String {
     }
 }
 
+/// What [`collect`] gathers from the whole tree.
+#[derive(Default)]
+struct Collected {
+    wiring: Wiring,
+    components: Vec<FlatComponent>,
+    systems: Vec<String>,
+    /// (depth, qualified name, value as text)
+    bindings: Vec<(usize, String, String)>,
+    notes: Vec<String>,
+}
+
+/// A connector's role in a connection of `system`: whether data leaves it (`Some(true)`: an
+/// element's output, the system's own input), enters it (`Some(false)`), or it is not declared
+/// (or `inout`); and its unit.
+fn role(system: &System, end: &End) -> (Option<bool>, Option<String>) {
+    let (connectors, own) = match &end.element {
+        None => (&system.connectors, true),
+        Some(e) => match system.elements.iter().find(|x| match x {
+            Element::Component(c) => c.name == *e,
+            Element::System(s) => s.name == *e,
+        }) {
+            Some(Element::Component(c)) => (&c.connectors, false),
+            Some(Element::System(s)) => (&s.connectors, false),
+            None => return (None, None),
+        },
+    };
+    let Some(c) = connectors.iter().find(|c| c.name == end.connector) else {
+        return (None, None);
+    };
+    let leaves = match c.kind.as_str() {
+        "output" | "calculatedParameter" => Some(!own),
+        "input" | "parameter" => Some(own),
+        _ => None,
+    };
+    (leaves, c.unit.clone())
+}
+
+fn describe_end(path: &str, end: &End) -> String {
+    describe(&(qualify(path, end.element.as_deref()), end.connector.clone()))
+}
+
+/// The conversion `to = factor · from + offset` from unit `from` to unit `to`.
+fn conversion(units: &HashMap<String, Unit>, from: &str, to: &str) -> Result<(f64, f64)> {
+    let get = |name: &str| {
+        units.get(name).ok_or_else(|| {
+            format!("the unit `{name}` is not defined in <ssd:Units>: define it or set suppressUnitConversion=\"true\"")
+        })
+    };
+    let (a, b) = (get(from)?, get(to)?);
+    if a.exponents != b.exponents {
+        return Err(format!(
+            "`{from}` cannot be converted to `{to}`: they measure different quantities"
+        )
+        .into());
+    }
+    Ok((a.factor / b.factor, (a.offset - b.offset) / b.factor))
+}
+
 fn collect(
     system: &System,
     path: &str,
-    wiring: &mut Wiring,
-    components: &mut Vec<FlatComponent>,
-    systems: &mut Vec<String>,
-    bindings: &mut Vec<(usize, String, String)>,
     depth: usize,
+    units: &HashMap<String, Unit>,
+    out: &mut Collected,
 ) -> Result {
-    systems.push(path.to_string());
+    out.systems.push(path.to_string());
     for (name, value) in &system.parameters {
-        bindings.push((depth, qualify(path, Some(name)), value.clone()));
+        out.bindings
+            .push((depth, qualify(path, Some(name)), value.clone()));
     }
     for c in &system.connections {
-        let end = (
-            qualify(path, c.end.element.as_deref()),
-            c.end.connector.clone(),
+        let (start_role, start_unit) = role(system, &c.start);
+        let (end_role, end_unit) = role(system, &c.end);
+        let written = format!(
+            "the connection {} -> {} in system {}",
+            describe_end(path, &c.start),
+            describe_end(path, &c.end),
+            system.name
         );
+        // The standard: start and end say nothing of the direction; the connectors' kinds do.
+        let (from, to, from_unit, to_unit) = match (start_role, end_role) {
+            (Some(false), Some(true)) => {
+                out.notes.push(format!(
+                    "{written} is written end to start: read as {} -> {} (the kinds of the connectors give the direction)",
+                    describe_end(path, &c.end),
+                    describe_end(path, &c.start)
+                ));
+                (&c.end, &c.start, end_unit, start_unit)
+            }
+            (Some(a), Some(b)) if a == b => {
+                let what = if a { "two sources" } else { "two sinks" };
+                return Err(format!(
+                    "{written} joins {what} (see the connectors' kinds): it cannot carry a value"
+                )
+                .into());
+            }
+            _ => (&c.start, &c.end, start_unit, end_unit),
+        };
+        let mut transformation = (c.factor, c.offset);
+        if let (false, Some(a), Some(b)) = (c.suppress_unit_conversion, &from_unit, &to_unit) {
+            if a != b {
+                let converted = conversion(units, a, b).map_err(|e| format!("{written}: {e}"))?;
+                out.notes.push(format!(
+                    "{written}: unit conversion {a} -> {b} ({b} = {} * {a} + {})",
+                    converted.0, converted.1
+                ));
+                transformation = compose(converted, transformation);
+            }
+        }
+        let end = (qualify(path, to.element.as_deref()), to.connector.clone());
         let start = (
-            qualify(path, c.start.element.as_deref()),
-            c.start.connector.clone(),
+            qualify(path, from.element.as_deref()),
+            from.connector.clone(),
         );
-        if wiring
-            .insert(end.clone(), (start.0, start.1, c.factor, c.offset))
+        if out
+            .wiring
+            .insert(
+                end.clone(),
+                (start.0, start.1, transformation.0, transformation.1),
+            )
             .is_some()
         {
             return Err(format!(
-                "{}.{} is the end of two connections in system {}",
-                end.0, end.1, system.name
+                "{} is the end of two connections in system {}",
+                describe(&end),
+                system.name
             )
             .into());
         }
@@ -517,24 +680,17 @@ fn collect(
             Element::Component(c) => {
                 let p = qualify(path, Some(&c.name));
                 for (name, value) in &c.parameters {
-                    bindings.push((depth + 1, format!("{p}.{name}"), value.clone()));
+                    out.bindings
+                        .push((depth + 1, format!("{p}.{name}"), value.clone()));
                 }
-                components.push(FlatComponent {
+                out.components.push(FlatComponent {
                     path: p,
                     source: c.source.clone(),
                     parameters: Vec::new(),
                     inputs: Vec::new(),
                 });
             }
-            Element::System(s) => collect(
-                s,
-                &qualify(path, Some(&s.name)),
-                wiring,
-                components,
-                systems,
-                bindings,
-                depth + 1,
-            )?,
+            Element::System(s) => collect(s, &qualify(path, Some(&s.name)), depth + 1, units, out)?,
         }
     }
     Ok(())
@@ -599,25 +755,20 @@ impl Flat {
         read: &[String],
     ) -> Result<Flat> {
         let top = &description.system;
-        let mut wiring = Wiring::new();
-        let mut components = Vec::new();
-        let mut systems = Vec::new();
-        let mut bindings = Vec::new();
-        collect(
-            top,
-            "",
-            &mut wiring,
-            &mut components,
-            &mut systems,
-            &mut bindings,
-            0,
-        )?;
+        let mut collected = Collected::default();
+        collect(top, "", 0, &description.units, &mut collected)?;
+        let Collected {
+            mut wiring,
+            mut components,
+            systems,
+            mut bindings,
+            mut notes,
+        } = collected;
         let index: HashMap<String, usize> = components
             .iter()
             .enumerate()
             .map(|(i, c)| (c.path.clone(), i))
             .collect();
-        let mut notes = Vec::new();
         let mut driven: HashMap<(String, String), String> = HashMap::new();
         for name in drive {
             let at = locate(top, name);
@@ -1041,14 +1192,6 @@ mod tests {
             "{e}"
         );
         let e = refused(
-            r#"<ssd:DefaultExperiment startTime="0" stopTime="4"/>"#,
-            r#"<ssd:Units/>"#,
-        );
-        assert!(
-            e.contains("<Units> in the system structure description: unit conversion"),
-            "{e}"
-        );
-        let e = refused(
             r#"startElement="cylinder" startConnector="x" endConnector="x""#,
             r#"startElement="pump" startConnector="x" endConnector="x""#,
         );
@@ -1102,6 +1245,99 @@ mod tests {
             .map(|(_, v)| v.as_str())
             .collect();
         assert_eq!(dead_band, ["0.1", "0.25"]);
+    }
+
+    /// A cylinder's position in m to a system output in mm (a unit conversion), its velocity
+    /// through a connection written end to start, its pressure with the conversion suppressed.
+    const UNITS: &str = r#"<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="u">
+  <ssd:System name="bench">
+    <ssd:Connectors>
+      <ssd:Connector name="position" kind="output"><ssc:Real unit="mm"/></ssd:Connector>
+      <ssd:Connector name="velocity" kind="output"><ssc:Real unit="m/s"/></ssd:Connector>
+      <ssd:Connector name="pressure" kind="output"><ssc:Real unit="bar"/></ssd:Connector>
+      <ssd:Connector name="temperature" kind="output"><ssc:Real unit="degC"/></ssd:Connector>
+    </ssd:Connectors>
+    <ssd:Elements>
+      <ssd:Component name="cylinder" source="c.fmu">
+        <ssd:Connectors>
+          <ssd:Connector name="x" kind="output"><ssc:Real unit="m"/></ssd:Connector>
+          <ssd:Connector name="v" kind="output"><ssc:Real unit="m/s"/></ssd:Connector>
+          <ssd:Connector name="p" kind="output"><ssc:Real unit="Pa"/></ssd:Connector>
+          <ssd:Connector name="T" kind="output"><ssc:Real unit="K"/></ssd:Connector>
+        </ssd:Connectors>
+      </ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="cylinder" startConnector="x" endConnector="position"/>
+      <ssd:Connection startConnector="velocity" endElement="cylinder" endConnector="v"/>
+      <ssd:Connection startElement="cylinder" startConnector="p" endConnector="pressure" suppressUnitConversion="true">
+        <ssc:LinearTransformation factor="1e-5"/>
+      </ssd:Connection>
+      <ssd:Connection startElement="cylinder" startConnector="T" endConnector="temperature"/>
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:Units>
+    <ssc:Unit name="m"><ssc:BaseUnit m="1"/></ssc:Unit>
+    <ssc:Unit name="mm"><ssc:BaseUnit m="1" factor="0.001"/></ssc:Unit>
+    <ssc:Unit name="m/s"><ssc:BaseUnit m="1" s="-1"/></ssc:Unit>
+    <ssc:Unit name="Pa"><ssc:BaseUnit kg="1" m="-1" s="-2"/></ssc:Unit>
+    <ssc:Unit name="bar"><ssc:BaseUnit kg="1" m="-1" s="-2" factor="1e5"/></ssc:Unit>
+    <ssc:Unit name="K"><ssc:BaseUnit K="1"/></ssc:Unit>
+    <ssc:Unit name="degC"><ssc:BaseUnit K="1" offset="273.15"/></ssc:Unit>
+  </ssd:Units>
+</ssd:SystemStructureDescription>"#;
+
+    #[test]
+    fn connector_units_convert_and_the_kinds_give_the_direction() {
+        let f = Flat::new(&SystemDescription::parse(UNITS, Path::new("/d")).unwrap()).unwrap();
+        let out = |name: &str| {
+            let (_, s) = f.outputs.iter().find(|(n, _)| n == name).unwrap();
+            (s.connector.as_str(), s.factor, s.offset)
+        };
+        assert_eq!(out("position"), ("x", 1000.0, 0.0));
+        assert_eq!(out("velocity"), ("v", 1.0, 0.0));
+        assert_eq!(
+            out("pressure"),
+            ("p", 1e-5, 0.0),
+            "the conversion suppressed"
+        );
+        assert_eq!(out("temperature"), ("T", 1.0, -273.15));
+        assert!(
+            f.notes.iter().any(|n| n.contains(
+                "the connection velocity of the top system -> cylinder.v in system bench is written end to start: read as cylinder.v -> velocity of the top system"
+            )),
+            "{:?}",
+            f.notes
+        );
+        assert!(
+            f.notes
+                .iter()
+                .any(|n| n.contains("unit conversion m -> mm")),
+            "{:?}",
+            f.notes
+        );
+        let refused = |from: &str, to: &str| {
+            assert!(UNITS.contains(from), "{from}");
+            let text = UNITS.replacen(from, to, 1);
+            let d = SystemDescription::parse(&text, Path::new("/d"));
+            d.and_then(|d| Flat::new(&d)).unwrap_err().to_string()
+        };
+        let e = refused(r#"<ssc:Real unit="mm"/>"#, r#"<ssc:Real unit="inch"/>"#);
+        assert!(
+            e.contains("the unit `inch` is not defined in <ssd:Units>"),
+            "{e}"
+        );
+        let e = refused(r#"<ssc:Real unit="mm"/>"#, r#"<ssc:Real unit="K"/>"#);
+        assert!(
+            e.contains("`m` cannot be converted to `K`: they measure different quantities"),
+            "{e}"
+        );
+        let e = refused(
+            r#"<ssd:Connector name="velocity" kind="output">"#,
+            r#"<ssd:Connector name="velocity" kind="input">"#,
+        );
+        assert!(e.contains("joins two sources"), "{e}");
     }
 
     #[test]
