@@ -22,6 +22,7 @@ pub mod metrics;
 pub mod plant;
 pub mod replay;
 pub mod scenarios;
+pub mod structure;
 pub mod system;
 
 pub type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error + Send + Sync>>;

@@ -13,7 +13,9 @@ use crate::archive::fresh_dir;
 use crate::fmu::{Fmu, Slave, Value};
 use crate::gauss_seidel::SystemSlave;
 use crate::mapping::{VarInfo, var_infos};
-use crate::system::{Flat, SystemDescription};
+use crate::structure::{self, Structure};
+use crate::system::{Flat, FlatComponent, Inserted, Ports, SystemDescription};
+use std::cell::RefCell;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -83,12 +85,61 @@ impl PlantInstance for Slave {
     }
 }
 
-/// The connectors of a system the master uses besides its top connectors: the qualified
-/// connectors it drives and reads.
-#[derive(Clone, Debug, Default)]
-pub struct Ports {
-    pub drive: Vec<String>,
-    pub read: Vec<String>,
+/// A two-coil valve's amplifier card the master puts between the command and the coils: an
+/// FMU with the input `u` and the outputs `i_a`, `i_b`, which drive the connectors `coils`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Amplifier {
+    pub source: PathBuf,
+    pub coils: [String; 2],
+}
+
+/// The component name the amplifier gets in the system, and the input the command drives.
+pub const AMPLIFIER: &str = "amplifier";
+pub const AMPLIFIER_INPUT: &str = "amplifier.u";
+
+/// What the master needs of a system: its [`Ports`], and an amplifier to add.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Wiring {
+    pub ports: Ports,
+    pub amplifier: Option<Amplifier>,
+}
+
+/// The conversion of the amplifier's `output` (its declared unit) to the unit of the connector
+/// `target` it drives; the identity when either declares none.
+fn amplifier_output(
+    description: &SystemDescription,
+    amplifier: &Structure,
+    output: &str,
+    target: &str,
+) -> Result<(String, String, f64, f64, Option<String>)> {
+    let from = amplifier.units.get(output);
+    let to = description.unit_of(target);
+    let (factor, offset, note) = match (from, &to) {
+        (Some(a), Some(b)) if a != b => {
+            let definition = |u: &str| {
+                amplifier
+                    .unit_definitions
+                    .get(u)
+                    .or_else(|| description.units.get(u))
+                    .cloned()
+                    .ok_or_else(|| format!("the unit `{u}` of amplifier.{output} -> {target} is defined neither in the amplifier's UnitDefinitions nor in <ssd:Units>"))
+            };
+            let (da, db) = (definition(a)?, definition(b)?);
+            if da.exponents != db.exponents {
+                return Err(format!(
+                    "amplifier.{output} [{a}] cannot drive {target} [{b}]: they measure different quantities"
+                )
+                .into());
+            }
+            let (f, o) = (da.factor / db.factor, (da.offset - db.offset) / db.factor);
+            let note = format!(
+                "amplifier.{output} -> {target}: unit conversion {a} -> {b} ({b} = {f} * {a} + {o})"
+            );
+            (f, o, Some(note))
+        }
+        _ => (1.0, 0.0, None),
+    };
+    Ok((output.to_string(), target.to_string(), factor, offset, note))
 }
 
 /// An SSP system as a plant: the description resolved ([`Flat`]) and every component's FMU
@@ -156,9 +207,9 @@ fn unpack_ssp(path: &Path) -> Result<PathBuf> {
 }
 
 impl SystemPlant {
-    /// Reads the system at `path` (`.ssp`, folder or `.ssd`) with the master's `ports` and
+    /// Reads the system at `path` (`.ssp`, folder or `.ssd`) with the master's `wiring` and
     /// loads its components.
-    pub fn load(path: &Path, ports: &Ports) -> Result<SystemPlant> {
+    pub fn load(path: &Path, wiring: &Wiring) -> Result<SystemPlant> {
         let is_archive = path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
@@ -183,9 +234,63 @@ impl SystemPlant {
             variables: HashMap::new(),
             unpacked,
         };
-        plant.flat = Flat::with_ports(&plant.description, &ports.drive, &ports.read)
+        let structures: RefCell<HashMap<PathBuf, Option<Structure>>> = RefCell::default();
+        let structure_of = |source: &Path| -> Option<Structure> {
+            structures
+                .borrow_mut()
+                .entry(source.to_path_buf())
+                .or_insert_with(|| structure::of_fmu(source).ok())
+                .clone()
+        };
+        // An FMU whose description cannot be read is taken as direct everywhere; loading it
+        // below says what is wrong with it.
+        let feedthrough = |c: &FlatComponent, input: &str| {
+            structure_of(&c.source).is_none_or(|s| s.feedthrough.contains(input))
+        };
+        let mut ports = wiring.ports.clone();
+        let mut notes = Vec::new();
+        if let Some(amplifier) = &wiring.amplifier {
+            let s = structure::of_fmu(&amplifier.source)?;
+            let mut outputs = Vec::new();
+            for (output, coil) in ["i_a", "i_b"].iter().zip(&amplifier.coils) {
+                let (o, t, f, off, note) = amplifier_output(&plant.description, &s, output, coil)?;
+                outputs.push((o, t, f, off));
+                notes.extend(note);
+            }
+            ports.insert.push(Inserted {
+                name: AMPLIFIER.into(),
+                source: amplifier.source.clone(),
+                outputs,
+            });
+            if !ports.drive.iter().any(|d| d == AMPLIFIER_INPUT) {
+                ports.drive.push(AMPLIFIER_INPUT.into());
+            }
+        }
+        plant.flat = Flat::with_ports(&plant.description, &ports, &feedthrough)
             .map_err(|e| format!("{}: {e}", path.display()))?;
+        plant.flat.notes.extend(notes);
         for c in &plant.flat.components {
+            let s =
+                structure::of_fmu(&c.source).map_err(|e| format!("component {}: {e}", c.path))?;
+            if !s.co_simulation {
+                let offers = if s.model_exchange {
+                    "Model Exchange only"
+                } else {
+                    "no Co-Simulation interface"
+                };
+                return Err(format!(
+                    "component {}: its FMU {} offers {offers}; this master runs Co-Simulation components: export it with Co-Simulation",
+                    c.path,
+                    c.source.display()
+                )
+                .into());
+            }
+            if c.implementation.as_deref() == Some("ModelExchange") {
+                plant.flat.notes.push(format!(
+                    "component {} is marked implementation=\"ModelExchange\"; its FMU offers Co-Simulation too, which the master runs",
+                    c.path
+                ));
+            }
             plant
                 .fmus
                 .push(Fmu::load(&c.source).map_err(|e| format!("component {}: {e}", c.path))?);
@@ -263,9 +368,13 @@ impl SystemPlant {
         )];
         for (component, input) in &self.flat.delayed {
             lines.push(format!(
-                "algebraic loop broken at {component}.{input}: it gets the value of the previous communication step"
+                "algebraic loop (outputs that depend directly on each other's inputs, by the components' ModelStructure) broken at {component}.{input}: it gets the value of the previous communication step"
             ));
         }
+        lines.push(
+            "communication step: fixed (no component is asked to vary it or to save its state)"
+                .into(),
+        );
         lines.extend(self.flat.notes.iter().cloned());
         lines
     }
@@ -297,13 +406,20 @@ impl PlantModel for SystemPlant {
     }
 }
 
-/// The plant at `path`: a system (`.ssp`, `.ssd`, a folder) with the master's `ports`, or one
-/// FMU. The lines to tell the user come with it (empty for an FMU).
-pub fn load_plant(path: &Path, ports: &Ports) -> Result<(Box<dyn PlantModel>, Vec<String>)> {
+/// The plant at `path`: a system (`.ssp`, `.ssd`, a folder) with the master's `wiring`, or
+/// one FMU (an amplifier needs a system to go in). The lines to tell the user come with it
+/// (empty for an FMU).
+pub fn load_plant(path: &Path, wiring: &Wiring) -> Result<(Box<dyn PlantModel>, Vec<String>)> {
     if is_system(path) {
-        let system = SystemPlant::load(path, ports)?;
+        let system = SystemPlant::load(path, wiring)?;
         let summary = system.summary();
         Ok((Box::new(system), summary))
+    } else if wiring.amplifier.is_some() {
+        Err(format!(
+            "{}: an amplifier goes into a system; wrap the FMU in an .ssd of one component",
+            path.display()
+        )
+        .into())
     } else {
         Ok((Box::new(Fmu::load(path)?), Vec::new()))
     }

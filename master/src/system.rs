@@ -20,7 +20,7 @@
 use crate::Result;
 use crate::mapping::{finite, read_ssv};
 use quick_xml::events::{BytesStart, Event};
-use std::collections::{BTreeSet, HashMap};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// One XML element: its local name, attributes (local names) and child elements.
@@ -152,7 +152,7 @@ pub struct Unit {
     pub offset: f64,
 }
 
-const BASE_UNITS: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
+pub(crate) const BASE_UNITS: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
 
 fn read_units(node: &Node) -> Result<HashMap<String, Unit>> {
     let mut units = HashMap::new();
@@ -213,6 +213,8 @@ pub struct Connection {
 pub struct Component {
     pub name: String,
     pub source: PathBuf,
+    /// `implementation`: `CoSimulation`, `ModelExchange` or `any` (absent).
+    pub implementation: Option<String>,
     pub connectors: Vec<Connector>,
     /// (name, value as text) in binding order, the prefixes applied.
     pub parameters: Vec<(String, String)>,
@@ -469,15 +471,9 @@ fn read_component(node: &Node, dir: &Path) -> Result<Component> {
         )
         .into());
     }
-    if node.attr("implementation") == Some("ModelExchange") {
-        return Err(format!(
-            "<Component name=\"{name}\" implementation=\"ModelExchange\">: Model Exchange is not \
-             supported yet; use the FMU's Co-Simulation interface (implementation=\"CoSimulation\")"
-        )
-        .into());
-    }
     let mut component = Component {
         source: dir.join(node.need("source")?),
+        implementation: node.attr("implementation").map(str::to_string),
         name,
         connectors: Vec::new(),
         parameters: Vec::new(),
@@ -509,6 +505,8 @@ pub struct FlatComponent {
     /// `system.inner.component`, the top system's name left out.
     pub path: String,
     pub source: PathBuf,
+    /// The SSD's `implementation` of the component, if it gives one.
+    pub implementation: Option<String>,
     /// (variable, value as text), the outermost binding last so that it wins.
     pub parameters: Vec<(String, String)>,
     /// (input connector, where its value comes from), for every connection that ends at the
@@ -686,6 +684,7 @@ fn collect(
                 out.components.push(FlatComponent {
                     path: p,
                     source: c.source.clone(),
+                    implementation: c.implementation.clone(),
                     parameters: Vec::new(),
                     inputs: Vec::new(),
                 });
@@ -727,6 +726,54 @@ fn compose(inner: (f64, f64), outer: (f64, f64)) -> (f64, f64) {
     }
 }
 
+/// A component the master adds to the system (an amplifier card between the command and a
+/// valve's coils): each of its `outputs` (output, connector inside the system, factor,
+/// offset) drives that connector, replacing what was connected to it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Inserted {
+    pub name: String,
+    pub source: PathBuf,
+    pub outputs: Vec<(String, String, f64, f64)>,
+}
+
+/// The master's ports on a system: `drive` names connectors it sets (a top input, or any
+/// component or system connector inside; a connection that ended there, a stimulus, is
+/// removed and a note says so), `read` connectors it reads besides the top outputs (a
+/// component's output, or a system connector inside), `insert` components it adds.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Ports {
+    pub drive: Vec<String>,
+    pub read: Vec<String>,
+    pub insert: Vec<Inserted>,
+}
+
+impl SystemDescription {
+    /// The declared unit of a connector named as the master names them ([`Flat::with_ports`]).
+    pub fn unit_of(&self, name: &str) -> Option<String> {
+        let (element, connector) = locate(&self.system, name);
+        let mut connectors = &self.system.connectors;
+        let mut system = &self.system;
+        if !element.is_empty() {
+            for part in element.split('.') {
+                match system.elements.iter().find(|e| match e {
+                    Element::Component(c) => c.name == part,
+                    Element::System(s) => s.name == part,
+                })? {
+                    Element::Component(c) => connectors = &c.connectors,
+                    Element::System(s) => {
+                        connectors = &s.connectors;
+                        system = s;
+                    }
+                }
+            }
+        }
+        connectors
+            .iter()
+            .find(|c| c.name == connector)
+            .and_then(|c| c.unit.clone())
+    }
+}
+
 /// A connector named by the master: a connector of the top system (`command`), else the
 /// qualified connector of an element inside it (`axis.valve.i`, `axis.x`).
 fn locate(top: &System, name: &str) -> (String, String) {
@@ -740,20 +787,21 @@ fn locate(top: &System, name: &str) -> (String, String) {
 }
 
 impl Flat {
-    /// The system as its connectors give it: the top inputs in, the top outputs out.
+    /// The system as its connectors give it: the top inputs in, the top outputs out; every
+    /// component input taken to feed its outputs directly.
     pub fn new(description: &SystemDescription) -> Result<Flat> {
-        Flat::with_ports(description, &[], &[])
+        Flat::with_ports(description, &Ports::default(), &|_, _| true)
     }
 
-    /// The system with the master's ports: `drive` names connectors the master sets (a top
-    /// input, or any component or system connector inside; a connection that ended there, a
-    /// stimulus, is removed and a note says so), `read` names connectors it reads besides the
-    /// top outputs (a component's output, or a system connector inside).
+    /// The system with the master's [`Ports`]. `feedthrough(c, x)`
+    /// says whether an output of component `c` depends directly on its input `x` (its
+    /// ModelStructure), which decides the stepping order.
     pub fn with_ports(
         description: &SystemDescription,
-        drive: &[String],
-        read: &[String],
+        ports: &Ports,
+        feedthrough: &dyn Fn(&FlatComponent, &str) -> bool,
     ) -> Result<Flat> {
+        let (drive, read) = (&ports.drive, &ports.read);
         let top = &description.system;
         let mut collected = Collected::default();
         collect(top, "", 0, &description.units, &mut collected)?;
@@ -764,6 +812,48 @@ impl Flat {
             mut bindings,
             mut notes,
         } = collected;
+        for inserted in &ports.insert {
+            let taken = components.iter().any(|c| c.path == inserted.name)
+                || systems.contains(&inserted.name);
+            if taken || inserted.name.is_empty() || inserted.name.contains('.') {
+                return Err(format!(
+                    "cannot add the component `{}`: the system has an element of that name (or it is not a plain name)",
+                    inserted.name
+                )
+                .into());
+            }
+            components.push(FlatComponent {
+                path: inserted.name.clone(),
+                source: inserted.source.clone(),
+                implementation: None,
+                parameters: Vec::new(),
+                inputs: Vec::new(),
+            });
+            for (output, target, factor, offset) in &inserted.outputs {
+                let at = locate(top, target);
+                let known = at.0.is_empty()
+                    || components.iter().any(|c| c.path == at.0)
+                    || systems.contains(&at.0);
+                if !known {
+                    return Err(format!(
+                        "{}.{output} -> {target}: the system has no element {}",
+                        inserted.name, at.0
+                    )
+                    .into());
+                }
+                if let Some((element, connector, _, _)) = wiring.remove(&at) {
+                    notes.push(format!(
+                        "{target}: the connection from {} into it is replaced by {}.{output}",
+                        describe(&(element, connector)),
+                        inserted.name
+                    ));
+                }
+                wiring.insert(
+                    at,
+                    (inserted.name.clone(), output.clone(), *factor, *offset),
+                );
+            }
+        }
         let index: HashMap<String, usize> = components
             .iter()
             .enumerate()
@@ -906,7 +996,14 @@ impl Flat {
             let variable = name[owner.path.len() + 1..].to_string();
             owner.parameters.push((variable, value));
         }
-        let (order, delayed) = gauss_seidel_order(&components);
+        let (order, delayed, lagged) = gauss_seidel_order(&components, feedthrough);
+        for (i, inputs) in lagged {
+            notes.push(format!(
+                "{} steps before the component(s) its input(s) {} come from: it takes their values of the previous communication step, and none of its outputs depends on them directly (ModelStructure), so this is no algebraic loop",
+                components[i].path,
+                inputs.join(", ")
+            ));
+        }
         let renumber: HashMap<usize, usize> = order
             .iter()
             .enumerate()
@@ -937,48 +1034,82 @@ impl Flat {
     }
 }
 
-/// The order to step the components in: each after the components it takes inputs from (a
-/// depth-first topological order, stable in the order of the description). A connection that
-/// closes a loop is delayed by one communication step; the first one found on the way is the
-/// one broken, and it is named.
-fn gauss_seidel_order(components: &[FlatComponent]) -> (Vec<usize>, Vec<(usize, String)>) {
-    #[derive(Clone, Copy, PartialEq)]
-    enum Mark {
-        New,
-        Open,
-        Done,
-    }
-    let mut mark = vec![Mark::New; components.len()];
-    let mut order = Vec::with_capacity(components.len());
-    let mut delayed = BTreeSet::new();
-    fn visit(
-        i: usize,
-        components: &[FlatComponent],
-        mark: &mut [Mark],
-        order: &mut Vec<usize>,
-        delayed: &mut BTreeSet<(usize, String)>,
-    ) {
-        mark[i] = Mark::Open;
-        for (input, source) in &components[i].inputs {
-            if let Some(j) = source.component {
-                match mark[j] {
-                    Mark::New => visit(j, components, mark, order, delayed),
-                    Mark::Open => {
-                        delayed.insert((i, input.clone()));
+/// The order to step the components in, and the inputs that take a value of the previous
+/// step. An input is *direct* when an output of its component depends on it (ModelStructure):
+/// its source must step first, or the input lags. The order is a topological order of the
+/// direct connections (Kahn's, among the components ready the one with the fewest sources
+/// still to step, then the first in the description), so a source whose outputs depend on no
+/// input (a state) steps first. A cycle of direct connections is an algebraic loop: it is
+/// broken at the first component of the description still waiting, whose waiting direct
+/// inputs take the previous step's value (returned, to be named); the other lagging inputs,
+/// which no output depends on, are returned per component.
+#[allow(clippy::type_complexity)]
+fn gauss_seidel_order(
+    components: &[FlatComponent],
+    feedthrough: &dyn Fn(&FlatComponent, &str) -> bool,
+) -> (Vec<usize>, Vec<(usize, String)>, Vec<(usize, Vec<String>)>) {
+    let n = components.len();
+    // (input, source component, direct)
+    let edges: Vec<Vec<(&str, usize, bool)>> = components
+        .iter()
+        .map(|c| {
+            c.inputs
+                .iter()
+                .filter_map(|(input, s)| {
+                    s.component
+                        .map(|j| (input.as_str(), j, feedthrough(c, input)))
+                })
+                .collect()
+        })
+        .collect();
+    let mut done = vec![false; n];
+    let mut order = Vec::with_capacity(n);
+    let mut delayed = Vec::new();
+    while order.len() < n {
+        let waiting = |i: usize, direct: bool, done: &[bool]| {
+            edges[i]
+                .iter()
+                .filter(|(_, j, d)| *d == direct && !done[*j])
+                .count()
+        };
+        let next = (0..n)
+            .filter(|&i| !done[i] && waiting(i, true, &done) == 0)
+            .min_by_key(|&i| (waiting(i, false, &done), i));
+        let i = match next {
+            Some(i) => i,
+            None => {
+                let Some(i) = (0..n).find(|&i| !done[i]) else {
+                    break;
+                };
+                for (input, j, direct) in &edges[i] {
+                    if *direct && !done[*j] {
+                        delayed.push((i, input.to_string()));
                     }
-                    Mark::Done => {}
                 }
+                i
             }
-        }
-        mark[i] = Mark::Done;
+        };
+        done[i] = true;
         order.push(i);
     }
-    for i in 0..components.len() {
-        if mark[i] == Mark::New {
-            visit(i, components, &mut mark, &mut order, &mut delayed);
+    let position: Vec<usize> = {
+        let mut p = vec![0; n];
+        for (k, &i) in order.iter().enumerate() {
+            p[i] = k;
         }
-    }
-    (order, delayed.into_iter().collect())
+        p
+    };
+    let lagged = (0..n)
+        .filter_map(|i| {
+            let late: Vec<String> = edges[i]
+                .iter()
+                .filter(|(_, j, direct)| !direct && position[*j] >= position[i])
+                .map(|(input, _, _)| input.to_string())
+                .collect();
+            (!late.is_empty()).then_some((i, late))
+        })
+        .collect();
+    (order, delayed, lagged)
 }
 
 #[cfg(test)]
@@ -1071,6 +1202,37 @@ mod tests {
         Flat::new(&SystemDescription::parse(NESTED, Path::new("/d")).unwrap()).unwrap()
     }
 
+    fn component<'a>(f: &'a Flat, path: &str) -> &'a FlatComponent {
+        f.components.iter().find(|c| c.path == path).unwrap()
+    }
+
+    #[test]
+    fn model_structure_orders_the_loop_and_only_a_direct_cycle_is_an_algebraic_loop() {
+        let d = SystemDescription::parse(NESTED, Path::new("/d")).unwrap();
+        // The valve's flow depends on the pressure at once; the cylinder's outputs are states.
+        let valve_only = |c: &FlatComponent, input: &str| c.path == "axis.valve" && input == "p";
+        let f = Flat::with_ports(&d, &Ports::default(), &valve_only).unwrap();
+        let paths: Vec<&str> = f.components.iter().map(|c| c.path.as_str()).collect();
+        assert_eq!(paths, ["axis.cylinder", "axis.valve"]);
+        assert!(f.delayed.is_empty(), "no algebraic loop: {:?}", f.delayed);
+        assert!(
+            f.notes.iter().any(|n| n.starts_with(
+                "axis.cylinder steps before the component(s) its input(s) q come from"
+            ) && n.contains("no algebraic loop")),
+            "{:?}",
+            f.notes
+        );
+        // The other way round the valve's pressure input lags instead, still no loop.
+        let cylinder_only =
+            |c: &FlatComponent, input: &str| c.path == "axis.cylinder" && input == "q";
+        let f = Flat::with_ports(&d, &Ports::default(), &cylinder_only).unwrap();
+        assert_eq!(f.components[0].path, "axis.valve");
+        assert!(f.delayed.is_empty());
+        // Both direct: an algebraic loop, broken at a named input.
+        let f = Flat::with_ports(&d, &Ports::default(), &|_, _| true).unwrap();
+        assert_eq!(f.delayed, vec![("axis.cylinder".into(), "q".into())]);
+    }
+
     #[test]
     fn reads_nested_systems_connectors_and_the_default_experiment() {
         let d = SystemDescription::parse(NESTED, Path::new("/d")).unwrap();
@@ -1100,13 +1262,13 @@ mod tests {
     fn resolves_sources_through_system_connectors_composing_transformations() {
         let f = flat();
         let paths: Vec<&str> = f.components.iter().map(|c| c.path.as_str()).collect();
-        // The valve's flow feeds the cylinder, whose pressure feeds the valve back: a loop,
-        // broken at the valve's pressure input (found first from the cylinder, the first
-        // component of the description), so the valve steps first on the pressure of the
-        // previous step and the cylinder then on the valve's new flow.
-        assert_eq!(paths, ["axis.valve", "axis.cylinder"]);
-        assert_eq!(f.delayed, vec![("axis.valve".into(), "p".into())]);
-        let valve = &f.components[0];
+        // The valve's flow feeds the cylinder, whose pressure feeds the valve back: with every
+        // input taken as direct (no ModelStructure), an algebraic loop, broken at the first
+        // component of the description, the cylinder: it steps first on the flow of the
+        // previous step, the valve then on the cylinder's new pressure.
+        assert_eq!(paths, ["axis.cylinder", "axis.valve"]);
+        assert_eq!(f.delayed, vec![("axis.cylinder".into(), "q".into())]);
+        let valve = &f.components[1];
         // command → ×0.5 + 1 → axis.i_cmd → ×80 + 2 → valve.i: 40·command + 82.
         assert_eq!(
             valve.inputs[0],
@@ -1120,14 +1282,14 @@ mod tests {
                 }
             )
         );
-        assert_eq!(valve.inputs[1].1.component, Some(1));
-        assert_eq!(f.components[1].inputs[0].1.component, Some(0));
+        assert_eq!(valve.inputs[1].1.component, Some(0));
+        assert_eq!(f.components[0].inputs[0].1.component, Some(1));
         assert_eq!(
             f.outputs,
             vec![(
                 "position".to_string(),
                 Source {
-                    component: Some(1),
+                    component: Some(0),
                     connector: "x".into(),
                     factor: 1000.0,
                     offset: 0.0
@@ -1139,7 +1301,7 @@ mod tests {
     #[test]
     fn an_outer_binding_overrides_an_inner_one() {
         let f = flat();
-        let valve = &f.components[0];
+        let valve = component(&f, "axis.valve");
         let gain: Vec<&str> = valve
             .parameters
             .iter()
@@ -1157,7 +1319,7 @@ mod tests {
                 .contains(&("dead_band".into(), "0.1".into()))
         );
         assert_eq!(
-            f.components[1].parameters,
+            component(&f, "axis.cylinder").parameters,
             vec![("mass".into(), "20".into())]
         );
     }
@@ -1181,14 +1343,6 @@ mod tests {
         let e = refused(r#"<ssd:Annotations/>"#, r#"<ssd:SignalDictionaries/>"#);
         assert!(
             e.contains("<SignalDictionaries> in system top: signal dictionaries"),
-            "{e}"
-        );
-        let e = refused(
-            r#"implementation="CoSimulation""#,
-            r#"implementation="ModelExchange""#,
-        );
-        assert!(
-            e.contains(r#"<Component name="cylinder" implementation="ModelExchange">"#),
             "{e}"
         );
         let e = refused(
@@ -1236,7 +1390,7 @@ mod tests {
         std::fs::write(dir.join("SystemStructure.ssd"), text).unwrap();
         let f = Flat::new(&SystemDescription::read(&dir).unwrap()).unwrap();
         std::fs::remove_dir_all(&dir).unwrap();
-        let valve = &f.components[0];
+        let valve = component(&f, "axis.valve");
         assert_eq!(valve.source, dir.join("resources/valve.fmu"));
         let dead_band: Vec<&str> = valve
             .parameters

@@ -25,7 +25,8 @@
 
 use closed_loop::mapping::{Mapping, VarInfo, value_of, var_infos};
 use closed_loop::metrics::{DEG, metrics_window};
-use closed_loop::plant::{PlantModel, Ports, SystemPlant, is_system, load_plant};
+use closed_loop::plant::{PlantModel, SystemPlant, Wiring, is_system, load_plant};
+use closed_loop::system::Ports;
 use closed_loop::{Fmu, LoopConfig, Result, Trace, run_loop};
 use serde_json::{Map, Value as Json, json};
 use std::collections::HashMap;
@@ -208,7 +209,7 @@ fn mapping_of(m: &Json) -> Result<Mapping> {
 fn variables(path: &Path) -> Result {
     let mut starts = Map::new();
     if is_system(path) {
-        let system = SystemPlant::load(path, &Ports::default())?;
+        let system = SystemPlant::load(path, &Wiring::default())?;
         for (c, fmu) in system.flat.components.iter().zip(system.component_fmus()) {
             for v in &fmu.description().variables {
                 let bound = c.parameters.iter().rev().find(|(n, _)| *n == v.name);
@@ -257,14 +258,20 @@ fn batch() -> Result {
                 .chain(&m.velocity)
                 .map(|p| p.name.clone())
                 .collect(),
+            insert: Vec::new(),
         },
         // The own plant's names: the command u, theta_meas or theta and omega out.
         None => Ports {
             drive: vec!["u".into()],
             read: ["theta", "theta_meas", "omega"].map(String::from).to_vec(),
+            insert: Vec::new(),
         },
     };
-    let (plant, _) = load_plant(Path::new(&path("plant_fmu")?), &ports)?;
+    let wiring = Wiring {
+        ports,
+        amplifier: None,
+    };
+    let (plant, _) = load_plant(Path::new(&path("plant_fmu")?), &wiring)?;
     let loaded = Loaded {
         controller_vars: var_infos(controller.description()),
         plant_vars: plant.variables(),

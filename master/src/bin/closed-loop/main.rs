@@ -168,6 +168,14 @@ pub struct PlantArgs {
     /// The plant output that is the velocity: NAME[:GAIN]; GAIN may be deg or rpm.
     #[arg(long)]
     velocity: Option<String>,
+    /// A two-coil valve's amplifier card (an FMU with input u in V and outputs i_a, i_b) put
+    /// between the command and the coils of a system: the command goes to its u.
+    #[arg(long)]
+    amplifier: Option<PathBuf>,
+    /// The connectors the amplifier's i_a and i_b drive: A,B (e.g. axis.coil_a,axis.coil_b);
+    /// their incoming connections (a stimulus) are replaced, units converted.
+    #[arg(long)]
+    coils: Option<String>,
     /// The communication step in s (default 0.002, the controller's sample period).
     #[arg(long)]
     step: Option<f64>,

@@ -3,7 +3,8 @@
 
 use crate::PlantArgs;
 use closed_loop::mapping::{self, Mapping, VarInfo};
-use closed_loop::plant::{PlantModel, Ports, is_system, load_plant};
+use closed_loop::plant::{AMPLIFIER_INPUT, Amplifier, PlantModel, Wiring, is_system, load_plant};
+use closed_loop::system::Ports;
 use closed_loop::{Result, Value};
 use std::collections::HashMap;
 
@@ -26,7 +27,26 @@ impl PlantArgs {
         if let Some(m) = self.model {
             params.push(format!("model={m}"));
         }
-        let mut mapping = match (&self.ssd, &self.input, &self.position) {
+        let amplifier = match (&self.amplifier, &self.coils) {
+            (Some(fmu), Some(coils)) => match coils.split_once(',') {
+                Some((a, b)) if !a.trim().is_empty() && !b.trim().is_empty() => Some(Amplifier {
+                    source: fmu.clone(),
+                    coils: [a.trim().to_string(), b.trim().to_string()],
+                }),
+                _ => {
+                    return Err(format!("--coils {coils}: expected CONNECTOR_A,CONNECTOR_B").into());
+                }
+            },
+            (None, None) => None,
+            _ => return Err("--amplifier and --coils go together".into()),
+        };
+        // Through an amplifier the command is its input u, in V.
+        let input = match (&self.input, &amplifier) {
+            (Some(i), _) => Some(i.clone()),
+            (None, Some(_)) => Some(AMPLIFIER_INPUT.to_string()),
+            (None, None) => None,
+        };
+        let mut mapping = match (&self.ssd, &input, &self.position) {
             (Some(ssd), None, None) => {
                 let mut m = Mapping::from_ssd(ssd)?;
                 m.plant_params.extend(mapping::parse_params(&params)?);
@@ -64,11 +84,12 @@ impl PlantArgs {
             Ports {
                 drive: vec![mapping.input.name.clone()],
                 read,
+                insert: Vec::new(),
             }
         } else {
             Ports::default()
         };
-        let (model, notes) = load_plant(&path, &ports)?;
+        let (model, notes) = load_plant(&path, &Wiring { ports, amplifier })?;
         for line in &notes {
             println!("{line}");
         }
