@@ -447,3 +447,66 @@ fn mistyped_flags_are_errors_with_a_suggestion() {
     assert!(!out.status.success());
     assert!(err.contains("--plant"), "{err}");
 }
+
+/// Builds a vendor system of fmu-test/vendor_plants (`build.py`: the folder with its FMUs and
+/// the .ssp archive) into the test's own directory; returns (folder, archive).
+fn build_system(name: &str, test: &str) -> (PathBuf, PathBuf) {
+    let dir = closed_loop::target_dir().join("vendor-plants").join(test);
+    std::fs::create_dir_all(&dir).unwrap();
+    let status = Command::new(python())
+        .current_dir(root().join("fmu-test").join("vendor_plants"))
+        .args([
+            "-c",
+            "import sys, build; build.build_system(sys.argv[1], sys.argv[2])",
+            name,
+        ])
+        .arg(&dir)
+        .status()
+        .expect("pythonfmu (fmu-test/requirements.txt)");
+    assert!(status.success(), "building the system {name} failed");
+    (dir.join(name), dir.join(format!("{name}.ssp")))
+}
+
+/// The motor as an electrical and a mechanical FMU: identify through the system recovers the
+/// analytic J1 = J·R/k_m = 0.2 V·s²/rad and D1 = b·R/k_m + k_m = 0.54 V·s/rad
+/// (fmu-test/vendor_plants/README.md; the armature's L/R = 1 ms is neglected) within 5 %, because
+/// the ModelStructure orders the pair without an algebraic loop; the loop then tracks Figure 6.
+#[test]
+fn a_motor_of_two_fmus_identifies_within_five_percent_and_tracks() {
+    let (folder, archive) = build_system("motor", "motor-system");
+    let mapping = ["--input", "voltage", "--position", "angle", "--velocity", "speed"];
+    let (id, run) = identify_and_loop(&folder, &mapping, "1", "motor-system");
+    assert!(
+        id.contains("stepped Gauss-Seidel in the order electrical, mechanical"),
+        "{id}"
+    );
+    assert!(
+        id.contains("so this is no algebraic loop") && !id.contains("algebraic loop (outputs"),
+        "{id}"
+    );
+    let (j1, d1) = (
+        number_after(&id, "  J1         ="),
+        number_after(&id, "  D1         ="),
+    );
+    assert!(within(j1, 0.2, 0.05), "J1 = {j1}:\n{id}");
+    assert!(within(d1, 0.54, 0.05), "D1 = {d1}:\n{id}");
+    assert!(id.contains("accepted"), "{id}");
+    assert_tracks(&run);
+    // The .ssp archive is the same system: the same identification.
+    let from_archive = closed_loop(&[
+        "identify",
+        "--plant",
+        archive.to_str().unwrap(),
+        "--input",
+        "voltage",
+        "--position",
+        "angle",
+        "--velocity",
+        "speed",
+    ]);
+    assert_eq!(
+        number_after(&from_archive, "  J1         ="),
+        j1,
+        "{from_archive}"
+    );
+}
