@@ -474,7 +474,14 @@ fn build_system(name: &str, test: &str) -> (PathBuf, PathBuf) {
 #[test]
 fn a_motor_of_two_fmus_identifies_within_five_percent_and_tracks() {
     let (folder, archive) = build_system("motor", "motor-system");
-    let mapping = ["--input", "voltage", "--position", "angle", "--velocity", "speed"];
+    let mapping = [
+        "--input",
+        "voltage",
+        "--position",
+        "angle",
+        "--velocity",
+        "speed",
+    ];
     let (id, run) = identify_and_loop(&folder, &mapping, "1", "motor-system");
     assert!(
         id.contains("stepped Gauss-Seidel in the order electrical, mechanical"),
