@@ -42,6 +42,9 @@ pub struct SystemSlave {
     input_set: Vec<bool>,
     output_names: Vec<String>,
     output_feeds: Vec<Feed>,
+    /// Gauss-Seidel steps per communication step of the master (1: the components step with
+    /// the master's step).
+    substeps: usize,
 }
 
 fn index_of(names: &[String], name: &str, what: &str) -> Result<usize> {
@@ -141,6 +144,7 @@ impl SystemSlave {
             input_names,
             output_names: flat.outputs.iter().map(|(n, _)| n.clone()).collect(),
             output_feeds,
+            substeps: 1,
         })
     }
 
@@ -226,12 +230,24 @@ impl SystemSlave {
         member.slave.set(variable, value)
     }
 
-    /// One communication step from `t` to `t + h`, Gauss-Seidel.
+    /// The components step `n` times per step of the master, with h/n each, the master's
+    /// inputs held (a system coupled more finely than the controller samples it).
+    pub fn with_substeps(mut self, n: usize) -> SystemSlave {
+        self.substeps = n.max(1);
+        self
+    }
+
+    /// One communication step from `t` to `t + h`, Gauss-Seidel (in `substeps` steps of
+    /// h/substeps; with one, exactly `do_step(t, h)` of each component).
     pub fn do_step(&mut self, t: f64, h: f64) -> Result {
-        for m in 0..self.members.len() {
-            self.feed(m)?;
-            self.members[m].slave.do_step(t, h)?;
-            self.collect(m)?;
+        let dt = h / self.substeps as f64;
+        for k in 0..self.substeps {
+            let tk = t + k as f64 * dt;
+            for m in 0..self.members.len() {
+                self.feed(m)?;
+                self.members[m].slave.do_step(tk, dt)?;
+                self.collect(m)?;
+            }
         }
         Ok(())
     }

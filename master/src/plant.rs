@@ -97,11 +97,13 @@ pub struct Amplifier {
 pub const AMPLIFIER: &str = "amplifier";
 pub const AMPLIFIER_INPUT: &str = "amplifier.u";
 
-/// What the master needs of a system: its [`Ports`], and an amplifier to add.
+/// What the master needs of a system: its [`Ports`], an amplifier to add, and how many
+/// Gauss-Seidel steps of the components make one step of the master (0 or 1: one).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Wiring {
     pub ports: Ports,
     pub amplifier: Option<Amplifier>,
+    pub substeps: usize,
 }
 
 /// The conversion of the amplifier's `output` (its declared unit) to the unit of the connector
@@ -150,6 +152,7 @@ pub struct SystemPlant {
     pub description: SystemDescription,
     fmus: Vec<Fmu>,
     variables: HashMap<String, VarInfo>,
+    substeps: usize,
     /// The folder a `.ssp` archive was unpacked into (removed on drop).
     unpacked: Option<PathBuf>,
 }
@@ -232,6 +235,7 @@ impl SystemPlant {
             description: SystemDescription::read(read_from)?,
             fmus: Vec::new(),
             variables: HashMap::new(),
+            substeps: wiring.substeps.max(1),
             unpacked,
         };
         let structures: RefCell<HashMap<PathBuf, Option<Structure>>> = RefCell::default();
@@ -371,10 +375,10 @@ impl SystemPlant {
                 "algebraic loop (outputs that depend directly on each other's inputs, by the components' ModelStructure) broken at {component}.{input}: it gets the value of the previous communication step"
             ));
         }
-        lines.push(
-            "communication step: fixed (no component is asked to vary it or to save its state)"
-                .into(),
-        );
+        lines.push(format!(
+            "communication step: fixed, {} component step(s) per step of the master (no component is asked to vary its step or to save its state)",
+            self.substeps
+        ));
         lines.extend(self.flat.notes.iter().cloned());
         lines
     }
@@ -402,7 +406,9 @@ impl PlantModel for SystemPlant {
         self.variables.clone()
     }
     fn new_instance(&self, name: &str) -> Result<Box<dyn PlantInstance + '_>> {
-        Ok(Box::new(SystemSlave::of(&self.flat, &self.fmus, name)?))
+        Ok(Box::new(
+            SystemSlave::of(&self.flat, &self.fmus, name)?.with_substeps(self.substeps),
+        ))
     }
 }
 

@@ -517,3 +517,92 @@ fn a_motor_of_two_fmus_identifies_within_five_percent_and_tracks() {
         "{from_archive}"
     );
 }
+
+/// The bench of fmu-test/vendor_plants/valve_cylinder (a two-coil valve and a cylinder with
+/// load, pythonfmu FMUs, in a nested system with a coil stimulus), driven through the valve
+/// amplifier FMU (target/fmu/valve_amplifier.fmu, 80 mA/V) that replaces the stimulus:
+/// identify recovers the analytic linearisation J1 = 0.78125 V·s²/rad, D1 = 15.625 V·s/rad
+/// (fmu-test/vendor_plants/README.md: 80 mA/V, 2 rad/m) within 5 %, and the loop tracks
+/// Figure 6 with a max error at most twice that of the same axis as one FMU
+/// (ValveCylinderAxis in a system of one component, the same amplifier). The components step
+/// at 1 ms (--substeps 2) under the controller's 2 ms: at 2 ms the flow held over a step adds
+/// about 4 % to the identified lag (note: vendor.md).
+#[test]
+fn the_valve_and_cylinder_bench_through_the_amplifier_identifies_and_tracks() {
+    let amplifier = closed_loop::fmu_dir().join("valve_amplifier.fmu");
+    assert!(
+        amplifier.exists(),
+        "{} (cargo xtask fmu)",
+        amplifier.display()
+    );
+    let amplifier = amplifier.to_str().unwrap();
+    let (bench, _) = build_system("valve_cylinder", "valve-cylinder-bench");
+    let single = closed_loop::target_dir()
+        .join("vendor-plants")
+        .join("valve-cylinder-single");
+    std::fs::create_dir_all(single.join("resources")).unwrap();
+    std::fs::copy(
+        root().join("fmu-test/systems/valve_cylinder_axis/SystemStructure.ssd"),
+        single.join("SystemStructure.ssd"),
+    )
+    .unwrap();
+    let status = Command::new(python())
+        .current_dir(root().join("fmu-test").join("vendor_plants"))
+        .args([
+            "-c",
+            "import sys, build; build.build_fmu('ValveCylinderAxis.py', sys.argv[1])",
+        ])
+        .arg(single.join("resources"))
+        .status()
+        .unwrap();
+    assert!(status.success(), "building ValveCylinderAxis failed");
+    let bench_mapping = [
+        "--amplifier",
+        amplifier,
+        "--coils",
+        "axis.coil_a,axis.coil_b",
+        "--position",
+        "position:0.002",
+        "--velocity",
+        "velocity:2",
+        "--substeps",
+        "2",
+    ];
+    let (id, run) = identify_and_loop(&bench, &bench_mapping, "1", "valve-cylinder-bench");
+    for said in [
+        "axis.coil_a: the connection from stimulus.i_a into it is replaced by amplifier.i_a",
+        "amplifier.i_a -> axis.coil_a: unit conversion A -> mA (mA = 1000 * A + 0)",
+        "unit conversion m -> mm",
+        "is written end to start: read as axis.v -> velocity of the top system",
+        "axis.cylinder steps before the component(s) its input(s) q_a, q_b come from",
+        "2 component step(s) per step of the master",
+    ] {
+        assert!(id.contains(said), "`{said}` not in:\n{id}");
+    }
+    let (j1, d1) = (
+        number_after(&id, "  J1         ="),
+        number_after(&id, "  D1         ="),
+    );
+    assert!(within(j1, 0.78125, 0.05), "J1 = {j1}:\n{id}");
+    assert!(within(d1, 15.625, 0.05), "D1 = {d1}:\n{id}");
+    let single_mapping = [
+        "--amplifier",
+        amplifier,
+        "--coils",
+        "axis.i_a,axis.i_b",
+        "--position",
+        "axis.x:2",
+        "--velocity",
+        "axis.v:2",
+    ];
+    let (_, alone) = identify_and_loop(&single, &single_mapping, "1", "valve-cylinder-single");
+    let (coupled, one) = (
+        number_after(&run, "max error 1-25 s"),
+        number_after(&alone, "max error 1-25 s"),
+    );
+    assert!(
+        one > 0.0 && coupled <= 2.0 * one,
+        "max error {coupled} deg coupled, {one} deg as one FMU:\n{run}\n{alone}"
+    );
+    assert_tracks(&run);
+}

@@ -270,6 +270,7 @@ fn batch() -> Result {
     let wiring = Wiring {
         ports,
         amplifier: None,
+        substeps: 1,
     };
     let (plant, _) = load_plant(Path::new(&path("plant_fmu")?), &wiring)?;
     let loaded = Loaded {

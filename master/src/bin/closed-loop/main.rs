@@ -176,6 +176,10 @@ pub struct PlantArgs {
     /// their incoming connections (a stimulus) are replaced, units converted.
     #[arg(long)]
     coils: Option<String>,
+    /// A system's components step this many times per step (each h/N), the command held:
+    /// a coupling finer than the controller's sample period (default 1).
+    #[arg(long)]
+    substeps: Option<usize>,
     /// The communication step in s (default 0.002, the controller's sample period).
     #[arg(long)]
     step: Option<f64>,

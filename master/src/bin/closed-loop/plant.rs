@@ -89,7 +89,12 @@ impl PlantArgs {
         } else {
             Ports::default()
         };
-        let (model, notes) = load_plant(&path, &Wiring { ports, amplifier })?;
+        let wiring = Wiring {
+            ports,
+            amplifier,
+            substeps: self.substeps.unwrap_or(1),
+        };
+        let (model, notes) = load_plant(&path, &wiring)?;
         for line in &notes {
             println!("{line}");
         }
