@@ -1,6 +1,7 @@
 //! The controller's FMI 3.0 Scheduled Execution FMU (`fmi3/tsmcspo_clocked.fmu`) behind the
 //! loop's controller slave: the loop's `do_step(t, h)` becomes `fmi3ActivateModelPartition`
-//! of the clock at t, with h the clock's interval.
+//! of the clock at t, with h the clock's interval. The same import runs FMI 3.0 Co-Simulation
+//! FMUs (components of a plant system), whose `do_step` is `fmi3DoStep`.
 //!
 //! The `fmi` crate's FMI 3.0 import (0.8) refuses the standard's `BaseUnit` attribute `A` and
 //! `Float64` attributes `unit`/`displayUnit` in its schema (the README's known importer
@@ -35,13 +36,27 @@ unsafe extern "C" fn log_to_stderr(
     }
 }
 
-/// A loaded Scheduled Execution controller FMU; the unpacked archive is removed on drop.
+/// A loaded FMI 3.0 FMU: the controller's Scheduled Execution FMU (with its input clock), or a
+/// Co-Simulation FMU (a system's component; no clock); the unpacked archive is removed on drop.
 pub struct ClockedFmu {
     unpacked: Unpacked,
     lib: Fmi3Binding,
     token: CString,
-    clock: u32,
+    /// The input clock of Scheduled Execution; `None`: Co-Simulation.
+    clock: Option<u32>,
     int32: HashSet<u32>,
+}
+
+/// The FMI 3.0 functions a Co-Simulation instance calls, checked when the library loads (the
+/// binding's own call of a missing one would panic).
+macro_rules! require_fmi3 {
+    ($lib:expr, $path:expr, $($f:ident),*) => {
+        $(
+            if let Err(e) = &$lib.$f {
+                return Err(format!("{}: its binary lacks {}: {e}", $path.display(), stringify!($f)).into());
+            }
+        )*
+    };
 }
 
 /// What the loop takes from a Scheduled Execution description: its modelIdentifier, the input
@@ -91,9 +106,59 @@ impl ClockedFmu {
             unpacked,
             lib,
             token,
-            clock,
+            clock: Some(clock),
             int32,
         })
+    }
+
+    /// An FMI 3.0 Co-Simulation FMU (a component of a plant system).
+    pub fn load_co_simulation(path: &Path) -> Result<ClockedFmu> {
+        let unpacked = Unpacked::new(path)?;
+        let d = &unpacked.description;
+        let cs = d.co_simulation.as_ref().ok_or_else(|| {
+            format!(
+                "cannot import {}: it has no <CoSimulation> (this master runs Co-Simulation FMUs)",
+                path.display()
+            )
+        })?;
+        d.warn_unused("closed-loop", path);
+        let library = devtools::paths::fmi3_host_binary(&unpacked.dir, &cs.model_identifier);
+        // SAFETY: the library is an FMI 3.0 binary; loading it runs its initializers only.
+        let lib = unsafe { Fmi3Binding::new(&library) }
+            .map_err(|e| format!("loading {}: {e}", library.display()))?;
+        require_fmi3!(
+            lib,
+            library,
+            fmi3InstantiateCoSimulation,
+            fmi3FreeInstance,
+            fmi3EnterInitializationMode,
+            fmi3ExitInitializationMode,
+            fmi3Terminate,
+            fmi3SetFloat64,
+            fmi3GetFloat64,
+            fmi3SetInt32,
+            fmi3SetInt64,
+            fmi3DoStep
+        );
+        let int32 = d
+            .variables
+            .iter()
+            .filter(|v| v.kind == "Int32")
+            .map(|v| v.value_reference)
+            .collect();
+        let token = CString::new(d.instantiation_token.as_str())?;
+        Ok(ClockedFmu {
+            unpacked,
+            lib,
+            token,
+            clock: None,
+            int32,
+        })
+    }
+
+    /// The checked modelDescription.xml.
+    pub fn description(&self) -> &ModelDescription {
+        &self.unpacked.description
     }
 
     pub fn path(&self) -> &Path {
@@ -103,28 +168,49 @@ impl ClockedFmu {
     /// A new instance, in the state *instantiated*.
     pub fn instantiate(self: &Arc<Self>, name: &str) -> Result<ClockedInstance> {
         let instance_name = CString::new(name)?;
-        // SAFETY: the strings outlive the call; the logger is a plain function.
-        let inst = unsafe {
-            self.lib.fmi3InstantiateScheduledExecution(
-                instance_name.as_ptr(),
-                self.token.as_ptr(),
-                std::ptr::null(),
-                false,
-                // loggingOn: warnings are debug logging; `log_to_stderr` shows them and errors.
-                true,
-                std::ptr::null_mut(),
-                Some(log_to_stderr),
-                None,
-                None,
-                None,
-            )
+        // FMI 3.0: a native path with a trailing separator.
+        let resources = CString::new(format!(
+            "{}{}",
+            self.unpacked.dir.join("resources").display(),
+            std::path::MAIN_SEPARATOR
+        ))?;
+        let inst = match self.clock {
+            // SAFETY: the strings outlive the call; the logger is a plain function.
+            Some(_) => unsafe {
+                self.lib.fmi3InstantiateScheduledExecution(
+                    instance_name.as_ptr(),
+                    self.token.as_ptr(),
+                    std::ptr::null(),
+                    false,
+                    // loggingOn: warnings are debug logging; `log_to_stderr` shows them and errors.
+                    true,
+                    std::ptr::null_mut(),
+                    Some(log_to_stderr),
+                    None,
+                    None,
+                    None,
+                )
+            },
+            // SAFETY: as above; no intermediate variables (a null list of length 0).
+            None => unsafe {
+                self.lib.fmi3InstantiateCoSimulation(
+                    instance_name.as_ptr(),
+                    self.token.as_ptr(),
+                    resources.as_ptr(),
+                    false,
+                    true,
+                    false,
+                    false,
+                    std::ptr::null(),
+                    0,
+                    std::ptr::null_mut(),
+                    Some(log_to_stderr),
+                    None,
+                )
+            },
         };
         if inst.is_null() {
-            return Err(format!(
-                "fmi3InstantiateScheduledExecution of {} failed",
-                self.path().display()
-            )
-            .into());
+            return Err(format!("fmi3Instantiate of {} failed", self.path().display()).into());
         }
         Ok(ClockedInstance {
             fmu: Arc::clone(self),
@@ -225,8 +311,13 @@ impl ClockedInstance {
 
     /// Reads the clock's interval and shift (Initialization Mode), then leaves it.
     pub fn exit_initialization_mode(&mut self) -> Result {
+        let Some(clock) = self.fmu.clock else {
+            // SAFETY: a live instance.
+            let status = unsafe { self.fmu.lib.fmi3ExitInitializationMode(self.inst) };
+            return self.check("fmi3ExitInitializationMode", status);
+        };
         let (mut interval, mut qualifier, mut shift) = ([f64::NAN], [0], [f64::NAN]);
-        let clock = [self.fmu.clock];
+        let clock = [clock];
         // SAFETY: one clock, arrays of one.
         let status = unsafe {
             self.fmu.lib.fmi3GetIntervalDecimal(
@@ -261,6 +352,9 @@ impl ClockedInstance {
     /// The loop's step [t, t + h) of the controller: the clock's tick at t. The loop's step must
     /// be the clock's interval (one tick per step, as in the Co-Simulation loop with h = Ts).
     pub fn activate(&mut self, t: f64, h: f64) -> Result {
+        let Some(clock) = self.fmu.clock else {
+            return self.do_step(t, h);
+        };
         if h != self.interval {
             return Err(format!(
                 "the clocked controller `{}` ticks every {} s (its Ts): run the loop with h = {} (not {h})",
@@ -269,11 +363,7 @@ impl ClockedInstance {
             .into());
         }
         // SAFETY: a live instance.
-        let status = unsafe {
-            self.fmu
-                .lib
-                .fmi3ActivateModelPartition(self.inst, self.fmu.clock, t)
-        };
+        let status = unsafe { self.fmu.lib.fmi3ActivateModelPartition(self.inst, clock, t) };
         if status == OK || status == WARNING {
             Ok(())
         } else {
@@ -283,6 +373,41 @@ impl ClockedInstance {
             )
             .into())
         }
+    }
+
+    /// A Co-Simulation step [t, t + h). An FMU that asks for event handling or to end the
+    /// simulation is refused: this master has no event mode for components.
+    fn do_step(&mut self, t: f64, h: f64) -> Result {
+        let (mut event, mut terminate, mut early, mut last) = (false, false, false, t);
+        // SAFETY: a live instance; the four out-pointers are locals.
+        let status = unsafe {
+            self.fmu.lib.fmi3DoStep(
+                self.inst,
+                t,
+                h,
+                true,
+                &mut event,
+                &mut terminate,
+                &mut early,
+                &mut last,
+            )
+        };
+        if status != OK && status != WARNING {
+            return Err(format!(
+                "fmi3DoStep(t = {t}, h = {h}) of `{}` returned status {status}",
+                self.name
+            )
+            .into());
+        }
+        if event || terminate || early {
+            return Err(format!(
+                "fmi3DoStep(t = {t}) of `{}` asks for {}: this master has no event mode for components",
+                self.name,
+                if terminate { "the end of the simulation" } else { "event handling" }
+            )
+            .into());
+        }
+        Ok(())
     }
 
     pub fn terminate(&mut self) -> Result {

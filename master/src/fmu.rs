@@ -1,7 +1,8 @@
 //! A thin layer over the FMI 2.0 C API of a packed FMU: its variables by name, and Co-Simulation
 //! slaves of it. The description is read by [`fmi_description`] (which takes what the
 //! FMI XSDs take), the binary driven through the `fmi` crate's raw bindings. The controller's
-//! FMI 3.0 Scheduled Execution FMU ([`crate::clocked`]) can stand behind the same slaves.
+//! FMI 3.0 Scheduled Execution FMU and FMI 3.0 Co-Simulation FMUs (a plant system's
+//! components) stand behind the same slaves ([`crate::clocked`]).
 
 use crate::Result;
 use crate::archive::Unpacked;
@@ -23,9 +24,16 @@ struct Library {
     unpacked: Unpacked,
 }
 
+/// Which standard's binary a packed FMU's slaves run.
+enum Backend {
+    Fmi2(Arc<Library>),
+    /// An FMI 3.0 Co-Simulation FMU (a component of a plant system).
+    Fmi3(Arc<ClockedFmu>),
+}
+
 /// A packed FMU, unzipped once; any number of slaves can be instantiated from it.
 pub struct Fmu {
-    library: Arc<Library>,
+    backend: Backend,
     vrs: HashMap<String, u32>,
     /// The names of the Real variables, and of the Integer and Enumeration ones.
     reals: HashSet<String>,
@@ -52,12 +60,25 @@ macro_rules! require_functions {
 }
 
 impl Fmu {
+    /// An FMI 2.0 Co-Simulation FMU, or an FMI 3.0 one.
     pub fn load(path: &Path) -> Result<Fmu> {
         let unpacked = Unpacked::new(path)?;
         let d = &unpacked.description;
+        if d.standard == Standard::Fmi3 {
+            drop(unpacked);
+            let fmu = Arc::new(ClockedFmu::load_co_simulation(path)?);
+            let (vrs, reals, integers) = tables(fmu.description());
+            return Ok(Fmu {
+                backend: Backend::Fmi3(fmu),
+                vrs,
+                reals,
+                integers,
+                clocked: None,
+            });
+        }
         if d.standard != Standard::Fmi2 {
             return Err(format!(
-                "cannot import {}: it is FMI {}; this master runs FMI 2.0 Co-Simulation FMUs",
+                "cannot import {}: it is FMI {}; this master runs FMI 2.0 and 3.0 Co-Simulation FMUs",
                 path.display(),
                 d.fmi_version
             )
@@ -88,29 +109,16 @@ impl Fmu {
             fmi2SetInteger,
             fmi2DoStep
         );
-        let vrs = d
-            .variables
-            .iter()
-            .map(|v| (v.name.clone(), v.value_reference))
-            .collect();
-        let names_of = |keep: fn(&fmi_description::Variable) -> bool| {
-            d.variables
-                .iter()
-                .filter(|v| keep(v))
-                .map(|v| v.name.clone())
-                .collect::<HashSet<String>>()
-        };
-        let reals = names_of(|v| v.kind == "Real");
-        let integers = names_of(|v| matches!(v.kind.as_str(), "Integer" | "Enumeration"));
+        let (vrs, reals, integers) = tables(d);
         let guid = CString::new(d.instantiation_token.as_str())?;
         let resources = CString::new(unpacked.resource_uri())?;
         Ok(Fmu {
-            library: Arc::new(Library {
+            backend: Backend::Fmi2(Arc::new(Library {
                 binding,
                 guid,
                 resources,
                 unpacked,
-            }),
+            })),
             vrs,
             reals,
             integers,
@@ -120,7 +128,10 @@ impl Fmu {
 
     /// The checked modelDescription.xml.
     pub fn description(&self) -> &ModelDescription {
-        &self.library.unpacked.description
+        match &self.backend {
+            Backend::Fmi2(library) => &library.unpacked.description,
+            Backend::Fmi3(fmu) => fmu.description(),
+        }
     }
 
     /// Slaves of this FMU are instances of its Scheduled Execution FMU at `path` (the
@@ -147,7 +158,10 @@ impl Fmu {
     }
 
     pub fn path(&self) -> &Path {
-        &self.library.unpacked.path
+        match &self.backend {
+            Backend::Fmi2(library) => &library.unpacked.path,
+            Backend::Fmi3(fmu) => fmu.path(),
+        }
     }
 
     pub fn vr(&self, name: &str) -> Result<u32> {
@@ -172,10 +186,19 @@ impl Fmu {
                 vrs: self.vrs.clone(),
             });
         }
+        let lib = match &self.backend {
+            Backend::Fmi2(library) => library,
+            Backend::Fmi3(fmu) => {
+                return Ok(Slave {
+                    inst: Inner::Clocked(fmu.instantiate(name)?),
+                    name: name.to_string(),
+                    vrs: self.vrs.clone(),
+                });
+            }
+        };
         let instance_name = CString::new(name)?;
         // The FMU keeps a pointer to the callbacks for the instance's life: boxed, they stay put.
         let callbacks = Box::<CallbackFunctions>::default();
-        let lib = &self.library;
         // SAFETY: the strings and the callbacks outlive the call (the callbacks the instance).
         let component = unsafe {
             lib.binding.fmi2Instantiate(
@@ -195,7 +218,7 @@ impl Fmu {
         }
         Ok(Slave {
             inst: Inner::Cs(Instance {
-                library: Arc::clone(&self.library),
+                library: Arc::clone(lib),
                 component,
                 _callbacks: callbacks,
             }),
@@ -203,6 +226,31 @@ impl Fmu {
             vrs: self.vrs.clone(),
         })
     }
+}
+
+/// The variables' value references by name, and the names of the Real (Float64) and of the
+/// Integer, Enumeration and Int32/Int64 ones.
+fn tables(d: &ModelDescription) -> (HashMap<String, u32>, HashSet<String>, HashSet<String>) {
+    let vrs = d
+        .variables
+        .iter()
+        .map(|v| (v.name.clone(), v.value_reference))
+        .collect();
+    let names_of = |keep: fn(&fmi_description::Variable) -> bool| {
+        d.variables
+            .iter()
+            .filter(|v| keep(v))
+            .map(|v| v.name.clone())
+            .collect::<HashSet<String>>()
+    };
+    let reals = names_of(|v| matches!(v.kind.as_str(), "Real" | "Float64"));
+    let integers = names_of(|v| {
+        matches!(
+            v.kind.as_str(),
+            "Integer" | "Enumeration" | "Int32" | "Int64"
+        )
+    });
+    (vrs, reals, integers)
 }
 
 /// One FMI 2.0 Co-Simulation instance, freed on drop.

@@ -5,7 +5,8 @@
 //! through the FMI 2.0 C API (the `fmi` crate's raw bindings), couples them every 2 ms as INTERFACE.md says
 //! ([`coupling`]), computes the paper's Table 2 ([`metrics`](mod@metrics)), identifies J1 and D1 of eq. 32
 //! from any plant FMU ([`ident`]) and measures the observer's Figure 2 ([`bode`]). Any other
-//! plant FMU couples through a [`mapping`] of its variables. Nothing here runs the
+//! plant FMU couples through a [`mapping`] of its variables, and a plant may be an SSP system of
+//! FMI 2.0 and 3.0 Co-Simulation FMUs ([`plant`], [`system`], [`gauss_seidel`]). Nothing here runs the
 //! Rust models: the FMUs are the only way in (the controller crate is linked for its design
 //! rules only, which [`ident`] applies to its recommendation).
 

@@ -346,8 +346,14 @@ pub fn var_infos(d: &ModelDescription) -> HashMap<String, VarInfo> {
     d.variables
         .iter()
         .map(|v| {
+            // FMI 3.0's types under FMI 2.0's names, which the mapping's checks speak.
+            let kind = match v.kind.as_str() {
+                "Float64" => "Real",
+                "Int32" | "Int64" => "Integer",
+                other => other,
+            };
             let info = VarInfo {
-                kind: v.kind.clone(),
+                kind: kind.to_string(),
                 causality: v.causality.clone(),
                 min: v.min,
                 max: v.max,

@@ -1,21 +1,25 @@
 //! A plant that is an SSP 1.0 system: a `.ssp` archive or a folder with `SystemStructure.ssd`.
 //!
-//! What is read: FMU components (`application/x-fmu-sharedlibrary`, Co-Simulation), nested
+//! What is read: FMU components (`application/x-fmu-sharedlibrary`; FMI 2.0 or 3.0, run as
+//! Co-Simulation, whatever `implementation` says, when the FMU offers it), nested
 //! `ssd:System` elements to any depth with their connectors, connections between components and
 //! to and from system connectors (an absent `startElement`/`endElement` is the enclosing system),
-//! `ssc:LinearTransformation` on any connection, ParameterBindings at every level, inline or in
+//! `ssc:LinearTransformation` on any connection, unit conversion through `ssd:Units` and the
+//! connectors' units, ParameterBindings at every level, inline or in
 //! `.ssv` files, with `prefix` (prepended to the names of the source's parameters, so a set
 //! written for a component applies at a system level with `prefix="component."`), and
-//! `ssd:DefaultExperiment`. Whatever else changes the meaning of a system (other mapping
-//! transformations, signal dictionaries, parameter mappings, unit definitions, Model Exchange
-//! components, nested `.ssd` sources) is refused with a message naming the element; geometry,
-//! annotations and metadata change nothing and are skipped.
+//! `ssd:DefaultExperiment`. Connections are oriented by their connectors' kinds (SSP: start and
+//! end say nothing of the direction). Whatever else changes the meaning of a system (other
+//! mapping transformations, signal dictionaries, parameter mappings, components that are not
+//! FMUs, nested `.ssd` sources, parameter sources inside a component) is refused with a message
+//! naming the element; geometry, annotations and metadata change nothing and are skipped.
 //!
 //! [`Flat`] resolves the tree into what a master couples: the components under their qualified
 //! names (`outer.inner.component`), every component input's source (another component's output
 //! or an input connector of the top system) with the transformations on the way composed, the
 //! top system's outputs, the parameters of each component (an outer binding overrides an inner
-//! one), and an order in which a Gauss-Seidel master steps them.
+//! one), and an order in which a Gauss-Seidel master steps them (from the components'
+//! ModelStructure: only a cycle of direct dependencies is an algebraic loop).
 
 use crate::Result;
 use crate::mapping::{finite, read_ssv};

@@ -316,3 +316,41 @@ fn an_archive_entry_outside_its_folder_is_refused() {
     assert!(!dir.join("escaped.txt").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The same wrapped system with the plant's FMI 3.0 Co-Simulation FMU as its component steps
+/// bit for bit as the FMI 2.0 FMU alone (the two archives share one model).
+#[test]
+fn an_fmi3_component_steps_as_the_fmi2_fmu_alone() {
+    let fmi3 = closed_loop::fmu_dir()
+        .join("fmi3")
+        .join("hydraulic_servo.fmu");
+    assert!(fmi3.exists(), "{} (run `cargo xtask fmu`)", fmi3.display());
+    let dir = std::env::temp_dir().join(format!("system_plant_fmi3_{}", std::process::id()));
+    fixture(&dir);
+    std::fs::copy(&fmi3, dir.join("resources/hydraulic_servo.fmu")).unwrap();
+    let flat = Flat::new(&SystemDescription::read(&dir).unwrap()).unwrap();
+    let mut system = SystemSlave::new(&flat, "fmi3").unwrap();
+    let (command_in, angle, rate) = (
+        system.input("command").unwrap(),
+        system.output_index("angle").unwrap(),
+        system.output_index("rate").unwrap(),
+    );
+    system.initialize(0.0, STEPS as f64 * H).unwrap();
+    let through_system: Vec<(u64, u64)> = (0..STEPS)
+        .map(|k| {
+            system.set_input(command_in, command(k));
+            system.do_step(k as f64 * H, H).unwrap();
+            (
+                system.output(angle).to_bits(),
+                system.output(rate).to_bits(),
+            )
+        })
+        .collect();
+    system.terminate().unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let alone: Vec<(u64, u64)> = alone(&[("model", Value::Int(2)), ("beta_e", Value::Real(5e8))])
+        .iter()
+        .map(|(a, b)| (a.to_bits(), b.to_bits()))
+        .collect();
+    assert_eq!(through_system, alone);
+}
