@@ -86,3 +86,40 @@ def test_a_mapping_with_an_unknown_key_is_refused(system):
     data["plant"] = {"fmu": folder, "mapping": {**MAPPING, "truth": "angle"}}
     with pytest.raises(StudyError, match=r"plant.mapping: unknown key\(s\) \['truth'\]"):
         Study(SMOKE, data)
+
+
+def test_a_monte_carlo_over_the_load_inside_the_valve_cylinder_bench(tmp_path, monkeypatch):
+    """The bench of fmu-test/vendor_plants/valve_cylinder (pythonfmu FMUs in a nested system)
+    through the valve amplifier: a Monte Carlo over the cylinder's load mass, a parameter two
+    levels down bound by the bench's .ssv with prefix="axis.cylinder.", serially and on a
+    LocalCluster that gets the .ssp and the amplifier FMU through Dask: the same rows."""
+    sys.path.insert(0, os.path.join(ROOT, "fmu-test", "vendor_plants"))
+    import build
+    import sysconfig
+    # pythonfmu's FMUs need libpython in the batch process (README, "Your own plant").
+    libpython = os.path.join(sysconfig.get_config_var("LIBDIR"),
+                             sysconfig.get_config_var("INSTSONAME"))
+    monkeypatch.setenv("LD_PRELOAD", libpython)
+    _, ssp = build.build_system("valve_cylinder", tmp_path / "bench")
+    assert _start_values(str(ssp))["axis.cylinder.mass"] == 100.0
+    with open(SMOKE, "rb") as f:
+        data = tomllib.load(f)
+    data["study"]["laws"] = ["TSMCSPO"]
+    # identify's recommendation for the bench (README, "A plant that is an SSP system").
+    # theta_d0: the reference starts where the bench starts (x_start = 0.05 m, 2 rad/m).
+    data["controller"]["parameters"].update(J1=0.798376, D1=15.54248, lambda_d=20.0, theta_d0=0.1)
+    data["scenario"].update(t_end=3.0, window=[0.5, 3.0], encoder=False)
+    data["plant"] = {"fmu": str(ssp), "parameters": {}, "mapping": {
+        "amplifier": fmu_path("valve_amplifier.fmu"), "coils": "axis.coil_a,axis.coil_b",
+        "position": "position:0.002", "velocity": "velocity:2", "substeps": 2}}
+    data["vary"] = {"sample": {"method": "monte_carlo", "n": 3, "seed": 5,
+                               "parameters": {"plant.axis.cylinder.mass": {"relative": 0.3}}}}
+    study = Study(SMOKE, data)
+    rows = run_study(study, str(tmp_path / "serial"), workers=0, progress=False)
+    masses = [r["plant.axis.cylinder.mass"] for r in rows]
+    assert len(set(masses)) == 3 and all(70.0 <= m <= 130.0 for m in masses), masses
+    for r in rows:
+        assert r["status"] == "ok", r
+        assert 0.0 < r["max_error"] < 0.05, r
+    shipped = run_study(Study(SMOKE, data), str(tmp_path / "dask"), workers=1, progress=False)
+    assert metrics(shipped) == metrics(rows)

@@ -207,7 +207,7 @@ def run_study(study, out, workers=None, scheduler=None, chunk_size=None, progres
             mode = "(nothing to do)"
         elif n_workers == 0 and not scheduler:
             for c in chunks:
-                record(tasks.run_chunk(*args, c, study.mapping))
+                record(tasks.run_chunk(*args, c, study.mapping, study.fmus.get("amplifier")))
             mode = "serially"
         else:
             from distributed import as_completed

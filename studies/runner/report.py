@@ -114,7 +114,7 @@ def worst_runs(study, runs, rows, out, plots=True):
         run = dict(runs[row["run"]]["batch"])
         run["trace"] = os.path.join(out, f"worst_{law}.csv")
         tasks.run_chunk(batch_exe(), study.fmus["controller"], study.fmus["plant"], [run],
-                        study.mapping)
+                        study.mapping, study.fmus.get("amplifier"))
         worst[law] = row
         if plots:
             _plot_trace(run["trace"], f"{law}, worst run #{row['run']}: " + ", ".join(

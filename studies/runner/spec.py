@@ -17,6 +17,9 @@ parameters = { model = 2 }
 # input = "command:80:2"            # NAME[:GAIN[:OFFSET]]: plant input = GAIN*u + OFFSET
 # position = "axis.cylinder.x:2"    # NAME[:GAIN]: theta = GAIN*output
 # velocity = "axis.cylinder.v:2"    # optional
+# amplifier = "valve_amplifier.fmu" # optional: an amplifier card before a two-coil valve's
+# coils = "axis.coil_a,axis.coil_b" #   coils (the command then goes to its u)
+# substeps = 2                      # optional: the system's components step at h/2
 
 [scenario]
 t_end = 40.0        # s
@@ -326,16 +329,29 @@ class Study:
         if self.mapping is not None:
             if not isinstance(self.mapping, dict):
                 raise StudyError("[plant.mapping] must be a table")
-            unknown = set(self.mapping) - {"input", "position", "velocity"}
+            known = {"input", "position", "velocity", "amplifier", "coils", "substeps"}
+            unknown = set(self.mapping) - known
             if unknown:
                 raise StudyError(f"plant.mapping: unknown key(s) {sorted(unknown)}; "
-                                 "input, position and velocity are known")
-            for key in ("input", "position"):
+                                 f"{', '.join(sorted(known))} are known")
+            self.mapping = dict(self.mapping)
+            if ("amplifier" in self.mapping) != ("coils" in self.mapping):
+                raise StudyError("plant.mapping: amplifier and coils go together")
+            for key in ("input", "position") if "amplifier" not in self.mapping else ("position",):
                 if key not in self.mapping:
                     raise StudyError(f"plant.mapping needs {key} = \"NAME[:GAIN...]\"")
             for key, value in self.mapping.items():
-                if not isinstance(value, str) or not value:
+                if key == "substeps":
+                    if not isinstance(value, int) or isinstance(value, bool) or value < 1:
+                        raise StudyError(f"plant.mapping.substeps = {value!r}: a whole number >= 1")
+                elif not isinstance(value, str) or not value:
                     raise StudyError(f"plant.mapping.{key} = {value!r}: a NAME[:GAIN[:OFFSET]] string")
+            if "amplifier" in self.mapping:
+                # The amplifier card's FMU ships to the workers as the FMUs do.
+                amplifier = os.path.abspath(os.path.join(here, self.mapping.pop("amplifier")))
+                if not os.path.exists(amplifier):
+                    raise StudyError(f"plant.mapping.amplifier: {amplifier} does not exist")
+                self.fmus["amplifier"] = amplifier
         self.fixed = {side: dict(data.get(side, {}).get("parameters", {}))
                       for side in ("controller", "plant")}
         for side, params in self.fixed.items():

@@ -27,11 +27,13 @@ CACHE_ENV = "TSMCSPO_STUDY_CACHE"
 CACHE_NAME = "tsmcspo-study-cache"
 
 
-def run_chunk(batch_exe, controller_fmu, plant_fmu, runs, plant_mapping=None):
+def run_chunk(batch_exe, controller_fmu, plant_fmu, runs, plant_mapping=None, amplifier=None):
     """Runs `runs` (batch inputs with an `id`) in one `closed-loop-batch` process; returns one
     result dict per run, in order. The plant is one FMU or an SSP system; `plant_mapping` names
-    its connectors (None: the own plant's). A chunk the batch command refuses raises
-    RuntimeError."""
+    its connectors (None: the own plant's), `amplifier` the amplifier card's FMU its coils
+    take. A chunk the batch command refuses raises RuntimeError."""
+    if amplifier is not None:
+        plant_mapping = {**plant_mapping, "amplifier": amplifier}
     chunk = {"controller_fmu": controller_fmu, "plant_fmu": plant_fmu,
              "plant_mapping": plant_mapping, "runs": runs}
     timeout = STARTUP_SECONDS + sum(SECONDS_PER_SIMULATED_SECOND * r["t_end"] for r in runs)
@@ -160,4 +162,5 @@ def run_shipped_chunk(plugin_name, runs, plant_mapping=None):
     if plugin is None or plugin.paths is None:
         raise RuntimeError(f"worker has not unpacked the study files ({plugin_name})")
     p = plugin.paths
-    return run_chunk(p["batch"], p["controller"], p["plant"], runs, plant_mapping)
+    return run_chunk(p["batch"], p["controller"], p["plant"], runs, plant_mapping,
+                     p.get("amplifier"))

@@ -6,7 +6,8 @@
 //! stdin:  {"controller_fmu": PATH, "plant_fmu": PATH, "plant_mapping": MAPPING | null,
 //!          "runs": [RUN, ...]}
 //!   PATH of the plant: one FMU, or an SSP system (.ssp, .ssd, a folder with SystemStructure.ssd)
-//!   MAPPING = {"input": "NAME[:GAIN[:OFFSET]]", "position": "NAME[:GAIN]", "velocity": ...}
+//!   MAPPING = {"input": "NAME[:GAIN[:OFFSET]]", "position": "NAME[:GAIN]", "velocity": ...,
+//!              "amplifier": PATH, "coils": "A,B", "substeps": N}   (the last three optional)
 //!          (absent: the own plant's names u, theta / theta_meas, omega)
 //!   RUN = {"id": "...", "h": 0.002, "t_end": 40.0, "encoder": true,
 //!          "controller": {"controller": 4, "lambda_d": 10.0, ...},
@@ -25,7 +26,9 @@
 
 use closed_loop::mapping::{Mapping, VarInfo, value_of, var_infos};
 use closed_loop::metrics::{DEG, metrics_window};
-use closed_loop::plant::{PlantModel, SystemPlant, Wiring, is_system, load_plant};
+use closed_loop::plant::{
+    AMPLIFIER_INPUT, Amplifier, PlantModel, SystemPlant, Wiring, is_system, load_plant,
+};
 use closed_loop::system::Ports;
 use closed_loop::{Fmu, LoopConfig, Result, Trace, run_loop};
 use serde_json::{Map, Value as Json, json};
@@ -190,7 +193,10 @@ fn one_run(loaded: &Loaded, run: &Map<String, Json>, u_max: f64) -> Result<Json>
 
 /// A chunk's `plant_mapping`: {"input": "NAME[:GAIN[:OFFSET]]", "position": "NAME[:GAIN]",
 /// "velocity": "NAME[:GAIN]" (optional)}, the command line's form.
-fn mapping_of(m: &Json) -> Result<Mapping> {
+/// A system's plant_mapping may also put an amplifier card before the coils and step the
+/// components finer: "amplifier": PATH, "coils": "A,B" (the command then goes to its `u`
+/// unless "input" says otherwise), "substeps": N.
+fn mapping_of(m: &Json) -> Result<(Mapping, Option<Amplifier>, usize)> {
     let text = |key: &str| -> Result<Option<&str>> {
         match m.get(key) {
             None | Some(Json::Null) => Ok(None),
@@ -198,9 +204,38 @@ fn mapping_of(m: &Json) -> Result<Mapping> {
             Some(v) => Err(format!("plant_mapping.{key} must be a string, not {v}").into()),
         }
     };
-    let input = text("input")?.ok_or("plant_mapping needs `input`")?;
+    let amplifier = match (text("amplifier")?, text("coils")?) {
+        (Some(fmu), Some(coils)) => {
+            let (a, b) = coils
+                .split_once(',')
+                .ok_or_else(|| format!("plant_mapping.coils = {coils:?}: expected \"A,B\""))?;
+            Some(Amplifier {
+                source: fmu.into(),
+                coils: [a.trim().to_string(), b.trim().to_string()],
+            })
+        }
+        (None, None) => None,
+        _ => return Err("plant_mapping: amplifier and coils go together".into()),
+    };
+    let input = match (text("input")?, &amplifier) {
+        (Some(i), _) => i,
+        (None, Some(_)) => AMPLIFIER_INPUT,
+        (None, None) => return Err("plant_mapping needs `input`".into()),
+    };
     let position = text("position")?.ok_or("plant_mapping needs `position`")?;
-    Mapping::from_cli(input, position, text("velocity")?, &[])
+    let substeps = match m.get("substeps") {
+        None | Some(Json::Null) => 1,
+        Some(n) => n
+            .as_u64()
+            .filter(|n| (1..=1000).contains(n))
+            .ok_or_else(|| format!("plant_mapping.substeps = {n}: a whole number 1..=1000"))?
+            as usize,
+    };
+    Ok((
+        Mapping::from_cli(input, position, text("velocity")?, &[])?,
+        amplifier,
+        substeps,
+    ))
 }
 
 /// `closed-loop-batch --variables PLANT`: the plant's variables with their start values (a
@@ -247,9 +282,12 @@ fn batch() -> Result {
             .ok_or_else(|| format!("the chunk needs `{key}`: the path of a .fmu").into())
     };
     let controller = Fmu::load(Path::new(&path("controller_fmu")?))?;
-    let mapping = match chunk.get("plant_mapping") {
-        None | Some(Json::Null) => None,
-        Some(m) => Some(mapping_of(m)?),
+    let (mapping, amplifier, substeps) = match chunk.get("plant_mapping") {
+        None | Some(Json::Null) => (None, None, 1),
+        Some(m) => {
+            let (mapping, amplifier, substeps) = mapping_of(m)?;
+            (Some(mapping), amplifier, substeps)
+        }
     };
     let ports = match &mapping {
         Some(m) => Ports {
@@ -269,8 +307,8 @@ fn batch() -> Result {
     };
     let wiring = Wiring {
         ports,
-        amplifier: None,
-        substeps: 1,
+        amplifier,
+        substeps,
     };
     let (plant, _) = load_plant(Path::new(&path("plant_fmu")?), &wiring)?;
     let loaded = Loaded {
