@@ -10,8 +10,6 @@
 //! the FMI 3.0 archives' aarch64-linux binaries.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -70,7 +68,7 @@ fn work_dir() -> PathBuf {
         ("fmi3/hydraulic_servo", FMI3.2),
         ("fmi3/tsmcspo_clocked", FMI3_SE.1),
     ] {
-        extract(&common::fmu_path(fmu), &run.join(folder));
+        extract(&devtools::paths::packed_fmu(fmu), &run.join(folder));
     }
     run
 }

@@ -9,15 +9,13 @@ use closed_loop::scenarios::{section4, section5, section5_asymmetric, start_valu
 use closed_loop::{Fmu, Trace, Value, run_loop};
 use std::sync::OnceLock;
 
-mod common;
-
 /// The packed FMUs (packed once per test binary by `common::fmu_path`), loaded by the master.
 fn fmus() -> &'static (Fmu, Fmu) {
     static FMUS: OnceLock<(Fmu, Fmu)> = OnceLock::new();
     FMUS.get_or_init(|| {
         (
-            Fmu::load(&common::fmu_path("tsmcspo")).unwrap(),
-            Fmu::load(&common::fmu_path("hydraulic_servo")).unwrap(),
+            Fmu::load(&devtools::paths::packed_fmu("tsmcspo")).unwrap(),
+            Fmu::load(&devtools::paths::packed_fmu("hydraulic_servo")).unwrap(),
         )
     })
 }

@@ -7,12 +7,9 @@
 //!   finite outputs, or is refused at initialization with a message that names the range.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-mod fmi3_common;
-
-use common::Raw;
 use fmi::fmi2::binding;
-use fmi3_common::Raw3;
+use fmi_test_support::fmi2::Raw;
+use fmi_test_support::fmi3::Raw3;
 use std::io::Read;
 
 const FMUS: [&str; 3] = ["tsmcspo", "hydraulic_servo", "valve_amplifier"];
@@ -61,7 +58,7 @@ fn number(tag: &str, name: &str) -> Option<f64> {
 }
 
 fn fmi2_xml(name: &str) -> String {
-    let archive = std::fs::File::open(common::fmu_path(name)).unwrap();
+    let archive = std::fs::File::open(devtools::paths::packed_fmu(name)).unwrap();
     let mut zip = zip::ZipArchive::new(archive).unwrap();
     let mut xml = String::new();
     zip.by_name("modelDescription.xml")
@@ -214,7 +211,10 @@ fn every_bound_is_accepted_and_the_next_value_refused(
 
 #[test]
 fn fmi2_every_declared_bound_is_accepted_and_the_next_value_refused() {
-    let raws: Vec<Raw> = FMUS.iter().map(|fmu| Raw::load(fmu)).collect();
+    let raws: Vec<Raw> = FMUS
+        .iter()
+        .map(|fmu| Raw::load(&devtools::paths::packed_fmu(fmu)))
+        .collect();
     let raw = |fmu: &str| &raws[FMUS.iter().position(|f| *f == fmu).unwrap()];
     every_bound_is_accepted_and_the_next_value_refused(
         |fmu| fmi2_declared(&fmi2_xml(fmu)),
@@ -230,7 +230,10 @@ fn fmi2_every_declared_bound_is_accepted_and_the_next_value_refused() {
 
 #[test]
 fn fmi3_every_declared_bound_is_accepted_and_the_next_value_refused() {
-    let raws: Vec<Raw3> = FMUS.iter().map(|fmu| Raw3::load(fmu)).collect();
+    let raws: Vec<Raw3> = FMUS
+        .iter()
+        .map(|fmu| Raw3::load(&devtools::paths::packed_fmu3(fmu)))
+        .collect();
     let raw = |fmu: &str| &raws[FMUS.iter().position(|f| *f == fmu).unwrap()];
     every_bound_is_accepted_and_the_next_value_refused(
         |fmu| fmi3_declared(&raw(fmu).xml),
@@ -245,7 +248,7 @@ fn fmi3_every_declared_bound_is_accepted_and_the_next_value_refused() {
                 }
             };
             unsafe { raw.lib.fmi3FreeInstance(c) };
-            (status == fmi3_common::OK, raw.captured.take())
+            (status == fmi_test_support::fmi3::OK, raw.captured.take())
         },
     );
 }
@@ -348,7 +351,7 @@ fn every_parameter_and_input_computes_at_both_ends_of_its_range() {
     let mut failures = Vec::new();
     let mut runs = 0;
     for fmu in FMUS {
-        let raw = Raw::load(fmu);
+        let raw = Raw::load(&devtools::paths::packed_fmu(fmu));
         let settable: Vec<Declared> = fmi2_declared(&fmi2_xml_cached(fmu))
             .into_iter()
             .filter(|d| d.kind == Kind::Real)

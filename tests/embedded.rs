@@ -4,16 +4,14 @@
 //! ±15 V (saturated: the run needs 29 V), and its u must equal the FMU's at every sample.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-
 use closed_loop::replay::{Replay, record};
 use closed_loop::scenarios::section4;
 use closed_loop::{Fmu, Value};
 use devtools::firmware;
 
 fn replays() -> Vec<Replay> {
-    let controller = Fmu::load(&common::fmu_path("tsmcspo")).unwrap();
-    let plant = Fmu::load(&common::fmu_path("hydraulic_servo")).unwrap();
+    let controller = Fmu::load(&devtools::paths::packed_fmu("tsmcspo")).unwrap();
+    let plant = Fmu::load(&devtools::paths::packed_fmu("hydraulic_servo")).unwrap();
     let table2 = section4("TSMCSPO").unwrap();
     let mut saturated = section4("TSMCSPO")
         .unwrap()

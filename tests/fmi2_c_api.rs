@@ -2,11 +2,9 @@
 //! checks, logging, get/set rules, non-finite values, FMU-state (de)serialization, reset.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-
-use common::Raw;
 use fmi::fmi2::binding::{self, fmi2Component, fmi2FMUstate};
 use fmi::traits::FmiImport;
+use fmi_test_support::fmi2::Raw;
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
@@ -62,7 +60,7 @@ fn instantiate_with(
 
 #[test]
 fn instantiate_refuses_a_foreign_guid_and_names_both() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let wrong = c"{00000000-0000-0000-0000-000000000000}";
     let c = instantiate_with(
         &raw,
@@ -84,7 +82,7 @@ fn instantiate_refuses_a_foreign_guid_and_names_both() {
 
 #[test]
 fn instantiate_refuses_model_exchange_null_callbacks_and_empty_names() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let c = instantiate_with(
         &raw,
         c"x",
@@ -119,7 +117,7 @@ fn instantiate_refuses_model_exchange_null_callbacks_and_empty_names() {
 
 #[test]
 fn resource_uris_of_every_usual_form_are_accepted() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     for uri in [
         "file:///tmp/some%20dir/resources/",
         "file:/tmp/r",
@@ -170,7 +168,7 @@ fn resource_uris_of_every_usual_form_are_accepted() {
 
 #[test]
 fn logger_gets_categories_escaped_percent_and_its_environment_back() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let c = raw.instantiate();
     let cats = [c"logEvents".as_ptr(), c"100%s%d".as_ptr()];
     let status = unsafe { raw.lib.fmi2SetDebugLogging(c, 1, 2, cats.as_ptr()) };
@@ -208,7 +206,7 @@ fn logger_gets_categories_escaped_percent_and_its_environment_back() {
 
 #[test]
 fn set_rules_follow_causality_variability_and_state() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     // An output cannot be set, in any state.
     let c = raw.instantiate();
     assert_eq!(set_real(&raw, c, "u", 1.0), ERROR);
@@ -261,7 +259,7 @@ fn set_rules_follow_causality_variability_and_state() {
 
 #[test]
 fn selectors_outside_their_values_are_refused() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let c = raw.instantiate();
     let vr = [raw.vr("controller")];
     for bad in [0, 5, -1] {
@@ -281,7 +279,7 @@ fn selectors_outside_their_values_are_refused() {
 
 #[test]
 fn non_finite_inputs_are_discarded_and_the_last_finite_value_kept() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     // loggingOn: a discard's message is debug logging (README, "Logging").
     let c = raw.instantiate_logging(true);
     unsafe {
@@ -338,7 +336,7 @@ fn deserialize(raw: &Raw, c: fmi2Component, bytes: &[i8]) -> (u32, fmi2FMUstate)
 
 #[test]
 fn serialized_state_round_trips_and_continues_bit_for_bit() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let c = initialized(&raw);
     for k in 0..50 {
         set_real(&raw, c, "theta", 1e-3 * k as f64);
@@ -371,8 +369,8 @@ fn serialized_state_round_trips_and_continues_bit_for_bit() {
 
 #[test]
 fn truncated_corrupted_and_foreign_states_are_refused() {
-    let raw = Raw::load("tsmcspo");
-    let plant = Raw::load("hydraulic_servo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
+    let plant = Raw::load(&devtools::paths::packed_fmu("hydraulic_servo"));
     let c = initialized(&raw);
     let bytes = serialize(&raw, c);
     for n in [0, 1, 8, 20, bytes.len() / 2, bytes.len() - 1] {
@@ -408,7 +406,7 @@ fn truncated_corrupted_and_foreign_states_are_refused() {
 
 #[test]
 fn reset_brings_every_variable_back_to_its_start_value() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let c = raw.instantiate();
     set_real(&raw, c, "J1", 5.0);
     set_real(&raw, c, "theta_ref", 0.3);
@@ -437,7 +435,7 @@ fn real_start(v: &fmi::schema::fmi2::ScalarVariable) -> Option<f64> {
 
 #[test]
 fn bad_do_step_arguments_are_errors() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     for (t, h) in [
         (0.0, 0.0),
         (0.0, -0.002),
@@ -457,7 +455,7 @@ fn bad_do_step_arguments_are_errors() {
 
 #[test]
 fn a_tunable_gain_set_while_stepping_takes_effect_at_the_next_sample() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let run = |gain: Option<f64>| -> Vec<u64> {
         let c = initialized(&raw);
         let out = (0..40)
@@ -490,7 +488,7 @@ fn a_tunable_gain_set_while_stepping_takes_effect_at_the_next_sample() {
 
 #[test]
 fn events_reach_the_logger_only_when_debug_logging_asks_for_them() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let quiet = initialized(&raw);
     assert!(
         raw.captured.take().is_empty(),
@@ -520,7 +518,7 @@ fn events_reach_the_logger_only_when_debug_logging_asks_for_them() {
 
 #[test]
 fn every_single_byte_corruption_of_a_serialized_state_is_refused() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let c = initialized(&raw);
     unsafe { raw.lib.fmi2DoStep(c, 0.0, 0.01, 1) };
     let bytes = serialize(&raw, c);
@@ -546,7 +544,7 @@ fn step(raw: &Raw, c: fmi2Component, t: f64, h: f64) -> u32 {
 
 #[test]
 fn a_step_that_skips_or_repeats_time_is_an_error_naming_both_times() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let c = initialized(&raw);
     assert_eq!(step(&raw, c, 0.0, 0.002), OK);
     assert_eq!(step(&raw, c, 0.002, 0.002), OK);
@@ -583,7 +581,7 @@ fn a_step_that_skips_or_repeats_time_is_an_error_naming_both_times() {
 
 #[test]
 fn work_per_call_is_bounded_by_the_ts_range_and_the_sample_cap() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let c = raw.instantiate();
     for tiny in [1e-12, 1e-300, 0.0] {
         assert_eq!(set_real(&raw, c, "Ts", tiny), ERROR);
@@ -613,7 +611,7 @@ fn work_per_call_is_bounded_by_the_ts_range_and_the_sample_cap() {
 
 #[test]
 fn a_refused_multi_value_set_changes_nothing() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let c = initialized(&raw);
     let vr = [raw.vr("r"), raw.vr("delta")];
     let v = [0.5, -1.0];
@@ -643,7 +641,7 @@ fn a_refused_multi_value_set_changes_nothing() {
 
 #[test]
 fn every_log_category_is_honoured() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let c = initialized(&raw);
     raw.captured.take();
     let bad = [raw.vr("theta")];
@@ -706,7 +704,7 @@ fn forge(bytes: &[i8], now: f64, bad: f64) -> Vec<i8> {
 #[test]
 fn a_restored_state_with_out_of_range_values_is_refused_naming_the_field() {
     for (fmu, name) in [("tsmcspo", "u_max"), ("hydraulic_servo", "u_nom")] {
-        let raw = Raw::load(fmu);
+        let raw = Raw::load(&devtools::paths::packed_fmu(fmu));
         // A value that occurs once in the state, so that the forger finds it.
         let marked = 10.123456789;
         let c = raw.instantiate();
@@ -733,7 +731,7 @@ fn a_restored_state_with_out_of_range_values_is_refused_naming_the_field() {
 
 #[test]
 fn fmu_states_can_be_freed_in_the_error_state_and_go_with_the_instance() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let c = initialized(&raw);
     let mut kept: fmi2FMUstate = null_mut();
     let mut leaked: fmi2FMUstate = null_mut();

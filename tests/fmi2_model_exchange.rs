@@ -3,10 +3,8 @@
 //! states) and a message; the controller, Co-Simulation only, refuses fmi2ModelExchange.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-
-use common::Raw;
 use fmi::fmi2::binding::{self, fmi2Component, fmi2EventInfo};
+use fmi_test_support::fmi2::Raw;
 
 const OK: u32 = binding::fmi2Status_fmi2OK;
 const DISCARD: u32 = binding::fmi2Status_fmi2Discard;
@@ -61,7 +59,7 @@ fn refused(raw: &Raw, status: u32, expected: u32, words: &[&str]) {
 
 #[test]
 fn the_model_exchange_sequence_runs_and_reports_the_states() {
-    let raw = Raw::load("hydraulic_servo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("hydraulic_servo"));
     let c = in_event_mode(&raw);
     unsafe {
         let mut info = event_info();
@@ -106,7 +104,7 @@ fn the_model_exchange_sequence_runs_and_reports_the_states() {
 
 #[test]
 fn calls_out_of_the_model_exchange_sequence_are_refused() {
-    let raw = Raw::load("hydraulic_servo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("hydraulic_servo"));
     let c = in_event_mode(&raw);
     let x = [0.0; 5];
     unsafe {
@@ -181,7 +179,7 @@ fn calls_out_of_the_model_exchange_sequence_are_refused() {
 
 #[test]
 fn bad_arrays_and_values_are_refused_with_the_element_named() {
-    let raw = Raw::load("hydraulic_servo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("hydraulic_servo"));
     let c = in_event_mode(&raw);
     unsafe {
         assert_eq!(raw.lib.fmi2EnterContinuousTimeMode(c), OK);
@@ -235,7 +233,7 @@ fn bad_arrays_and_values_are_refused_with_the_element_named() {
 
 #[test]
 fn the_co_simulation_only_controller_refuses_model_exchange() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let c = instantiate(&raw, binding::fmi2Type_fmi2ModelExchange);
     assert!(c.is_null());
     let log = raw.captured.take();
@@ -249,7 +247,7 @@ fn the_co_simulation_only_controller_refuses_model_exchange() {
 
 #[test]
 fn fmu_states_round_trip_in_model_exchange_and_stay_in_their_interface() {
-    let raw = Raw::load("hydraulic_servo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("hydraulic_servo"));
     let c = in_event_mode(&raw);
     unsafe {
         assert_eq!(raw.lib.fmi2EnterContinuousTimeMode(c), OK);

@@ -6,18 +6,15 @@
 //! fmi3_same_rules.rs.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-mod fmi3_common;
-
-use common::Raw;
-use fmi3_common::{DISCARD, ERROR, OK, Raw3, WARNING, attribute};
+use fmi_test_support::fmi2::Raw;
+use fmi_test_support::fmi3::{DISCARD, ERROR, OK, Raw3, WARNING, attribute};
 use std::ptr::{null, null_mut};
 
 const TIME: u32 = 0x7fff_ffff;
 
 #[test]
 fn instantiation_refuses_foreign_tokens_empty_names_event_mode_and_other_interfaces() {
-    let raw = Raw3::load("tsmcspo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     let wrong = c"{00000000-0000-0000-0000-000000000000}";
     assert!(raw.instantiate_with(c"x", wrong, false).is_null());
     let own = raw.token.to_str().unwrap();
@@ -75,7 +72,7 @@ fn instantiation_refuses_foreign_tokens_empty_names_event_mode_and_other_interfa
 
 #[test]
 fn each_variable_is_reached_through_its_fmi3_type_only() {
-    let raw = Raw3::load("tsmcspo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     let c = raw.instantiate();
     let theta = [raw.vr("theta")];
     let controller = [raw.vr("controller")];
@@ -140,7 +137,7 @@ fn each_variable_is_reached_through_its_fmi3_type_only() {
 
 #[test]
 fn n_values_must_match_and_null_arrays_are_errors() {
-    let raw = Raw3::load("tsmcspo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     let c = raw.instantiate();
     let vr = [raw.vr("theta")];
     unsafe {
@@ -162,7 +159,7 @@ fn n_values_must_match_and_null_arrays_are_errors() {
 
 #[test]
 fn time_is_the_independent_variable_and_do_step_reports_it() {
-    let raw = Raw3::load("hydraulic_servo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("hydraulic_servo"));
     assert_eq!(
         attribute(&raw.xml, "Float64", "valueReference"),
         TIME.to_string()
@@ -204,7 +201,7 @@ fn time_is_the_independent_variable_and_do_step_reports_it() {
 
 #[test]
 fn do_step_out_pointers_are_checked() {
-    let raw = Raw3::load("tsmcspo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     let c = raw.initialized();
     let (mut e, mut t, mut r) = (true, true, true);
     unsafe {
@@ -220,7 +217,7 @@ fn do_step_out_pointers_are_checked() {
 
 #[test]
 fn absent_capabilities_are_refused_with_the_attribute_that_says_so() {
-    let raw = Raw3::load("tsmcspo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     let c = raw.initialized();
     unsafe {
         let mut n = 7usize;
@@ -249,7 +246,7 @@ fn absent_capabilities_are_refused_with_the_attribute_that_says_so() {
 
 #[test]
 fn debug_logging_names_unknown_categories_and_events_need_it() {
-    let raw = Raw3::load("tsmcspo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     let c = raw.instantiate();
     unsafe {
         let names = [c"logEvents".as_ptr(), c"logNoSuch".as_ptr()];
@@ -283,7 +280,7 @@ fn debug_logging_names_unknown_categories_and_events_need_it() {
 /// fmi3SetDebugLogging enables a category.
 #[test]
 fn without_logging_on_only_errors_reach_the_logger() {
-    let raw = Raw3::load("tsmcspo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     let c = raw.instantiate_quiet();
     let (theta, nan) = ([raw.vr("theta")], [f64::NAN]);
     unsafe {
@@ -338,8 +335,8 @@ fn without_logging_on_only_errors_reach_the_logger() {
 
 #[test]
 fn states_do_not_cross_standards() {
-    let two = Raw::load("tsmcspo");
-    let three = Raw3::load("tsmcspo");
+    let two = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
+    let three = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     let c2 = two.instantiate();
     let c3 = three.initialized();
     unsafe {
@@ -369,7 +366,7 @@ fn states_do_not_cross_standards() {
 
 #[test]
 fn a_non_finite_input_is_discarded_and_stepping_goes_on() {
-    let raw = Raw3::load("hydraulic_servo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("hydraulic_servo"));
     let c = raw.initialized();
     assert_eq!(raw.set_f64(c, "u", 1.0), OK);
     assert_eq!(raw.set_f64(c, "u", f64::NAN), DISCARD);

@@ -4,13 +4,10 @@
 //! the standard's function names), bit for bit.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-mod fmi3_common;
-
-use common::Raw;
 use fmi::fmi2::binding::{fmi2Component, fmi2FMUstate};
 use fmi::fmi3::binding::{fmi3FMUState, fmi3Instance};
-use fmi3_common::Raw3;
+use fmi_test_support::fmi2::Raw;
+use fmi_test_support::fmi3::Raw3;
 use std::ptr::null_mut;
 
 /// One call of a script, in terms both standards have.
@@ -226,12 +223,12 @@ impl Layer for Three {
 /// them for the script's own expectations.
 fn both(name: &str, script: &[Op]) -> Vec<Outcome> {
     let mut two = Two {
-        raw: Raw::load(name),
+        raw: Raw::load(&devtools::paths::packed_fmu(name)),
         c: null_mut(),
         saved: Vec::new(),
     };
     let mut three = Three {
-        raw: Raw3::load(name),
+        raw: Raw3::load(&devtools::paths::packed_fmu3(name)),
         c: null_mut(),
         saved: Vec::new(),
     };

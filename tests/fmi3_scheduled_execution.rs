@@ -5,11 +5,8 @@
 //! trip, and the ticks giving fmi3DoStep's samples bit for bit.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-mod fmi3_common;
-
 use fmi::fmi3::binding::{fmi3Instance, fmi3IntervalQualifier, fmi3Status};
-use fmi3_common::{DISCARD, ERROR, OK, Raw3};
+use fmi_test_support::fmi3::{DISCARD, ERROR, OK, Raw3};
 use std::ptr::{null, null_mut};
 
 const CLOCKED: &str = "tsmcspo_clocked";
@@ -19,7 +16,7 @@ const UNCHANGED: fmi3IntervalQualifier = 1;
 const CHANGED: fmi3IntervalQualifier = 2;
 
 fn clocked() -> Raw3 {
-    Raw3::load(CLOCKED)
+    Raw3::load(&devtools::paths::packed_fmu3(CLOCKED))
 }
 
 fn instantiate(raw: &Raw3) -> fmi3Instance {
@@ -89,7 +86,7 @@ fn last_message(raw: &Raw3) -> String {
 #[test]
 fn the_cs_and_the_clocked_tokens_are_refused_by_the_other_instantiate_function() {
     let raw = clocked();
-    let cs = Raw3::load("tsmcspo");
+    let cs = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     assert_ne!(raw.token, cs.token);
     // The CS token in fmi3InstantiateScheduledExecution...
     assert!(raw.instantiate_scheduled_with(c"x", &cs.token).is_null());
@@ -111,7 +108,7 @@ fn the_cs_and_the_clocked_tokens_are_refused_by_the_other_instantiate_function()
     assert!(raw.instantiate_scheduled_with(c"", &raw.token).is_null());
     assert!(last_message(&raw).contains("instanceName is missing or empty"));
     // The plant (no Scheduled Execution FMU) refuses Scheduled Execution with the reason.
-    let plant = Raw3::load("hydraulic_servo");
+    let plant = Raw3::load(&devtools::paths::packed_fmu3("hydraulic_servo"));
     assert!(
         plant
             .instantiate_scheduled_with(c"x", &plant.token)
@@ -339,7 +336,7 @@ fn clock_functions_refuse_bad_arguments_with_the_reason() {
     assert!(last_message(&raw).contains("sample is an input clock"));
     unsafe { raw.lib.fmi3FreeInstance(c) };
     // A Co-Simulation instance of the same binary has no clocks.
-    let cs = Raw3::load("tsmcspo");
+    let cs = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     let c = cs.instantiate();
     unsafe {
         assert_eq!(
@@ -441,7 +438,7 @@ fn tick(raw: &Raw3, c: fmi3Instance, k: usize) -> f64 {
 #[test]
 fn ticks_give_the_samples_of_do_step_bit_for_bit_for_every_law() {
     let se = clocked();
-    let cs = Raw3::load("tsmcspo");
+    let cs = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     for law in 1..=4 {
         let a = instantiate(&se);
         let b = cs.instantiate();
@@ -518,7 +515,7 @@ fn fmu_state_round_trips_and_does_not_cross_to_the_cs_fmu() {
         let from_bytes: Vec<u64> = (300..500).map(|k| tick(&raw, d, k).to_bits()).collect();
         assert_eq!(first, from_bytes);
         // A Co-Simulation instance of the same binary refuses the clocked FMU's state.
-        let cs = Raw3::load("tsmcspo");
+        let cs = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
         let e = cs.instantiate();
         let mut crossed = null_mut();
         assert_eq!(
@@ -562,7 +559,7 @@ fn fmu_state_round_trips_and_does_not_cross_to_the_cs_fmu() {
 #[test]
 fn bad_input_is_refused_as_by_the_cs_fmu() {
     let se = clocked();
-    let cs = Raw3::load("tsmcspo");
+    let cs = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     let cases: &[(&str, f64)] = &[
         ("theta", f64::NAN),
         ("omega", f64::INFINITY),
@@ -599,7 +596,7 @@ fn bad_input_is_refused_as_by_the_cs_fmu() {
 /// can still be read for diagnosis.
 #[test]
 fn a_refusal_the_cs_fmu_discards_is_an_error_that_stops_the_clocked_instance() {
-    let cs = Raw3::load("tsmcspo");
+    let cs = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     let b = cs.initialized();
     assert_eq!(cs.set_f64(b, "theta", f64::NAN), DISCARD);
     assert_eq!(cs.step(b, 0.0, TS).0, OK, "{:?}", cs.captured.take());

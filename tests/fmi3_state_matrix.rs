@@ -6,11 +6,8 @@
 //! panics on request, in `fmi2/tests/generic_layer.rs`, through the core both layers share.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-mod fmi3_common;
-
 use fmi::fmi3::binding::{fmi3FMUState, fmi3Instance, fmi3Status};
-use fmi3_common::{DISCARD, ERROR, OK, Raw3};
+use fmi_test_support::fmi3::{DISCARD, ERROR, OK, Raw3};
 use std::ptr::{null, null_mut};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -382,7 +379,7 @@ fn cells() -> Vec<Cell> {
 
 #[test]
 fn every_function_in_every_state_returns_what_the_standard_says() {
-    let raw = Raw3::load("tsmcspo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     let mut failures = Vec::new();
     let mut count = 0;
     let cells = cells();
@@ -451,7 +448,7 @@ fn every_function_in_every_state_returns_what_the_standard_says() {
 
 #[test]
 fn null_instance_and_null_arrays_are_errors_not_crashes() {
-    let raw = Raw3::load("tsmcspo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     unsafe {
         assert_eq!(raw.step(null_mut(), 0.0, 0.002).0, ERROR);
         assert_eq!(

@@ -7,14 +7,11 @@
 //!   makes restores and steps: OK with finite outputs, or a step refused with a message.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-mod fmi3_common;
-
-use common::Raw;
 use fmi::fmi2::binding;
 use fmi::fmi3::binding::{fmi3FMUState, fmi3Instance};
 use fmi::traits::FmiImport;
-use fmi3_common::Raw3;
+use fmi_test_support::fmi2::Raw;
+use fmi_test_support::fmi3::Raw3;
 use std::ffi::c_void;
 use std::ptr::null_mut;
 
@@ -142,9 +139,9 @@ impl Api for Raw {
 
 fn fmi3_returned(status: i32) -> Returned {
     match status {
-        s if s == fmi3_common::OK as i32 => Returned::Ok,
-        s if s == fmi3_common::DISCARD as i32 => Returned::Discard,
-        s if s == fmi3_common::ERROR as i32 => Returned::Error,
+        s if s == fmi_test_support::fmi3::OK as i32 => Returned::Ok,
+        s if s == fmi_test_support::fmi3::DISCARD as i32 => Returned::Discard,
+        s if s == fmi_test_support::fmi3::ERROR as i32 => Returned::Error,
         other => Returned::Other(other),
     }
 }
@@ -164,15 +161,18 @@ impl Api for Raw3 {
         let c: fmi3Instance = c;
         unsafe {
             let mut s: fmi3FMUState = null_mut();
-            assert_eq!(self.lib.fmi3GetFMUState(c, &mut s), fmi3_common::OK);
+            assert_eq!(
+                self.lib.fmi3GetFMUState(c, &mut s),
+                fmi_test_support::fmi3::OK
+            );
             let mut size = 0;
             let status = self.lib.fmi3SerializedFMUStateSize(c, s, &mut size);
-            assert_eq!(status, fmi3_common::OK);
+            assert_eq!(status, fmi_test_support::fmi3::OK);
             let mut buffer = vec![0u8; size];
             let status = self
                 .lib
                 .fmi3SerializeFMUState(c, s, buffer.as_mut_ptr(), size);
-            assert_eq!(status, fmi3_common::OK);
+            assert_eq!(status, fmi_test_support::fmi3::OK);
             self.lib.fmi3FreeFMUState(c, &mut s);
             buffer
         }
@@ -203,7 +203,9 @@ impl Api for Raw3 {
             .skip(1)
             .map(|tag| tag.split("/>").next().unwrap())
             .filter(|tag| tag.contains(" causality=\"output\""))
-            .map(|tag| fmi3_common::attribute(&format!("<Float64 {tag}"), "Float64", "name"))
+            .map(|tag| {
+                fmi_test_support::fmi3::attribute(&format!("<Float64 {tag}"), "Float64", "name")
+            })
             .map(|name| self.get_f64(c, &name))
             .collect()
     }
@@ -250,7 +252,7 @@ fn internal_f64_offsets(fmu: &str) -> Vec<usize> {
 /// holds, as initialization does.
 fn f64_offsets(fmu: &str) -> Vec<usize> {
     use fmi::fmi2::schema::{Causality, ScalarVariableElement as E};
-    let raw = Raw::load(fmu);
+    let raw = Raw::load(&devtools::paths::packed_fmu(fmu));
     let recomputed = |c: &Causality| fmu == "tsmcspo" && *c == Causality::CalculatedParameter;
     let mut offsets = Vec::new();
     let mut at = 0;
@@ -367,27 +369,39 @@ fn a_nan_anywhere_in_the_model_state_is_refused_or_computes(api: &dyn Api, fmu: 
 #[test]
 fn fmi2_a_state_in_a_machine_state_no_state_is_taken_in_is_refused() {
     for fmu in FMUS {
-        a_state_in_a_machine_state_no_state_is_taken_in_is_refused(&Raw::load(fmu), fmu);
+        a_state_in_a_machine_state_no_state_is_taken_in_is_refused(
+            &Raw::load(&devtools::paths::packed_fmu(fmu)),
+            fmu,
+        );
     }
 }
 
 #[test]
 fn fmi3_a_state_in_a_machine_state_no_state_is_taken_in_is_refused() {
     for fmu in FMUS {
-        a_state_in_a_machine_state_no_state_is_taken_in_is_refused(&Raw3::load(fmu), fmu);
+        a_state_in_a_machine_state_no_state_is_taken_in_is_refused(
+            &Raw3::load(&devtools::paths::packed_fmu3(fmu)),
+            fmu,
+        );
     }
 }
 
 #[test]
 fn fmi2_a_nan_anywhere_in_the_model_state_is_refused_or_computes() {
     for fmu in FMUS {
-        a_nan_anywhere_in_the_model_state_is_refused_or_computes(&Raw::load(fmu), fmu);
+        a_nan_anywhere_in_the_model_state_is_refused_or_computes(
+            &Raw::load(&devtools::paths::packed_fmu(fmu)),
+            fmu,
+        );
     }
 }
 
 #[test]
 fn fmi3_a_nan_anywhere_in_the_model_state_is_refused_or_computes() {
     for fmu in FMUS {
-        a_nan_anywhere_in_the_model_state_is_refused_or_computes(&Raw3::load(fmu), fmu);
+        a_nan_anywhere_in_the_model_state_is_refused_or_computes(
+            &Raw3::load(&devtools::paths::packed_fmu3(fmu)),
+            fmu,
+        );
     }
 }

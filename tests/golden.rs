@@ -4,8 +4,6 @@
 //! intended change with `UPDATE_GOLDEN=1 cargo test --test golden` and review the diff.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::FmiImport;
 use std::fmt::Write as _;
@@ -42,7 +40,7 @@ fn input(k: usize) -> (f64, f64) {
 }
 
 fn run(law: i32) -> Vec<[f64; 4]> {
-    let import = common::import("tsmcspo");
+    let import = fmi_test_support::fmi2::import(&devtools::paths::packed_fmu("tsmcspo"));
     let md = import.model_description();
     let vr = |n: &str| {
         md.model_variables

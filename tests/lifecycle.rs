@@ -3,8 +3,6 @@
 //! terminate → free, checking values and statuses on the way.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiStatus};
 
@@ -44,7 +42,7 @@ fn steps(
 
 #[test]
 fn controller_walks_the_fmi_life_cycle() {
-    let import = common::import("tsmcspo");
+    let import = fmi_test_support::fmi2::import(&devtools::paths::packed_fmu("tsmcspo"));
     assert_eq!(
         import.model_description().guid,
         tsmcspo::GUID,
@@ -97,7 +95,7 @@ fn controller_walks_the_fmi_life_cycle() {
 
 #[test]
 fn plant_walks_the_fmi_life_cycle() {
-    let import = common::import("hydraulic_servo");
+    let import = fmi_test_support::fmi2::import(&devtools::paths::packed_fmu("hydraulic_servo"));
     let vr = |n: &str| vr_of(&import, n);
     let mut inst = import.instantiate_cs("plant", false, true).unwrap();
     Common::setup_experiment(&mut inst, None, 0.0, None).unwrap();

@@ -5,11 +5,8 @@
 //! under which category.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-mod fmi3_common;
-
-use common::Raw;
-use fmi3_common::Raw3;
+use fmi_test_support::fmi2::Raw;
+use fmi_test_support::fmi3::Raw3;
 use std::collections::BTreeSet;
 use std::ffi::{CString, c_char, c_void};
 
@@ -178,8 +175,11 @@ impl Api for Raw3 {
             let status = self
                 .lib
                 .fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0);
-            assert_eq!(status, fmi3_common::OK);
-            assert_eq!(self.lib.fmi3ExitInitializationMode(c), fmi3_common::OK);
+            assert_eq!(status, fmi_test_support::fmi3::OK);
+            assert_eq!(
+                self.lib.fmi3ExitInitializationMode(c),
+                fmi_test_support::fmi3::OK
+            );
         }
     }
     fn step(&self, c: *mut c_void, t: f64) -> i32 {
@@ -225,7 +225,7 @@ fn each_category_lets_through_its_own_messages_and_errors_always_pass(api: &dyn 
 #[test]
 fn fmi2_each_category_lets_through_its_own_messages_and_errors_always_pass() {
     each_category_lets_through_its_own_messages_and_errors_always_pass(
-        &Raw::load("tsmcspo"),
+        &Raw::load(&devtools::paths::packed_fmu("tsmcspo")),
         "FMI 2.0",
     );
 }
@@ -233,7 +233,7 @@ fn fmi2_each_category_lets_through_its_own_messages_and_errors_always_pass() {
 #[test]
 fn fmi3_each_category_lets_through_its_own_messages_and_errors_always_pass() {
     each_category_lets_through_its_own_messages_and_errors_always_pass(
-        &Raw3::load("tsmcspo"),
+        &Raw3::load(&devtools::paths::packed_fmu3("tsmcspo")),
         "FMI 3.0",
     );
 }

@@ -4,8 +4,6 @@
 //! win64 only DLLs every Windows 10 has.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-
 use std::io::Read;
 use std::process::Command;
 
@@ -68,7 +66,7 @@ const FMI2_ME_FUNCTIONS: [&str; 10] = [
 /// The archive's file names, and its binary for `platform` ("linux64.so", "win64.dll")
 /// written to a temporary file.
 fn unpack_binary(name: &str, folder: &str, suffix: &str) -> (Vec<String>, std::path::PathBuf) {
-    let file = std::fs::File::open(common::fmu_path(name)).unwrap();
+    let file = std::fs::File::open(devtools::paths::packed_fmu(name)).unwrap();
     let mut archive = zip::ZipArchive::new(file).unwrap();
     let names: Vec<String> = archive.file_names().map(String::from).collect();
     let mut binary = Vec::new();
@@ -242,7 +240,7 @@ fn win64_binaries_export_fmi2_and_need_only_system_dlls() {
 
 #[test]
 fn documentation_lists_every_variable_with_its_unit() {
-    let file = std::fs::File::open(common::fmu_path("tsmcspo")).unwrap();
+    let file = std::fs::File::open(devtools::paths::packed_fmu("tsmcspo")).unwrap();
     let mut archive = zip::ZipArchive::new(file).unwrap();
     let mut html = String::new();
     archive
@@ -271,7 +269,7 @@ fn interface_document_names_every_variable_of_both_fmus() {
     let doc =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/INTERFACE.md")).unwrap();
     for name in ["tsmcspo", "hydraulic_servo"] {
-        let import = common::import(name);
+        let import = fmi_test_support::fmi2::import(&devtools::paths::packed_fmu(name));
         for v in &import.model_description().model_variables.variables {
             assert!(
                 doc.contains(&format!("`{}`", v.name)),
@@ -298,7 +296,10 @@ fn fmi3_archives_carry_the_fmi2_binaries_under_their_own_model_identifier() {
             .unwrap();
         bytes
     };
-    let fmi3_dir = common::fmu_path("tsmcspo").parent().unwrap().join("fmi3");
+    let fmi3_dir = devtools::paths::packed_fmu("tsmcspo")
+        .parent()
+        .unwrap()
+        .join("fmi3");
     for (name, package, interface) in [
         ("tsmcspo", "tsmcspo", "CoSimulation"),
         ("tsmcspo_clocked", "tsmcspo", "ScheduledExecution"),
@@ -323,7 +324,7 @@ fn fmi3_archives_carry_the_fmi2_binaries_under_their_own_model_identifier() {
             xml.contains(&format!("<{interface} modelIdentifier=\"{name}\"")),
             "{name}: <{interface}> names the archive's binaries"
         );
-        let fmi2 = common::fmu_path(package);
+        let fmi2 = devtools::paths::packed_fmu(package);
         for (tuple, folder, suffix) in [
             ("x86_64-linux", "linux64", "so"),
             ("x86_64-windows", "win64", "dll"),

@@ -9,9 +9,6 @@
 #![cfg(target_os = "linux")]
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-mod fmi3_common;
-
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -76,19 +73,20 @@ fn loading_and_unloading_an_fmu_again_and_again_leaks_nothing() {
     let exe = harness();
     for fmu in ["tsmcspo", "hydraulic_servo", "valve_amplifier"] {
         // FMI 2.0: the library of the FMI 2.0 archive, with its GUID.
-        let raw = common::Raw::load(fmu);
+        let raw = fmi_test_support::fmi2::Raw::load(&devtools::paths::packed_fmu(fmu));
         let dir = std::env::temp_dir().join(format!("reload-{}-{fmu}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         let mut zip =
-            zip::ZipArchive::new(std::fs::File::open(common::fmu_path(fmu)).unwrap()).unwrap();
+            zip::ZipArchive::new(std::fs::File::open(devtools::paths::packed_fmu(fmu)).unwrap())
+                .unwrap();
         zip.extract(&dir).unwrap();
         let library = dir.join("binaries/linux64").join(format!("{fmu}.so"));
         let growth = heap_growth(&exe, &library, "2", raw.guid.to_str().unwrap());
         assert_no_leak(&format!("{fmu} FMI 2.0"), growth);
         let _ = std::fs::remove_dir_all(&dir);
         // FMI 3.0: the library of the FMI 3.0 archive, with its instantiation token.
-        let raw3 = fmi3_common::Raw3::load(fmu);
-        let library = devtools::paths::fmi3_host_binary(&raw3.dir, fmu);
+        let raw3 = fmi_test_support::fmi3::Raw3::load(&devtools::paths::packed_fmu3(fmu));
+        let library = fmi_test_support::fmi3::host_binary(&raw3.dir, fmu);
         let growth = heap_growth(&exe, &library, "3", raw3.token.to_str().unwrap());
         assert_no_leak(&format!("{fmu} FMI 3.0"), growth);
     }

@@ -6,10 +6,8 @@
 //! `fmi2/tests/generic_layer.rs`.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-
-use common::Raw;
 use fmi::fmi2::binding::{self, fmi2Component, fmi2FMUstate};
+use fmi_test_support::fmi2::Raw;
 use std::ptr::{null, null_mut};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -381,7 +379,7 @@ fn cells() -> Vec<Cell> {
 
 #[test]
 fn every_function_in_every_state_returns_what_the_standard_says() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     let mut failures = Vec::new();
     let mut count = 0;
     for cell in cells() {
@@ -444,7 +442,7 @@ fn every_function_in_every_state_returns_what_the_standard_says() {
 
 #[test]
 fn null_component_and_null_arrays_are_errors_not_crashes() {
-    let raw = Raw::load("tsmcspo");
+    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
     unsafe {
         assert_eq!(raw.lib.fmi2DoStep(null_mut(), 0.0, 0.002, 1), ERROR);
         assert_eq!(

@@ -4,10 +4,8 @@
 
 use fmi_core::{Model, NoLog};
 use valve_amplifier::ValveAmplifier;
-#[path = "../../tests/support/counting_alloc.rs"]
-mod counting_alloc;
 
-use counting_alloc::{CountingAllocator, count_allocations};
+use fmi_test_support::alloc::{CountingAllocator, count_allocations};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;

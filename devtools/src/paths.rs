@@ -22,6 +22,50 @@ pub fn fmu_dir() -> PathBuf {
     target_dir().join("fmu")
 }
 
+/// Packs the FMUs once per test binary by `cargo xtask fmu` (a build with nothing to do when
+/// nothing changed). A failed pack fails the test that asked.
+#[allow(clippy::panic)]
+fn pack_once() {
+    static PACKED: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
+    let packed = PACKED.get_or_init(|| {
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let status = std::process::Command::new(cargo)
+            .current_dir(workspace_root())
+            .args(["run", "--quiet", "-p", "xtask", "--", "fmu"])
+            .status()
+            .map_err(|e| format!("running cargo xtask fmu: {e}"))?;
+        match status.success() {
+            true => Ok(()),
+            false => Err(format!("cargo xtask fmu failed: {status}")),
+        }
+    });
+    if let Err(e) = packed {
+        panic!("{e}");
+    }
+}
+
+/// The packed archive `<dir>/<name>.fmu` below [`fmu_dir`], packed first.
+fn packed(dir: PathBuf, name: &str) -> PathBuf {
+    pack_once();
+    let path = dir.join(format!("{name}.fmu"));
+    assert!(
+        path.exists(),
+        "{} is missing after cargo xtask fmu",
+        path.display()
+    );
+    path
+}
+
+/// The FMI 2.0 archive `target/fmu/<name>.fmu`, packed once per test binary.
+pub fn packed_fmu(name: &str) -> PathBuf {
+    packed(fmu_dir(), name)
+}
+
+/// The FMI 3.0 archive `target/fmu/fmi3/<name>.fmu`, packed once per test binary.
+pub fn packed_fmu3(name: &str) -> PathBuf {
+    packed(fmu_dir().join("fmi3"), name)
+}
+
 /// The shared library of this host in an unpacked FMI 3.0 archive `dir`:
 /// `binaries/<arch>-<os>/<model_identifier>.<so|dll|dylib>`.
 pub fn fmi3_host_binary(dir: &Path, model_identifier: &str) -> PathBuf {

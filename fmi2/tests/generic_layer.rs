@@ -3,12 +3,11 @@
 //! fails the model's check is refused and restored.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use fmi_core::Model;
+use fmi_test_support::capture::{Captured, as_fmi2_callback, fmi2_logger};
 use fmi2::ffi::*;
 use fmi2::instance::{self, State};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::ffi::CString;
 
 /// Net bytes allocated by the current thread: the tests run in parallel threads.
 struct PerThread;
@@ -44,22 +43,9 @@ fn instantiate() -> Fmi2Component {
 
 /// An instance in StepComplete.
 fn instantiate_with(callbacks: &Fmi2CallbackFunctions) -> Fmi2Component {
-    let guid = CString::new(Probe::GUID).unwrap();
-    unsafe {
-        let c = instance::instantiate::<Probe>(
-            c"p".as_ptr(),
-            FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            std::ptr::null(),
-            callbacks,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
-        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
-        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
-        c
-    }
+    let c = unsafe { instance::in_step_mode::<Probe>(callbacks, false) };
+    assert!(!c.is_null());
+    c
 }
 
 fn state(c: Fmi2Component) -> State {
@@ -72,60 +58,22 @@ fn set(c: Fmi2Component, vr: u32, x: f64) -> Fmi2Status {
     unsafe { instance::set::<Probe, instance::Real>(c, &vr, 1, &x) }
 }
 
-thread_local! {
-    static LOGGED: std::cell::RefCell<Vec<(Fmi2Status, String)>> = const { std::cell::RefCell::new(Vec::new()) };
-}
-
-/// The logger, without the variadic tail (the layer passes no arguments; the x86-64 and
-/// AArch64 C ABIs call a fixed function of the same leading parameters the same way).
-unsafe extern "C" fn record(
-    _env: *mut core::ffi::c_void,
-    _name: Fmi2String,
-    status: Fmi2Status,
-    _category: Fmi2String,
-    message: Fmi2String,
-) {
-    // SAFETY: the layer passes a NUL-terminated message.
-    let text = unsafe { std::ffi::CStr::from_ptr(message) }
-        .to_string_lossy()
-        .into_owned();
-    LOGGED.with(|l| l.borrow_mut().push((status, text)));
-}
-
 #[test]
 fn a_panic_in_the_model_is_fatal_not_an_unwind_and_is_logged_with_its_location() {
+    let captured = Captured::default();
     let mut callbacks = Fmi2CallbackFunctions::without_logger();
-    type Fixed = unsafe extern "C" fn(
-        *mut core::ffi::c_void,
-        Fmi2String,
-        Fmi2Status,
-        Fmi2String,
-        Fmi2String,
-    );
-    let fixed: Fixed = record;
-    // SAFETY: see `record`.
-    callbacks.logger = Some(unsafe {
-        std::mem::transmute::<
-            Fixed,
-            unsafe extern "C" fn(
-                *mut core::ffi::c_void,
-                Fmi2String,
-                Fmi2Status,
-                Fmi2String,
-                Fmi2String,
-                ...
-            ),
-        >(fixed)
-    });
+    // SAFETY: the layer passes no variadic arguments to the logger.
+    callbacks.logger = Some(unsafe { as_fmi2_callback(fmi2_logger) });
+    callbacks.component_environment = captured.environment();
     let c = instantiate_with(&callbacks);
     let mut saved: Fmi2FmuState = std::ptr::null_mut();
     assert_eq!(unsafe { fmi2GetFMUstate(c, &mut saved) }, Fmi2Status::Ok);
     assert_eq!(set(c, 0, 1.0), Fmi2Status::Ok);
     assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.1, 1) }, Fmi2Status::Fatal);
     assert_eq!(state(c), State::Fatal);
-    let logged = LOGGED.with(|l| l.take());
+    let logged = captured.take();
     assert!(
-        logged.iter().any(|(s, m)| *s == Fmi2Status::Fatal
+        logged.iter().any(|(s, _, m)| *s == Fmi2Status::Fatal as i32
             && m.contains("the probe was told to panic")
             && m.contains("generic_layer.rs:")),
         "{logged:?}"

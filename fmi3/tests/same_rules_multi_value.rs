@@ -5,7 +5,6 @@
 //! generic entry points.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use fmi_core::Model;
 use std::cell::RefCell;
 use std::ffi::{CStr, CString, c_void};
 
@@ -35,12 +34,11 @@ unsafe extern "C" fn record3(
     LOGGED.with(|l| l.borrow_mut().push(text(message)));
 }
 
-/// The FMI 2.0 logger without the variadic tail (the layer passes no arguments; the x86-64 and
-/// AArch64 C ABIs call a fixed function of the same leading parameters the same way).
+/// The FMI 2.0 logger without the variadic tail (`fmi_test_support::capture::Fmi2Logger`).
 unsafe extern "C" fn record2(
     _env: *mut c_void,
     _name: fmi2::ffi::Fmi2String,
-    _status: fmi2::ffi::Fmi2Status,
+    _status: i32,
     _category: fmi2::ffi::Fmi2String,
     message: fmi2::ffi::Fmi2String,
 ) {
@@ -60,39 +58,12 @@ impl Two {
     fn new() -> Two {
         use fmi2::ffi::*;
         use fmi2::instance as i;
-        type Fixed =
-            unsafe extern "C" fn(*mut c_void, Fmi2String, Fmi2Status, Fmi2String, Fmi2String);
         let mut callbacks = Fmi2CallbackFunctions::without_logger();
-        // SAFETY: see `record2`.
-        callbacks.logger = Some(unsafe {
-            std::mem::transmute::<
-                Fixed,
-                unsafe extern "C" fn(
-                    *mut c_void,
-                    Fmi2String,
-                    Fmi2Status,
-                    Fmi2String,
-                    Fmi2String,
-                    ...
-                ),
-            >(record2)
-        });
-        let guid = CString::new(Probe::GUID).unwrap();
-        unsafe {
-            let c = i::instantiate::<Probe>(
-                c"p".as_ptr(),
-                FMI2_CO_SIMULATION,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &callbacks,
-                0,
-                1,
-            );
-            assert!(!c.is_null());
-            assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
-            assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
-            Two(c)
-        }
+        // SAFETY: the layer passes no variadic arguments to the logger.
+        callbacks.logger = Some(unsafe { fmi_test_support::capture::as_fmi2_callback(record2) });
+        let c = unsafe { i::in_step_mode::<Probe>(&callbacks, true) };
+        assert!(!c.is_null());
+        Two(c)
     }
 }
 

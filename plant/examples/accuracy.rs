@@ -2,10 +2,7 @@
 //! tolerances: `cargo run --release -p hydraulic_servo --example accuracy [substeps]`.
 #![allow(clippy::unwrap_used)]
 
-#[path = "../tests/common/mod.rs"]
-mod common;
-
-use common::*;
+use hydraulic_servo::test_support::*;
 
 fn main() {
     min_pressures();

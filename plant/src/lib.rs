@@ -15,6 +15,8 @@ pub mod nonlinear;
 pub mod params;
 pub mod reduced;
 pub mod state_table;
+#[cfg(feature = "test-support")]
+pub mod test_support;
 pub mod valve;
 pub mod variables;
 

@@ -3,8 +3,7 @@
 //! side. The reference converged: halving its step changes θ by < 1e-12 rad (see README).
 #![allow(clippy::unwrap_used)]
 
-mod common;
-use common::*;
+use hydraulic_servo::test_support::*;
 
 /// Largest |Δθ| before the first end-stop contact of either solution, and overall.
 fn compare(input: Input) -> (f64, f64) {

@@ -8,10 +8,8 @@ use fmi2::ffi::{FMI2_MODEL_EXCHANGE, Fmi2CallbackFunctions, Fmi2EventInfo, Fmi2S
 use hydraulic_servo as p;
 use std::ffi::CString;
 use std::ptr::null;
-#[path = "../../tests/support/counting_alloc.rs"]
-mod counting_alloc;
 
-use counting_alloc::{CountingAllocator, count_allocations};
+use fmi_test_support::alloc::{CountingAllocator, count_allocations};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;

@@ -5,10 +5,8 @@
 #![allow(clippy::unwrap_used)]
 
 use fmi3::ffi::Fmi3Status;
-#[path = "../../tests/support/counting_alloc.rs"]
-mod counting_alloc;
 
-use counting_alloc::{CountingAllocator, count_allocations};
+use fmi_test_support::alloc::{CountingAllocator, count_allocations};
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 

@@ -3,9 +3,8 @@
 //! right-hand side at the static equilibrium (u = 0), for several positions and bulk moduli.
 #![allow(clippy::unwrap_used)]
 
-mod common;
-use common::*;
 use hydraulic_servo::nonlinear::{self, Inputs};
+use hydraulic_servo::test_support::*;
 
 #[derive(Clone, Copy, Debug)]
 struct C(f64, f64);

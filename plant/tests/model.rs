@@ -2,9 +2,8 @@
 //! symmetry.
 #![allow(clippy::unwrap_used)]
 
-mod common;
-use common::*;
 use fmi_core::{Model, NoLog, StateReader, StateWriter};
+use hydraulic_servo::test_support::*;
 use hydraulic_servo::{HydraulicServo, Values, quantize};
 
 fn check_error(setup: impl FnOnce(&mut Values), name: &str, value: &str) {

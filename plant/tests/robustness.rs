@@ -2,10 +2,9 @@
 //! 2e8 to 2e9 Pa. No non-finite value, no failed step, pressures never below the vapour bound.
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-mod common;
-use common::*;
 use fmi_core::{Model, NoLog};
 use hydraulic_servo::HydraulicServo;
+use hydraulic_servo::test_support::*;
 
 const BETAS: [f64; 4] = [2e8, 5e8, 1e9, 2e9];
 

@@ -464,3 +464,49 @@ pub unsafe fn instance_ref<'a, M: Model>(c: Fmi2Component) -> Option<&'a Instanc
     // SAFETY: by the contract above.
     unsafe { core_instance::instance_ref::<Fmi2, M>(c) }
 }
+
+/// For tests of a model on the layer: an instance of `M` in StepComplete, through
+/// fmi2Instantiate (Co-Simulation, with `M`'s GUID), fmi2EnterInitializationMode and
+/// fmi2ExitInitializationMode; null if any of them fails.
+///
+/// # Safety
+/// `callbacks` as fmi2Instantiate takes them.
+#[cfg(feature = "test-support")]
+pub unsafe fn in_step_mode<M: Model>(
+    callbacks: &Fmi2CallbackFunctions,
+    logging_on: bool,
+) -> Fmi2Component {
+    let Ok(guid) = CString::new(M::GUID) else {
+        return core::ptr::null_mut();
+    };
+    let (on, name) = (Fmi2Boolean::from(logging_on), c"test".as_ptr());
+    // SAFETY: every pointer is to a live string or to `callbacks` (this function's contract).
+    let c = unsafe {
+        instantiate::<M>(
+            name,
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            core::ptr::null(),
+            callbacks,
+            0,
+            on,
+        )
+    };
+    let (enter, exit) = ("fmi2EnterInitializationMode", "fmi2ExitInitializationMode");
+    // SAFETY: `c` is null or the instance just made.
+    let ready = unsafe {
+        core_instance::enter_initialization_mode::<Fmi2, M>(c, enter, mask::INSTANTIATED)
+            == Status::Ok
+            && core_instance::exit_initialization_mode::<Fmi2, M>(
+                c,
+                exit,
+                mask::INITIALIZATION_MODE,
+            ) == Status::Ok
+    };
+    if !ready {
+        // SAFETY: `c` is null or the instance just made, not used again.
+        unsafe { free_instance::<M>(c) };
+        return core::ptr::null_mut();
+    }
+    c
+}

@@ -2,7 +2,8 @@
 //! on. libtest's main thread allocates while it waits for the test thread's result, at a moment
 //! that depends on scheduling: counting every thread made the no-allocation tests fail at random.
 //!
-//! Shared by `tests/no_alloc.rs`, `plant/tests/alloc.rs` and `amplifier/tests/alloc.rs` (`#[path]`).
+//! A test binary installs it with `#[global_allocator] static A: CountingAllocator =
+//! CountingAllocator;` and measures with [`count_allocations`].
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

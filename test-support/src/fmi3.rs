@@ -1,14 +1,12 @@
-//! The raw FMI 3.0 C API of one packed FMI 3.0 FMU (`target/fmu/fmi3/<name>.fmu`), through the
-//! `fmi` crate's FMI 3.0 binding, with a logger that captures every message. The archive is
-//! unpacked here because the `fmi` crate's FMI 3.0 schema reader (0.8) refuses the standard's
-//! `BaseUnit` attribute `A` and `Float64` attributes `unit`/`displayUnit`, which fmpy's schema
-//! check accepts (see the README's known importer limitation).
-#![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+//! The raw FMI 3.0 C API of one packed FMI 3.0 FMU, through the `fmi` crate's FMI 3.0 binding,
+//! with the capturing logger registered. The archive is unpacked here because the `fmi` crate's
+//! FMI 3.0 schema reader (0.8) refuses the standard's `BaseUnit` attribute `A` and `Float64`
+//! attributes `unit`/`displayUnit`, which fmpy's schema check accepts.
 
-use crate::common::Captured;
+use crate::capture::{Captured, fmi3_logger};
 use fmi::fmi3::binding::{self, fmi3Instance, fmi3Status};
-use std::ffi::{CStr, CString, c_char, c_void};
-use std::path::PathBuf;
+use std::ffi::{CStr, CString, c_void};
+use std::path::{Path, PathBuf};
 
 pub const OK: fmi3Status = binding::fmi3Status_fmi3OK;
 pub const WARNING: fmi3Status = binding::fmi3Status_fmi3Warning;
@@ -16,45 +14,19 @@ pub const DISCARD: fmi3Status = binding::fmi3Status_fmi3Discard;
 pub const ERROR: fmi3Status = binding::fmi3Status_fmi3Error;
 pub const FATAL: fmi3Status = binding::fmi3Status_fmi3Fatal;
 
-/// The FMI 3.0 archive beside the FMI 2.0 one (both packed by `cargo xtask fmu`).
-pub fn fmu3_path(name: &str) -> PathBuf {
-    // Packs every archive once; the Scheduled Execution FMU tsmcspo_clocked has no FMI 2.0 twin.
-    let fmi2 = crate::common::fmu_path("tsmcspo");
-    let path = fmi2
-        .parent()
-        .unwrap()
-        .join("fmi3")
-        .join(format!("{name}.fmu"));
-    assert!(
-        path.exists(),
-        "{} is missing after cargo xtask fmu",
-        path.display()
-    );
-    path
-}
-
-pub unsafe extern "C" fn capture_logger(
-    env: *mut c_void,
-    status: fmi3Status,
-    category: *const c_char,
-    message: *const c_char,
-) {
-    if env.is_null() {
-        return;
-    }
-    let captured = unsafe { &*(env as *const Captured) };
-    let text = |p: *const c_char| {
-        if p.is_null() {
-            String::new()
-        } else {
-            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-        }
-    };
-    captured
-        .messages
-        .lock()
-        .unwrap()
-        .push((status as i32, text(category), text(message)));
+/// The shared library of this host in an unpacked FMI 3.0 archive `dir`:
+/// `binaries/<arch>-<os>/<model_identifier>.<so|dll|dylib>`.
+pub fn host_binary(dir: &Path, model_identifier: &str) -> PathBuf {
+    dir.join("binaries")
+        .join(format!(
+            "{}-{}",
+            std::env::consts::ARCH,
+            std::env::consts::OS
+        ))
+        .join(format!(
+            "{model_identifier}{}",
+            std::env::consts::DLL_SUFFIX
+        ))
 }
 
 pub struct Raw3 {
@@ -69,19 +41,29 @@ pub struct Raw3 {
 }
 
 impl Raw3 {
-    pub fn load(name: &str) -> Raw3 {
-        let archive = std::fs::File::open(fmu3_path(name)).unwrap();
+    /// Unpacks the archive `fmu` and loads its shared library.
+    pub fn load(fmu: &Path) -> Raw3 {
+        let archive =
+            std::fs::File::open(fmu).unwrap_or_else(|e| panic!("opening {}: {e}", fmu.display()));
         let mut zip = zip::ZipArchive::new(archive).unwrap();
         // One folder per test thread and FMU: tests of one binary run in parallel.
+        let stem = fmu
+            .file_stem()
+            .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
         let dir = std::env::temp_dir().join(format!(
-            "fmi3-test-{}-{:?}-{name}",
+            "fmi3-test-{}-{:?}-{stem}",
             std::process::id(),
             std::thread::current().id()
         ));
         let _ = std::fs::remove_dir_all(&dir);
         zip.extract(&dir).unwrap();
         let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap();
-        let library = devtools::paths::fmi3_host_binary(&dir, name);
+        let name = xml
+            .split(" modelIdentifier=\"")
+            .nth(1)
+            .and_then(|rest| rest.split('"').next())
+            .unwrap_or_else(|| panic!("{}: no modelIdentifier", fmu.display()));
+        let library = host_binary(&dir, name);
         let lib =
             unsafe { binding::Fmi3Binding::new(&library) }.expect("loading the shared library");
         let token =
@@ -98,7 +80,7 @@ impl Raw3 {
     }
 
     pub fn env(&self) -> *mut c_void {
-        &*self.captured as *const Captured as *mut c_void
+        self.captured.environment()
     }
 
     /// fmi3InstantiateCoSimulation with this FMU's token, or `token` if given, with loggingOn:
@@ -138,7 +120,7 @@ impl Raw3 {
                 std::ptr::null(),
                 0,
                 self.env(),
-                Some(capture_logger),
+                Some(fmi3_logger),
                 None,
             )
         }
@@ -154,7 +136,7 @@ impl Raw3 {
                 false,
                 true,
                 self.env(),
-                Some(capture_logger),
+                Some(fmi3_logger),
                 None,
                 None,
                 None,

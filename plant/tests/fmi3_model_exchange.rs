@@ -4,11 +4,8 @@
 //! non-finite states, outputs that follow the states, and FMU states in Model Exchange.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-mod fmi3_common;
-
 use fmi::fmi3::binding::fmi3Instance;
-use fmi3_common::{DISCARD, ERROR, OK, Raw3};
+use fmi_test_support::fmi3::{DISCARD, ERROR, OK, Raw3};
 use std::ptr::null_mut;
 
 const N: usize = 5;
@@ -24,16 +21,11 @@ fn instantiate_me(raw: &Raw3) -> fmi3Instance {
             // loggingOn, so that the discards' messages are logged too
             true,
             raw.env(),
-            Some(fmi3_common_logger()),
+            Some(fmi_test_support::capture::fmi3_logger),
         )
     };
     assert!(!c.is_null(), "{:?}", raw.captured.take());
     c
-}
-
-/// The capturing logger of `fmi3_common`, through a CS instance's callback type.
-fn fmi3_common_logger() -> unsafe extern "C" fn(*mut std::ffi::c_void, u32, *const i8, *const i8) {
-    fmi3_common::capture_logger
 }
 
 /// Instantiated, initialized, through the initial event iteration, in Continuous-Time Mode.
@@ -81,7 +73,7 @@ fn derivatives(raw: &Raw3, c: fmi3Instance) -> [f64; N] {
 
 #[test]
 fn sizes_nominals_and_the_initial_state_are_those_of_the_state_table() {
-    let raw = Raw3::load("hydraulic_servo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("hydraulic_servo"));
     let c = instantiate_me(&raw);
     unsafe {
         let (mut n, mut nz) = (0, 0);
@@ -112,7 +104,7 @@ fn sizes_nominals_and_the_initial_state_are_those_of_the_state_table() {
 
 #[test]
 fn derivatives_and_outputs_follow_the_states_and_inputs_set() {
-    let raw = Raw3::load("hydraulic_servo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("hydraulic_servo"));
     let c = continuous_time_mode(&raw);
     let mut x = states(&raw, c);
     x[0] += 0.01; // 1 cm further out
@@ -154,7 +146,7 @@ fn derivatives_and_outputs_follow_the_states_and_inputs_set() {
 
 #[test]
 fn bad_lengths_non_finite_states_and_wrong_modes_are_refused() {
-    let raw = Raw3::load("hydraulic_servo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("hydraulic_servo"));
     let c = continuous_time_mode(&raw);
     let before = states(&raw, c);
     unsafe {
@@ -193,7 +185,7 @@ fn bad_lengths_non_finite_states_and_wrong_modes_are_refused() {
 
 #[test]
 fn a_state_reset_at_the_vapour_bound_is_reported_at_the_event() {
-    let raw = Raw3::load("hydraulic_servo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("hydraulic_servo"));
     let c = continuous_time_mode(&raw);
     let p_vap = raw.get_f64(c, "p_vap");
     let mut x = states(&raw, c);
@@ -230,7 +222,7 @@ fn a_state_reset_at_the_vapour_bound_is_reported_at_the_event() {
 
 #[test]
 fn fmu_states_round_trip_in_model_exchange() {
-    let raw = Raw3::load("hydraulic_servo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("hydraulic_servo"));
     let c = continuous_time_mode(&raw);
     let mut x = states(&raw, c);
     x[1] = 0.02;
@@ -254,7 +246,7 @@ fn fmu_states_round_trip_in_model_exchange() {
 
 #[test]
 fn the_reduced_model_runs_in_the_same_state_slots() {
-    let raw = Raw3::load("hydraulic_servo");
+    let raw = Raw3::load(&devtools::paths::packed_fmu3("hydraulic_servo"));
     let c = instantiate_me(&raw);
     unsafe {
         // The selector `model` is an Int32, as FMI 2.0's Integer.

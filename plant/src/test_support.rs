@@ -1,12 +1,14 @@
-//! Helpers shared by the plant's tests and examples: building an initialized model, running it at
-//! communication points, and the independent reference solution (classical fixed-step RK4 at a
-//! tiny step on the same right-hand side, with the same vapour-bound projection).
-#![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+//! What the plant's tests and examples share (feature `test-support`, never in the FMU):
+//! building an initialized model, running it at communication points, and the independent
+//! reference solution (classical fixed-step RK4 at a tiny step on the same right-hand side, with
+//! the same vapour-bound projection). A model that fails its checks fails the test, so the
+//! helpers unwrap.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+use crate::nonlinear::{self, Inputs};
+use crate::params::Params;
+use crate::{HydraulicServo, Values};
 use fmi_core::{Model, NoLog};
-use hydraulic_servo::nonlinear::{self, Inputs};
-use hydraulic_servo::params::Params;
-use hydraulic_servo::{HydraulicServo, Values};
 
 pub const H_COMM: f64 = 0.002;
 
