@@ -20,7 +20,7 @@
 use crate::Result;
 use crate::mapping::{finite, read_ssv};
 use quick_xml::events::{BytesStart, Event};
-use std::collections::{BTreeSet, HashMap};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// One XML element: its local name, attributes (local names) and child elements.
@@ -127,10 +127,7 @@ fn refusal(node: &Node, inside: &str) -> Box<dyn std::error::Error + Send + Sync
         | "EnumerationMappingTransformation" => {
             "only LinearTransformation is supported on a connection"
         }
-        "Units" | "Unit" => {
-            "unit conversion is not supported yet: convert with a LinearTransformation and \
-             suppressUnitConversion=\"true\""
-        }
+        "BaseUnit" => "a unit needs exactly one <ssc:BaseUnit>",
         _ => "not an element this reader knows",
     };
     format!("<{}> in {inside}: {what}", node.name).into()
@@ -142,6 +139,56 @@ pub struct Connector {
     pub name: String,
     /// `input`, `output`, `parameter`, `calculatedParameter` or `inout`.
     pub kind: String,
+    /// The unit of a Real connector (`ssc:Real unit`), a name in the description's units.
+    pub unit: Option<String>,
+}
+
+/// A unit of `ssd:Units`: SI value = factor · value + offset, of the dimension `exponents`
+/// (kg, m, s, A, K, mol, cd, rad).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Unit {
+    pub exponents: [i32; 8],
+    pub factor: f64,
+    pub offset: f64,
+}
+
+pub(crate) const BASE_UNITS: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
+
+fn read_units(node: &Node) -> Result<HashMap<String, Unit>> {
+    let mut units = HashMap::new();
+    for u in &node.children {
+        if u.name != "Unit" {
+            refuse(u, "<Units>")?;
+        }
+        let name = u.need("name")?;
+        let inside = format!("<Unit name=\"{name}\">");
+        let mut base = u.children.iter().filter(|b| b.name == "BaseUnit");
+        let (Some(b), None) = (base.next(), base.next()) else {
+            return Err(format!("{inside}: a unit needs exactly one <BaseUnit>").into());
+        };
+        let mut exponents = [0; 8];
+        for (e, key) in exponents.iter_mut().zip(BASE_UNITS) {
+            if let Some(text) = b.attr(key) {
+                *e = text.trim().parse().map_err(|_| {
+                    format!("{inside}: <BaseUnit {key}=\"{text}\"> is not a whole number")
+                })?;
+            }
+        }
+        let factor = b.number("factor", 1.0)?;
+        if factor == 0.0 {
+            return Err(format!("{inside}: a factor of 0").into());
+        }
+        let offset = b.number("offset", 0.0)?;
+        units.insert(
+            name.to_string(),
+            Unit {
+                exponents,
+                factor,
+                offset,
+            },
+        );
+    }
+    Ok(units)
 }
 
 /// One end of a connection: a connector of an element of the system, or of the system itself.
@@ -158,12 +205,16 @@ pub struct Connection {
     pub end: End,
     pub factor: f64,
     pub offset: f64,
+    /// `suppressUnitConversion="true"`: the linear transformation alone, no unit conversion.
+    pub suppress_unit_conversion: bool,
 }
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Component {
     pub name: String,
     pub source: PathBuf,
+    /// `implementation`: `CoSimulation`, `ModelExchange` or `any` (absent).
+    pub implementation: Option<String>,
     pub connectors: Vec<Connector>,
     /// (name, value as text) in binding order, the prefixes applied.
     pub parameters: Vec<(String, String)>,
@@ -197,6 +248,8 @@ pub struct SystemDescription {
     pub name: String,
     pub system: System,
     pub default_experiment: Option<DefaultExperiment>,
+    /// `ssd:Units` by name.
+    pub units: HashMap<String, Unit>,
 }
 
 impl SystemDescription {
@@ -221,6 +274,7 @@ impl SystemDescription {
         }
         let mut system = None;
         let mut default_experiment = None;
+        let mut units = HashMap::new();
         for child in &root.children {
             match child.name.as_str() {
                 "System" => system = Some(read_system(child, dir)?),
@@ -238,6 +292,7 @@ impl SystemDescription {
                     }
                     default_experiment = Some(DefaultExperiment { start, stop });
                 }
+                "Units" => units = read_units(child)?,
                 "Enumerations" => {}
                 n if SKIPPED.contains(&n) => {}
                 _ => refuse(child, "the system structure description")?,
@@ -247,6 +302,7 @@ impl SystemDescription {
             name: root.attr("name").unwrap_or_default().to_string(),
             system: system.ok_or("the description has no <ssd:System>")?,
             default_experiment,
+            units,
         })
     }
 }
@@ -257,10 +313,10 @@ fn read_connectors(node: &Node, inside: &str) -> Result<Vec<Connector>> {
         if c.name != "Connector" {
             refuse(c, inside)?;
         }
+        let mut unit = None;
         for t in &c.children {
-            if t.attr("unit").is_some() && t.name == "Real" {
-                // A unit on a connector alone converts nothing: without unit definitions
-                // (refused above) the values pass unchanged, as the tool that wrote them meant.
+            if t.name == "Real" {
+                unit = t.attr("unit").map(str::to_string);
             } else if !matches!(
                 t.name.as_str(),
                 "Real" | "Integer" | "Boolean" | "String" | "Enumeration" | "Binary"
@@ -272,6 +328,7 @@ fn read_connectors(node: &Node, inside: &str) -> Result<Vec<Connector>> {
         out.push(Connector {
             name: c.need("name")?.to_string(),
             kind: c.need("kind")?.to_string(),
+            unit,
         });
     }
     Ok(out)
@@ -285,6 +342,15 @@ fn read_bindings(node: &Node, dir: &Path, inside: &str) -> Result<Vec<(String, S
             refuse(b, inside)?;
             continue;
         }
+        if b.attr("sourceBase") == Some("component") {
+            return Err(format!(
+                "<ParameterBinding sourceBase=\"component\"> in {inside}: a parameter source inside \
+                 the component's FMU is not supported; extract the .ssv and bind it from the SSD"
+            )
+            .into());
+        }
+        // SSP 1.0: the prefix is prepended to every name of the source as it stands ("valve."
+        // carries its own dot).
         let prefix = b.attr("prefix").unwrap_or_default();
         let mut set = Vec::new();
         if let Some(source) = b.attr("source") {
@@ -369,6 +435,8 @@ fn read_system(node: &Node, dir: &Path) -> Result<System> {
                         end: read_end(c, "end")?,
                         factor: 1.0,
                         offset: 0.0,
+                        suppress_unit_conversion: c.attr("suppressUnitConversion") == Some("true")
+                            || c.attr("suppressUnitConversion") == Some("1"),
                     };
                     for t in &c.children {
                         match t.name.as_str() {
@@ -403,15 +471,9 @@ fn read_component(node: &Node, dir: &Path) -> Result<Component> {
         )
         .into());
     }
-    if node.attr("implementation") == Some("ModelExchange") {
-        return Err(format!(
-            "<Component name=\"{name}\" implementation=\"ModelExchange\">: Model Exchange is not \
-             supported yet; use the FMU's Co-Simulation interface (implementation=\"CoSimulation\")"
-        )
-        .into());
-    }
     let mut component = Component {
         source: dir.join(node.need("source")?),
+        implementation: node.attr("implementation").map(str::to_string),
         name,
         connectors: Vec::new(),
         parameters: Vec::new(),
@@ -443,6 +505,8 @@ pub struct FlatComponent {
     /// `system.inner.component`, the top system's name left out.
     pub path: String,
     pub source: PathBuf,
+    /// The SSD's `implementation` of the component, if it gives one.
+    pub implementation: Option<String>,
     /// (variable, value as text), the outermost binding last so that it wins.
     pub parameters: Vec<(String, String)>,
     /// (input connector, where its value comes from), for every connection that ends at the
@@ -479,35 +543,132 @@ fn qualify(path: &str, element: Option<&str>) -> String {
     }
 }
 
+/// What [`collect`] gathers from the whole tree.
+#[derive(Default)]
+struct Collected {
+    wiring: Wiring,
+    components: Vec<FlatComponent>,
+    systems: Vec<String>,
+    /// (depth, qualified name, value as text)
+    bindings: Vec<(usize, String, String)>,
+    notes: Vec<String>,
+}
+
+/// A connector's role in a connection of `system`: whether data leaves it (`Some(true)`: an
+/// element's output, the system's own input), enters it (`Some(false)`), or it is not declared
+/// (or `inout`); and its unit.
+fn role(system: &System, end: &End) -> (Option<bool>, Option<String>) {
+    let (connectors, own) = match &end.element {
+        None => (&system.connectors, true),
+        Some(e) => match system.elements.iter().find(|x| match x {
+            Element::Component(c) => c.name == *e,
+            Element::System(s) => s.name == *e,
+        }) {
+            Some(Element::Component(c)) => (&c.connectors, false),
+            Some(Element::System(s)) => (&s.connectors, false),
+            None => return (None, None),
+        },
+    };
+    let Some(c) = connectors.iter().find(|c| c.name == end.connector) else {
+        return (None, None);
+    };
+    let leaves = match c.kind.as_str() {
+        "output" | "calculatedParameter" => Some(!own),
+        "input" | "parameter" => Some(own),
+        _ => None,
+    };
+    (leaves, c.unit.clone())
+}
+
+fn describe_end(path: &str, end: &End) -> String {
+    describe(&(qualify(path, end.element.as_deref()), end.connector.clone()))
+}
+
+/// The conversion `to = factor · from + offset` from unit `from` to unit `to`.
+fn conversion(units: &HashMap<String, Unit>, from: &str, to: &str) -> Result<(f64, f64)> {
+    let get = |name: &str| {
+        units.get(name).ok_or_else(|| {
+            format!("the unit `{name}` is not defined in <ssd:Units>: define it or set suppressUnitConversion=\"true\"")
+        })
+    };
+    let (a, b) = (get(from)?, get(to)?);
+    if a.exponents != b.exponents {
+        return Err(format!(
+            "`{from}` cannot be converted to `{to}`: they measure different quantities"
+        )
+        .into());
+    }
+    Ok((a.factor / b.factor, (a.offset - b.offset) / b.factor))
+}
+
 fn collect(
     system: &System,
     path: &str,
-    wiring: &mut Wiring,
-    components: &mut Vec<FlatComponent>,
-    systems: &mut Vec<String>,
-    bindings: &mut Vec<(usize, String, String)>,
     depth: usize,
+    units: &HashMap<String, Unit>,
+    out: &mut Collected,
 ) -> Result {
-    systems.push(path.to_string());
+    out.systems.push(path.to_string());
     for (name, value) in &system.parameters {
-        bindings.push((depth, qualify(path, Some(name)), value.clone()));
+        out.bindings
+            .push((depth, qualify(path, Some(name)), value.clone()));
     }
     for c in &system.connections {
-        let end = (
-            qualify(path, c.end.element.as_deref()),
-            c.end.connector.clone(),
+        let (start_role, start_unit) = role(system, &c.start);
+        let (end_role, end_unit) = role(system, &c.end);
+        let written = format!(
+            "the connection {} -> {} in system {}",
+            describe_end(path, &c.start),
+            describe_end(path, &c.end),
+            system.name
         );
+        // The standard: start and end say nothing of the direction; the connectors' kinds do.
+        let (from, to, from_unit, to_unit) = match (start_role, end_role) {
+            (Some(false), Some(true)) => {
+                out.notes.push(format!(
+                    "{written} is written end to start: read as {} -> {} (the kinds of the connectors give the direction)",
+                    describe_end(path, &c.end),
+                    describe_end(path, &c.start)
+                ));
+                (&c.end, &c.start, end_unit, start_unit)
+            }
+            (Some(a), Some(b)) if a == b => {
+                let what = if a { "two sources" } else { "two sinks" };
+                return Err(format!(
+                    "{written} joins {what} (see the connectors' kinds): it cannot carry a value"
+                )
+                .into());
+            }
+            _ => (&c.start, &c.end, start_unit, end_unit),
+        };
+        let mut transformation = (c.factor, c.offset);
+        if let (false, Some(a), Some(b)) = (c.suppress_unit_conversion, &from_unit, &to_unit) {
+            if a != b {
+                let converted = conversion(units, a, b).map_err(|e| format!("{written}: {e}"))?;
+                out.notes.push(format!(
+                    "{written}: unit conversion {a} -> {b} ({b} = {} * {a} + {})",
+                    converted.0, converted.1
+                ));
+                transformation = compose(converted, transformation);
+            }
+        }
+        let end = (qualify(path, to.element.as_deref()), to.connector.clone());
         let start = (
-            qualify(path, c.start.element.as_deref()),
-            c.start.connector.clone(),
+            qualify(path, from.element.as_deref()),
+            from.connector.clone(),
         );
-        if wiring
-            .insert(end.clone(), (start.0, start.1, c.factor, c.offset))
+        if out
+            .wiring
+            .insert(
+                end.clone(),
+                (start.0, start.1, transformation.0, transformation.1),
+            )
             .is_some()
         {
             return Err(format!(
-                "{}.{} is the end of two connections in system {}",
-                end.0, end.1, system.name
+                "{} is the end of two connections in system {}",
+                describe(&end),
+                system.name
             )
             .into());
         }
@@ -517,24 +678,18 @@ fn collect(
             Element::Component(c) => {
                 let p = qualify(path, Some(&c.name));
                 for (name, value) in &c.parameters {
-                    bindings.push((depth + 1, format!("{p}.{name}"), value.clone()));
+                    out.bindings
+                        .push((depth + 1, format!("{p}.{name}"), value.clone()));
                 }
-                components.push(FlatComponent {
+                out.components.push(FlatComponent {
                     path: p,
                     source: c.source.clone(),
+                    implementation: c.implementation.clone(),
                     parameters: Vec::new(),
                     inputs: Vec::new(),
                 });
             }
-            Element::System(s) => collect(
-                s,
-                &qualify(path, Some(&s.name)),
-                wiring,
-                components,
-                systems,
-                bindings,
-                depth + 1,
-            )?,
+            Element::System(s) => collect(s, &qualify(path, Some(&s.name)), depth + 1, units, out)?,
         }
     }
     Ok(())
@@ -571,6 +726,54 @@ fn compose(inner: (f64, f64), outer: (f64, f64)) -> (f64, f64) {
     }
 }
 
+/// A component the master adds to the system (an amplifier card between the command and a
+/// valve's coils): each of its `outputs` (output, connector inside the system, factor,
+/// offset) drives that connector, replacing what was connected to it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Inserted {
+    pub name: String,
+    pub source: PathBuf,
+    pub outputs: Vec<(String, String, f64, f64)>,
+}
+
+/// The master's ports on a system: `drive` names connectors it sets (a top input, or any
+/// component or system connector inside; a connection that ended there, a stimulus, is
+/// removed and a note says so), `read` connectors it reads besides the top outputs (a
+/// component's output, or a system connector inside), `insert` components it adds.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Ports {
+    pub drive: Vec<String>,
+    pub read: Vec<String>,
+    pub insert: Vec<Inserted>,
+}
+
+impl SystemDescription {
+    /// The declared unit of a connector named as the master names them ([`Flat::with_ports`]).
+    pub fn unit_of(&self, name: &str) -> Option<String> {
+        let (element, connector) = locate(&self.system, name);
+        let mut connectors = &self.system.connectors;
+        let mut system = &self.system;
+        if !element.is_empty() {
+            for part in element.split('.') {
+                match system.elements.iter().find(|e| match e {
+                    Element::Component(c) => c.name == part,
+                    Element::System(s) => s.name == part,
+                })? {
+                    Element::Component(c) => connectors = &c.connectors,
+                    Element::System(s) => {
+                        connectors = &s.connectors;
+                        system = s;
+                    }
+                }
+            }
+        }
+        connectors
+            .iter()
+            .find(|c| c.name == connector)
+            .and_then(|c| c.unit.clone())
+    }
+}
+
 /// A connector named by the master: a connector of the top system (`command`), else the
 /// qualified connector of an element inside it (`axis.valve.i`, `axis.x`).
 fn locate(top: &System, name: &str) -> (String, String) {
@@ -584,40 +787,78 @@ fn locate(top: &System, name: &str) -> (String, String) {
 }
 
 impl Flat {
-    /// The system as its connectors give it: the top inputs in, the top outputs out.
+    /// The system as its connectors give it: the top inputs in, the top outputs out; every
+    /// component input taken to feed its outputs directly.
     pub fn new(description: &SystemDescription) -> Result<Flat> {
-        Flat::with_ports(description, &[], &[])
+        Flat::with_ports(description, &Ports::default(), &|_, _| true)
     }
 
-    /// The system with the master's ports: `drive` names connectors the master sets (a top
-    /// input, or any component or system connector inside; a connection that ended there, a
-    /// stimulus, is removed and a note says so), `read` names connectors it reads besides the
-    /// top outputs (a component's output, or a system connector inside).
+    /// The system with the master's [`Ports`]. `feedthrough(c, x)`
+    /// says whether an output of component `c` depends directly on its input `x` (its
+    /// ModelStructure), which decides the stepping order.
     pub fn with_ports(
         description: &SystemDescription,
-        drive: &[String],
-        read: &[String],
+        ports: &Ports,
+        feedthrough: &dyn Fn(&FlatComponent, &str) -> bool,
     ) -> Result<Flat> {
+        let (drive, read) = (&ports.drive, &ports.read);
         let top = &description.system;
-        let mut wiring = Wiring::new();
-        let mut components = Vec::new();
-        let mut systems = Vec::new();
-        let mut bindings = Vec::new();
-        collect(
-            top,
-            "",
-            &mut wiring,
-            &mut components,
-            &mut systems,
-            &mut bindings,
-            0,
-        )?;
+        let mut collected = Collected::default();
+        collect(top, "", 0, &description.units, &mut collected)?;
+        let Collected {
+            mut wiring,
+            mut components,
+            systems,
+            mut bindings,
+            mut notes,
+        } = collected;
+        for inserted in &ports.insert {
+            let taken = components.iter().any(|c| c.path == inserted.name)
+                || systems.contains(&inserted.name);
+            if taken || inserted.name.is_empty() || inserted.name.contains('.') {
+                return Err(format!(
+                    "cannot add the component `{}`: the system has an element of that name (or it is not a plain name)",
+                    inserted.name
+                )
+                .into());
+            }
+            components.push(FlatComponent {
+                path: inserted.name.clone(),
+                source: inserted.source.clone(),
+                implementation: None,
+                parameters: Vec::new(),
+                inputs: Vec::new(),
+            });
+            for (output, target, factor, offset) in &inserted.outputs {
+                let at = locate(top, target);
+                let known = at.0.is_empty()
+                    || components.iter().any(|c| c.path == at.0)
+                    || systems.contains(&at.0);
+                if !known {
+                    return Err(format!(
+                        "{}.{output} -> {target}: the system has no element {}",
+                        inserted.name, at.0
+                    )
+                    .into());
+                }
+                if let Some((element, connector, _, _)) = wiring.remove(&at) {
+                    notes.push(format!(
+                        "{target}: the connection from {} into it is replaced by {}.{output}",
+                        describe(&(element, connector)),
+                        inserted.name
+                    ));
+                }
+                wiring.insert(
+                    at,
+                    (inserted.name.clone(), output.clone(), *factor, *offset),
+                );
+            }
+        }
         let index: HashMap<String, usize> = components
             .iter()
             .enumerate()
             .map(|(i, c)| (c.path.clone(), i))
             .collect();
-        let mut notes = Vec::new();
         let mut driven: HashMap<(String, String), String> = HashMap::new();
         for name in drive {
             let at = locate(top, name);
@@ -755,7 +996,14 @@ impl Flat {
             let variable = name[owner.path.len() + 1..].to_string();
             owner.parameters.push((variable, value));
         }
-        let (order, delayed) = gauss_seidel_order(&components);
+        let (order, delayed, lagged) = gauss_seidel_order(&components, feedthrough);
+        for (i, inputs) in lagged {
+            notes.push(format!(
+                "{} steps before the component(s) its input(s) {} come from: it takes their values of the previous communication step, and none of its outputs depends on them directly (ModelStructure), so this is no algebraic loop",
+                components[i].path,
+                inputs.join(", ")
+            ));
+        }
         let renumber: HashMap<usize, usize> = order
             .iter()
             .enumerate()
@@ -786,48 +1034,82 @@ impl Flat {
     }
 }
 
-/// The order to step the components in: each after the components it takes inputs from (a
-/// depth-first topological order, stable in the order of the description). A connection that
-/// closes a loop is delayed by one communication step; the first one found on the way is the
-/// one broken, and it is named.
-fn gauss_seidel_order(components: &[FlatComponent]) -> (Vec<usize>, Vec<(usize, String)>) {
-    #[derive(Clone, Copy, PartialEq)]
-    enum Mark {
-        New,
-        Open,
-        Done,
-    }
-    let mut mark = vec![Mark::New; components.len()];
-    let mut order = Vec::with_capacity(components.len());
-    let mut delayed = BTreeSet::new();
-    fn visit(
-        i: usize,
-        components: &[FlatComponent],
-        mark: &mut [Mark],
-        order: &mut Vec<usize>,
-        delayed: &mut BTreeSet<(usize, String)>,
-    ) {
-        mark[i] = Mark::Open;
-        for (input, source) in &components[i].inputs {
-            if let Some(j) = source.component {
-                match mark[j] {
-                    Mark::New => visit(j, components, mark, order, delayed),
-                    Mark::Open => {
-                        delayed.insert((i, input.clone()));
+/// The order to step the components in, and the inputs that take a value of the previous
+/// step. An input is *direct* when an output of its component depends on it (ModelStructure):
+/// its source must step first, or the input lags. The order is a topological order of the
+/// direct connections (Kahn's, among the components ready the one with the fewest sources
+/// still to step, then the first in the description), so a source whose outputs depend on no
+/// input (a state) steps first. A cycle of direct connections is an algebraic loop: it is
+/// broken at the first component of the description still waiting, whose waiting direct
+/// inputs take the previous step's value (returned, to be named); the other lagging inputs,
+/// which no output depends on, are returned per component.
+#[allow(clippy::type_complexity)]
+fn gauss_seidel_order(
+    components: &[FlatComponent],
+    feedthrough: &dyn Fn(&FlatComponent, &str) -> bool,
+) -> (Vec<usize>, Vec<(usize, String)>, Vec<(usize, Vec<String>)>) {
+    let n = components.len();
+    // (input, source component, direct)
+    let edges: Vec<Vec<(&str, usize, bool)>> = components
+        .iter()
+        .map(|c| {
+            c.inputs
+                .iter()
+                .filter_map(|(input, s)| {
+                    s.component
+                        .map(|j| (input.as_str(), j, feedthrough(c, input)))
+                })
+                .collect()
+        })
+        .collect();
+    let mut done = vec![false; n];
+    let mut order = Vec::with_capacity(n);
+    let mut delayed = Vec::new();
+    while order.len() < n {
+        let waiting = |i: usize, direct: bool, done: &[bool]| {
+            edges[i]
+                .iter()
+                .filter(|(_, j, d)| *d == direct && !done[*j])
+                .count()
+        };
+        let next = (0..n)
+            .filter(|&i| !done[i] && waiting(i, true, &done) == 0)
+            .min_by_key(|&i| (waiting(i, false, &done), i));
+        let i = match next {
+            Some(i) => i,
+            None => {
+                let Some(i) = (0..n).find(|&i| !done[i]) else {
+                    break;
+                };
+                for (input, j, direct) in &edges[i] {
+                    if *direct && !done[*j] {
+                        delayed.push((i, input.to_string()));
                     }
-                    Mark::Done => {}
                 }
+                i
             }
-        }
-        mark[i] = Mark::Done;
+        };
+        done[i] = true;
         order.push(i);
     }
-    for i in 0..components.len() {
-        if mark[i] == Mark::New {
-            visit(i, components, &mut mark, &mut order, &mut delayed);
+    let position: Vec<usize> = {
+        let mut p = vec![0; n];
+        for (k, &i) in order.iter().enumerate() {
+            p[i] = k;
         }
-    }
-    (order, delayed.into_iter().collect())
+        p
+    };
+    let lagged = (0..n)
+        .filter_map(|i| {
+            let late: Vec<String> = edges[i]
+                .iter()
+                .filter(|(_, j, direct)| !direct && position[*j] >= position[i])
+                .map(|(input, _, _)| input.to_string())
+                .collect();
+            (!late.is_empty()).then_some((i, late))
+        })
+        .collect();
+    (order, delayed, lagged)
 }
 
 #[cfg(test)]
@@ -920,6 +1202,37 @@ mod tests {
         Flat::new(&SystemDescription::parse(NESTED, Path::new("/d")).unwrap()).unwrap()
     }
 
+    fn component<'a>(f: &'a Flat, path: &str) -> &'a FlatComponent {
+        f.components.iter().find(|c| c.path == path).unwrap()
+    }
+
+    #[test]
+    fn model_structure_orders_the_loop_and_only_a_direct_cycle_is_an_algebraic_loop() {
+        let d = SystemDescription::parse(NESTED, Path::new("/d")).unwrap();
+        // The valve's flow depends on the pressure at once; the cylinder's outputs are states.
+        let valve_only = |c: &FlatComponent, input: &str| c.path == "axis.valve" && input == "p";
+        let f = Flat::with_ports(&d, &Ports::default(), &valve_only).unwrap();
+        let paths: Vec<&str> = f.components.iter().map(|c| c.path.as_str()).collect();
+        assert_eq!(paths, ["axis.cylinder", "axis.valve"]);
+        assert!(f.delayed.is_empty(), "no algebraic loop: {:?}", f.delayed);
+        assert!(
+            f.notes.iter().any(|n| n.starts_with(
+                "axis.cylinder steps before the component(s) its input(s) q come from"
+            ) && n.contains("no algebraic loop")),
+            "{:?}",
+            f.notes
+        );
+        // The other way round the valve's pressure input lags instead, still no loop.
+        let cylinder_only =
+            |c: &FlatComponent, input: &str| c.path == "axis.cylinder" && input == "q";
+        let f = Flat::with_ports(&d, &Ports::default(), &cylinder_only).unwrap();
+        assert_eq!(f.components[0].path, "axis.valve");
+        assert!(f.delayed.is_empty());
+        // Both direct: an algebraic loop, broken at a named input.
+        let f = Flat::with_ports(&d, &Ports::default(), &|_, _| true).unwrap();
+        assert_eq!(f.delayed, vec![("axis.cylinder".into(), "q".into())]);
+    }
+
     #[test]
     fn reads_nested_systems_connectors_and_the_default_experiment() {
         let d = SystemDescription::parse(NESTED, Path::new("/d")).unwrap();
@@ -949,13 +1262,13 @@ mod tests {
     fn resolves_sources_through_system_connectors_composing_transformations() {
         let f = flat();
         let paths: Vec<&str> = f.components.iter().map(|c| c.path.as_str()).collect();
-        // The valve's flow feeds the cylinder, whose pressure feeds the valve back: a loop,
-        // broken at the valve's pressure input (found first from the cylinder, the first
-        // component of the description), so the valve steps first on the pressure of the
-        // previous step and the cylinder then on the valve's new flow.
-        assert_eq!(paths, ["axis.valve", "axis.cylinder"]);
-        assert_eq!(f.delayed, vec![("axis.valve".into(), "p".into())]);
-        let valve = &f.components[0];
+        // The valve's flow feeds the cylinder, whose pressure feeds the valve back: with every
+        // input taken as direct (no ModelStructure), an algebraic loop, broken at the first
+        // component of the description, the cylinder: it steps first on the flow of the
+        // previous step, the valve then on the cylinder's new pressure.
+        assert_eq!(paths, ["axis.cylinder", "axis.valve"]);
+        assert_eq!(f.delayed, vec![("axis.cylinder".into(), "q".into())]);
+        let valve = &f.components[1];
         // command → ×0.5 + 1 → axis.i_cmd → ×80 + 2 → valve.i: 40·command + 82.
         assert_eq!(
             valve.inputs[0],
@@ -969,14 +1282,14 @@ mod tests {
                 }
             )
         );
-        assert_eq!(valve.inputs[1].1.component, Some(1));
-        assert_eq!(f.components[1].inputs[0].1.component, Some(0));
+        assert_eq!(valve.inputs[1].1.component, Some(0));
+        assert_eq!(f.components[0].inputs[0].1.component, Some(1));
         assert_eq!(
             f.outputs,
             vec![(
                 "position".to_string(),
                 Source {
-                    component: Some(1),
+                    component: Some(0),
                     connector: "x".into(),
                     factor: 1000.0,
                     offset: 0.0
@@ -988,7 +1301,7 @@ mod tests {
     #[test]
     fn an_outer_binding_overrides_an_inner_one() {
         let f = flat();
-        let valve = &f.components[0];
+        let valve = component(&f, "axis.valve");
         let gain: Vec<&str> = valve
             .parameters
             .iter()
@@ -1006,7 +1319,7 @@ mod tests {
                 .contains(&("dead_band".into(), "0.1".into()))
         );
         assert_eq!(
-            f.components[1].parameters,
+            component(&f, "axis.cylinder").parameters,
             vec![("mass".into(), "20".into())]
         );
     }
@@ -1030,22 +1343,6 @@ mod tests {
         let e = refused(r#"<ssd:Annotations/>"#, r#"<ssd:SignalDictionaries/>"#);
         assert!(
             e.contains("<SignalDictionaries> in system top: signal dictionaries"),
-            "{e}"
-        );
-        let e = refused(
-            r#"implementation="CoSimulation""#,
-            r#"implementation="ModelExchange""#,
-        );
-        assert!(
-            e.contains(r#"<Component name="cylinder" implementation="ModelExchange">"#),
-            "{e}"
-        );
-        let e = refused(
-            r#"<ssd:DefaultExperiment startTime="0" stopTime="4"/>"#,
-            r#"<ssd:Units/>"#,
-        );
-        assert!(
-            e.contains("<Units> in the system structure description: unit conversion"),
             "{e}"
         );
         let e = refused(
@@ -1093,7 +1390,7 @@ mod tests {
         std::fs::write(dir.join("SystemStructure.ssd"), text).unwrap();
         let f = Flat::new(&SystemDescription::read(&dir).unwrap()).unwrap();
         std::fs::remove_dir_all(&dir).unwrap();
-        let valve = &f.components[0];
+        let valve = component(&f, "axis.valve");
         assert_eq!(valve.source, dir.join("resources/valve.fmu"));
         let dead_band: Vec<&str> = valve
             .parameters
@@ -1102,6 +1399,99 @@ mod tests {
             .map(|(_, v)| v.as_str())
             .collect();
         assert_eq!(dead_band, ["0.1", "0.25"]);
+    }
+
+    /// A cylinder's position in m to a system output in mm (a unit conversion), its velocity
+    /// through a connection written end to start, its pressure with the conversion suppressed.
+    const UNITS: &str = r#"<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="u">
+  <ssd:System name="bench">
+    <ssd:Connectors>
+      <ssd:Connector name="position" kind="output"><ssc:Real unit="mm"/></ssd:Connector>
+      <ssd:Connector name="velocity" kind="output"><ssc:Real unit="m/s"/></ssd:Connector>
+      <ssd:Connector name="pressure" kind="output"><ssc:Real unit="bar"/></ssd:Connector>
+      <ssd:Connector name="temperature" kind="output"><ssc:Real unit="degC"/></ssd:Connector>
+    </ssd:Connectors>
+    <ssd:Elements>
+      <ssd:Component name="cylinder" source="c.fmu">
+        <ssd:Connectors>
+          <ssd:Connector name="x" kind="output"><ssc:Real unit="m"/></ssd:Connector>
+          <ssd:Connector name="v" kind="output"><ssc:Real unit="m/s"/></ssd:Connector>
+          <ssd:Connector name="p" kind="output"><ssc:Real unit="Pa"/></ssd:Connector>
+          <ssd:Connector name="T" kind="output"><ssc:Real unit="K"/></ssd:Connector>
+        </ssd:Connectors>
+      </ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="cylinder" startConnector="x" endConnector="position"/>
+      <ssd:Connection startConnector="velocity" endElement="cylinder" endConnector="v"/>
+      <ssd:Connection startElement="cylinder" startConnector="p" endConnector="pressure" suppressUnitConversion="true">
+        <ssc:LinearTransformation factor="1e-5"/>
+      </ssd:Connection>
+      <ssd:Connection startElement="cylinder" startConnector="T" endConnector="temperature"/>
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:Units>
+    <ssc:Unit name="m"><ssc:BaseUnit m="1"/></ssc:Unit>
+    <ssc:Unit name="mm"><ssc:BaseUnit m="1" factor="0.001"/></ssc:Unit>
+    <ssc:Unit name="m/s"><ssc:BaseUnit m="1" s="-1"/></ssc:Unit>
+    <ssc:Unit name="Pa"><ssc:BaseUnit kg="1" m="-1" s="-2"/></ssc:Unit>
+    <ssc:Unit name="bar"><ssc:BaseUnit kg="1" m="-1" s="-2" factor="1e5"/></ssc:Unit>
+    <ssc:Unit name="K"><ssc:BaseUnit K="1"/></ssc:Unit>
+    <ssc:Unit name="degC"><ssc:BaseUnit K="1" offset="273.15"/></ssc:Unit>
+  </ssd:Units>
+</ssd:SystemStructureDescription>"#;
+
+    #[test]
+    fn connector_units_convert_and_the_kinds_give_the_direction() {
+        let f = Flat::new(&SystemDescription::parse(UNITS, Path::new("/d")).unwrap()).unwrap();
+        let out = |name: &str| {
+            let (_, s) = f.outputs.iter().find(|(n, _)| n == name).unwrap();
+            (s.connector.as_str(), s.factor, s.offset)
+        };
+        assert_eq!(out("position"), ("x", 1000.0, 0.0));
+        assert_eq!(out("velocity"), ("v", 1.0, 0.0));
+        assert_eq!(
+            out("pressure"),
+            ("p", 1e-5, 0.0),
+            "the conversion suppressed"
+        );
+        assert_eq!(out("temperature"), ("T", 1.0, -273.15));
+        assert!(
+            f.notes.iter().any(|n| n.contains(
+                "the connection velocity of the top system -> cylinder.v in system bench is written end to start: read as cylinder.v -> velocity of the top system"
+            )),
+            "{:?}",
+            f.notes
+        );
+        assert!(
+            f.notes
+                .iter()
+                .any(|n| n.contains("unit conversion m -> mm")),
+            "{:?}",
+            f.notes
+        );
+        let refused = |from: &str, to: &str| {
+            assert!(UNITS.contains(from), "{from}");
+            let text = UNITS.replacen(from, to, 1);
+            let d = SystemDescription::parse(&text, Path::new("/d"));
+            d.and_then(|d| Flat::new(&d)).unwrap_err().to_string()
+        };
+        let e = refused(r#"<ssc:Real unit="mm"/>"#, r#"<ssc:Real unit="inch"/>"#);
+        assert!(
+            e.contains("the unit `inch` is not defined in <ssd:Units>"),
+            "{e}"
+        );
+        let e = refused(r#"<ssc:Real unit="mm"/>"#, r#"<ssc:Real unit="K"/>"#);
+        assert!(
+            e.contains("`m` cannot be converted to `K`: they measure different quantities"),
+            "{e}"
+        );
+        let e = refused(
+            r#"<ssd:Connector name="velocity" kind="output">"#,
+            r#"<ssd:Connector name="velocity" kind="input">"#,
+        );
+        assert!(e.contains("joins two sources"), "{e}");
     }
 
     #[test]
