@@ -6,12 +6,9 @@
 //! allocator is its library's, not counted here: tests/no_alloc.rs checks the FMU.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-#[path = "../../tests/support/counting_alloc.rs"]
-mod counting_alloc;
-
 use closed_loop::plant::{PlantModel, SystemPlant, Wiring};
 use closed_loop::system::Ports;
-use counting_alloc::{CountingAllocator, count_allocations};
+use fmi_test_support::alloc::{CountingAllocator, count_allocations};
 
 #[global_allocator]
 static ALLOCATOR: CountingAllocator = CountingAllocator;
