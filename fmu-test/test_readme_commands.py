@@ -15,16 +15,16 @@ README = os.path.join(ROOT, "README.md")
 
 
 def shell_commands(text):
-    """The command lines of the README's ```sh blocks, and of its ```text blocks the lines a
-    `$ ` prompt marks; continuation lines joined; comments dropped."""
+    """The command lines of the README's ```sh blocks, and of its ```text and untagged blocks
+    the lines a `$ ` prompt marks; continuation lines joined; comments dropped."""
     commands, block, joined = [], None, ""
     for line in text.splitlines():
         if line.startswith("```"):
             block = line[3:].strip() if block is None else None
             continue
-        if block not in ("sh", "bash", "text"):
+        if block not in ("sh", "bash", "text", ""):
             continue
-        if block == "text" and not joined:
+        if block in ("text", "") and not joined:
             if not line.startswith("$ "):
                 continue
             line = line[2:]
@@ -82,6 +82,11 @@ RUNNERS = [
     # `cargo xtask loop` builds the FMUs and runs `closed-loop loop`, as this test does.
     (r"^cargo xtask loop --plant VendorCylinder\.fmu --input i_coil:80 --position rod_position:2 --param x_start=0\.05",
      evidence("master/tests/vendor_plants.rs", '"loop"', "i_coil:80", "rod_position:2", "x_start=0.05")),
+    (r"^LD_PRELOAD=\S+ cargo xtask loop --plant target/vendor-plants/build/valve_cylinder\.ssp "
+     r"--amplifier target/fmu/valve_amplifier\.fmu --coils axis\.coil_a,axis\.coil_b "
+     r"--position position:0\.002 --velocity velocity:2 --substeps 2$",
+     evidence("master/tests/vendor_plants.rs", "fn the_valve_and_cylinder_bench_through_the_amplifier_identifies_and_tracks",
+              '"axis.coil_a,axis.coil_b"', '"position:0.002"', '"velocity:2"', '"--substeps"')),
 ]
 
 
@@ -110,3 +115,4 @@ def test_readme_command_runs(command, tmp_path):
 def test_the_extraction_reads_prompts_continuations_and_comments():
     text = "```sh\ncargo a  # x\n# only a comment\n```\n```text\n$ cargo b \\\n  --c\nout\n```\n```python\ncargo d\n```\n"
     assert shell_commands(text) == ["cargo a", "cargo b --c"]
+    assert shell_commands("```\n$ X=1 cargo e\nout\n```\n") == ["X=1 cargo e"]
