@@ -32,12 +32,11 @@ fn the_cores_parameters_are_generated_from_the_table() {
 #[test]
 fn the_c_headers_parameters_are_generated_from_the_table() {
     let path = control("include/tsmcspo_control.h");
-    let header = std::fs::read_to_string(&path).unwrap();
-    let (head, rest) = header.split_once(BEGIN).expect("the BEGIN marker");
-    let (_, tail) = rest.split_once(END).expect("the END marker");
     let block = fmi_core::codegen::parameters::c_parameters(&DESCRIPTION, "tsmcspo").unwrap();
-    let fresh = format!("{head}{BEGIN}{block}{END}{tail}");
-    assert_eq!(devtools::golden::check_exact(&path, &fresh), Ok(()));
+    assert_eq!(
+        devtools::golden::check_block(&path, BEGIN, END, &block),
+        Ok(())
+    );
 }
 
 /// The FMU reads the core's parameters from its values by value reference: every field equals

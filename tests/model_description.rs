@@ -2,6 +2,7 @@
 //! the hash of the description. When the variable table changes this test fails; refresh the
 //! copy with `UPDATE_GOLDEN=1 cargo test -p tsmcspo --test model_description` and review the diff
 //! (the same switch as for every golden file, see `devtools::golden`).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 #[test]
 fn reviewed_model_description_is_current() {
@@ -93,5 +94,26 @@ fn every_output_declares_its_dependencies() {
             outputs.contains(&(name.to_string(), String::new())),
             "{name}: {outputs:?}"
         );
+    }
+}
+
+/// docs/INTERFACE.md lists every variable of both FMUs: those its own tables do not list are the
+/// generated table of each FMU's block, refreshed with the reviewed copies.
+#[test]
+fn the_interface_document_lists_every_variable() {
+    const BEGIN: &str = "<!-- BEGIN generated";
+    const END: &str = "<!-- END generated -->\n";
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/INTERFACE.md");
+    for (fmu, table) in [
+        ("tsmcspo", &tsmcspo::variables::DESCRIPTION),
+        ("hydraulic_servo", &hydraulic_servo::variables::DESCRIPTION),
+    ] {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let hand_written = fmi_core::codegen::interface::hand_written_rows(&text, BEGIN, END);
+        let fresh = fmi_core::codegen::interface::table(table, &hand_written);
+        let begin =
+            format!("{BEGIN} from the variable table of {fmu} (tests/model_description.rs) -->\n");
+        let result = devtools::golden::check_block(&path, &begin, END, &fresh);
+        assert_eq!(result, Ok(()), "{fmu}");
     }
 }

@@ -34,6 +34,17 @@ pub fn check_exact(path: &Path, fresh: &str) -> Result<(), String> {
     check_or_update(path, updating(), fresh)
 }
 
+/// Checks that the block of `path` between the lines `begin` and `end` is exactly `fresh`
+/// (after rewriting the block when [`updating`]); the rest of the file is written by hand.
+pub fn check_block(path: &Path, begin: &str, end: &str, fresh: &str) -> Result<(), String> {
+    let text =
+        std::fs::read_to_string(path).map_err(|e| format!("reading {}: {e}", path.display()))?;
+    let missing = |marker: &str| format!("{}: no line {marker:?}", path.display());
+    let (head, rest) = text.split_once(begin).ok_or_else(|| missing(begin))?;
+    let (_, tail) = rest.split_once(end).ok_or_else(|| missing(end))?;
+    check_exact(path, &format!("{head}{begin}{fresh}{end}{tail}"))
+}
+
 /// A reviewed copy of a generated modelDescription.xml of either standard: `xml` carries
 /// `identity` in its `attribute` (FMI 2.0 `guid`, FMI 3.0 `instantiationToken`), `identity` is
 /// `hash` of `xml` with that attribute emptied, and `path` holds exactly `xml` ([`check_exact`]).

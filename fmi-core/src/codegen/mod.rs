@@ -11,6 +11,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 pub mod html;
+pub mod interface;
 pub mod parameters;
 pub mod xml;
 
