@@ -1,4 +1,4 @@
-//! The FMU `valve_amplifier`: a proportional-valve amplifier card. A bipolar command u [V]
+//! The FMU `valve_amplifier`: a proportional-valve amplifier card. A bipolar command u \[V\]
 //! becomes the currents of a two-coil valve's solenoids, i_a for u > 0 and i_b for u < 0, with
 //! gain, dead-band jump, saturation, command ramp and dither (`card`).
 //!

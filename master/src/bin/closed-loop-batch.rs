@@ -191,8 +191,8 @@ fn one_run(loaded: &Loaded, run: &Map<String, Json>, u_max: f64) -> Result<Json>
     summary(&trace, run, u_max_of(&cfg, u_max))
 }
 
-/// A chunk's `plant_mapping`: {"input": "NAME[:GAIN[:OFFSET]]", "position": "NAME[:GAIN]",
-/// "velocity": "NAME[:GAIN]" (optional)}, the command line's form.
+/// A chunk's `plant_mapping`: `{"input": "NAME[:GAIN[:OFFSET]]", "position": "NAME[:GAIN]",
+/// "velocity": "NAME[:GAIN]" (optional)}`, the command line's form.
 /// A system's plant_mapping may also put an amplifier card before the coils and step the
 /// components finer: "amplifier": PATH, "coils": "A,B" (the command then goes to its `u`
 /// unless "input" says otherwise), "substeps": N.
