@@ -114,27 +114,104 @@ const SKIPPED: &[&str] = &[
     "MetaData",
 ];
 
-fn refuse(node: &Node, inside: &str) -> Result {
-    Err(refusal(node, inside))
+/// An attribute, and whether a value of it is refused.
+type RefusedValue = (&'static str, fn(&str) -> bool);
+
+/// One thing this reader refuses: an element (only when its attribute has a refused value, if
+/// the row names one), what is not supported about it, and what to do instead.
+struct Refused {
+    element: &'static str,
+    attribute: Option<RefusedValue>,
+    what: &'static str,
+    instead: &'static str,
 }
 
-fn refusal(node: &Node, inside: &str) -> Box<dyn std::error::Error + Send + Sync> {
-    let what = match node.name.as_str() {
-        "SignalDictionaries" | "SignalDictionaryReference" => {
-            "signal dictionaries are not supported: connect the signals directly"
+impl Refused {
+    const fn element(element: &'static str, what: &'static str, instead: &'static str) -> Self {
+        Refused {
+            element,
+            attribute: None,
+            what,
+            instead,
         }
-        "ParameterMapping" => {
-            "parameter mappings are not supported: give the parameters their connectors' names"
+    }
+
+    const fn value(
+        element: &'static str,
+        attribute: RefusedValue,
+        what: &'static str,
+        instead: &'static str,
+    ) -> Self {
+        Refused {
+            element,
+            attribute: Some(attribute),
+            what,
+            instead,
         }
-        "BooleanMappingTransformation"
-        | "IntegerMappingTransformation"
-        | "EnumerationMappingTransformation" => {
-            "only LinearTransformation is supported on a connection"
+    }
+}
+
+const FMU_TYPE: &str = "application/x-fmu-sharedlibrary";
+const SIGNAL_DICTIONARIES: &str = "signal dictionaries are not supported";
+const LINEAR_ONLY: &str = "only LinearTransformation is supported on a connection";
+const CONVERT_IN_A_COMPONENT: &str = "convert the values in a component";
+
+/// Everything the reader refuses, one row each; an element no row names and no reader takes
+/// is refused as unknown.
+#[rustfmt::skip]
+const REFUSED: &[Refused] = &[
+    Refused::element("SignalDictionaries", SIGNAL_DICTIONARIES, "connect the signals directly"),
+    Refused::element("SignalDictionaryReference", SIGNAL_DICTIONARIES, "connect the signals directly"),
+    Refused::element("ParameterMapping", "parameter mappings are not supported", "give the parameters their connectors' names"),
+    Refused::element("BooleanMappingTransformation", LINEAR_ONLY, CONVERT_IN_A_COMPONENT),
+    Refused::element("IntegerMappingTransformation", LINEAR_ONLY, CONVERT_IN_A_COMPONENT),
+    Refused::element("EnumerationMappingTransformation", LINEAR_ONLY, CONVERT_IN_A_COMPONENT),
+    Refused::element("BaseUnit", "a unit needs exactly one <ssc:BaseUnit>", "put it inside its <ssc:Unit>"),
+    Refused::value("Component", ("type", |t| t != FMU_TYPE), "only FMUs (application/x-fmu-sharedlibrary) are supported", "put a nested system inline"),
+    Refused::value("ParameterBinding", ("sourceBase", |b| b == "component"), "a parameter source inside the component's FMU is not supported", "extract the .ssv and bind it from the SSD"),
+    Refused::value("ParameterBinding", ("source", |s| s.starts_with('#')), "a reference into the document is not supported", "give the .ssv file or the values inline"),
+];
+
+/// The row of [`REFUSED`] that refuses `node` in `inside`, as a message: the element with its
+/// name and the refused attribute, where it is, what is not supported and what to do.
+fn refusal(node: &Node, inside: &str) -> Option<String> {
+    REFUSED.iter().find_map(|row| {
+        if row.element != node.name {
+            return None;
         }
-        "BaseUnit" => "a unit needs exactly one <ssc:BaseUnit>",
-        _ => "not an element this reader knows",
-    };
-    format!("<{}> in {inside}: {what}", node.name).into()
+        let mut shown = String::new();
+        if let Some(name) = node.attr("name") {
+            shown += &format!(" name=\"{name}\"");
+        }
+        if let Some((key, refused)) = row.attribute {
+            let value = node.attr(key).filter(|v| refused(v))?;
+            shown += &format!(" {key}=\"{value}\"");
+        }
+        Some(format!(
+            "<{}{shown}> in {inside}: {}; {}",
+            node.name, row.what, row.instead
+        ))
+    })
+}
+
+/// Refuses `node` if a row of [`REFUSED`] names it (an element this reader reads otherwise).
+fn check(node: &Node, inside: &str) -> Result {
+    refusal(node, inside).map_or(Ok(()), |e| Err(e.into()))
+}
+
+/// A child no reader takes: skipped if it changes nothing, else refused.
+fn skip_or_refuse(node: &Node, inside: &str) -> Result {
+    if SKIPPED.contains(&node.name.as_str()) {
+        return Ok(());
+    }
+    Err(refusal(node, inside)
+        .unwrap_or_else(|| {
+            format!(
+                "<{}> in {inside}: not an element this reader knows; remove it or ask for it to be supported",
+                node.name
+            )
+        })
+        .into())
 }
 
 /// A connector of a component or a system.
@@ -162,7 +239,8 @@ fn read_units(node: &Node) -> Result<HashMap<String, Unit>> {
     let mut units = HashMap::new();
     for u in &node.children {
         if u.name != "Unit" {
-            refuse(u, "<Units>")?;
+            skip_or_refuse(u, "<Units>")?;
+            continue;
         }
         let name = u.need("name")?;
         let inside = format!("<Unit name=\"{name}\">");
@@ -298,8 +376,7 @@ impl SystemDescription {
                 }
                 "Units" => units = read_units(child)?,
                 "Enumerations" => {}
-                n if SKIPPED.contains(&n) => {}
-                _ => refuse(child, "the system structure description")?,
+                _ => skip_or_refuse(child, "the system structure description")?,
             }
         }
         Ok(SystemDescription {
@@ -315,7 +392,8 @@ fn read_connectors(node: &Node, inside: &str) -> Result<Vec<Connector>> {
     let mut out = Vec::new();
     for c in &node.children {
         if c.name != "Connector" {
-            refuse(c, inside)?;
+            skip_or_refuse(c, inside)?;
+            continue;
         }
         let mut unit = None;
         for t in &c.children {
@@ -323,10 +401,9 @@ fn read_connectors(node: &Node, inside: &str) -> Result<Vec<Connector>> {
                 unit = t.attr("unit").map(str::to_string);
             } else if !matches!(
                 t.name.as_str(),
-                "Real" | "Integer" | "Boolean" | "String" | "Enumeration" | "Binary"
-            ) && !SKIPPED.contains(&t.name.as_str())
-            {
-                refuse(t, &format!("connector {}", c.need("name")?))?;
+                "Integer" | "Boolean" | "String" | "Enumeration" | "Binary"
+            ) {
+                skip_or_refuse(t, &format!("connector {}", c.need("name")?))?;
             }
         }
         out.push(Connector {
@@ -343,28 +420,15 @@ fn read_bindings(node: &Node, dir: &Path, inside: &str) -> Result<Vec<(String, S
     let mut out = Vec::new();
     for b in &node.children {
         if b.name != "ParameterBinding" {
-            refuse(b, inside)?;
+            skip_or_refuse(b, inside)?;
             continue;
         }
-        if b.attr("sourceBase") == Some("component") {
-            return Err(format!(
-                "<ParameterBinding sourceBase=\"component\"> in {inside}: a parameter source inside \
-                 the component's FMU is not supported; extract the .ssv and bind it from the SSD"
-            )
-            .into());
-        }
+        check(b, inside)?;
         // SSP 1.0: the prefix is prepended to every name of the source as it stands ("valve."
         // carries its own dot).
         let prefix = b.attr("prefix").unwrap_or_default();
         let mut set = Vec::new();
         if let Some(source) = b.attr("source") {
-            if source.starts_with('#') {
-                return Err(format!(
-                    "<ParameterBinding source=\"{source}\"> in {inside}: a reference into the \
-                     document is not supported; give the .ssv file or the values inline"
-                )
-                .into());
-            }
             set.extend(read_ssv(&dir.join(source))?);
         }
         for c in &b.children {
@@ -374,8 +438,7 @@ fn read_bindings(node: &Node, dir: &Path, inside: &str) -> Result<Vec<(String, S
                         set.extend(inline_parameter_set(p)?);
                     }
                 }
-                n if SKIPPED.contains(&n) => {}
-                _ => refuse(c, inside)?,
+                _ => skip_or_refuse(c, inside)?,
             }
         }
         out.extend(set.into_iter().map(|(n, v)| (format!("{prefix}{n}"), v)));
@@ -423,16 +486,20 @@ fn read_system(node: &Node, dir: &Path) -> Result<System> {
             "Elements" => {
                 for e in &child.children {
                     system.elements.push(match e.name.as_str() {
-                        "Component" => Element::Component(read_component(e, dir)?),
+                        "Component" => Element::Component(read_component(e, dir, &inside)?),
                         "System" => Element::System(read_system(e, dir)?),
-                        _ => return Err(refusal(e, &inside)),
+                        _ => {
+                            skip_or_refuse(e, &inside)?;
+                            continue;
+                        }
                     });
                 }
             }
             "Connections" => {
                 for c in &child.children {
                     if c.name != "Connection" {
-                        refuse(c, &inside)?;
+                        skip_or_refuse(c, &inside)?;
+                        continue;
                     }
                     let mut connection = Connection {
                         start: read_end(c, "start")?,
@@ -448,33 +515,23 @@ fn read_system(node: &Node, dir: &Path) -> Result<System> {
                                 connection.factor = t.number("factor", 1.0)?;
                                 connection.offset = t.number("offset", 0.0)?;
                             }
-                            n if SKIPPED.contains(&n) => {}
-                            _ => refuse(t, &inside)?,
+                            _ => skip_or_refuse(t, &inside)?,
                         }
                     }
                     system.connections.push(connection);
                 }
             }
-            n if SKIPPED.contains(&n) => {}
-            _ => refuse(child, &inside)?,
+            _ => skip_or_refuse(child, &inside)?,
         }
     }
     Ok(system)
 }
 
-fn read_component(node: &Node, dir: &Path) -> Result<Component> {
+/// A component of the system `system` (for messages).
+fn read_component(node: &Node, dir: &Path, system: &str) -> Result<Component> {
+    check(node, system)?;
     let name = node.need("name")?.to_string();
     let inside = format!("component {name}");
-    let kind = node
-        .attr("type")
-        .unwrap_or("application/x-fmu-sharedlibrary");
-    if kind != "application/x-fmu-sharedlibrary" {
-        return Err(format!(
-            "<Component name=\"{name}\" type=\"{kind}\">: only FMUs \
-             (application/x-fmu-sharedlibrary) are supported; put a nested system inline"
-        )
-        .into());
-    }
     let mut component = Component {
         source: dir.join(node.need("source")?),
         implementation: node.attr("implementation").map(str::to_string),
@@ -486,8 +543,7 @@ fn read_component(node: &Node, dir: &Path) -> Result<Component> {
         match child.name.as_str() {
             "Connectors" => component.connectors = read_connectors(child, &inside)?,
             "ParameterBindings" => component.parameters = read_bindings(child, dir, &inside)?,
-            n if SKIPPED.contains(&n) => {}
-            _ => refuse(child, &inside)?,
+            _ => skip_or_refuse(child, &inside)?,
         }
     }
     Ok(component)
@@ -1330,49 +1386,40 @@ mod tests {
 
     #[test]
     fn what_is_not_supported_is_refused_naming_the_element() {
-        let refused = |from: &str, to: &str| {
+        // (what the description says, what it says instead, what the message says)
+        #[rustfmt::skip]
+        let cases = [
+            (r#"<ssc:LinearTransformation factor="1000"/>"#, r#"<ssc:BooleanMappingTransformation/>"#,
+             "<BooleanMappingTransformation> in system top: only LinearTransformation is supported on a connection; convert"),
+            (r#"<ssd:Annotations/>"#, r#"<ssd:SignalDictionaries/>"#,
+             "<SignalDictionaries> in system top: signal dictionaries are not supported; connect the signals directly"),
+            (r#"startElement="cylinder" startConnector="x" endConnector="x""#, r#"startElement="pump" startConnector="x" endConnector="x""#,
+             "axis.x starts at axis.pump.x: no such element"),
+            (r#"<ssv:Parameter name="cylinder.mass">"#, r#"<ssv:Parameter name="piston.mass">"#,
+             "parameter axis.piston.mass: no component of that name"),
+            (r#"<ssd:Connection startConnector="command" endElement="axis" endConnector="i_cmd">"#,
+             r#"<ssd:Connection startConnector="cmd" endElement="axis" endConnector="i_cmd">"#,
+             "axis.valve.i is connected to cmd of the top system, which is connected"),
+            (r#"<ssd:Component name="valve" source="resources/valve.fmu">"#,
+             r#"<ssd:Component name="valve" source="valve.ssd" type="application/x-ssp-definition">"#,
+             "<Component name=\"valve\" type=\"application/x-ssp-definition\"> in system axis: only FMUs (application/x-fmu-sharedlibrary) are supported; put a nested system inline"),
+            (r#"<ssd:ParameterBinding prefix="axis.valve.">"#, r#"<ssd:ParameterBinding prefix="axis.valve." sourceBase="component">"#,
+             "<ParameterBinding sourceBase=\"component\"> in system top: a parameter source inside the component's FMU is not supported; extract the .ssv"),
+            (r#"<ssd:ParameterBinding prefix="axis.valve.">"#, r##"<ssd:ParameterBinding prefix="axis.valve." source="#outer">"##,
+             "<ParameterBinding source=\"#outer\"> in system top: a reference into the document is not supported; give the .ssv file"),
+            (r#"<ssd:ParameterBinding prefix="axis.valve."><ssd:ParameterValues>"#,
+             r#"<ssd:ParameterBinding prefix="axis.valve."><ssd:ParameterMapping/><ssd:ParameterValues>"#,
+             "<ParameterMapping> in system top: parameter mappings are not supported; give the parameters"),
+            (r#"<ssd:Annotations/>"#, r#"<ssd:Sketch/>"#,
+             "<Sketch> in system top: not an element this reader knows"),
+        ];
+        for (from, to, message) in cases {
             assert!(NESTED.contains(from), "{from}");
             let text = NESTED.replacen(from, to, 1);
             let d = SystemDescription::parse(&text, Path::new("/d"));
-            d.and_then(|d| Flat::new(&d)).unwrap_err().to_string()
-        };
-        let e = refused(
-            r#"<ssc:LinearTransformation factor="1000"/>"#,
-            r#"<ssc:BooleanMappingTransformation/>"#,
-        );
-        assert!(
-            e.contains("<BooleanMappingTransformation> in system top"),
-            "{e}"
-        );
-        let e = refused(r#"<ssd:Annotations/>"#, r#"<ssd:SignalDictionaries/>"#);
-        assert!(
-            e.contains("<SignalDictionaries> in system top: signal dictionaries"),
-            "{e}"
-        );
-        let e = refused(
-            r#"startElement="cylinder" startConnector="x" endConnector="x""#,
-            r#"startElement="pump" startConnector="x" endConnector="x""#,
-        );
-        assert!(
-            e.contains("axis.x starts at axis.pump.x: no such element"),
-            "{e}"
-        );
-        let e = refused(
-            r#"<ssv:Parameter name="cylinder.mass">"#,
-            r#"<ssv:Parameter name="piston.mass">"#,
-        );
-        assert!(
-            e.contains("parameter axis.piston.mass: no component of that name"),
-            "{e}"
-        );
-        let e = refused(
-            r#"<ssd:Connection startConnector="command" endElement="axis" endConnector="i_cmd">"#,
-            r#"<ssd:Connection startConnector="cmd" endElement="axis" endConnector="i_cmd">"#,
-        );
-        assert!(
-            e.contains("axis.valve.i is connected to cmd of the top system, which is connected"),
-            "{e}"
-        );
+            let e = d.and_then(|d| Flat::new(&d)).unwrap_err().to_string();
+            assert!(e.contains(message), "{to}: {e}");
+        }
     }
 
     #[test]
