@@ -14,7 +14,7 @@ use crate::fmu::{Fmu, Slave, Value};
 use crate::gauss_seidel::SystemSlave;
 use crate::mapping::{VarInfo, var_infos};
 use crate::structure::{self, Structure};
-use crate::system::{Flat, FlatComponent, Inserted, Ports, SystemDescription};
+use crate::system::{Flat, Inserted, Ports, SystemDescription, between};
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -126,14 +126,9 @@ fn amplifier_output(
                     .cloned()
                     .ok_or_else(|| format!("the unit `{u}` of amplifier.{output} -> {target} is defined neither in the amplifier's UnitDefinitions nor in <ssd:Units>"))
             };
-            let (da, db) = (definition(a)?, definition(b)?);
-            if da.exponents != db.exponents {
-                return Err(format!(
-                    "amplifier.{output} [{a}] cannot drive {target} [{b}]: they measure different quantities"
-                )
-                .into());
-            }
-            let (f, o) = (da.factor / db.factor, (da.offset - db.offset) / db.factor);
+            let (f, o) = between(&definition(a)?, &definition(b)?).ok_or_else(|| {
+                format!("amplifier.{output} [{a}] cannot drive {target} [{b}]: they measure different quantities")
+            })?;
             let note = format!(
                 "amplifier.{output} -> {target}: unit conversion {a} -> {b} ({b} = {f} * {a} + {o})"
             );
@@ -238,18 +233,16 @@ impl SystemPlant {
             substeps: wiring.substeps.max(1),
             unpacked,
         };
-        let structures: RefCell<HashMap<PathBuf, Option<Structure>>> = RefCell::default();
-        let structure_of = |source: &Path| -> Option<Structure> {
-            structures
+        // Read once per FMU. One whose description cannot be read is taken as direct
+        // everywhere; loading it below says what is wrong with it.
+        let structures: RefCell<HashMap<PathBuf, std::result::Result<Structure, String>>> =
+            RefCell::default();
+        let structure_of = |source: &Path| -> Result<Structure> {
+            Ok(structures
                 .borrow_mut()
                 .entry(source.to_path_buf())
-                .or_insert_with(|| structure::of_fmu(source).ok())
-                .clone()
-        };
-        // An FMU whose description cannot be read is taken as direct everywhere; loading it
-        // below says what is wrong with it.
-        let feedthrough = |c: &FlatComponent, input: &str| {
-            structure_of(&c.source).is_none_or(|s| s.feedthrough.contains(input))
+                .or_insert_with(|| structure::of_fmu(source).map_err(|e| e.to_string()))
+                .clone()?)
         };
         let mut ports = wiring.ports.clone();
         let mut notes = Vec::new();
@@ -270,7 +263,7 @@ impl SystemPlant {
                 ports.drive.push(AMPLIFIER_INPUT.into());
             }
         }
-        plant.flat = Flat::with_ports(&plant.description, &ports, &feedthrough)
+        plant.flat = Flat::with_ports(&plant.description, &ports, &structure_of)
             .map_err(|e| format!("{}: {e}", path.display()))?;
         plant.flat.notes.extend(notes);
         for c in &plant.flat.components {

@@ -7,7 +7,8 @@
 //! `ssc:LinearTransformation` on any connection, unit conversion through `ssd:Units` and the
 //! connectors' units, ParameterBindings at every level, inline or in
 //! `.ssv` files, with `prefix` (prepended to the names of the source's parameters, so a set
-//! written for a component applies at a system level with `prefix="component."`), and
+//! written for a component applies at a system level with `prefix="component."`) and values
+//! with units (converted to the units the components' FMUs declare), and
 //! `ssd:DefaultExperiment`. Connections are oriented by their connectors' kinds (SSP: start and
 //! end say nothing of the direction). Whatever else changes the meaning of a system (other
 //! mapping transformations, signal dictionaries, parameter mappings, components that are not
@@ -22,7 +23,8 @@
 //! ModelStructure: only a cycle of direct dependencies is an algebraic loop).
 
 use crate::Result;
-use crate::mapping::{finite, read_ssv};
+use crate::mapping::finite;
+use crate::structure::Structure;
 use quick_xml::events::{BytesStart, Event};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -298,8 +300,22 @@ pub struct Component {
     /// `implementation`: `CoSimulation`, `ModelExchange` or `any` (absent).
     pub implementation: Option<String>,
     pub connectors: Vec<Connector>,
-    /// (name, value as text) in binding order, the prefixes applied.
-    pub parameters: Vec<(String, String)>,
+    /// In binding order, the prefixes applied.
+    pub parameters: Vec<Parameter>,
+}
+
+/// A value a ParameterBinding gives.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameter {
+    /// The name in its set, the binding's prefix prepended.
+    pub name: String,
+    /// As the set writes it.
+    pub value: String,
+    /// The `unit` of an `ssv:Real`.
+    pub unit: Option<String>,
+    /// That unit's definition in the parameter set's own `ssv:Units`, if it has one (else
+    /// `ssd:Units` defines it).
+    pub unit_in_set: Option<Unit>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -314,8 +330,8 @@ pub struct System {
     pub connectors: Vec<Connector>,
     pub elements: Vec<Element>,
     pub connections: Vec<Connection>,
-    /// (name relative to this system, value as text) in binding order, the prefixes applied.
-    pub parameters: Vec<(String, String)>,
+    /// Named relative to this system, in binding order, the prefixes applied.
+    pub parameters: Vec<Parameter>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -415,8 +431,8 @@ fn read_connectors(node: &Node, inside: &str) -> Result<Vec<Connector>> {
     Ok(out)
 }
 
-/// The parameters of ParameterBindings: (name with the binding's prefix, value as text).
-fn read_bindings(node: &Node, dir: &Path, inside: &str) -> Result<Vec<(String, String)>> {
+/// The parameters of ParameterBindings, inline or in `.ssv` files.
+fn read_bindings(node: &Node, dir: &Path, inside: &str) -> Result<Vec<Parameter>> {
     let mut out = Vec::new();
     for b in &node.children {
         if b.name != "ParameterBinding" {
@@ -435,18 +451,43 @@ fn read_bindings(node: &Node, dir: &Path, inside: &str) -> Result<Vec<(String, S
             match c.name.as_str() {
                 "ParameterValues" => {
                     for p in c.children_named("ParameterSet") {
-                        set.extend(inline_parameter_set(p)?);
+                        set.extend(parameter_set(p, inside)?);
                     }
                 }
                 _ => skip_or_refuse(c, inside)?,
             }
         }
-        out.extend(set.into_iter().map(|(n, v)| (format!("{prefix}{n}"), v)));
+        out.extend(set.into_iter().map(|p| Parameter {
+            name: format!("{prefix}{}", p.name),
+            ..p
+        }));
     }
     Ok(out)
 }
 
-fn inline_parameter_set(set: &Node) -> Result<Vec<(String, String)>> {
+/// The parameters of a `.ssv` file.
+fn read_ssv(path: &Path) -> Result<Vec<Parameter>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let set = parse_tree(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    if set.name != "ParameterSet" {
+        return Err(format!(
+            "{}: <{}> is not an ssv:ParameterSet",
+            path.display(),
+            set.name
+        )
+        .into());
+    }
+    parameter_set(&set, &path.display().to_string())
+}
+
+/// The parameters of an `ssv:ParameterSet`, each with its unit and that unit's definition in
+/// the set's own `ssv:Units`.
+fn parameter_set(set: &Node, inside: &str) -> Result<Vec<Parameter>> {
+    let mut units = HashMap::new();
+    for list in set.children_named("Units") {
+        units.extend(read_units(list)?);
+    }
     let mut out = Vec::new();
     for list in set.children_named("Parameters") {
         for p in list.children_named("Parameter") {
@@ -454,9 +495,18 @@ fn inline_parameter_set(set: &Node) -> Result<Vec<(String, String)>> {
             let value = p
                 .children
                 .iter()
-                .find_map(|v| v.attr("value"))
-                .ok_or_else(|| format!("<Parameter name=\"{name}\"> has no value"))?;
-            out.push((name.to_string(), value.to_string()));
+                .find(|v| v.attr("value").is_some())
+                .ok_or_else(|| format!("<Parameter name=\"{name}\"> in {inside} has no value"))?;
+            let unit = (value.name == "Real")
+                .then(|| value.attr("unit"))
+                .flatten()
+                .map(str::to_string);
+            out.push(Parameter {
+                name: name.to_string(),
+                value: value.attr("value").unwrap_or_default().to_string(),
+                unit_in_set: unit.as_ref().and_then(|u| units.get(u).cloned()),
+                unit,
+            });
         }
     }
     Ok(out)
@@ -609,8 +659,8 @@ struct Collected {
     wiring: Wiring,
     components: Vec<FlatComponent>,
     systems: Vec<String>,
-    /// (depth, qualified name, value as text)
-    bindings: Vec<(usize, String, String)>,
+    /// (depth, the parameter under its qualified name)
+    bindings: Vec<(usize, Parameter)>,
     notes: Vec<String>,
 }
 
@@ -644,6 +694,17 @@ fn describe_end(path: &str, end: &End) -> String {
     describe(&(qualify(path, end.element.as_deref()), end.connector.clone()))
 }
 
+/// The conversion `to = factor · from + offset` between two units, or `None` when they
+/// measure different quantities.
+pub(crate) fn between(from: &Unit, to: &Unit) -> Option<(f64, f64)> {
+    (from.exponents == to.exponents).then(|| {
+        (
+            from.factor / to.factor,
+            (from.offset - to.offset) / to.factor,
+        )
+    })
+}
+
 /// The conversion `to = factor · from + offset` from unit `from` to unit `to`.
 fn conversion(units: &HashMap<String, Unit>, from: &str, to: &str) -> Result<(f64, f64)> {
     let get = |name: &str| {
@@ -651,14 +712,68 @@ fn conversion(units: &HashMap<String, Unit>, from: &str, to: &str) -> Result<(f6
             format!("the unit `{name}` is not defined in <ssd:Units>: define it or set suppressUnitConversion=\"true\"")
         })
     };
-    let (a, b) = (get(from)?, get(to)?);
-    if a.exponents != b.exponents {
+    between(get(from)?, get(to)?).ok_or_else(|| {
+        format!("`{from}` cannot be converted to `{to}`: they measure different quantities").into()
+    })
+}
+
+/// A bound value in the unit the component's FMU declares for the variable (`declared`: the
+/// FMU's units, or why they could not be read), and a line for the user when it was
+/// converted. A value without a unit, or in the declared unit, goes in as written.
+fn in_declared_unit(
+    component: &str,
+    variable: &str,
+    p: &Parameter,
+    declared: &std::result::Result<Structure, String>,
+    units: &HashMap<String, Unit>,
+) -> Result<(String, Option<String>)> {
+    let Some(from) = &p.unit else {
+        return Ok((p.value.clone(), None));
+    };
+    let who = format!("parameter {component}.{variable} = {} {from}", p.value);
+    let fmu = declared
+        .as_ref()
+        .map_err(|e| format!("{who}: the unit its FMU declares cannot be read: {e}"))?;
+    let to = fmu.units.get(variable);
+    if to == Some(from) {
+        return Ok((p.value.clone(), None));
+    }
+    let in_to = to.map_or("the unit of the variable".to_string(), |t| {
+        format!("`{t}`, the FMU's unit")
+    });
+    let from_unit = p.unit_in_set.as_ref().or_else(|| units.get(from)).ok_or_else(|| {
+        format!("{who}: the unit `{from}` is defined neither in the parameter set's <ssv:Units> nor in <ssd:Units>: define it there, or give the value in {in_to}")
+    })?;
+    let x = finite(&p.value)
+        .ok_or_else(|| format!("{who}: a value with a unit must be a finite number"))?;
+    let Some(to) = to else {
+        // Without a declared unit the FMU takes the value as it comes: only a coherent SI unit
+        // (factor 1, no offset) says the same number.
+        if (from_unit.factor, from_unit.offset) == (1.0, 0.0) {
+            return Ok((p.value.clone(), None));
+        }
+        let si = from_unit.factor * x + from_unit.offset;
         return Err(format!(
-            "`{from}` cannot be converted to `{to}`: they measure different quantities"
+            "{who}: the FMU declares no unit for {variable}, so `{from}` cannot be converted to it: give the value in SI units ({si}) or declare the variable's unit in the FMU"
         )
         .into());
+    };
+    let to_unit = fmu.unit_definitions.get(to).or_else(|| units.get(to)).ok_or_else(|| {
+        format!("{who}: the FMU's unit `{to}` of {variable} is defined neither in its UnitDefinitions nor in <ssd:Units>: define `{to}` in <ssd:Units>, or give the value in `{to}`")
+    })?;
+    let (factor, offset) = between(from_unit, to_unit).ok_or_else(|| {
+        format!("{who}: `{from}` cannot be converted to `{to}` (the FMU's unit of {variable}): they measure different quantities; give the value in `{to}`")
+    })?;
+    if (factor, offset) == (1.0, 0.0) {
+        return Ok((p.value.clone(), None));
     }
-    Ok((a.factor / b.factor, (a.offset - b.offset) / b.factor))
+    let y = factor * x + offset;
+    Ok((
+        y.to_string(),
+        Some(format!(
+            "{who}: unit conversion {from} -> {to}, the FMU's unit ({to} = {factor} * {from} + {offset}): set to {y} {to}"
+        )),
+    ))
 }
 
 fn collect(
@@ -669,9 +784,9 @@ fn collect(
     out: &mut Collected,
 ) -> Result {
     out.systems.push(path.to_string());
-    for (name, value) in &system.parameters {
-        out.bindings
-            .push((depth, qualify(path, Some(name)), value.clone()));
+    for p in &system.parameters {
+        let name = qualify(path, Some(&p.name));
+        out.bindings.push((depth, Parameter { name, ..p.clone() }));
     }
     for c in &system.connections {
         let (start_role, start_unit) = role(system, &c.start);
@@ -737,9 +852,10 @@ fn collect(
         match element {
             Element::Component(c) => {
                 let p = qualify(path, Some(&c.name));
-                for (name, value) in &c.parameters {
+                for b in &c.parameters {
+                    let name = format!("{p}.{}", b.name);
                     out.bindings
-                        .push((depth + 1, format!("{p}.{name}"), value.clone()));
+                        .push((depth + 1, Parameter { name, ..b.clone() }));
                 }
                 out.components.push(FlatComponent {
                     path: p,
@@ -847,19 +963,21 @@ fn locate(top: &System, name: &str) -> (String, String) {
 }
 
 impl Flat {
-    /// The system as its connectors give it: the top inputs in, the top outputs out; every
-    /// component input taken to feed its outputs directly.
+    /// The system as its connectors give it: the top inputs in, the top outputs out; the
+    /// components' ModelStructure and units read from their FMUs.
     pub fn new(description: &SystemDescription) -> Result<Flat> {
-        Flat::with_ports(description, &Ports::default(), &|_, _| true)
+        Flat::with_ports(description, &Ports::default(), &crate::structure::of_fmu)
     }
 
-    /// The system with the master's [`Ports`]. `feedthrough(c, x)`
-    /// says whether an output of component `c` depends directly on its input `x` (its
-    /// ModelStructure), which decides the stepping order.
+    /// The system with the master's [`Ports`]. `structure_of(source)` reads what a component's
+    /// FMU declares: which inputs its outputs depend on directly (ModelStructure), which
+    /// decides the stepping order, and the units its parameter values are converted to. For
+    /// an FMU that cannot be read every input is taken as direct, and a value with a unit is
+    /// refused.
     pub fn with_ports(
         description: &SystemDescription,
         ports: &Ports,
-        feedthrough: &dyn Fn(&FlatComponent, &str) -> bool,
+        structure_of: &dyn Fn(&Path) -> Result<Structure>,
     ) -> Result<Flat> {
         let (drive, read) = (&ports.drive, &ports.read);
         let top = &description.system;
@@ -1045,18 +1163,36 @@ impl Flat {
                 inputs.push(name.clone());
             }
         }
+        let structures: Vec<std::result::Result<Structure, String>> = components
+            .iter()
+            .map(|c| structure_of(&c.source).map_err(|e| e.to_string()))
+            .collect();
         // Parameters: the innermost bindings first, so that an outer one overrides them.
         bindings.sort_by_key(|b| std::cmp::Reverse(b.0));
-        for (_, name, value) in bindings {
-            let owner = components
+        for (_, p) in bindings {
+            let (i, owner) = components
                 .iter_mut()
-                .filter(|c| name.starts_with(&format!("{}.", c.path)))
-                .max_by_key(|c| c.path.len())
-                .ok_or_else(|| format!("parameter {name}: no component of that name"))?;
-            let variable = name[owner.path.len() + 1..].to_string();
+                .enumerate()
+                .filter(|(_, c)| p.name.starts_with(&format!("{}.", c.path)))
+                .max_by_key(|(_, c)| c.path.len())
+                .ok_or_else(|| format!("parameter {}: no component of that name", p.name))?;
+            let variable = p.name[owner.path.len() + 1..].to_string();
+            let (value, note) = in_declared_unit(
+                &owner.path,
+                &variable,
+                &p,
+                &structures[i],
+                &description.units,
+            )?;
+            notes.extend(note);
             owner.parameters.push((variable, value));
         }
-        let (order, delayed, lagged) = gauss_seidel_order(&components, feedthrough);
+        let feedthrough = |c: &FlatComponent, input: &str| {
+            structures[index[&c.path]]
+                .as_ref()
+                .map_or(true, |s| s.feedthrough.contains(input))
+        };
+        let (order, delayed, lagged) = gauss_seidel_order(&components, &feedthrough);
         for (i, inputs) in lagged {
             notes.push(format!(
                 "{} steps before the component(s) its input(s) {} come from: it takes their values of the previous communication step, and none of its outputs depends on them directly (ModelStructure), so this is no algebraic loop",
@@ -1266,11 +1402,38 @@ mod tests {
         f.components.iter().find(|c| c.path == path).unwrap()
     }
 
+    type Declared = &'static [(&'static str, &'static [&'static str])];
+
+    /// What the components' FMUs declare, by the file name of their source: (FMU, the inputs
+    /// its outputs depend on directly, its variables' units).
+    fn declaring(direct: Declared, units: Declared) -> impl Fn(&Path) -> Result<Structure> {
+        move |source| {
+            let file = source.file_name().unwrap().to_str().unwrap();
+            let of = |table: Declared| {
+                table
+                    .iter()
+                    .find(|(n, _)| *n == file)
+                    .map_or(&[][..], |(_, v)| *v)
+            };
+            Ok(Structure {
+                feedthrough: of(direct).iter().map(|s| s.to_string()).collect(),
+                units: of(units)
+                    .iter()
+                    .map(|s| {
+                        let (variable, unit) = s.split_once(' ').unwrap();
+                        (variable.to_string(), unit.to_string())
+                    })
+                    .collect(),
+                ..Structure::default()
+            })
+        }
+    }
+
     #[test]
     fn model_structure_orders_the_loop_and_only_a_direct_cycle_is_an_algebraic_loop() {
         let d = SystemDescription::parse(NESTED, Path::new("/d")).unwrap();
         // The valve's flow depends on the pressure at once; the cylinder's outputs are states.
-        let valve_only = |c: &FlatComponent, input: &str| c.path == "axis.valve" && input == "p";
+        let valve_only = declaring(&[("valve.fmu", &["p"])], &[]);
         let f = Flat::with_ports(&d, &Ports::default(), &valve_only).unwrap();
         let paths: Vec<&str> = f.components.iter().map(|c| c.path.as_str()).collect();
         assert_eq!(paths, ["axis.cylinder", "axis.valve"]);
@@ -1283,13 +1446,16 @@ mod tests {
             f.notes
         );
         // The other way round the valve's pressure input lags instead, still no loop.
-        let cylinder_only =
-            |c: &FlatComponent, input: &str| c.path == "axis.cylinder" && input == "q";
+        let cylinder_only = declaring(&[("cylinder.fmu", &["q"])], &[]);
         let f = Flat::with_ports(&d, &Ports::default(), &cylinder_only).unwrap();
         assert_eq!(f.components[0].path, "axis.valve");
         assert!(f.delayed.is_empty());
-        // Both direct: an algebraic loop, broken at a named input.
-        let f = Flat::with_ports(&d, &Ports::default(), &|_, _| true).unwrap();
+        // Both direct: an algebraic loop, broken at a named input. So is every input of an FMU
+        // that cannot be read.
+        let both = declaring(&[("valve.fmu", &["p"]), ("cylinder.fmu", &["q"])], &[]);
+        let f = Flat::with_ports(&d, &Ports::default(), &both).unwrap();
+        assert_eq!(f.delayed, vec![("axis.cylinder".into(), "q".into())]);
+        let f = Flat::with_ports(&d, &Ports::default(), &|_| Err("no FMU".into())).unwrap();
         assert_eq!(f.delayed, vec![("axis.cylinder".into(), "q".into())]);
     }
 
@@ -1314,7 +1480,12 @@ mod tests {
         assert_eq!(valve.source, PathBuf::from("/d/resources/valve.fmu"));
         assert_eq!(
             d.system.parameters,
-            vec![("axis.valve.gain".into(), "3".into())]
+            vec![Parameter {
+                name: "axis.valve.gain".into(),
+                value: "3".into(),
+                unit: None,
+                unit_in_set: None
+            }]
         );
     }
 
@@ -1543,6 +1714,183 @@ mod tests {
             r#"<ssd:Connector name="velocity" kind="input">"#,
         );
         assert!(e.contains("joins two sources"), "{e}");
+    }
+
+    /// A cylinder whose parameters come in other units than its FMU declares: units from the
+    /// set's own `ssv:Units` (g) and from `ssd:Units` (bar, degC, Pa, kg).
+    const PARAMETER_UNITS: &str = r#"<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="p">
+  <ssd:System name="bench">
+    <ssd:Elements>
+      <ssd:Component name="cylinder" source="c.fmu">
+        <ssd:ParameterBindings>
+          <ssd:ParameterBinding><ssd:ParameterValues>
+            <ssv:ParameterSet version="1.0" name="load"><ssv:Parameters>
+              <ssv:Parameter name="mass"><ssv:Real value="100000" unit="g"/></ssv:Parameter>
+              <ssv:Parameter name="p_supply"><ssv:Real value="200" unit="bar"/></ssv:Parameter>
+              <ssv:Parameter name="oil_temperature"><ssv:Real value="40" unit="degC"/></ssv:Parameter>
+              <ssv:Parameter name="x_start"><ssv:Real value="0.05" unit="m"/></ssv:Parameter>
+              <ssv:Parameter name="damping"><ssv:Real value="400" unit="N.s/m"/></ssv:Parameter>
+              <ssv:Parameter name="stops"><ssv:Integer value="2"/></ssv:Parameter>
+            </ssv:Parameters>
+            <ssv:Units><ssc:Unit name="g"><ssc:BaseUnit kg="1" factor="0.001"/></ssc:Unit></ssv:Units>
+            </ssv:ParameterSet>
+          </ssd:ParameterValues></ssd:ParameterBinding>
+        </ssd:ParameterBindings>
+      </ssd:Component>
+    </ssd:Elements>
+  </ssd:System>
+  <ssd:Units>
+    <ssc:Unit name="kg"><ssc:BaseUnit kg="1"/></ssc:Unit>
+    <ssc:Unit name="bar"><ssc:BaseUnit kg="1" m="-1" s="-2" factor="1e5"/></ssc:Unit>
+    <ssc:Unit name="Pa"><ssc:BaseUnit kg="1" m="-1" s="-2"/></ssc:Unit>
+    <ssc:Unit name="K"><ssc:BaseUnit K="1"/></ssc:Unit>
+    <ssc:Unit name="degC"><ssc:BaseUnit K="1" offset="273.15"/></ssc:Unit>
+    <ssc:Unit name="m"><ssc:BaseUnit m="1"/></ssc:Unit>
+    <ssc:Unit name="N.s/m"><ssc:BaseUnit kg="1" s="-1"/></ssc:Unit>
+    <ssc:Unit name="kN.s/m"><ssc:BaseUnit kg="1" s="-1" factor="1000"/></ssc:Unit>
+  </ssd:Units>
+</ssd:SystemStructureDescription>"#;
+
+    /// The cylinder's FMU: its variables' units (damping and stops declare none).
+    const CYLINDER_UNITS: Declared = &[(
+        "c.fmu",
+        &["mass kg", "p_supply Pa", "oil_temperature K", "x_start m"],
+    )];
+
+    fn flat_with_units(text: &str, units: Declared) -> Result<Flat> {
+        let d = SystemDescription::parse(text, Path::new("/d"))?;
+        Flat::with_ports(&d, &Ports::default(), &declaring(&[], units))
+    }
+
+    #[test]
+    fn parameter_values_with_units_are_converted_to_the_units_the_fmu_declares() {
+        let f = flat_with_units(PARAMETER_UNITS, CYLINDER_UNITS).unwrap();
+        let value = |name: &str| -> f64 {
+            let c = component(&f, "cylinder");
+            let (_, v) = c.parameters.iter().find(|(n, _)| n == name).unwrap();
+            v.parse().unwrap()
+        };
+        assert!((value("mass") - 100.0).abs() < 1e-12, "{}", value("mass"));
+        assert_eq!(value("p_supply"), 2e7);
+        assert!((value("oil_temperature") - 313.15).abs() < 1e-12);
+        // In the declared unit, in a coherent SI unit on a variable without one, or without a
+        // unit: the value as written.
+        let written = |name: &str| {
+            let c = component(&f, "cylinder");
+            c.parameters
+                .iter()
+                .find(|(n, _)| n == name)
+                .unwrap()
+                .1
+                .clone()
+        };
+        assert_eq!(
+            [written("x_start"), written("damping"), written("stops")],
+            ["0.05", "400", "2"]
+        );
+        let said = |what: &str| f.notes.iter().any(|n| n.contains(what));
+        assert!(
+            said(
+                "parameter cylinder.p_supply = 200 bar: unit conversion bar -> Pa, the FMU's unit (Pa = 100000 * bar + 0): set to 20000000 Pa"
+            ),
+            "{:?}",
+            f.notes
+        );
+        assert!(said(
+            "parameter cylinder.mass = 100000 g: unit conversion g -> kg"
+        ));
+        assert!(said(
+            "parameter cylinder.oil_temperature = 40 degC: unit conversion degC -> K"
+        ));
+        assert_eq!(
+            f.notes.len(),
+            3,
+            "only the conversions are said: {:?}",
+            f.notes
+        );
+
+        // (what the set says, what it says instead, the refusal)
+        #[rustfmt::skip]
+        let cases = [
+            (r#"value="100000" unit="g""#, r#"value="100000" unit="oz""#,
+             "parameter cylinder.mass = 100000 oz: the unit `oz` is defined neither in the parameter set's <ssv:Units> nor in <ssd:Units>: define it there, or give the value in `kg`, the FMU's unit"),
+            (r#"value="100000" unit="g""#, r#"value="100000" unit="bar""#,
+             "parameter cylinder.mass = 100000 bar: `bar` cannot be converted to `kg` (the FMU's unit of mass): they measure different quantities; give the value in `kg`"),
+            (r#"value="400" unit="N.s/m""#, r#"value="0.4" unit="kN.s/m""#,
+             "parameter cylinder.damping = 0.4 kN.s/m: the FMU declares no unit for damping, so `kN.s/m` cannot be converted to it: give the value in SI units (400) or declare"),
+        ];
+        for (from, to, refusal) in cases {
+            assert!(PARAMETER_UNITS.contains(from), "{from}");
+            let text = PARAMETER_UNITS.replacen(from, to, 1);
+            let e = flat_with_units(&text, CYLINDER_UNITS)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(refusal), "{to}: {e}");
+        }
+        // A unit the FMU declares but nothing defines; an FMU whose units cannot be read.
+        let e = flat_with_units(PARAMETER_UNITS, &[("c.fmu", &["mass lb"])]).unwrap_err();
+        assert!(
+            e.to_string().contains("the FMU's unit `lb` of mass is defined neither in its UnitDefinitions nor in <ssd:Units>"),
+            "{e}"
+        );
+        let d = SystemDescription::parse(PARAMETER_UNITS, Path::new("/d")).unwrap();
+        let e = Flat::with_ports(
+            &d,
+            &Ports::default(),
+            &|_| Err("c.fmu: no such file".into()),
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("parameter cylinder.mass = 100000 g: the unit its FMU declares cannot be read: c.fmu: no such file"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_ssv_file_brings_its_own_units() {
+        let dir = std::env::temp_dir().join(format!("system_units_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("load.ssv"),
+            r#"<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+              xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" version="1.0" name="load">
+            <ssv:Parameters><ssv:Parameter name="mass"><ssv:Real value="2500" unit="g"/></ssv:Parameter></ssv:Parameters>
+            <ssv:Units><ssc:Unit name="g"><ssc:BaseUnit kg="1" factor="0.001"/></ssc:Unit></ssv:Units>
+            </ssv:ParameterSet>"#,
+        )
+        .unwrap();
+        let text = PARAMETER_UNITS.replacen(
+            "<ssd:ParameterBindings>",
+            r#"<ssd:ParameterBindings><ssd:ParameterBinding source="load.ssv"/>"#,
+            1,
+        );
+        // The inline set binds after the file: drop its mass so that the file's is the one.
+        let text = text.replacen(
+            r#"<ssv:Parameter name="mass"><ssv:Real value="100000" unit="g"/></ssv:Parameter>"#,
+            "",
+            1,
+        );
+        std::fs::write(dir.join("SystemStructure.ssd"), text).unwrap();
+        let d = SystemDescription::read(&dir);
+        std::fs::remove_dir_all(&dir).unwrap();
+        let f = Flat::with_ports(
+            &d.unwrap(),
+            &Ports::default(),
+            &declaring(&[], CYLINDER_UNITS),
+        )
+        .unwrap();
+        let c = component(&f, "cylinder");
+        let mass: f64 = c
+            .parameters
+            .iter()
+            .find(|(n, _)| n == "mass")
+            .unwrap()
+            .1
+            .parse()
+            .unwrap();
+        assert!((mass - 2.5).abs() < 1e-12, "{mass}");
     }
 
     #[test]

@@ -518,6 +518,35 @@ fn a_motor_of_two_fmus_identifies_within_five_percent_and_tracks() {
     );
 }
 
+/// The valve amplifier FMU (`cargo xtask fmu` packs it).
+fn amplifier_fmu() -> String {
+    let amplifier = closed_loop::fmu_dir().join("valve_amplifier.fmu");
+    assert!(
+        amplifier.exists(),
+        "{} (cargo xtask fmu)",
+        amplifier.display()
+    );
+    amplifier.to_str().unwrap().to_string()
+}
+
+/// The valve_cylinder bench's mapping through the amplifier: the command to the amplifier,
+/// its currents to the axis' coils, the position in mm and the velocity in m/s on the bench,
+/// the components at 1 ms under the controller's 2 ms.
+fn bench_mapping(amplifier: &str) -> [&str; 10] {
+    [
+        "--amplifier",
+        amplifier,
+        "--coils",
+        "axis.coil_a,axis.coil_b",
+        "--position",
+        "position:0.002",
+        "--velocity",
+        "velocity:2",
+        "--substeps",
+        "2",
+    ]
+}
+
 /// The bench of fmu-test/vendor_plants/valve_cylinder (a two-coil valve and a cylinder with
 /// load, pythonfmu FMUs, in a nested system with a coil stimulus), driven through the valve
 /// amplifier FMU (target/fmu/valve_amplifier.fmu, 80 mA/V) that replaces the stimulus:
@@ -529,13 +558,8 @@ fn a_motor_of_two_fmus_identifies_within_five_percent_and_tracks() {
 /// about 4 % to the identified lag (note: vendor.md).
 #[test]
 fn the_valve_and_cylinder_bench_through_the_amplifier_identifies_and_tracks() {
-    let amplifier = closed_loop::fmu_dir().join("valve_amplifier.fmu");
-    assert!(
-        amplifier.exists(),
-        "{} (cargo xtask fmu)",
-        amplifier.display()
-    );
-    let amplifier = amplifier.to_str().unwrap();
+    let amplifier = amplifier_fmu();
+    let amplifier = amplifier.as_str();
     let (bench, _) = build_system("valve_cylinder", "valve-cylinder-bench");
     let single = closed_loop::target_dir()
         .join("vendor-plants")
@@ -556,19 +580,12 @@ fn the_valve_and_cylinder_bench_through_the_amplifier_identifies_and_tracks() {
         .status()
         .unwrap();
     assert!(status.success(), "building ValveCylinderAxis failed");
-    let bench_mapping = [
-        "--amplifier",
-        amplifier,
-        "--coils",
-        "axis.coil_a,axis.coil_b",
-        "--position",
-        "position:0.002",
-        "--velocity",
-        "velocity:2",
-        "--substeps",
-        "2",
-    ];
-    let (id, run) = identify_and_loop(&bench, &bench_mapping, "1", "valve-cylinder-bench");
+    let (id, run) = identify_and_loop(
+        &bench,
+        &bench_mapping(amplifier),
+        "1",
+        "valve-cylinder-bench",
+    );
     for said in [
         "axis.coil_a: the connection from stimulus.i_a into it is replaced by amplifier.i_a",
         "amplifier.i_a -> axis.coil_a: unit conversion A -> mA (mA = 1000 * A + 0)",
@@ -605,4 +622,48 @@ fn the_valve_and_cylinder_bench_through_the_amplifier_identifies_and_tracks() {
         "max error {coupled} deg coupled, {one} deg as one FMU:\n{run}\n{alone}"
     );
     assert_tracks(&run);
+}
+
+/// The bench bound with `cylinder_in_other_units.ssv` (the load in g, kN.s/m and mm, each unit
+/// defined in the set; the cylinder's FMU declares kg, N.s/m and m) instead of `cylinder.ssv`
+/// (the FMU's units): the master converts the values, says so, and identifies the same plant
+/// to the last digit (the conversions are exact in binary: 100000 * 0.001 = 100, ...).
+#[test]
+fn parameter_values_in_other_units_are_converted_to_the_fmus_and_identify_the_same_plant() {
+    let amplifier = amplifier_fmu();
+    let (bench, _) = build_system("valve_cylinder", "valve-cylinder-units");
+    let ssd = std::fs::read_to_string(bench.join("SystemStructure.ssd")).unwrap();
+    let binding = "resources/cylinder.ssv";
+    assert!(ssd.contains(binding));
+    let other = bench.join("other_units.ssd");
+    let other_ssd = ssd.replacen(binding, "resources/cylinder_in_other_units.ssv", 1);
+    std::fs::write(&other, other_ssd).unwrap();
+    let identify = |plant: &Path, out: &str| {
+        let out = closed_loop::target_dir().join("vendor-plants").join(out);
+        let mut args = vec!["identify", "--plant", plant.to_str().unwrap()];
+        args.extend(bench_mapping(&amplifier));
+        args.extend(["--amplitude", "1", "--out", out.to_str().unwrap()]);
+        let text = closed_loop(&args);
+        let ssv = std::fs::read_to_string(out.join("controller.ssv")).unwrap();
+        (text, ssv)
+    };
+    let (as_declared, declared_ssv) = identify(&bench, "units-as-declared");
+    let (converted, converted_ssv) = identify(&other, "units-converted");
+    for said in [
+        "parameter axis.cylinder.mass = 100000 g: unit conversion g -> kg, the FMU's unit (kg = 0.001 * g + 0): set to 100 kg",
+        "parameter axis.cylinder.damping = 0.4 kN.s/m: unit conversion kN.s/m -> N.s/m",
+        "parameter axis.cylinder.x_start = 50 mm: unit conversion mm -> m",
+    ] {
+        assert!(converted.contains(said), "`{said}` not in:\n{converted}");
+    }
+    assert!(!as_declared.contains("parameter axis."), "{as_declared}");
+    assert!(converted_ssv.contains("name=\"J1\""), "{converted_ssv}");
+    assert_eq!(converted_ssv, declared_ssv);
+    for key in ["  J1         =", "  D1         =", "  D1_retract ="] {
+        assert_eq!(
+            number_after(&converted, key),
+            number_after(&as_declared, key),
+            "{key}"
+        );
+    }
 }
