@@ -688,8 +688,10 @@ pub struct Recommendation {
     pub j1: f64,
     pub d1: f64,
     pub d1_retract: f64,
-    /// From the input's declared range through the mapping; `None` when it declares none.
+    /// From the input's range through the mapping; `None` when it declares none.
     pub u_max: Option<f64>,
+    /// Where that range comes from, for the report.
+    pub u_max_from: String,
     pub lambda_d: f64,
     pub r_max: f64,
     pub ts: f64,
@@ -715,7 +717,7 @@ pub fn identify_mapped(
     mapping: &Mapping,
     params: &[(String, Value)],
     ex: &Excitation,
-    u_max: Option<f64>,
+    u_max: Option<(f64, String)>,
 ) -> Result<Recommendation> {
     let rec = excite_mapped(plant, mapping, params, ex)?;
     let span = rec
@@ -806,7 +808,8 @@ pub fn identify_mapped(
         j1: id.j1,
         d1: id.d1,
         d1_retract: steady.d1_retract,
-        u_max,
+        u_max: u_max.as_ref().map(|u| u.0),
+        u_max_from: u_max.map(|u| u.1).unwrap_or_default(),
         lambda_d,
         r_max: tsmcspo_control::spo::r_max(lambda_d),
         ts,
@@ -861,7 +864,8 @@ impl Recommendation {
         ));
         match self.u_max {
             Some(u) => s.push_str(&format!(
-                "  u_max      = {u:.6} V (the plant input's declared range through the mapping)\n"
+                "  u_max      = {u:.6} V ({})\n",
+                self.u_max_from
             )),
             None => s.push_str(
                 "  u_max      : the plant's input declares no range; set it to your actuator's limit\n",

@@ -27,6 +27,12 @@ pub trait PlantModel {
     fn variables(&self) -> HashMap<String, VarInfo>;
     /// A new instance, not yet initialized.
     fn new_instance(&self, name: &str) -> Result<Box<dyn PlantInstance + '_>>;
+    /// The largest |value| of the input `input` that still acts on the plant with the
+    /// parameters `set`, and why, where the plant knows more than the input's declared range
+    /// (a system's amplifier card saturates). `None` by default.
+    fn input_limit(&self, _input: &str, _set: &[(String, Value)]) -> Option<(f64, String)> {
+        None
+    }
 }
 
 /// One running plant. Handles come from [`PlantInstance::input`] and
@@ -402,6 +408,72 @@ impl PlantModel for SystemPlant {
         Ok(Box::new(
             SystemSlave::of(&self.flat, &self.fmus, name)?.with_substeps(self.substeps),
         ))
+    }
+
+    /// Through the amplifier: the command at which its current stops growing. Above its dead
+    /// band the card gives |i| = min(i_jump + gain·|u|, i_max) (amplifier/README.md), so the
+    /// current saturates at |u| = (i_max − i_jump)/gain, or sooner where a coil input the
+    /// card drives declares a smaller maximum (taken back through the connection's units).
+    /// The parameters are the card's start values unless `set` gives them.
+    fn input_limit(&self, input: &str, set: &[(String, Value)]) -> Option<(f64, String)> {
+        let card = self
+            .flat
+            .components
+            .iter()
+            .position(|c| c.path == AMPLIFIER)
+            .filter(|_| input == AMPLIFIER_INPUT)?;
+        let parameter = |name: &str| -> Option<f64> {
+            let qualified = format!("{AMPLIFIER}.{name}");
+            set.iter()
+                .rev()
+                .find_map(|(n, v)| match v {
+                    Value::Real(x) if *n == qualified => Some(*x),
+                    _ => None,
+                })
+                .or_else(|| {
+                    let v = self.fmus[card]
+                        .description()
+                        .variables
+                        .iter()
+                        .find(|v| v.name == name)?;
+                    v.start.as_deref()?.trim().parse().ok()
+                })
+        };
+        let (gain, i_jump, i_max) = (
+            parameter("gain")?,
+            parameter("i_jump")?,
+            parameter("i_max")?,
+        );
+        if gain.is_nan() || gain <= 0.0 {
+            return None;
+        }
+        let command = |current: f64| (current - i_jump) / gain;
+        let mut limit = command(i_max);
+        let mut why = format!(
+            "u_max through the amplifier: its current saturates at i_max = {i_max} A, reached at |u| = (i_max - i_jump) / gain = ({i_max} - {i_jump}) / {gain} = {limit} V"
+        );
+        for c in &self.flat.components {
+            for (name, s) in &c.inputs {
+                let driven =
+                    s.component == Some(card) && (s.connector == "i_a" || s.connector == "i_b");
+                let declared = self
+                    .variables
+                    .get(&format!("{}.{name}", c.path))
+                    .and_then(|v| v.max);
+                let (true, Some(max)) = (driven, declared) else {
+                    continue;
+                };
+                let current = (max - s.offset) / s.factor;
+                if s.factor > 0.0 && current < i_max && command(current) < limit {
+                    limit = command(current);
+                    why = format!(
+                        "u_max through the amplifier: {}.{name} declares a maximum of {max} ({current} A at amplifier.{}), reached at |u| = ({current} - {i_jump}) / {gain} = {limit} V, before the card saturates at i_max = {i_max} A",
+                        c.path, s.connector
+                    );
+                }
+            }
+        }
+        (limit.is_finite() && limit > 0.0).then_some((limit, why))
     }
 }
 

@@ -354,3 +354,119 @@ fn an_fmi3_component_steps_as_the_fmi2_fmu_alone() {
         .collect();
     assert_eq!(through_system, alone);
 }
+
+/// The own plant behind two "coils": the amplifier card's coil A current becomes the servo's
+/// external force through a LinearTransformation of 1e6 N/A (F_ext declares at most 1e6 N, so
+/// 1 A), coil B its command. Nothing here is a valve; the system only gives the card a coil
+/// input with a declared range.
+const CARD_ON_SERVO: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="card">
+  <ssd:System name="bench">
+    <ssd:Connectors><ssd:Connector name="angle" kind="output"/></ssd:Connectors>
+    <ssd:Elements>
+      <ssd:System name="axis">
+        <ssd:Connectors>
+          <ssd:Connector name="coil_a" kind="input"/>
+          <ssd:Connector name="coil_b" kind="input"/>
+          <ssd:Connector name="theta" kind="output"/>
+        </ssd:Connectors>
+        <ssd:Elements>
+          <ssd:Component name="servo" source="resources/hydraulic_servo.fmu"/>
+        </ssd:Elements>
+        <ssd:Connections>
+          <ssd:Connection startConnector="coil_a" endElement="servo" endConnector="F_ext">
+            <ssc:LinearTransformation factor="1e6"/>
+          </ssd:Connection>
+          <ssd:Connection startConnector="coil_b" endElement="servo" endConnector="u"/>
+          <ssd:Connection startElement="servo" startConnector="theta" endConnector="theta"/>
+        </ssd:Connections>
+      </ssd:System>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="axis" startConnector="theta" endConnector="angle"/>
+    </ssd:Connections>
+  </ssd:System>
+</ssd:SystemStructureDescription>"#;
+
+/// The command limit derived through the amplifier is where its current really stops growing:
+/// stepping the card in the system at that command gives i_max, just below it less; with
+/// another gain or jump the limit moves with them; a coil input that declares a smaller
+/// maximum than the card's i_max sets the limit instead.
+#[test]
+fn the_command_limit_through_the_amplifier_is_where_its_current_saturates() {
+    use closed_loop::plant::{AMPLIFIER_INPUT, Amplifier, PlantModel, SystemPlant, Wiring};
+    use closed_loop::system::Ports;
+    let card = closed_loop::fmu_dir().join("valve_amplifier.fmu");
+    assert!(card.exists(), "{} (run `cargo xtask fmu`)", card.display());
+    let dir = std::env::temp_dir().join(format!("system_plant_card_{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("resources")).unwrap();
+    std::fs::copy(plant_fmu(), dir.join("resources/hydraulic_servo.fmu")).unwrap();
+    std::fs::write(dir.join("SystemStructure.ssd"), CARD_ON_SERVO).unwrap();
+    let wiring = Wiring {
+        ports: Ports {
+            drive: vec![AMPLIFIER_INPUT.into()],
+            read: vec!["amplifier.i_signed".into()],
+            insert: Vec::new(),
+        },
+        amplifier: Some(Amplifier {
+            source: card,
+            coils: ["axis.coil_a".into(), "axis.coil_b".into()],
+        }),
+        substeps: 1,
+    };
+    let plant = SystemPlant::load(&dir, &wiring).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    // |i_signed| after one step at the command u, with the card's parameters `set`.
+    let current = |set: &[(String, Value)], u: f64| {
+        let mut p = plant.new_instance("card").unwrap();
+        for (name, v) in set {
+            p.set(name, *v).unwrap();
+        }
+        let (input, output) = (
+            p.input(AMPLIFIER_INPUT).unwrap(),
+            p.output("amplifier.i_signed").unwrap(),
+        );
+        p.initialize(0.0, 1.0).unwrap();
+        p.set_inputs(&[input], &[u]).unwrap();
+        p.do_step(0.0, H).unwrap();
+        let mut i = [0.0];
+        p.get_outputs(&[output], &mut i).unwrap();
+        p.terminate().unwrap();
+        i[0].abs()
+    };
+    let real = |name: &str, x: f64| (format!("amplifier.{name}"), Value::Real(x));
+    for (set, limit) in [
+        (vec![], 10.0),
+        (vec![real("gain", 0.16)], 5.0),
+        (vec![real("i_jump", 0.1)], 8.75),
+    ] {
+        let (u_max, why) = plant.input_limit(AMPLIFIER_INPUT, &set).unwrap();
+        assert!((u_max - limit).abs() < 1e-12, "{set:?}: {u_max} V: {why}");
+        assert!(
+            why.contains("its current saturates at i_max = 0.8 A"),
+            "{why}"
+        );
+        let i_max = 0.8;
+        assert!((current(&set, u_max) - i_max).abs() < 1e-12, "{set:?}");
+        assert!(
+            (current(&set, 2.0 * u_max) - i_max).abs() < 1e-12,
+            "{set:?}"
+        );
+        assert!(current(&set, 0.99 * u_max) < i_max - 1e-4, "{set:?}");
+    }
+    // A card that could give 1.2 A: coil A's F_ext ends at 1e6 N = 1 A first.
+    let (u_max, why) = plant
+        .input_limit(AMPLIFIER_INPUT, &[real("i_max", 1.2)])
+        .unwrap();
+    assert!((u_max - 12.5).abs() < 1e-12, "{u_max}: {why}");
+    assert!(
+        why.contains("axis.servo.F_ext declares a maximum of 1000000 (1 A at amplifier.i_a)"),
+        "{why}"
+    );
+    assert_eq!(
+        plant.input_limit("axis.coil_a", &[]),
+        None,
+        "only the card's input"
+    );
+}

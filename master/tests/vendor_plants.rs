@@ -589,6 +589,8 @@ fn the_valve_and_cylinder_bench_through_the_amplifier_identifies_and_tracks() {
     for said in [
         "axis.coil_a: the connection from stimulus.i_a into it is replaced by amplifier.i_a",
         "amplifier.i_a -> axis.coil_a: unit conversion A -> mA (mA = 1000 * A + 0)",
+        "u_max through the amplifier: its current saturates at i_max = 0.8 A",
+        "  u_max      = 10.000000 V (through the amplifier: where its current stops growing)",
         "unit conversion m -> mm",
         "is written end to start: read as axis.v -> velocity of the top system",
         "axis.cylinder steps before the component(s) its input(s) q_a, q_b come from",

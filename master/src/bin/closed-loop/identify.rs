@@ -66,7 +66,8 @@ pub fn identify_through(p: &Plant, ex: &Excitation) -> Result<Recommendation> {
         h: p.h,
         ..ex.clone()
     };
-    let rec = ident::identify_mapped(p.model.as_ref(), m, &p.params, ex, m.u_max(&p.vars))?;
+    let u_max = m.u_max(&p.vars).map(|u| (u, p.input_range.clone()));
+    let rec = ident::identify_mapped(p.model.as_ref(), m, &p.params, ex, u_max)?;
     print!("{}", rec.report());
     Ok(rec)
 }

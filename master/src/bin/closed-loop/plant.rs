@@ -16,6 +16,8 @@ pub struct Plant {
     pub mapping: Mapping,
     pub params: Vec<(String, Value)>,
     pub h: f64,
+    /// Where the range of the plant's input (`vars`) comes from, for the user.
+    pub input_range: String,
 }
 
 /// The step the controller's sample period asks for when the command line names none.
@@ -98,7 +100,7 @@ impl PlantArgs {
         for line in &notes {
             println!("{line}");
         }
-        let vars = model.variables();
+        let mut vars = model.variables();
         if mapping
             .measured
             .as_ref()
@@ -108,6 +110,16 @@ impl PlantArgs {
         }
         mapping.check(&vars)?;
         let params = mapping.typed_plant_params(&vars)?;
+        // Through an amplifier the command acts only up to where the card saturates.
+        let mut input_range = "the plant input's declared range through the mapping".to_string();
+        if let Some((limit, why)) = model.input_limit(&mapping.input.name, &params) {
+            println!("{why}");
+            if let Some(v) = vars.get_mut(&mapping.input.name) {
+                v.min = Some(v.min.map_or(-limit, |m| m.max(-limit)));
+                v.max = Some(v.max.map_or(limit, |m| m.min(limit)));
+            }
+            input_range = "through the amplifier: where its current stops growing".to_string();
+        }
         let h = match self.step {
             Some(h) if h > 0.0 && h.is_finite() => h,
             Some(h) => {
@@ -121,6 +133,7 @@ impl PlantArgs {
             mapping,
             params,
             h,
+            input_range,
         })
     }
 }
