@@ -16,6 +16,7 @@
 mod bench;
 mod demo;
 mod embedded;
+mod fresh;
 mod pack;
 mod pack3;
 mod setup;

@@ -5,6 +5,7 @@
 //! three cannot disagree.
 
 use crate::Result;
+use crate::fresh::Inputs;
 use crate::setup;
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -124,26 +125,19 @@ fn build_command(platform: Platform, scope: Scope) -> Result<Command> {
     }
     match platform {
         Platform::Linux64 => {
-            // zig links against the glibc 2.17 symbol versions; zig comes from the venv.
+            // zig links against the glibc 2.17 symbol versions; zig and cargo-zigbuild come
+            // from the venv.
+            command = setup::cargo_zigbuild();
             command
-                .args([
-                    "zigbuild",
-                    "--release",
-                    "--target",
-                    "x86_64-unknown-linux-gnu.2.17",
-                ])
+                .args(["--release", "--target", "x86_64-unknown-linux-gnu.2.17"])
                 .env("CARGO_ZIGBUILD_PYTHON_PATH", setup::venv_python());
         }
         Platform::Aarch64Linux => {
             // zig links against glibc 2.17 as for linux64; std for aarch64 from Debian's
             // rustc-web sources (rustup cannot add targets here), in its own target folder.
+            command = setup::cargo_zigbuild();
             command
-                .args([
-                    "zigbuild",
-                    "--release",
-                    "--target",
-                    "aarch64-unknown-linux-gnu.2.17",
-                ])
+                .args(["--release", "--target", "aarch64-unknown-linux-gnu.2.17"])
                 .env("CARGO_ZIGBUILD_PYTHON_PATH", setup::venv_python())
                 .env("RUSTC_BOOTSTRAP", "1")
                 .env("RUSTC", setup::DEBIAN_RUSTC)
@@ -283,6 +277,16 @@ use `cargo xtask fmu --host` for this host's binary"
     std::fs::create_dir_all(&dir)?;
     let mut written = Vec::new();
     for fmu in FMUS {
+        let fmi2_path = dir.join(format!("{}.fmu", fmu.model_identifier));
+        let inputs = fmu_inputs(fmu, &builds)?;
+        if inputs.fresh() {
+            println!(
+                "up to date: {} and its FMI 3.0 archive(s)",
+                fmi2_path.display()
+            );
+            written.push(fmi2_path);
+            continue;
+        }
         let mut xml: Option<String> = None;
         let mut html: Option<String> = None;
         let mut binaries = Vec::new();
@@ -309,7 +313,7 @@ use `cargo xtask fmu --host` for this host's binary"
         let (Some(xml), Some(html)) = (xml, html) else {
             return Err("no platform to build".into());
         };
-        let path = dir.join(format!("{}.fmu", fmu.model_identifier));
+        let path = fmi2_path;
         write_fmu(&path, fmu.model_identifier, &xml, &binaries, &html)?;
         let folders: Vec<&str> = binaries
             .iter()
@@ -317,12 +321,31 @@ use `cargo xtask fmu --host` for this host's binary"
             .map(|(p, _)| p.folder())
             .collect();
         println!("packed {} ({})", path.display(), folders.join(", "));
-        written.push(path);
+        let mut archives = vec![path.clone()];
         if let Some(out_dir) = &fmi3_out_dir {
-            crate::pack3::write_fmi3_fmu_for_platforms(fmu, out_dir, &binaries)?;
+            archives.extend(crate::pack3::write_fmi3_fmu_for_platforms(
+                fmu, out_dir, &binaries,
+            )?);
         }
+        inputs.record(&archives)?;
+        written.push(path);
     }
     Ok(written)
+}
+
+/// What the archives of `fmu` are packed from: its binary of every platform built and what its
+/// build scripts generated (descriptions, documentation pages).
+fn fmu_inputs(fmu: &FmuPackage, builds: &[(Platform, BTreeMap<String, Built>)]) -> Result<Inputs> {
+    let mut binaries = Vec::new();
+    let mut generated = Vec::new();
+    for (_, built) in builds {
+        let b = built
+            .get(fmu.package)
+            .ok_or_else(|| format!("no build of {}", fmu.package))?;
+        binaries.push(b.cdylib.as_path());
+        generated.push(b.out_dir.as_path());
+    }
+    Inputs::new(fmu.model_identifier, &binaries, &generated)
 }
 
 fn write_fmu(

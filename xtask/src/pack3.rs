@@ -35,7 +35,7 @@ pub fn write_fmi3_fmu_for_platforms(
     fmu: &FmuPackage,
     out_dir: &Path,
     built: &[(Platform, Vec<u8>)],
-) -> Result {
+) -> Result<Vec<PathBuf>> {
     let binaries: Vec<PlatformBinary> = built
         .iter()
         .map(|(platform, bytes)| {
@@ -51,16 +51,16 @@ pub fn write_fmi3_fmu_for_platforms(
             }
         })
         .collect();
-    write_fmi3_fmu_for(fmu, out_dir, &binaries)?;
+    let mut written = vec![write_fmi3_fmu_for(fmu, out_dir, &binaries)?];
     // A model with a Scheduled Execution FMU: its build wrote `fmi3_scheduled/` too.
     if out_dir
         .join(SCHEDULED)
         .join("modelDescription.xml")
         .exists()
     {
-        write_archive(out_dir, SCHEDULED, &binaries)?;
+        written.push(write_archive(out_dir, SCHEDULED, &binaries)?);
     }
-    Ok(())
+    Ok(written)
 }
 
 /// The folder of `OUT_DIR` where `fmi3::scheduled_execution_codegen` writes.

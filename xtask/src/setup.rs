@@ -5,8 +5,8 @@
 //!   bindgen looks, else the PyPI wheel `libclang` in the venv, used through `LIBCLANG_PATH` (no
 //!   root needed);
 //! - a Python venv in `.venv` (`fmu-test/requirements.txt`: fmpy, pytest, numpy, scipy,
-//!   matplotlib, Dask, pythonfmu, and ziglang, the linker cargo-zigbuild uses);
-//! - linux64 for glibc 2.17: `cargo-zigbuild` (`cargo install`), with zig from the venv;
+//!   matplotlib, Dask, pythonfmu, and cargo-zigbuild with ziglang, the linker it uses);
+//! - linux64 for glibc 2.17: `cargo-zigbuild` and zig from the venv;
 //! - win64: the `x86_64-pc-windows-gnu` standard library (rustup's target when installed, else
 //!   Debian's `rustc-web` + `rust-web-src`, built with `-Z build-std`) and the mingw-w64 linker;
 //! - for the tests of the win64 binaries: Wine;
@@ -25,7 +25,6 @@ use std::process::Command;
 
 /// The wheel whose `clang/native/libclang.so` bindgen loads when the system has no libclang.
 const LIBCLANG_WHEEL: &str = "libclang==18.1.1";
-const CARGO_ZIGBUILD_VERSION: &str = "0.25.0";
 pub const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
 pub const WINDOWS_TARGET: &str = "x86_64-pc-windows-gnu";
 /// Debian's `rustc-web`: a rustc with the standard library's sources (`rust-web-src`) beside it.
@@ -296,7 +295,11 @@ fn symlink(_target: &Path, link: &Path) -> std::io::Result<()> {
 // ---- Python venv ---------------------------------------------------------------------------
 
 pub fn venv_python() -> PathBuf {
-    workspace_root().join(".venv").join("bin").join("python")
+    venv_bin().join("python")
+}
+
+fn venv_bin() -> PathBuf {
+    workspace_root().join(".venv").join("bin")
 }
 
 /// What a task takes from the venv.
@@ -310,6 +313,14 @@ pub enum VenvUse {
 }
 
 impl VenvUse {
+    /// The programs (not modules) the venv's packages must have put in `.venv/bin`.
+    fn programs(self) -> &'static [&'static str] {
+        match self {
+            Self::Plots => &[],
+            Self::Everything => &["cargo-zigbuild"],
+        }
+    }
+
     /// The import names that must be found, and the requirements.txt packages that give them.
     fn modules_and_packages(self) -> (&'static [&'static str], Option<&'static [&'static str]>) {
         match self {
@@ -364,6 +375,10 @@ pub fn ensure_venv(usage: VenvUse) -> Result<PathBuf> {
     let (modules, packages) = usage.modules_and_packages();
     // find_spec, not import: quick enough to run before every pack.
     let ready = python.exists()
+        && usage
+            .programs()
+            .iter()
+            .all(|p| venv_bin().join(p).is_file())
         && Command::new(&python)
             .arg("-c")
             .arg(format!(
@@ -470,24 +485,22 @@ fn trace_packages() -> Vec<&'static str> {
     }
 }
 
-fn ensure_cargo_zigbuild() -> Result {
-    if runs("cargo-zigbuild", &["--version"]) {
-        return Ok(());
-    }
-    run(cargo().args([
-        "install",
-        "--locked",
-        "cargo-zigbuild",
-        "--version",
-        CARGO_ZIGBUILD_VERSION,
-    ]))
+/// `cargo zigbuild`, run as the venv's `cargo-zigbuild` (its PyPI wheel, pinned in
+/// requirements.txt: a download instead of compiling it with `cargo install`), not whichever
+/// cargo finds first in `~/.cargo/bin` or on the PATH.
+pub fn cargo_zigbuild() -> Command {
+    let mut command = Command::new(venv_bin().join("cargo-zigbuild"));
+    command.arg("zigbuild").current_dir(workspace_root()).env(
+        "CARGO",
+        std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()),
+    );
+    command
 }
 
-/// What `cargo xtask fmu` needs to build every platform: zigbuild and zig, mingw-w64, a
-/// Windows standard library.
+/// What `cargo xtask fmu` needs to build every platform: zigbuild and zig (the venv),
+/// mingw-w64, a Windows standard library.
 pub fn ensure_cross_toolchains() -> Result {
     apt_install(&cross_packages(), "building binaries/win64")?;
-    ensure_cargo_zigbuild()?;
     ensure_venv(VenvUse::Everything)?;
     Ok(())
 }
@@ -554,43 +567,79 @@ pub fn setup() -> Result {
 }
 
 pub fn run_all_tests() -> Result {
-    setup()?;
+    let mut phases = Phases::default();
+    phases.run("set-up", setup)?;
     let python = venv_python();
-    crate::ssp::write_ssp(&build_and_pack()?)?;
+    phases.run("FMUs for every platform", || {
+        crate::ssp::write_ssp(&build_and_pack()?)
+    })?;
     // The firmware tests/embedded.rs runs in QEMU against the FMU's closed loop.
-    crate::embedded::build_firmware()?;
-    run(cargo().args(["test", "--workspace", "--all-features"]))?;
-    run(cargo().args([
-        "clippy",
-        "--workspace",
-        "--all-targets",
-        "--all-features",
-        "--",
-        "-D",
-        "warnings",
-    ]))?;
-    run(cargo().args(["fmt", "--all", "--", "--check"]))?;
-    // The API docs build without a warning (broken intra-doc links, unclosed HTML tags): a few
-    // seconds once the tests have built everything.
-    run(cargo()
-        .args(["doc", "--workspace", "--no-deps", "--all-features"])
-        .env("RUSTDOCFLAGS", "-D warnings"))?;
-    let status = Command::new(&python)
-        .args(["-m", "pytest", "-q", "fmu-test"])
-        .current_dir(workspace_root())
-        .status()?;
-    // pytest exits 5 when it collected no test: that is a failure here too.
-    if !status.success() {
-        return Err(format!("pytest fmu-test failed with {status}").into());
-    }
+    phases.run("firmware", crate::embedded::build_firmware)?;
+    phases.run("cargo test", || {
+        run(cargo().args(["test", "--workspace", "--all-features"]))
+    })?;
+    phases.run("clippy, fmt, rustdoc", || {
+        run(cargo().args([
+            "clippy",
+            "--workspace",
+            "--all-targets",
+            "--all-features",
+            "--",
+            "-D",
+            "warnings",
+        ]))?;
+        run(cargo().args(["fmt", "--all", "--", "--check"]))?;
+        // The API docs build without a warning (broken intra-doc links, unclosed HTML tags):
+        // a few seconds once the tests have built everything.
+        run(cargo()
+            .args(["doc", "--workspace", "--no-deps", "--all-features"])
+            .env("RUSTDOCFLAGS", "-D warnings"))
+    })?;
+    phases.run("pytest", || {
+        let status = Command::new(&python)
+            .args(["-m", "pytest", "-q", "fmu-test"])
+            .current_dir(workspace_root())
+            .status()?;
+        // pytest exits 5 when it collected no test: that is a failure here too.
+        match status.success() {
+            true => Ok(()),
+            false => Err(format!("pytest fmu-test failed with {status}").into()),
+        }
+    })?;
     // The README's first command as a newcomer types it: this host's FMUs, the paper's loop,
     // Table 2 (the next `cargo xtask fmu` packs every platform again).
-    crate::demo::demo(&[])?;
+    phases.run("demo", || crate::demo::demo(&[]))?;
     // Every command benches/README.md shows, so none of them rots (the numbers are printed,
     // not judged).
-    crate::bench::bench()?;
-    println!("xtask: all tests passed");
+    phases.run("benchmarks", crate::bench::bench)?;
+    println!("xtask: all tests passed ({})", phases.summary());
     Ok(())
+}
+
+/// The wall time of each part of `cargo xtask test`, printed at its end.
+#[derive(Default)]
+struct Phases(Vec<(&'static str, std::time::Duration)>);
+
+impl Phases {
+    fn run(&mut self, name: &'static str, part: impl FnOnce() -> Result) -> Result {
+        let start = std::time::Instant::now();
+        let outcome = part();
+        self.0.push((name, start.elapsed()));
+        if outcome.is_err() {
+            eprintln!("xtask: `{name}` failed after: {}", self.summary());
+        }
+        outcome
+    }
+
+    fn summary(&self) -> String {
+        let total: std::time::Duration = self.0.iter().map(|(_, d)| *d).sum();
+        let parts: Vec<String> = self
+            .0
+            .iter()
+            .map(|(name, d)| format!("{name} {:.0} s", d.as_secs_f64()))
+            .collect();
+        format!("{:.0} s: {}", total.as_secs_f64(), parts.join(", "))
+    }
 }
 
 #[cfg(test)]

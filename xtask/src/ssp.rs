@@ -218,7 +218,14 @@ fn parameter_binding(w: &mut Writer<Vec<u8>>, component: &str) -> Result {
 /// Writes the SSP next to the packed FMUs (`fmus` as returned by `pack::build_and_pack`).
 pub fn write_ssp(fmus: &[PathBuf]) -> Result {
     let path = fmu_dir().join(SSP_NAME);
+    let sources: Vec<&Path> = fmus.iter().map(PathBuf::as_path).collect();
+    let inputs = crate::fresh::Inputs::new(SSP_NAME, &sources, &[])?;
+    if inputs.fresh() {
+        println!("up to date: {}", path.display());
+        return Ok(());
+    }
     write_ssp_to(&path, fmus)?;
+    inputs.record(std::slice::from_ref(&path))?;
     println!("wrote {}", path.display());
     Ok(())
 }
