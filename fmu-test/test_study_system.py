@@ -88,20 +88,21 @@ def test_a_mapping_with_an_unknown_key_is_refused(system):
         Study(SMOKE, data)
 
 
-def test_a_monte_carlo_over_the_load_inside_the_valve_cylinder_bench(tmp_path, monkeypatch):
-    """The bench of fmu-test/vendor_plants/valve_cylinder (pythonfmu FMUs in a nested system)
-    through the valve amplifier: a Monte Carlo over the cylinder's load mass, a parameter two
-    levels down bound by the bench's .ssv with prefix="axis.cylinder.", serially and on a
-    LocalCluster that gets the .ssp and the amplifier FMU through Dask: the same rows."""
+def build_bench(tmp_path, monkeypatch):
+    """The valve_cylinder bench's .ssp, built into tmp_path; libpython preloaded for the batch
+    process (pythonfmu's FMUs need it: README, "Your own plant")."""
     sys.path.insert(0, os.path.join(ROOT, "fmu-test", "vendor_plants"))
     import build
     import sysconfig
-    # pythonfmu's FMUs need libpython in the batch process (README, "Your own plant").
     libpython = os.path.join(sysconfig.get_config_var("LIBDIR"),
                              sysconfig.get_config_var("INSTSONAME"))
     monkeypatch.setenv("LD_PRELOAD", libpython)
     _, ssp = build.build_system("valve_cylinder", tmp_path / "bench")
-    assert _start_values(str(ssp))["axis.cylinder.mass"] == 100.0
+    return str(ssp)
+
+
+def bench_study(ssp):
+    """The smoke study on the bench through the valve amplifier, 3 s, nothing varied yet."""
     with open(SMOKE, "rb") as f:
         data = tomllib.load(f)
     data["study"]["laws"] = ["TSMCSPO"]
@@ -109,9 +110,20 @@ def test_a_monte_carlo_over_the_load_inside_the_valve_cylinder_bench(tmp_path, m
     # theta_d0: the reference starts where the bench starts (x_start = 0.05 m, 2 rad/m).
     data["controller"]["parameters"].update(J1=0.798376, D1=15.54248, lambda_d=20.0, theta_d0=0.1)
     data["scenario"].update(t_end=3.0, window=[0.5, 3.0], encoder=False)
-    data["plant"] = {"fmu": str(ssp), "parameters": {}, "mapping": {
+    data["plant"] = {"fmu": ssp, "parameters": {}, "mapping": {
         "amplifier": fmu_path("valve_amplifier.fmu"), "coils": "axis.coil_a,axis.coil_b",
         "position": "position:0.002", "velocity": "velocity:2", "substeps": 2}}
+    return data
+
+
+def test_a_monte_carlo_over_the_load_inside_the_valve_cylinder_bench(tmp_path, monkeypatch):
+    """The bench of fmu-test/vendor_plants/valve_cylinder (pythonfmu FMUs in a nested system)
+    through the valve amplifier: a Monte Carlo over the cylinder's load mass, a parameter two
+    levels down bound by the bench's .ssv with prefix="axis.cylinder.", serially and on a
+    LocalCluster that gets the .ssp and the amplifier FMU through Dask: the same rows."""
+    ssp = build_bench(tmp_path, monkeypatch)
+    assert _start_values(ssp)["axis.cylinder.mass"] == 100.0
+    data = bench_study(ssp)
     data["vary"] = {"sample": {"method": "monte_carlo", "n": 3, "seed": 5,
                                "parameters": {"plant.axis.cylinder.mass": {"relative": 0.3}}}}
     study = Study(SMOKE, data)
@@ -123,3 +135,27 @@ def test_a_monte_carlo_over_the_load_inside_the_valve_cylinder_bench(tmp_path, m
         assert 0.0 < r["max_error"] < 0.05, r
     shipped = run_study(Study(SMOKE, data), str(tmp_path / "dask"), workers=1, progress=False)
     assert metrics(shipped) == metrics(rows)
+
+
+def test_the_amplifiers_parameters_are_varied_from_their_own_nominal(system, tmp_path, monkeypatch):
+    """The bench through the valve amplifier, a Latin hypercube over the card's gain (`system`
+    builds the batch command): its nominal 0.08 A/V comes from the card's FMU
+    (`closed-loop-batch --variables ... --amplifier`, named `plant.amplifier.gain` as
+    `--param amplifier.gain` names it), each row sets its gain on the card: the controller,
+    identified at 0.08 A/V, tracks best with the gain nearest to it."""
+    ssp = build_bench(tmp_path, monkeypatch)
+    card = fmu_path("valve_amplifier.fmu")
+    assert _start_values(ssp, card)["amplifier.gain"] == 0.08
+    assert "amplifier.gain" not in _start_values(ssp)
+    data = bench_study(ssp)
+    # One gain in each third of 0.08 * (1 +- 0.4).
+    data["vary"] = {"sample": {"method": "latin_hypercube", "n": 3, "seed": 5,
+                               "parameters": {"plant.amplifier.gain": {"relative": 0.4}}}}
+    rows = run_study(Study(SMOKE, data), str(tmp_path / "gain"), workers=0, progress=False)
+    gains = [r["plant.amplifier.gain"] for r in rows]
+    assert all(r["status"] == "ok" for r in rows), rows
+    assert len(set(gains)) == 3 and all(0.048 <= g <= 0.112 for g in gains), gains
+    mismatch = sorted(rows, key=lambda r: abs(r["plant.amplifier.gain"] - 0.08))
+    best, *others = [r["max_error"] for r in mismatch]
+    assert all(e > 2 * best for e in others), \
+        [(r["plant.amplifier.gain"], r["max_error"]) for r in mismatch]

@@ -470,3 +470,46 @@ fn the_command_limit_through_the_amplifier_is_where_its_current_saturates() {
         "only the card's input"
     );
 }
+
+/// `closed-loop-batch --variables PLANT --amplifier FMU`: the system's variables with its
+/// bindings applied, and the card's under the names a run's `plant` table and `--param` give
+/// them (`amplifier.gain`), with its start values; without the card, none of them.
+#[test]
+fn the_batch_lists_the_amplifiers_parameters_beside_the_systems() {
+    let card = closed_loop::fmu_dir().join("valve_amplifier.fmu");
+    assert!(card.exists(), "{} (run `cargo xtask fmu`)", card.display());
+    let dir = std::env::temp_dir().join(format!("system_plant_batch_{}", std::process::id()));
+    fixture(&dir);
+    let variables = |extra: &[&Path]| -> serde_json::Value {
+        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_closed-loop-batch"));
+        cmd.arg("--variables").arg(&dir);
+        if let [card] = extra {
+            cmd.arg("--amplifier").arg(card);
+        }
+        let out = cmd.output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let with_card = variables(&[&card]);
+    let without = variables(&[]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(
+        with_card["servo.hydraulic.beta_e"], 5e8,
+        "the binding applied"
+    );
+    assert_eq!(with_card["amplifier.gain"], 0.08);
+    assert_eq!(with_card["amplifier.i_max"], 0.8);
+    assert_eq!(with_card["amplifier.u_threshold"], 0.0);
+    assert_eq!(without["servo.hydraulic.beta_e"], 5e8);
+    let cards: Vec<&String> = without
+        .as_object()
+        .unwrap()
+        .keys()
+        .filter(|k| k.starts_with("amplifier."))
+        .collect();
+    assert!(cards.is_empty(), "{cards:?}");
+}

@@ -18,7 +18,8 @@ parameters = { model = 2 }
 # position = "axis.cylinder.x:2"    # NAME[:GAIN]: theta = GAIN*output
 # velocity = "axis.cylinder.v:2"    # optional
 # amplifier = "valve_amplifier.fmu" # optional: an amplifier card before a two-coil valve's
-# coils = "axis.coil_a,axis.coil_b" #   coils (the command then goes to its u)
+# coils = "axis.coil_a,axis.coil_b" #   coils (the command then goes to its u; its parameters
+#                                   #   are "plant.amplifier.gain", ... in parameters and vary)
 # substeps = 2                      # optional: the system's components step at h/2
 
 [scenario]
@@ -46,7 +47,7 @@ seed = 2026
 ```
 
 The nominal value of a `relative` parameter is its value in the study's `parameters`, else the
-FMU's start value. Runs = laws × grid points × samples, in that nesting order; each run is
+FMU's start value (a system's: with its bindings; the amplifier card's: its own). Runs = laws × grid points × samples, in that nesting order; each run is
 identified by a hash of everything that defines it (FMU files, parameters, scenario), which is
 how an interrupted study resumes without recomputing what is done.
 """
@@ -251,13 +252,17 @@ def system_folder(path):
     return path if os.path.isdir(path) else os.path.dirname(path)
 
 
-def _start_values(path):
+def _start_values(path, amplifier=None):
+    """The start values of the plant at `path` by name; a system's with its bindings applied and,
+    with the mapping's `amplifier` card, the card's as `amplifier.NAME`."""
     if is_system(path):
         # The system's own resolution (bindings at every level, qualified names) is the batch
         # command's: ask it rather than rebuild it here.
         import subprocess
         from .execute import batch_exe
-        done = subprocess.run([batch_exe(), "--variables", path], capture_output=True, text=True)
+        card = ["--amplifier", amplifier] if amplifier else []
+        done = subprocess.run([batch_exe(), "--variables", path, *card], capture_output=True,
+                              text=True, stdin=subprocess.DEVNULL)
         if done.returncode != 0:
             raise StudyError(f"{path}: {done.stderr.strip()}")
         return json.loads(done.stdout)
@@ -382,7 +387,8 @@ class Study:
             if var in self.fixed[side]:
                 return float(self.fixed[side][var])
             if side not in starts:
-                starts[side] = _start_values(self.fmus[side])
+                card = self.fmus.get("amplifier") if side == "plant" else None
+                starts[side] = _start_values(self.fmus[side], card)
             if var not in starts[side]:
                 raise StudyError(f"{name}: {os.path.basename(self.fmus[side])} has no such variable")
             return float(starts[side][var])

@@ -27,7 +27,7 @@
 use closed_loop::mapping::{Mapping, VarInfo, value_of, var_infos};
 use closed_loop::metrics::{DEG, metrics_window};
 use closed_loop::plant::{
-    AMPLIFIER_INPUT, Amplifier, PlantModel, SystemPlant, Wiring, is_system, load_plant,
+    AMPLIFIER, AMPLIFIER_INPUT, Amplifier, PlantModel, SystemPlant, Wiring, is_system, load_plant,
 };
 use closed_loop::system::Ports;
 use closed_loop::{Fmu, LoopConfig, Result, Trace, run_loop};
@@ -238,11 +238,18 @@ fn mapping_of(m: &Json) -> Result<(Mapping, Option<Amplifier>, usize)> {
     ))
 }
 
-/// `closed-loop-batch --variables PLANT`: the plant's variables with their start values (a
-/// system's bindings applied, under qualified names), as one JSON object, for the study
-/// runner's nominal values.
-fn variables(path: &Path) -> Result {
+/// `closed-loop-batch --variables PLANT [--amplifier FMU]`: the plant's variables with their
+/// start values (a system's bindings applied, under qualified names), and those of the
+/// amplifier card the mapping puts in as `amplifier.NAME` (as a run's `plant` table and
+/// `--param` name them), as one JSON object, for the study runner's nominal values.
+fn variables(path: &Path, amplifier: Option<&Path>) -> Result {
     let mut starts = Map::new();
+    if let Some(card) = amplifier {
+        for v in &Fmu::load(card)?.description().variables {
+            let name = format!("{AMPLIFIER}.{}", v.name);
+            starts.insert(name, start_json(v.start.as_deref()));
+        }
+    }
     if is_system(path) {
         let system = SystemPlant::load(path, &Wiring::default())?;
         for (c, fmu) in system.flat.components.iter().zip(system.component_fmus()) {
@@ -358,9 +365,12 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.as_slice() {
         [] => batch(),
-        [flag, path] if flag == "--variables" => variables(Path::new(path)),
+        [flag, path] if flag == "--variables" => variables(Path::new(path), None),
+        [flag, path, card, fmu] if flag == "--variables" && card == "--amplifier" => {
+            variables(Path::new(path), Some(Path::new(fmu)))
+        }
         _ => Err(
-            "usage: closed-loop-batch < CHUNK.json, or closed-loop-batch --variables PLANT".into(),
+            "usage: closed-loop-batch < CHUNK.json, or closed-loop-batch --variables PLANT [--amplifier FMU]".into(),
         ),
     };
     match result {
