@@ -4,7 +4,10 @@
 
 OUT/fmus/NAME.fmu for every FMU here, and for every system folder here (valve_cylinder/, motor/)
 OUT/NAME/ (SystemStructure.ssd, its .ssv files and resources/*.fmu) and OUT/NAME.ssp, the same
-as an archive. Tests import `build_fmu` and `build_system`.
+as an archive. OUT/NAME/ for every wrapper here (valve_cylinder_loop/: the user's system as one
+component beside the controller and the amplifier, see its SystemStructure.ssd), with the system's
+archive and the project's FMUs (target/fmu/, `cargo xtask fmu`) in resources/, and OUT/NAME.ssp.
+Tests import `build_fmu`, `build_system` and `build_wrapper`.
 """
 import os
 import shutil
@@ -22,6 +25,8 @@ SYSTEMS = {
     "valve_cylinder": ("CoilStimulus.py", "TwoCoilValve.py", "LoadCylinder.py"),
     "motor": ("MotorElectrical.py", "MotorMechanical.py"),
 }
+# A wrapper: (the system it holds unchanged, the project's FMUs it names).
+WRAPPERS = {"valve_cylinder_loop": ("valve_cylinder", ("tsmcspo.fmu", "valve_amplifier.fmu"))}
 
 
 def default_out():
@@ -53,9 +58,35 @@ def build_system(name, out):
     for script in SYSTEMS[name]:
         build_fmu(script, resources)
     archive = out / f"{name}.ssp"
+    pack(folder, archive)
+    return folder, archive
+
+
+def pack(folder, archive):
     with zipfile.ZipFile(archive, "w", zipfile.ZIP_DEFLATED) as z:
         for path in sorted(p for p in folder.rglob("*") if p.is_file()):
             z.write(path, path.relative_to(folder).as_posix())
+
+
+def build_wrapper(name, out, fmu_dir=None):
+    """The wrapper folder out/name/ (its SSD; resources/: the system's .ssp as build_system packs
+    it, and the project's FMUs from fmu_dir, default target/fmu) and out/name.ssp; returns
+    (folder, archive)."""
+    out = Path(out)
+    system, fmus = WRAPPERS[name]
+    fmu_dir = Path(fmu_dir) if fmu_dir else default_out().parent.parent / "fmu"
+    folder = out / name
+    if folder.exists():
+        shutil.rmtree(folder)
+    resources = folder / "resources"
+    resources.mkdir(parents=True)
+    shutil.copy(HERE / name / "SystemStructure.ssd", folder / "SystemStructure.ssd")
+    _, system_archive = build_system(system, out)
+    shutil.copy(system_archive, resources / system_archive.name)
+    for fmu in fmus:
+        shutil.copy(fmu_dir / fmu, resources / fmu)
+    archive = out / f"{name}.ssp"
+    pack(folder, archive)
     return folder, archive
 
 
@@ -66,6 +97,8 @@ def main(argv):
         print(build_fmu(script, out / "fmus"))
     for name in SYSTEMS:
         print(*build_system(name, out))
+    for name in WRAPPERS:
+        print(*build_wrapper(name, out))
 
 
 if __name__ == "__main__":

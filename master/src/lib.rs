@@ -25,6 +25,7 @@ pub mod replay;
 pub mod scenarios;
 pub mod structure;
 pub mod system;
+pub mod wrapper;
 
 pub type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error + Send + Sync>>;
 

@@ -9,7 +9,6 @@
 //! (`axis.valve.gain`), so a mapping names them and a study varies them as one FMU's.
 
 use crate::Result;
-use crate::archive::fresh_dir;
 use crate::fmu::{Fmu, Slave, Value};
 use crate::gauss_seidel::SystemSlave;
 use crate::mapping::{VarInfo, var_infos};
@@ -153,16 +152,6 @@ pub struct SystemPlant {
     fmus: Vec<Fmu>,
     variables: HashMap<String, VarInfo>,
     substeps: usize,
-    /// The folder a `.ssp` archive was unpacked into (removed on drop).
-    unpacked: Option<PathBuf>,
-}
-
-impl Drop for SystemPlant {
-    fn drop(&mut self) {
-        if let Some(dir) = &self.unpacked {
-            let _ = std::fs::remove_dir_all(dir);
-        }
-    }
 }
 
 /// Whether `path` names a system (`.ssp`, `.ssd`, or a folder) rather than one FMU.
@@ -173,56 +162,16 @@ pub fn is_system(path: &Path) -> bool {
             .is_some_and(|e| e.eq_ignore_ascii_case("ssp") || e.eq_ignore_ascii_case("ssd"))
 }
 
-/// Whether an archive entry's name lands inside the folder it is unpacked into: relative (no
-/// leading `/` or `\\`, no drive letter) and without a `..` component (either separator).
-fn stays_inside(name: &str) -> bool {
-    let bytes = name.as_bytes();
-    let absolute = name.starts_with(['/', '\\'])
-        || (bytes.len() >= 2 && bytes[1] == b':' && bytes[0].is_ascii_alphabetic());
-    !absolute && !name.contains('\0') && name.split(['/', '\\']).all(|part| part != "..")
-}
-
-/// Unpacks a `.ssp` archive into a fresh temporary folder; an entry that would land outside
-/// it (`..`, an absolute path, a drive letter) or a symbolic link is refused before anything
-/// is written.
-fn unpack_ssp(path: &Path) -> Result<PathBuf> {
-    let file =
-        std::fs::File::open(path).map_err(|e| format!("cannot open {}: {e}", path.display()))?;
-    let mut zip = zip::ZipArchive::new(file)
-        .map_err(|e| format!("{} is not an SSP archive: {e}", path.display()))?;
-    for i in 0..zip.len() {
-        let entry = zip.by_index_raw(i)?;
-        if !stays_inside(entry.name()) || entry.is_symlink() {
-            return Err(format!(
-                "{}: the entry `{}` would land outside the archive's folder; refused",
-                path.display(),
-                entry.name()
-            )
-            .into());
-        }
-    }
-    let dir = fresh_dir(path);
-    zip.extract(&dir).map_err(|e| {
-        let _ = std::fs::remove_dir_all(&dir);
-        format!("unpacking {}: {e}", path.display())
-    })?;
-    Ok(dir)
-}
-
 impl SystemPlant {
     /// Reads the system at `path` (`.ssp`, folder or `.ssd`) with the master's `wiring` and
     /// loads its components.
     pub fn load(path: &Path, wiring: &Wiring) -> Result<SystemPlant> {
-        let is_archive = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
-        let unpacked = if is_archive {
-            Some(unpack_ssp(path)?)
-        } else {
-            None
-        };
-        let read_from = unpacked.as_deref().unwrap_or(path);
-        // From here on, the unpacked folder is removed on every way out.
+        SystemPlant::of(path, SystemDescription::open(path)?, wiring)
+    }
+
+    /// The system `description` read from `path` (a wrapper's plant part, say) with the
+    /// master's `wiring`; loads its components.
+    pub fn of(path: &Path, description: SystemDescription, wiring: &Wiring) -> Result<SystemPlant> {
         let mut plant = SystemPlant {
             path: path.to_path_buf(),
             flat: Flat {
@@ -232,11 +181,10 @@ impl SystemPlant {
                 inputs: Vec::new(),
                 notes: Vec::new(),
             },
-            description: SystemDescription::read(read_from)?,
+            description,
             fmus: Vec::new(),
             variables: HashMap::new(),
             substeps: wiring.substeps.max(1),
-            unpacked,
         };
         let structures: RefCell<HashMap<PathBuf, Option<Structure>>> = RefCell::default();
         let structure_of = |source: &Path| -> Option<Structure> {

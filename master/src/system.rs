@@ -10,9 +10,28 @@
 //! written for a component applies at a system level with `prefix="component."`), and
 //! `ssd:DefaultExperiment`. Connections are oriented by their connectors' kinds (SSP: start and
 //! end say nothing of the direction). Whatever else changes the meaning of a system (other
-//! mapping transformations, signal dictionaries, parameter mappings, components that are not
-//! FMUs, nested `.ssd` sources, parameter sources inside a component) is refused with a message
-//! naming the element; geometry, annotations and metadata change nothing and are skipped.
+//! mapping transformations, signal dictionaries, parameter mappings, parameter sources inside a
+//! component) is refused with a message naming the element; geometry, annotations and metadata
+//! change nothing and are skipped.
+//!
+//! Referenced systems (SSP 1.0, 5.3.4 Component): a component of type
+//! `application/x-ssp-definition` (source: an `.ssd`) or `application/x-ssp-package` (source:
+//! an `.ssp`, unpacked as a plant archive is; its `SystemStructure.ssd`, or the one a fragment
+//! names, `sub.ssp#VariantB.ssd`) is read as the top system of that description put in the
+//! component's place, under the component's name: its sources are relative to its own SSD
+//! (inside a package: the package's root), its units join the others (one name, one
+//! definition), and the component's ParameterBindings apply as if they were the referenced top
+//! system's, after its own (so they win). The connectors the component declares must be the
+//! referenced system's. A source that is absolute, has a scheme or a `..` (a path out of the
+//! referencing SSD's folder), a same-document reference (`#system`) and a reference cycle are
+//! refused by name.
+//!
+//! A connection may name a connector inside a system element with a dotted path
+//! (`endElement="plant" endConnector="axis.coil_a"`: the connector `coil_a` of the system
+//! `axis` inside `plant`), which a wrapper around an unchanged user system needs to reach a
+//! command connector the system does not expose; the connection that ended there (a stimulus)
+//! is replaced, and a note says so. This is this reader's extension: SSP 1.0 connects only an
+//! element's own connectors.
 //!
 //! [`Flat`] resolves the tree into what a master couples: the components under their qualified
 //! names (`outer.inner.component`), every component input's source (another component's output
@@ -22,10 +41,12 @@
 //! ModelStructure: only a cycle of direct dependencies is an algebraic loop).
 
 use crate::Result;
+use crate::archive::{stays_inside, unpack_ssp};
 use crate::mapping::{finite, read_ssv};
 use quick_xml::events::{BytesStart, Event};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// One XML element: its local name, attributes (local names) and child elements.
 #[derive(Debug)]
@@ -252,8 +273,63 @@ pub struct SystemDescription {
     pub name: String,
     pub system: System,
     pub default_experiment: Option<DefaultExperiment>,
-    /// `ssd:Units` by name.
+    /// `ssd:Units` by name, those of referenced descriptions included.
     pub units: HashMap<String, Unit>,
+    /// What reading referenced systems did, for the user.
+    pub notes: Vec<String>,
+    /// The folders referenced `.ssp` archives were unpacked into (removed with the last copy
+    /// of the description).
+    pub unpacked: Arc<Scratch>,
+}
+
+/// Temporary folders, removed on drop.
+#[derive(Debug, Default, PartialEq)]
+pub struct Scratch(pub Vec<PathBuf>);
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        for dir in &self.0 {
+            let _ = std::fs::remove_dir_all(dir);
+        }
+    }
+}
+
+/// How deep referenced systems may nest (a package that holds a copy of itself would
+/// otherwise unpack without end).
+const MAX_REFERENCE_DEPTH: usize = 16;
+
+/// What reading a description and the descriptions it references shares.
+#[derive(Default)]
+struct Context {
+    /// The descriptions being read, outermost first (canonical paths, a package's with its
+    /// SSD's name): a reference to one of them is a cycle.
+    open: Vec<PathBuf>,
+    /// How many references deep the reader is (0: the description itself).
+    depth: usize,
+    units: HashMap<String, Unit>,
+    notes: Vec<String>,
+    unpacked: Scratch,
+}
+
+impl Context {
+    /// Adds a description's units; a name already defined otherwise is refused.
+    fn add_units(&mut self, units: HashMap<String, Unit>, from: &str) -> Result {
+        for (name, unit) in units {
+            match self.units.get(&name) {
+                Some(known) if *known != unit => {
+                    return Err(format!(
+                        "the unit `{name}` of {from} is defined otherwise than in the referencing description: give it another name in one of them"
+                    )
+                    .into());
+                }
+                Some(_) => {}
+                None => {
+                    self.units.insert(name, unit);
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 impl SystemDescription {
@@ -267,48 +343,104 @@ impl SystemDescription {
         let text = std::fs::read_to_string(&ssd)
             .map_err(|e| format!("cannot read {}: {e}", ssd.display()))?;
         let dir = ssd.parent().unwrap_or(Path::new("."));
-        SystemDescription::parse(&text, dir).map_err(|e| format!("{}: {e}", ssd.display()).into())
+        let mut context = Context::default();
+        context
+            .open
+            .push(std::fs::canonicalize(&ssd).unwrap_or(ssd.clone()));
+        SystemDescription::parse_in(&text, dir, context)
+            .map_err(|e| format!("{}: {e}", ssd.display()).into())
+    }
+
+    /// Reads a system: an `.ssp` archive (unpacked into a temporary folder that the
+    /// description owns), a folder with `SystemStructure.ssd`, or an `.ssd` file.
+    pub fn open(path: &Path) -> Result<SystemDescription> {
+        let archive = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
+        if !archive {
+            return SystemDescription::read(path);
+        }
+        let mut dirs = Scratch(vec![unpack_ssp(path)?]);
+        let mut description = SystemDescription::read(&dirs.0[0])?;
+        if let Some(referenced) = Arc::get_mut(&mut description.unpacked) {
+            dirs.0.append(&mut referenced.0);
+        }
+        description.unpacked = Arc::new(dirs);
+        Ok(description)
     }
 
     /// Parses SSD text; `dir` is where its `source`s are relative to.
     pub fn parse(text: &str, dir: &Path) -> Result<SystemDescription> {
-        let root = parse_tree(text)?;
-        if root.name != "SystemStructureDescription" {
-            return Err(format!("<{}> is not an ssd:SystemStructureDescription", root.name).into());
-        }
-        let mut system = None;
-        let mut default_experiment = None;
-        let mut units = HashMap::new();
-        for child in &root.children {
-            match child.name.as_str() {
-                "System" => system = Some(read_system(child, dir)?),
-                "DefaultExperiment" => {
-                    let start = child.number("startTime", 0.0)?;
-                    let stop = child
-                        .attr("stopTime")
-                        .map(|_| child.number("stopTime", 0.0))
-                        .transpose()?;
-                    if stop.is_some_and(|s| s <= start) {
-                        return Err(format!(
-                            "<DefaultExperiment>: stopTime {stop:?} must follow startTime {start}"
-                        )
-                        .into());
-                    }
-                    default_experiment = Some(DefaultExperiment { start, stop });
-                }
-                "Units" => units = read_units(child)?,
-                "Enumerations" => {}
-                n if SKIPPED.contains(&n) => {}
-                _ => refuse(child, "the system structure description")?,
-            }
-        }
+        SystemDescription::parse_in(text, dir, Context::default())
+    }
+
+    fn parse_in(text: &str, dir: &Path, mut context: Context) -> Result<SystemDescription> {
+        let (name, system, default_experiment, units) = read_description(text, dir, &mut context)?;
+        context.add_units(units, "the description")?;
+        let Context {
+            units,
+            notes,
+            unpacked,
+            ..
+        } = context;
         Ok(SystemDescription {
-            name: root.attr("name").unwrap_or_default().to_string(),
-            system: system.ok_or("the description has no <ssd:System>")?,
+            name,
+            system,
             default_experiment,
             units,
+            notes,
+            unpacked: Arc::new(unpacked),
         })
     }
+}
+
+/// The parts of an SSD: its name, top system, default experiment and own units.
+fn read_description(
+    text: &str,
+    dir: &Path,
+    context: &mut Context,
+) -> Result<(
+    String,
+    System,
+    Option<DefaultExperiment>,
+    HashMap<String, Unit>,
+)> {
+    let root = parse_tree(text)?;
+    if root.name != "SystemStructureDescription" {
+        return Err(format!("<{}> is not an ssd:SystemStructureDescription", root.name).into());
+    }
+    let mut system = None;
+    let mut default_experiment = None;
+    let mut units = HashMap::new();
+    for child in &root.children {
+        match child.name.as_str() {
+            "System" => system = Some(read_system(child, dir, context)?),
+            "DefaultExperiment" => {
+                let start = child.number("startTime", 0.0)?;
+                let stop = child
+                    .attr("stopTime")
+                    .map(|_| child.number("stopTime", 0.0))
+                    .transpose()?;
+                if stop.is_some_and(|s| s <= start) {
+                    return Err(format!(
+                        "<DefaultExperiment>: stopTime {stop:?} must follow startTime {start}"
+                    )
+                    .into());
+                }
+                default_experiment = Some(DefaultExperiment { start, stop });
+            }
+            "Units" => units = read_units(child)?,
+            "Enumerations" => {}
+            n if SKIPPED.contains(&n) => {}
+            _ => refuse(child, "the system structure description")?,
+        }
+    }
+    Ok((
+        root.attr("name").unwrap_or_default().to_string(),
+        system.ok_or("the description has no <ssd:System>")?,
+        default_experiment,
+        units,
+    ))
 }
 
 fn read_connectors(node: &Node, inside: &str) -> Result<Vec<Connector>> {
@@ -406,7 +538,7 @@ fn read_end(node: &Node, side: &str) -> Result<End> {
     })
 }
 
-fn read_system(node: &Node, dir: &Path) -> Result<System> {
+fn read_system(node: &Node, dir: &Path, context: &mut Context) -> Result<System> {
     let name = node.need("name")?.to_string();
     let inside = format!("system {name}");
     let mut system = System {
@@ -423,8 +555,8 @@ fn read_system(node: &Node, dir: &Path) -> Result<System> {
             "Elements" => {
                 for e in &child.children {
                     system.elements.push(match e.name.as_str() {
-                        "Component" => Element::Component(read_component(e, dir)?),
-                        "System" => Element::System(read_system(e, dir)?),
+                        "Component" => read_component(e, dir, context)?,
+                        "System" => Element::System(read_system(e, dir, context)?),
                         _ => return Err(refusal(e, &inside)),
                     });
                 }
@@ -462,35 +594,169 @@ fn read_system(node: &Node, dir: &Path) -> Result<System> {
     Ok(system)
 }
 
-fn read_component(node: &Node, dir: &Path) -> Result<Component> {
+const FMU: &str = "application/x-fmu-sharedlibrary";
+const SSD: &str = "application/x-ssp-definition";
+const SSP: &str = "application/x-ssp-package";
+
+fn read_component(node: &Node, dir: &Path, context: &mut Context) -> Result<Element> {
     let name = node.need("name")?.to_string();
     let inside = format!("component {name}");
-    let kind = node
-        .attr("type")
-        .unwrap_or("application/x-fmu-sharedlibrary");
-    if kind != "application/x-fmu-sharedlibrary" {
+    let kind = node.attr("type").unwrap_or(FMU);
+    if ![FMU, SSD, SSP].contains(&kind) {
         return Err(format!(
-            "<Component name=\"{name}\" type=\"{kind}\">: only FMUs \
-             (application/x-fmu-sharedlibrary) are supported; put a nested system inline"
+            "<Component name=\"{name}\" type=\"{kind}\">: not a type SSP 1.0 defines; a component is an FMU ({FMU}), an .ssd ({SSD}) or an .ssp ({SSP})"
         )
         .into());
     }
-    let mut component = Component {
-        source: dir.join(node.need("source")?),
-        implementation: node.attr("implementation").map(str::to_string),
-        name,
-        connectors: Vec::new(),
-        parameters: Vec::new(),
-    };
+    let source = node.need("source")?;
+    let mut connectors = Vec::new();
+    let mut parameters = Vec::new();
     for child in &node.children {
         match child.name.as_str() {
-            "Connectors" => component.connectors = read_connectors(child, &inside)?,
-            "ParameterBindings" => component.parameters = read_bindings(child, dir, &inside)?,
+            "Connectors" => connectors = read_connectors(child, &inside)?,
+            "ParameterBindings" => parameters = read_bindings(child, dir, &inside)?,
             n if SKIPPED.contains(&n) => {}
             _ => refuse(child, &inside)?,
         }
     }
-    Ok(component)
+    if kind == FMU {
+        // Inside a referenced system (an unpacked package) a source stays in its folder.
+        if context.depth > 0 && !stays_inside(source) {
+            return Err(format!(
+                "<Component name=\"{name}\" source=\"{source}\"> in a referenced system: the source must be a relative path inside its SSD's folder"
+            )
+            .into());
+        }
+        return Ok(Element::Component(Component {
+            source: dir.join(source),
+            implementation: node.attr("implementation").map(str::to_string),
+            name,
+            connectors,
+            parameters,
+        }));
+    }
+    let mut system = read_reference(&name, kind, source, dir, context)?;
+    for c in &connectors {
+        match system.connectors.iter().find(|s| s.name == c.name) {
+            Some(s) if s.kind == c.kind => {}
+            Some(s) => {
+                return Err(format!(
+                    "component {name} declares the connector {} as {}, but the system it references has it as {}",
+                    c.name, c.kind, s.kind
+                )
+                .into());
+            }
+            None => {
+                return Err(format!(
+                    "component {name} declares the connector {}, which the system it references ({source}) does not have; its connectors: {}",
+                    c.name,
+                    system
+                        .connectors
+                        .iter()
+                        .map(|c| c.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+                .into());
+            }
+        }
+    }
+    // SSP 1.0: the component's bindings count as the referenced top system's, after its own.
+    system.name = name;
+    system.parameters.extend(parameters);
+    Ok(Element::System(system))
+}
+
+/// The top system of the description a component of type `kind` references.
+fn read_reference(
+    name: &str,
+    kind: &str,
+    source: &str,
+    dir: &Path,
+    context: &mut Context,
+) -> Result<System> {
+    let at = format!("<Component name=\"{name}\" source=\"{source}\">");
+    let (file, fragment) = match source.split_once('#') {
+        Some((file, fragment)) => (file, Some(fragment)),
+        None => (source, None),
+    };
+    if file.is_empty() {
+        return Err(format!(
+            "{at}: a reference to a system of this document is not supported; put the system inline"
+        )
+        .into());
+    }
+    let scheme = file
+        .split_once(':')
+        .is_some_and(|(s, _)| !s.contains(['/', '\\']));
+    if !stays_inside(file) || scheme {
+        return Err(format!(
+            "{at}: the source must be a relative path inside the folder of the SSD that references it (no `..`, no absolute path, no scheme)"
+        )
+        .into());
+    }
+    if context.depth >= MAX_REFERENCE_DEPTH {
+        return Err(format!(
+            "{at}: referenced systems nest deeper than {MAX_REFERENCE_DEPTH} levels"
+        )
+        .into());
+    }
+    let path = dir.join(file);
+    let canonical =
+        std::fs::canonicalize(&path).map_err(|e| format!("{at}: {}: {e}", path.display()))?;
+    let (ssd, key) = if kind == SSP {
+        let inner = fragment.unwrap_or("SystemStructure.ssd");
+        if inner.is_empty() || inner.contains(['/', '\\']) || !stays_inside(inner) {
+            return Err(format!(
+                "{at}: the fragment names an SSD at the package's root (`sub.ssp#Variant.ssd`)"
+            )
+            .into());
+        }
+        let key = canonical.with_file_name(format!(
+            "{}#{inner}",
+            canonical.file_name().unwrap_or_default().to_string_lossy()
+        ));
+        if context.open.contains(&key) {
+            return Err(cycle(&at, &context.open, &key));
+        }
+        let unpacked = unpack_ssp(&path)?;
+        context.unpacked.0.push(unpacked.clone());
+        (unpacked.join(inner), key)
+    } else {
+        if let Some(f) = fragment {
+            return Err(format!(
+                "{at}: a fragment (`#{f}`) selects an SSD inside a package; an .ssd is referenced whole"
+            )
+            .into());
+        }
+        if context.open.contains(&canonical) {
+            return Err(cycle(&at, &context.open, &canonical));
+        }
+        (path.clone(), canonical)
+    };
+    let text = std::fs::read_to_string(&ssd)
+        .map_err(|e| format!("{at}: cannot read {}: {e}", ssd.display()))?;
+    context.open.push(key);
+    context.depth += 1;
+    let read = read_description(&text, ssd.parent().unwrap_or(Path::new(".")), context);
+    context.depth -= 1;
+    context.open.pop();
+    let (_, system, _, units) = read.map_err(|e| format!("{at}: {e}"))?;
+    context.add_units(units, &at)?;
+    context.notes.push(format!(
+        "component {name} is the system {} of {source}, read as a nested system",
+        system.name
+    ));
+    Ok(system)
+}
+
+fn cycle(at: &str, open: &[PathBuf], again: &Path) -> Box<dyn std::error::Error + Send + Sync> {
+    let chain: Vec<String> = open
+        .iter()
+        .chain(std::iter::once(&again.to_path_buf()))
+        .map(|p| p.display().to_string())
+        .collect();
+    format!("{at}: a reference cycle: {}", chain.join(" -> ")).into()
 }
 
 /// A value's way from its source to where it is used: `factor · source + offset`.
@@ -556,26 +822,59 @@ struct Collected {
     /// (depth, qualified name, value as text)
     bindings: Vec<(usize, String, String)>,
     notes: Vec<String>,
+    /// Connector ends that a connection of an outer system reaches into (a dotted connector),
+    /// and that connection, for the note: the inner connection that ended there gives way.
+    reached: HashMap<(String, String), String>,
+}
+
+/// Where a connection's end is: the element's path relative to `system` (`None`: a connector
+/// of the system itself), the connector's name and its declaration, if any. A dotted connector
+/// that a system element does not declare reaches into it (`axis.coil_a` of `plant`: the
+/// connector `coil_a` of `plant.axis`).
+fn locate_end<'a>(
+    system: &'a System,
+    end: &End,
+) -> (Option<String>, String, Option<&'a Connector>) {
+    let Some(name) = &end.element else {
+        let declared = system.connectors.iter().find(|c| c.name == end.connector);
+        return (None, end.connector.clone(), declared);
+    };
+    let not_declared = (Some(name.clone()), end.connector.clone(), None);
+    let Some(element) = system.elements.iter().find(|x| match x {
+        Element::Component(c) => c.name == *name,
+        Element::System(s) => s.name == *name,
+    }) else {
+        return not_declared;
+    };
+    let connectors = match element {
+        Element::Component(c) => &c.connectors,
+        Element::System(s) => &s.connectors,
+    };
+    if let Some(c) = connectors.iter().find(|c| c.name == end.connector) {
+        return (Some(name.clone()), end.connector.clone(), Some(c));
+    }
+    if let (Element::System(inner), Some((first, rest))) = (element, end.connector.split_once('.'))
+    {
+        let inside = End {
+            element: Some(first.to_string()),
+            connector: rest.to_string(),
+        };
+        if let (Some(path), connector, Some(c)) = locate_end(inner, &inside) {
+            return (Some(format!("{name}.{path}")), connector, Some(c));
+        }
+    }
+    not_declared
 }
 
 /// A connector's role in a connection of `system`: whether data leaves it (`Some(true)`: an
 /// element's output, the system's own input), enters it (`Some(false)`), or it is not declared
 /// (or `inout`); and its unit.
-fn role(system: &System, end: &End) -> (Option<bool>, Option<String>) {
-    let (connectors, own) = match &end.element {
-        None => (&system.connectors, true),
-        Some(e) => match system.elements.iter().find(|x| match x {
-            Element::Component(c) => c.name == *e,
-            Element::System(s) => s.name == *e,
-        }) {
-            Some(Element::Component(c)) => (&c.connectors, false),
-            Some(Element::System(s)) => (&s.connectors, false),
-            None => return (None, None),
-        },
-    };
-    let Some(c) = connectors.iter().find(|c| c.name == end.connector) else {
+pub(crate) fn role(system: &System, end: &End) -> (Option<bool>, Option<String>) {
+    let (element, _, declared) = locate_end(system, end);
+    let Some(c) = declared else {
         return (None, None);
     };
+    let own = element.is_none();
     let leaves = match c.kind.as_str() {
         "output" | "calculatedParameter" => Some(!own),
         "input" | "parameter" => Some(own),
@@ -589,7 +888,11 @@ fn describe_end(path: &str, end: &End) -> String {
 }
 
 /// The conversion `to = factor · from + offset` from unit `from` to unit `to`.
-fn conversion(units: &HashMap<String, Unit>, from: &str, to: &str) -> Result<(f64, f64)> {
+pub(crate) fn conversion(
+    units: &HashMap<String, Unit>,
+    from: &str,
+    to: &str,
+) -> Result<(f64, f64)> {
     let get = |name: &str| {
         units.get(name).ok_or_else(|| {
             format!("the unit `{name}` is not defined in <ssd:Units>: define it or set suppressUnitConversion=\"true\"")
@@ -656,11 +959,21 @@ fn collect(
                 transformation = compose(converted, transformation);
             }
         }
-        let end = (qualify(path, to.element.as_deref()), to.connector.clone());
-        let start = (
-            qualify(path, from.element.as_deref()),
-            from.connector.clone(),
-        );
+        let at = |e: &End| {
+            let (element, connector, _) = locate_end(system, e);
+            let reaches = element != e.element;
+            ((qualify(path, element.as_deref()), connector), reaches)
+        };
+        let (end, reaches_in) = at(to);
+        let (start, _) = at(from);
+        if reaches_in {
+            out.reached.insert(end.clone(), written.clone());
+        } else if let Some(outer) = out.reached.get(&end) {
+            out.notes.push(format!(
+                "{written} is replaced by {outer}, which reaches into it"
+            ));
+            continue;
+        }
         if out
             .wiring
             .insert(
@@ -719,7 +1032,7 @@ fn placeholder() -> Source {
 
 /// `outer ∘ inner`: the transformation of a value that passes `inner` first. The identity on
 /// either side is skipped, so a chain of plain connections passes the value bit for bit.
-fn compose(inner: (f64, f64), outer: (f64, f64)) -> (f64, f64) {
+pub(crate) fn compose(inner: (f64, f64), outer: (f64, f64)) -> (f64, f64) {
     let identity = |t: (f64, f64)| t == (1.0, 0.0);
     if identity(inner) {
         outer
@@ -814,8 +1127,11 @@ impl Flat {
             mut components,
             systems,
             mut bindings,
-            mut notes,
+            notes: collected_notes,
+            ..
         } = collected;
+        let mut notes = description.notes.clone();
+        notes.extend(collected_notes);
         for inserted in &ports.insert {
             let taken = components.iter().any(|c| c.path == inserted.name)
                 || systems.contains(&inserted.name);

@@ -3,10 +3,14 @@
 
 use crate::PlantArgs;
 use closed_loop::mapping::{self, Mapping, VarInfo};
-use closed_loop::plant::{AMPLIFIER_INPUT, Amplifier, PlantModel, Wiring, is_system, load_plant};
-use closed_loop::system::Ports;
+use closed_loop::plant::{
+    AMPLIFIER_INPUT, Amplifier, PlantModel, SystemPlant, Wiring, is_system, load_plant,
+};
+use closed_loop::system::{Element, Ports, SystemDescription};
+use closed_loop::wrapper::Wrapper;
 use closed_loop::{Result, Value};
 use std::collections::HashMap;
+use std::path::Path;
 
 /// A plant resolved from the command line: the model, its variables, the mapping, the typed
 /// parameters and the communication step.
@@ -21,11 +25,45 @@ pub struct Plant {
 /// The step the controller's sample period asks for when the command line names none.
 pub const DEFAULT_STEP: f64 = 0.002;
 
+/// The wrapper at `path`, if it is one (a system whose top holds a component `controller`).
+/// An `.ssd` of the controller and one plant FMU is the older mapping form (`None`).
+fn wrapper_at(path: &Path, mapping_form: bool) -> Result<Option<Wrapper>> {
+    if !is_system(path) {
+        return Ok(None);
+    }
+    let description = match SystemDescription::open(path) {
+        Ok(d) => d,
+        // The older form is read by its own reader, which says what is wrong.
+        Err(_) if mapping_form => return Ok(None),
+        Err(e) => return Err(e),
+    };
+    let plant_elements: Vec<&Element> = description
+        .system
+        .elements
+        .iter()
+        .filter(
+            |e| !matches!(e, Element::Component(c) if c.name == closed_loop::wrapper::CONTROLLER),
+        )
+        .collect();
+    if mapping_form && matches!(plant_elements.as_slice(), [Element::Component(_)]) {
+        return Ok(None);
+    }
+    Wrapper::split(&description)
+}
+
 impl PlantArgs {
     pub fn resolve(&self) -> Result<Plant> {
         let mut params = self.params.clone();
         if let Some(m) = self.model {
             params.push(format!("model={m}"));
+        }
+        let wrapper = match (&self.ssd, &self.plant) {
+            (Some(ssd), None) => wrapper_at(ssd, true)?.map(|w| (ssd, w)),
+            (_, Some(plant)) => wrapper_at(plant, false)?.map(|w| (plant, w)),
+            (None, None) => None,
+        };
+        if let Some((path, wrapper)) = wrapper {
+            return self.resolve_wrapper(path, wrapper, &params);
         }
         let amplifier = match (&self.amplifier, &self.coils) {
             (Some(fmu), Some(coils)) => match coils.split_once(',') {
@@ -99,6 +137,75 @@ impl PlantArgs {
             println!("{line}");
         }
         let vars = model.variables();
+        Ok(Plant {
+            params: Vec::new(),
+            h: self.step()?,
+            model,
+            vars,
+            mapping,
+        })
+        .and_then(Plant::checked)
+    }
+
+    /// A wrapper says where the controller plugs in: the flags that say it too are refused,
+    /// the others (`--param`, `--substeps`, `--step`) apply.
+    fn resolve_wrapper(&self, path: &Path, wrapper: Wrapper, params: &[String]) -> Result<Plant> {
+        let given: Vec<&str> = [
+            ("--ssd", self.ssd.is_some() && self.plant.is_some()),
+            ("--input", self.input.is_some()),
+            ("--position", self.position.is_some()),
+            ("--velocity", self.velocity.is_some()),
+            ("--amplifier", self.amplifier.is_some()),
+            ("--coils", self.coils.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(flag, set)| set.then_some(flag))
+        .collect();
+        if !given.is_empty() {
+            return Err(format!(
+                "{} is a wrapper: its connections say where the controller plugs in, so {} cannot; change the wrapper, or give the plant system itself with the flags",
+                path.display(),
+                given.join(", ")
+            )
+            .into());
+        }
+        let wiring = Wiring {
+            ports: wrapper.ports(),
+            amplifier: None,
+            substeps: self.substeps.unwrap_or(1),
+        };
+        let mut mapping = wrapper.mapping.clone();
+        mapping.plant = Some(path.to_path_buf());
+        mapping.plant_params = mapping::parse_params(params)?;
+        let system = SystemPlant::of(path, wrapper.plant, &wiring)?;
+        for line in wrapper.notes.iter().chain(&system.summary()) {
+            println!("{line}");
+        }
+        let model: Box<dyn PlantModel> = Box::new(system);
+        let vars = model.variables();
+        Plant {
+            params: Vec::new(),
+            h: self.step()?,
+            model,
+            vars,
+            mapping,
+        }
+        .checked()
+    }
+
+    fn step(&self) -> Result<f64> {
+        match self.step {
+            Some(h) if h > 0.0 && h.is_finite() => Ok(h),
+            Some(h) => Err(format!("--step {h}: must be a positive number of seconds").into()),
+            None => Ok(DEFAULT_STEP),
+        }
+    }
+}
+
+impl Plant {
+    /// The mapping checked against the plant's variables, the parameters typed.
+    fn checked(mut self) -> Result<Plant> {
+        let (vars, mapping) = (&self.vars, &mut self.mapping);
         if mapping
             .measured
             .as_ref()
@@ -106,21 +213,8 @@ impl PlantArgs {
         {
             mapping.measured = None;
         }
-        mapping.check(&vars)?;
-        let params = mapping.typed_plant_params(&vars)?;
-        let h = match self.step {
-            Some(h) if h > 0.0 && h.is_finite() => h,
-            Some(h) => {
-                return Err(format!("--step {h}: must be a positive number of seconds").into());
-            }
-            None => DEFAULT_STEP,
-        };
-        Ok(Plant {
-            model,
-            vars,
-            mapping,
-            params,
-            h,
-        })
+        mapping.check(vars)?;
+        self.params = mapping.typed_plant_params(vars)?;
+        Ok(self)
     }
 }
