@@ -395,16 +395,14 @@ impl SystemDescription {
 }
 
 /// The parts of an SSD: its name, top system, default experiment and own units.
-fn read_description(
-    text: &str,
-    dir: &Path,
-    context: &mut Context,
-) -> Result<(
+type Parts = (
     String,
     System,
     Option<DefaultExperiment>,
     HashMap<String, Unit>,
-)> {
+);
+
+fn read_description(text: &str, dir: &Path, context: &mut Context) -> Result<Parts> {
     let root = parse_tree(text)?;
     if root.name != "SystemStructureDescription" {
         return Err(format!("<{}> is not an ssd:SystemStructureDescription", root.name).into());
@@ -1820,5 +1818,226 @@ mod tests {
         assert_eq!(compose((2.0, 0.5), (1.0, 0.0)), (2.0, 0.5));
         assert_eq!(compose((1.0, 0.0), (3.0, -1.0)), (3.0, -1.0));
         assert_eq!(compose((2.0, 1.0), (3.0, -1.0)), (6.0, 2.0));
+    }
+
+    /// A system as a tool exports it on its own: a stimulus into the cylinder's flow, the
+    /// position out in mm (the description's own units), parameters bound in it.
+    const INNER: &str = r#"<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="inner">
+  <ssd:System name="axis">
+    <ssd:Connectors><ssd:Connector name="x" kind="output"><ssc:Real unit="mm"/></ssd:Connector></ssd:Connectors>
+    <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+      <ssv:ParameterSet version="1.0" name="own"><ssv:Parameters>
+        <ssv:Parameter name="cyl.mass"><ssv:Real value="MASS"/></ssv:Parameter>
+        <ssv:Parameter name="cyl.damping"><ssv:Real value="1"/></ssv:Parameter>
+        <ssv:Parameter name="cyl.area"><ssv:Real value="1"/></ssv:Parameter>
+      </ssv:Parameters></ssv:ParameterSet>
+    </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+    <ssd:Elements>
+      <ssd:Component name="stim" source="resources/stim.fmu">
+        <ssd:Connectors><ssd:Connector name="y" kind="output"/></ssd:Connectors>
+      </ssd:Component>
+      <ssd:Component name="cyl" source="resources/cyl.fmu">
+        <ssd:Connectors>
+          <ssd:Connector name="q" kind="input"/>
+          <ssd:Connector name="x" kind="output"><ssc:Real unit="m"/></ssd:Connector>
+        </ssd:Connectors>
+      </ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="stim" startConnector="y" endElement="cyl" endConnector="q"/>
+      <ssd:Connection startElement="cyl" startConnector="x" endConnector="x"/>
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:Units>
+    <ssc:Unit name="m"><ssc:BaseUnit m="1"/></ssc:Unit>
+    <ssc:Unit name="mm"><ssc:BaseUnit m="1" factor="0.001"/></ssc:Unit>
+  </ssd:Units>
+</ssd:SystemStructureDescription>"#;
+
+    /// A system that holds INNER as the component `plant` (TYPE, SOURCE filled in), drives
+    /// the cylinder's flow from its own input through a dotted connector and binds parameters
+    /// on the component and above it.
+    const OUTER: &str = r#"<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="outer">
+  <ssd:System name="top">
+    <ssd:Connectors>
+      <ssd:Connector name="cmd" kind="input"/>
+      <ssd:Connector name="pos" kind="output"/>
+    </ssd:Connectors>
+    <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+      <ssv:ParameterSet version="1.0" name="top"><ssv:Parameters>
+        <ssv:Parameter name="plant.cyl.area"><ssv:Real value="3"/></ssv:Parameter>
+      </ssv:Parameters></ssv:ParameterSet>
+    </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+    <ssd:Elements>
+      <ssd:Component name="plant" type="TYPE" source="SOURCE">
+        <ssd:Connectors><ssd:Connector name="x" kind="output"/></ssd:Connectors>
+        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+          <ssv:ParameterSet version="1.0" name="component"><ssv:Parameters>
+            <ssv:Parameter name="cyl.damping"><ssv:Real value="2"/></ssv:Parameter>
+            <ssv:Parameter name="cyl.area"><ssv:Real value="2"/></ssv:Parameter>
+          </ssv:Parameters></ssv:ParameterSet>
+        </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+      </ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startConnector="cmd" endElement="plant" endConnector="cyl.q"/>
+      <ssd:Connection startElement="plant" startConnector="x" endConnector="pos"/>
+    </ssd:Connections>
+  </ssd:System>
+</ssd:SystemStructureDescription>"#;
+
+    fn scratch_dir(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("system_test_{}_{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn outer(kind: &str, source: &str) -> String {
+        OUTER.replace("TYPE", kind).replace("SOURCE", source)
+    }
+
+    /// The value a flat component gets for `name`: the last binding wins.
+    fn bound<'a>(c: &'a FlatComponent, name: &str) -> &'a str {
+        c.parameters
+            .iter()
+            .rev()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_str())
+            .unwrap()
+    }
+
+    #[test]
+    fn a_referenced_ssd_is_a_nested_system_and_the_components_bindings_follow_its_own() {
+        let dir = scratch_dir("ssd");
+        std::fs::create_dir_all(dir.join("sub")).unwrap();
+        std::fs::write(dir.join("sub/inner.ssd"), INNER.replace("MASS", "1")).unwrap();
+        std::fs::write(dir.join("outer.ssd"), outer(SSD, "sub/inner.ssd")).unwrap();
+        let d = SystemDescription::read(&dir.join("outer.ssd")).unwrap();
+        let f = Flat::new(&d).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        let cyl = component(&f, "plant.cyl");
+        // Relative to the referenced SSD, not to the one that references it.
+        assert_eq!(cyl.source, dir.join("sub/resources/cyl.fmu"));
+        // Its own binding, the component's after it (wins), the enclosing system's above both.
+        assert_eq!(
+            (
+                bound(cyl, "mass"),
+                bound(cyl, "damping"),
+                bound(cyl, "area")
+            ),
+            ("1", "2", "3")
+        );
+        // The dotted connector reaches in and replaces the stimulus' connection.
+        let (_, q) = cyl.inputs.iter().find(|(n, _)| n == "q").unwrap();
+        assert_eq!((q.component, q.connector.as_str()), (None, "cmd"));
+        assert!(
+            f.notes.iter().any(|n| n.contains(
+                "plant.stim.y -> plant.cyl.q in system plant is replaced by the connection cmd of the top system -> plant.cyl.q"
+            )),
+            "{:?}",
+            f.notes
+        );
+        // The referenced description's units apply inside it: m -> mm.
+        let (_, pos) = &f.outputs[0];
+        assert_eq!((pos.factor, pos.connector.as_str()), (1000.0, "x"));
+        assert!(
+            d.notes
+                .iter()
+                .any(|n| n.contains("component plant is the system axis of sub/inner.ssd")),
+            "{:?}",
+            d.notes
+        );
+    }
+
+    #[test]
+    fn a_referenced_package_resolves_inside_its_own_root_and_a_fragment_picks_its_ssd() {
+        use std::io::Write;
+        let dir = scratch_dir("ssp");
+        let mut zip = zip::ZipWriter::new(std::fs::File::create(dir.join("sub.ssp")).unwrap());
+        let options = zip::write::SimpleFileOptions::default();
+        for (name, mass) in [("SystemStructure.ssd", "1"), ("Variant.ssd", "5")] {
+            zip.start_file(name, options).unwrap();
+            zip.write_all(INNER.replace("MASS", mass).as_bytes())
+                .unwrap();
+        }
+        zip.finish().unwrap();
+        for (source, mass) in [("sub.ssp", "1"), ("sub.ssp#Variant.ssd", "5")] {
+            let text = outer(SSP, source);
+            let d = SystemDescription::parse(&text, &dir).unwrap();
+            let f = Flat::new(&d).unwrap();
+            let cyl = component(&f, "plant.cyl");
+            let unpacked = d.unpacked.0[0].clone();
+            assert_eq!(cyl.source, unpacked.join("resources/cyl.fmu"));
+            assert_eq!(bound(cyl, "mass"), mass);
+            drop((d, f));
+            assert!(!unpacked.exists(), "{} is left behind", unpacked.display());
+        }
+        let e = SystemDescription::parse(&outer(SSP, "sub.ssp#sub/Variant.ssd"), &dir)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("the fragment names an SSD at the package's root"),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn cycles_escaping_sources_and_foreign_connectors_are_refused_by_name() {
+        let dir = scratch_dir("refused");
+        std::fs::write(dir.join("inner.ssd"), INNER.replace("MASS", "1")).unwrap();
+        // a.ssd holds b.ssd, which holds a.ssd again.
+        std::fs::write(dir.join("a.ssd"), outer(SSD, "b.ssd")).unwrap();
+        std::fs::write(dir.join("b.ssd"), outer(SSD, "a.ssd")).unwrap();
+        let e = SystemDescription::read(&dir.join("a.ssd"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("a reference cycle: "), "{e}");
+        assert!(e.contains("a.ssd -> ") && e.ends_with("a.ssd"), "{e}");
+        let refused = |kind: &str, source: &str| {
+            SystemDescription::parse(&outer(kind, source), &dir)
+                .unwrap_err()
+                .to_string()
+        };
+        for escaping in [
+            "../inner.ssd",
+            "/etc/inner.ssd",
+            "file:inner.ssd",
+            "sub/../../x.ssd",
+        ] {
+            let e = refused(SSD, escaping);
+            assert!(
+                e.contains(&format!(
+                    "source=\"{escaping}\">: the source must be a relative path inside the folder"
+                )),
+                "{e}"
+            );
+        }
+        let e = refused(SSD, "#axis");
+        assert!(
+            e.contains("a reference to a system of this document is not supported"),
+            "{e}"
+        );
+        let e = refused(SSD, "inner.ssd#axis");
+        assert!(e.contains("an .ssd is referenced whole"), "{e}");
+        let e = refused("application/x-modelica", "inner.ssd");
+        assert!(e.contains("not a type SSP 1.0 defines"), "{e}");
+        let text = outer(SSD, "inner.ssd").replace(
+            r#"<ssd:Connector name="x" kind="output"/></ssd:Connectors>"#,
+            r#"<ssd:Connector name="v" kind="output"/></ssd:Connectors>"#,
+        );
+        let e = SystemDescription::parse(&text, &dir)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("component plant declares the connector v, which the system it references (inner.ssd) does not have; its connectors: x"),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

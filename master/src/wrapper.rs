@@ -18,7 +18,9 @@
 
 use crate::Result;
 use crate::mapping::{Mapping, Port};
+use crate::plant::is_system;
 use crate::system::{Element, End, Ports, SystemDescription, compose, conversion, role};
+use std::path::Path;
 
 /// The component a wrapper's controller is.
 pub const CONTROLLER: &str = "controller";
@@ -181,5 +183,168 @@ impl Wrapper {
                 .collect(),
             insert: Vec::new(),
         }
+    }
+}
+
+/// The wrapper at `path`, if the system there is one (its top holds a component
+/// `controller`); `None` for an FMU or a plain system.
+pub fn open(path: &Path) -> Result<Option<Wrapper>> {
+    if !is_system(path) {
+        return Ok(None);
+    }
+    Wrapper::split(&SystemDescription::open(path)?)
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    /// A wrapper around an inline plant system (a referenced one is the same to the split):
+    /// the command through an amplifier component, the position and the velocity out of the
+    /// plant's connectors, parameters of the controller at two places.
+    const WRAPPER: &str = r#"<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="w">
+  <ssd:System name="loop">
+    <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+      <ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>
+        <ssv:Parameter name="controller.J1"><ssv:Real value="0.8"/></ssv:Parameter>
+        <ssv:Parameter name="plant.cyl.mass"><ssv:Real value="100"/></ssv:Parameter>
+      </ssv:Parameters></ssv:ParameterSet>
+    </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+    <ssd:Elements>
+      <ssd:Component name="controller" source="resources/tsmcspo.fmu">
+        <ssd:Connectors>
+          <ssd:Connector name="u" kind="output"><ssc:Real unit="V"/></ssd:Connector>
+          <ssd:Connector name="theta" kind="input"/>
+          <ssd:Connector name="omega" kind="input"/>
+        </ssd:Connectors>
+        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+          <ssv:ParameterSet version="1.0" name="c"><ssv:Parameters>
+            <ssv:Parameter name="D1"><ssv:Real value="15"/></ssv:Parameter>
+          </ssv:Parameters></ssv:ParameterSet>
+        </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+      </ssd:Component>
+      <ssd:Component name="amplifier" source="resources/valve_amplifier.fmu">
+        <ssd:Connectors>
+          <ssd:Connector name="u" kind="input"><ssc:Real unit="mV"/></ssd:Connector>
+          <ssd:Connector name="i_a" kind="output"/>
+        </ssd:Connectors>
+      </ssd:Component>
+      <ssd:System name="plant">
+        <ssd:Connectors><ssd:Connector name="x" kind="output"/></ssd:Connectors>
+        <ssd:Elements>
+          <ssd:Component name="cyl" source="resources/cyl.fmu">
+            <ssd:Connectors>
+              <ssd:Connector name="i" kind="input"/>
+              <ssd:Connector name="x" kind="output"/>
+              <ssd:Connector name="v" kind="output"/>
+            </ssd:Connectors>
+          </ssd:Component>
+        </ssd:Elements>
+        <ssd:Connections>
+          <ssd:Connection startElement="cyl" startConnector="x" endConnector="x"/>
+        </ssd:Connections>
+      </ssd:System>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="controller" startConnector="u" endElement="amplifier" endConnector="u">
+        <ssc:LinearTransformation factor="2" offset="0.5"/>
+      </ssd:Connection>
+      <ssd:Connection startElement="amplifier" startConnector="i_a" endElement="plant" endConnector="cyl.i"/>
+      <ssd:Connection startElement="plant" startConnector="x" endElement="controller" endConnector="theta">
+        <ssc:LinearTransformation factor="2"/>
+      </ssd:Connection>
+      <ssd:Connection startElement="controller" startConnector="omega" endElement="plant" endConnector="cyl.v">
+        <ssc:LinearTransformation factor="3"/>
+      </ssd:Connection>
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:Units>
+    <ssc:Unit name="V"><ssc:BaseUnit kg="1" m="2" s="-3" A="-1"/></ssc:Unit>
+    <ssc:Unit name="mV"><ssc:BaseUnit kg="1" m="2" s="-3" A="-1" factor="0.001"/></ssc:Unit>
+  </ssd:Units>
+</ssd:SystemStructureDescription>"#;
+
+    fn split(text: &str) -> Result<Option<Wrapper>> {
+        Wrapper::split(&SystemDescription::parse(text, Path::new("/d"))?)
+    }
+
+    #[test]
+    fn the_connections_to_the_controller_are_the_mapping_and_the_rest_is_the_plant() {
+        let w = split(WRAPPER).unwrap().unwrap();
+        let m = &w.mapping;
+        // u [V] -> amplifier.u [mV]: converted, then transformed in mV (as every connection).
+        assert_eq!(
+            (m.input.name.as_str(), m.input.gain, m.input.offset),
+            ("amplifier.u", 2000.0, 0.5)
+        );
+        assert_eq!(
+            (m.position.name.as_str(), m.position.gain),
+            ("plant.x", 2.0)
+        );
+        // Written end to start, and reaching into the plant.
+        let v = m.velocity.as_ref().unwrap();
+        assert_eq!((v.name.as_str(), v.gain), ("plant.cyl.v", 3.0));
+        assert_eq!(
+            m.controller_params,
+            vec![("D1".into(), "15".into()), ("J1".into(), "0.8".into())]
+        );
+        let plant = &w.plant.system;
+        assert!(
+            plant
+                .elements
+                .iter()
+                .all(|e| !matches!(e, Element::Component(c) if c.name == CONTROLLER))
+        );
+        assert_eq!(plant.connections.len(), 1);
+        assert_eq!(
+            plant.parameters,
+            vec![("plant.cyl.mass".to_string(), "100".to_string())]
+        );
+        let ports = w.ports();
+        assert_eq!(ports.drive, vec!["amplifier.u"]);
+        assert_eq!(ports.read, vec!["plant.x", "plant.cyl.v"]);
+        // A system without a controller is no wrapper.
+        let plain = WRAPPER.replace(r#"name="controller""#, r#"name="pilot""#);
+        assert!(split(&plain).unwrap().is_none());
+    }
+
+    #[test]
+    fn what_the_master_cannot_feed_the_controller_is_refused_by_name() {
+        let refused = |from: &str, to: &str| {
+            assert!(WRAPPER.contains(from), "{from}");
+            split(&WRAPPER.replacen(from, to, 1))
+                .unwrap_err()
+                .to_string()
+        };
+        let theta = r#"endElement="controller" endConnector="theta">
+        <ssc:LinearTransformation factor="2"/>"#;
+        let e = refused(
+            theta,
+            r#"endElement="controller" endConnector="theta_ref">
+        <ssc:LinearTransformation factor="2"/>"#,
+        );
+        assert!(
+            e.contains("plant.x -> controller.theta_ref: this master feeds the controller u, theta and omega only"),
+            "{e}"
+        );
+        let e = refused(
+            theta,
+            r#"endElement="controller" endConnector="theta">
+        <ssc:LinearTransformation factor="2" offset="1"/>"#,
+        );
+        assert!(
+            e.contains("an offset into controller.theta is not supported"),
+            "{e}"
+        );
+        let e = refused(theta, r#"endElement="controller" endConnector="omega">"#);
+        assert!(e.contains("controller.omega is connected twice"), "{e}");
+        let e = refused(
+            r#"startElement="controller" startConnector="u" endElement="amplifier""#,
+            r#"startElement="amplifier" startConnector="i_a" endElement="amplifier""#,
+        );
+        assert!(e.contains("no connection from controller.u"), "{e}");
     }
 }

@@ -20,6 +20,9 @@ parameters = { model = 2 }
 # amplifier = "valve_amplifier.fmu" # optional: an amplifier card before a two-coil valve's
 # coils = "axis.coil_a,axis.coil_b" #   coils (the command then goes to its u)
 # substeps = 2                      # optional: the system's components step at h/2
+# A wrapper (a system whose top holds a component `controller` beside the plant, e.g.
+# fmu-test/vendor_plants/valve_cylinder_loop) says all this with its connections: give no
+# [plant.mapping] but, optionally, substeps alone.
 
 [scenario]
 t_end = 40.0        # s
@@ -337,7 +340,10 @@ class Study:
             self.mapping = dict(self.mapping)
             if ("amplifier" in self.mapping) != ("coils" in self.mapping):
                 raise StudyError("plant.mapping: amplifier and coils go together")
-            for key in ("input", "position") if "amplifier" not in self.mapping else ("position",):
+            # substeps alone: a wrapper's connections say the rest (closed-loop-batch checks).
+            needed = () if set(self.mapping) == {"substeps"} else (
+                ("input", "position") if "amplifier" not in self.mapping else ("position",))
+            for key in needed:
                 if key not in self.mapping:
                     raise StudyError(f"plant.mapping needs {key} = \"NAME[:GAIN...]\"")
             for key, value in self.mapping.items():

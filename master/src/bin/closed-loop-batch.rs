@@ -8,7 +8,9 @@
 //!   PATH of the plant: one FMU, or an SSP system (.ssp, .ssd, a folder with SystemStructure.ssd)
 //!   MAPPING = {"input": "NAME[:GAIN[:OFFSET]]", "position": "NAME[:GAIN]", "velocity": ...,
 //!              "amplifier": PATH, "coils": "A,B", "substeps": N}   (the last three optional)
-//!          (absent: the own plant's names u, theta / theta_meas, omega)
+//!          (absent: the own plant's names u, theta / theta_meas, omega; for a wrapper, a
+//!          system whose top holds a component `controller`: its connections, and MAPPING may
+//!          only give "substeps")
 //!   RUN = {"id": "...", "h": 0.002, "t_end": 40.0, "encoder": true,
 //!          "controller": {"controller": 4, "lambda_d": 10.0, ...},
 //!          "plant": {"model": 2, "beta_e": 1e9, ...},
@@ -223,19 +225,23 @@ fn mapping_of(m: &Json) -> Result<(Mapping, Option<Amplifier>, usize)> {
         (None, None) => return Err("plant_mapping needs `input`".into()),
     };
     let position = text("position")?.ok_or("plant_mapping needs `position`")?;
-    let substeps = match m.get("substeps") {
+    Ok((
+        Mapping::from_cli(input, position, text("velocity")?, &[])?,
+        amplifier,
+        substeps_of(m)?,
+    ))
+}
+
+/// A plant_mapping's "substeps" (1 when absent).
+fn substeps_of(m: &Json) -> Result<usize> {
+    Ok(match m.get("substeps") {
         None | Some(Json::Null) => 1,
         Some(n) => n
             .as_u64()
             .filter(|n| (1..=1000).contains(n))
             .ok_or_else(|| format!("plant_mapping.substeps = {n}: a whole number 1..=1000"))?
             as usize,
-    };
-    Ok((
-        Mapping::from_cli(input, position, text("velocity")?, &[])?,
-        amplifier,
-        substeps,
-    ))
+    })
 }
 
 /// `closed-loop-batch --variables PLANT`: the plant's variables with their start values (a
@@ -244,7 +250,16 @@ fn mapping_of(m: &Json) -> Result<(Mapping, Option<Amplifier>, usize)> {
 fn variables(path: &Path) -> Result {
     let mut starts = Map::new();
     if is_system(path) {
-        let system = SystemPlant::load(path, &Wiring::default())?;
+        let system = match closed_loop::wrapper::open(path)? {
+            Some(w) => {
+                let wiring = Wiring {
+                    ports: w.ports(),
+                    ..Wiring::default()
+                };
+                SystemPlant::of(path, w.plant, &wiring)?
+            }
+            None => SystemPlant::load(path, &Wiring::default())?,
+        };
         for (c, fmu) in system.flat.components.iter().zip(system.component_fmus()) {
             for v in &fmu.description().variables {
                 let bound = c.parameters.iter().rev().find(|(n, _)| *n == v.name);
@@ -262,27 +277,13 @@ fn variables(path: &Path) -> Result {
     Ok(())
 }
 
-fn start_json(start: Option<&str>) -> Json {
-    start
-        .and_then(|s| s.trim().parse::<f64>().ok())
-        .filter(|x| x.is_finite())
-        .map_or(Json::Null, |x| json!(x))
-}
-
-fn batch() -> Result {
-    let mut input = String::new();
-    std::io::stdin().read_to_string(&mut input)?;
-    let chunk: Json =
-        serde_json::from_str(&input).map_err(|e| format!("stdin is not a JSON chunk: {e}"))?;
-    let path = |key: &str| -> Result<String> {
-        chunk
-            .get(key)
-            .and_then(Json::as_str)
-            .map(str::to_string)
-            .ok_or_else(|| format!("the chunk needs `{key}`: the path of a .fmu").into())
-    };
-    let controller = Fmu::load(Path::new(&path("controller_fmu")?))?;
-    let (mapping, amplifier, substeps) = match chunk.get("plant_mapping") {
+/// A plant FMU or a plain system with the chunk's `plant_mapping` (the own plant's names
+/// without one).
+fn plain_plant(
+    path: &Path,
+    plant_mapping: Option<&Json>,
+) -> Result<(Option<Mapping>, Box<dyn PlantModel>)> {
+    let (mapping, amplifier, substeps) = match plant_mapping {
         None | Some(Json::Null) => (None, None, 1),
         Some(m) => {
             let (mapping, amplifier, substeps) = mapping_of(m)?;
@@ -310,7 +311,59 @@ fn batch() -> Result {
         amplifier,
         substeps,
     };
-    let (plant, _) = load_plant(Path::new(&path("plant_fmu")?), &wiring)?;
+    let (plant, _) = load_plant(path, &wiring)?;
+    Ok((mapping, plant))
+}
+
+fn start_json(start: Option<&str>) -> Json {
+    start
+        .and_then(|s| s.trim().parse::<f64>().ok())
+        .filter(|x| x.is_finite())
+        .map_or(Json::Null, |x| json!(x))
+}
+
+fn batch() -> Result {
+    let mut input = String::new();
+    std::io::stdin().read_to_string(&mut input)?;
+    let chunk: Json =
+        serde_json::from_str(&input).map_err(|e| format!("stdin is not a JSON chunk: {e}"))?;
+    let path = |key: &str| -> Result<String> {
+        chunk
+            .get(key)
+            .and_then(Json::as_str)
+            .map(str::to_string)
+            .ok_or_else(|| format!("the chunk needs `{key}`: the path of a .fmu").into())
+    };
+    let controller = Fmu::load(Path::new(&path("controller_fmu")?))?;
+    let plant_path = path("plant_fmu")?;
+    let plant_path = Path::new(&plant_path);
+    let (mapping, plant) = match closed_loop::wrapper::open(plant_path)? {
+        Some(wrapper) => {
+            let substeps = match chunk.get("plant_mapping") {
+                None | Some(Json::Null) => 1,
+                Some(m) => match m.as_object() {
+                    Some(o) if o.keys().all(|k| k == "substeps") => substeps_of(m)?,
+                    _ => {
+                        return Err(format!(
+                            "{}: a wrapper's connections say where the controller plugs in; plant_mapping may only give substeps",
+                            plant_path.display()
+                        )
+                        .into());
+                    }
+                },
+            };
+            let wiring = Wiring {
+                ports: wrapper.ports(),
+                amplifier: None,
+                substeps,
+            };
+            let mapping = wrapper.mapping.clone();
+            let plant: Box<dyn PlantModel> =
+                Box::new(SystemPlant::of(plant_path, wrapper.plant, &wiring)?);
+            (Some(mapping), plant)
+        }
+        None => plain_plant(plant_path, chunk.get("plant_mapping"))?,
+    };
     let loaded = Loaded {
         controller_vars: var_infos(controller.description()),
         plant_vars: plant.variables(),
