@@ -7,7 +7,8 @@
 //! `ssc:LinearTransformation` on any connection, unit conversion through `ssd:Units` and the
 //! connectors' units, ParameterBindings at every level, inline or in
 //! `.ssv` files, with `prefix` (prepended to the names of the source's parameters, so a set
-//! written for a component applies at a system level with `prefix="component."`), and
+//! written for a component applies at a system level with `prefix="component."`) and values
+//! with units (converted to the units the components' FMUs declare), and
 //! `ssd:DefaultExperiment`. Connections are oriented by their connectors' kinds (SSP: start and
 //! end say nothing of the direction). Whatever else changes the meaning of a system (other
 //! mapping transformations, signal dictionaries, parameter mappings, parameter sources inside a
@@ -42,7 +43,8 @@
 
 use crate::Result;
 use crate::archive::{stays_inside, unpack_ssp};
-use crate::mapping::{finite, read_ssv};
+use crate::mapping::finite;
+use crate::structure::Structure;
 use quick_xml::events::{BytesStart, Event};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -135,27 +137,106 @@ const SKIPPED: &[&str] = &[
     "MetaData",
 ];
 
-fn refuse(node: &Node, inside: &str) -> Result {
-    Err(refusal(node, inside))
+/// An attribute, and whether a value of it is refused.
+type RefusedValue = (&'static str, fn(&str) -> bool);
+
+/// One thing this reader refuses: an element (only when its attribute has a refused value, if
+/// the row names one), what is not supported about it, and what to do instead.
+struct Refused {
+    element: &'static str,
+    attribute: Option<RefusedValue>,
+    what: &'static str,
+    instead: &'static str,
 }
 
-fn refusal(node: &Node, inside: &str) -> Box<dyn std::error::Error + Send + Sync> {
-    let what = match node.name.as_str() {
-        "SignalDictionaries" | "SignalDictionaryReference" => {
-            "signal dictionaries are not supported: connect the signals directly"
+impl Refused {
+    const fn element(element: &'static str, what: &'static str, instead: &'static str) -> Self {
+        Refused {
+            element,
+            attribute: None,
+            what,
+            instead,
         }
-        "ParameterMapping" => {
-            "parameter mappings are not supported: give the parameters their connectors' names"
+    }
+
+    const fn value(
+        element: &'static str,
+        attribute: RefusedValue,
+        what: &'static str,
+        instead: &'static str,
+    ) -> Self {
+        Refused {
+            element,
+            attribute: Some(attribute),
+            what,
+            instead,
         }
-        "BooleanMappingTransformation"
-        | "IntegerMappingTransformation"
-        | "EnumerationMappingTransformation" => {
-            "only LinearTransformation is supported on a connection"
+    }
+}
+
+const FMU_TYPE: &str = "application/x-fmu-sharedlibrary";
+const SSD_TYPE: &str = "application/x-ssp-definition";
+const SSP_TYPE: &str = "application/x-ssp-package";
+const SIGNAL_DICTIONARIES: &str = "signal dictionaries are not supported";
+const LINEAR_ONLY: &str = "only LinearTransformation is supported on a connection";
+const CONVERT_IN_A_COMPONENT: &str = "convert the values in a component";
+
+/// Everything the reader refuses, one row each; an element no row names and no reader takes
+/// is refused as unknown.
+#[rustfmt::skip]
+const REFUSED: &[Refused] = &[
+    Refused::element("SignalDictionaries", SIGNAL_DICTIONARIES, "connect the signals directly"),
+    Refused::element("SignalDictionaryReference", SIGNAL_DICTIONARIES, "connect the signals directly"),
+    Refused::element("ParameterMapping", "parameter mappings are not supported", "give the parameters their connectors' names"),
+    Refused::element("BooleanMappingTransformation", LINEAR_ONLY, CONVERT_IN_A_COMPONENT),
+    Refused::element("IntegerMappingTransformation", LINEAR_ONLY, CONVERT_IN_A_COMPONENT),
+    Refused::element("EnumerationMappingTransformation", LINEAR_ONLY, CONVERT_IN_A_COMPONENT),
+    Refused::element("BaseUnit", "a unit needs exactly one <ssc:BaseUnit>", "put it inside its <ssc:Unit>"),
+    Refused::value("Component", ("type", |t| ![FMU_TYPE, SSD_TYPE, SSP_TYPE].contains(&t)), "not a component type of SSP 1.0", "a component is an FMU (application/x-fmu-sharedlibrary), an .ssd (application/x-ssp-definition) or an .ssp (application/x-ssp-package)"),
+    Refused::value("ParameterBinding", ("sourceBase", |b| b == "component"), "a parameter source inside the component's FMU is not supported", "extract the .ssv and bind it from the SSD"),
+    Refused::value("ParameterBinding", ("source", |s| s.starts_with('#')), "a reference into the document is not supported", "give the .ssv file or the values inline"),
+];
+
+/// The row of [`REFUSED`] that refuses `node` in `inside`, as a message: the element with its
+/// name and the refused attribute, where it is, what is not supported and what to do.
+fn refusal(node: &Node, inside: &str) -> Option<String> {
+    REFUSED.iter().find_map(|row| {
+        if row.element != node.name {
+            return None;
         }
-        "BaseUnit" => "a unit needs exactly one <ssc:BaseUnit>",
-        _ => "not an element this reader knows",
-    };
-    format!("<{}> in {inside}: {what}", node.name).into()
+        let mut shown = String::new();
+        if let Some(name) = node.attr("name") {
+            shown += &format!(" name=\"{name}\"");
+        }
+        if let Some((key, refused)) = row.attribute {
+            let value = node.attr(key).filter(|v| refused(v))?;
+            shown += &format!(" {key}=\"{value}\"");
+        }
+        Some(format!(
+            "<{}{shown}> in {inside}: {}; {}",
+            node.name, row.what, row.instead
+        ))
+    })
+}
+
+/// Refuses `node` if a row of [`REFUSED`] names it (an element this reader reads otherwise).
+fn check(node: &Node, inside: &str) -> Result {
+    refusal(node, inside).map_or(Ok(()), |e| Err(e.into()))
+}
+
+/// A child no reader takes: skipped if it changes nothing, else refused.
+fn skip_or_refuse(node: &Node, inside: &str) -> Result {
+    if SKIPPED.contains(&node.name.as_str()) {
+        return Ok(());
+    }
+    Err(refusal(node, inside)
+        .unwrap_or_else(|| {
+            format!(
+                "<{}> in {inside}: not an element this reader knows; remove it or ask for it to be supported",
+                node.name
+            )
+        })
+        .into())
 }
 
 /// A connector of a component or a system.
@@ -183,7 +264,8 @@ fn read_units(node: &Node) -> Result<HashMap<String, Unit>> {
     let mut units = HashMap::new();
     for u in &node.children {
         if u.name != "Unit" {
-            refuse(u, "<Units>")?;
+            skip_or_refuse(u, "<Units>")?;
+            continue;
         }
         let name = u.need("name")?;
         let inside = format!("<Unit name=\"{name}\">");
@@ -241,8 +323,22 @@ pub struct Component {
     /// `implementation`: `CoSimulation`, `ModelExchange` or `any` (absent).
     pub implementation: Option<String>,
     pub connectors: Vec<Connector>,
-    /// (name, value as text) in binding order, the prefixes applied.
-    pub parameters: Vec<(String, String)>,
+    /// In binding order, the prefixes applied.
+    pub parameters: Vec<Parameter>,
+}
+
+/// A value a ParameterBinding gives.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameter {
+    /// The name in its set, the binding's prefix prepended.
+    pub name: String,
+    /// As the set writes it.
+    pub value: String,
+    /// The `unit` of an `ssv:Real`.
+    pub unit: Option<String>,
+    /// That unit's definition in the parameter set's own `ssv:Units`, if it has one (else
+    /// `ssd:Units` defines it).
+    pub unit_in_set: Option<Unit>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -257,8 +353,8 @@ pub struct System {
     pub connectors: Vec<Connector>,
     pub elements: Vec<Element>,
     pub connections: Vec<Connection>,
-    /// (name relative to this system, value as text) in binding order, the prefixes applied.
-    pub parameters: Vec<(String, String)>,
+    /// Named relative to this system, in binding order, the prefixes applied.
+    pub parameters: Vec<Parameter>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -429,8 +525,7 @@ fn read_description(text: &str, dir: &Path, context: &mut Context) -> Result<Par
             }
             "Units" => units = read_units(child)?,
             "Enumerations" => {}
-            n if SKIPPED.contains(&n) => {}
-            _ => refuse(child, "the system structure description")?,
+            _ => skip_or_refuse(child, "the system structure description")?,
         }
     }
     Ok((
@@ -445,7 +540,8 @@ fn read_connectors(node: &Node, inside: &str) -> Result<Vec<Connector>> {
     let mut out = Vec::new();
     for c in &node.children {
         if c.name != "Connector" {
-            refuse(c, inside)?;
+            skip_or_refuse(c, inside)?;
+            continue;
         }
         let mut unit = None;
         for t in &c.children {
@@ -453,10 +549,9 @@ fn read_connectors(node: &Node, inside: &str) -> Result<Vec<Connector>> {
                 unit = t.attr("unit").map(str::to_string);
             } else if !matches!(
                 t.name.as_str(),
-                "Real" | "Integer" | "Boolean" | "String" | "Enumeration" | "Binary"
-            ) && !SKIPPED.contains(&t.name.as_str())
-            {
-                refuse(t, &format!("connector {}", c.need("name")?))?;
+                "Integer" | "Boolean" | "String" | "Enumeration" | "Binary"
+            ) {
+                skip_or_refuse(t, &format!("connector {}", c.need("name")?))?;
             }
         }
         out.push(Connector {
@@ -468,52 +563,63 @@ fn read_connectors(node: &Node, inside: &str) -> Result<Vec<Connector>> {
     Ok(out)
 }
 
-/// The parameters of ParameterBindings: (name with the binding's prefix, value as text).
-fn read_bindings(node: &Node, dir: &Path, inside: &str) -> Result<Vec<(String, String)>> {
+/// The parameters of ParameterBindings, inline or in `.ssv` files.
+fn read_bindings(node: &Node, dir: &Path, inside: &str) -> Result<Vec<Parameter>> {
     let mut out = Vec::new();
     for b in &node.children {
         if b.name != "ParameterBinding" {
-            refuse(b, inside)?;
+            skip_or_refuse(b, inside)?;
             continue;
         }
-        if b.attr("sourceBase") == Some("component") {
-            return Err(format!(
-                "<ParameterBinding sourceBase=\"component\"> in {inside}: a parameter source inside \
-                 the component's FMU is not supported; extract the .ssv and bind it from the SSD"
-            )
-            .into());
-        }
+        check(b, inside)?;
         // SSP 1.0: the prefix is prepended to every name of the source as it stands ("valve."
         // carries its own dot).
         let prefix = b.attr("prefix").unwrap_or_default();
         let mut set = Vec::new();
         if let Some(source) = b.attr("source") {
-            if source.starts_with('#') {
-                return Err(format!(
-                    "<ParameterBinding source=\"{source}\"> in {inside}: a reference into the \
-                     document is not supported; give the .ssv file or the values inline"
-                )
-                .into());
-            }
             set.extend(read_ssv(&dir.join(source))?);
         }
         for c in &b.children {
             match c.name.as_str() {
                 "ParameterValues" => {
                     for p in c.children_named("ParameterSet") {
-                        set.extend(inline_parameter_set(p)?);
+                        set.extend(parameter_set(p, inside)?);
                     }
                 }
-                n if SKIPPED.contains(&n) => {}
-                _ => refuse(c, inside)?,
+                _ => skip_or_refuse(c, inside)?,
             }
         }
-        out.extend(set.into_iter().map(|(n, v)| (format!("{prefix}{n}"), v)));
+        out.extend(set.into_iter().map(|p| Parameter {
+            name: format!("{prefix}{}", p.name),
+            ..p
+        }));
     }
     Ok(out)
 }
 
-fn inline_parameter_set(set: &Node) -> Result<Vec<(String, String)>> {
+/// The parameters of a `.ssv` file.
+fn read_ssv(path: &Path) -> Result<Vec<Parameter>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let set = parse_tree(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    if set.name != "ParameterSet" {
+        return Err(format!(
+            "{}: <{}> is not an ssv:ParameterSet",
+            path.display(),
+            set.name
+        )
+        .into());
+    }
+    parameter_set(&set, &path.display().to_string())
+}
+
+/// The parameters of an `ssv:ParameterSet`, each with its unit and that unit's definition in
+/// the set's own `ssv:Units`.
+fn parameter_set(set: &Node, inside: &str) -> Result<Vec<Parameter>> {
+    let mut units = HashMap::new();
+    for list in set.children_named("Units") {
+        units.extend(read_units(list)?);
+    }
     let mut out = Vec::new();
     for list in set.children_named("Parameters") {
         for p in list.children_named("Parameter") {
@@ -521,9 +627,18 @@ fn inline_parameter_set(set: &Node) -> Result<Vec<(String, String)>> {
             let value = p
                 .children
                 .iter()
-                .find_map(|v| v.attr("value"))
-                .ok_or_else(|| format!("<Parameter name=\"{name}\"> has no value"))?;
-            out.push((name.to_string(), value.to_string()));
+                .find(|v| v.attr("value").is_some())
+                .ok_or_else(|| format!("<Parameter name=\"{name}\"> in {inside} has no value"))?;
+            let unit = (value.name == "Real")
+                .then(|| value.attr("unit"))
+                .flatten()
+                .map(str::to_string);
+            out.push(Parameter {
+                name: name.to_string(),
+                value: value.attr("value").unwrap_or_default().to_string(),
+                unit_in_set: unit.as_ref().and_then(|u| units.get(u).cloned()),
+                unit,
+            });
         }
     }
     Ok(out)
@@ -553,16 +668,20 @@ fn read_system(node: &Node, dir: &Path, context: &mut Context) -> Result<System>
             "Elements" => {
                 for e in &child.children {
                     system.elements.push(match e.name.as_str() {
-                        "Component" => read_component(e, dir, context)?,
+                        "Component" => read_component(e, dir, &inside, context)?,
                         "System" => Element::System(read_system(e, dir, context)?),
-                        _ => return Err(refusal(e, &inside)),
+                        _ => {
+                            skip_or_refuse(e, &inside)?;
+                            continue;
+                        }
                     });
                 }
             }
             "Connections" => {
                 for c in &child.children {
                     if c.name != "Connection" {
-                        refuse(c, &inside)?;
+                        skip_or_refuse(c, &inside)?;
+                        continue;
                     }
                     let mut connection = Connection {
                         start: read_end(c, "start")?,
@@ -578,34 +697,24 @@ fn read_system(node: &Node, dir: &Path, context: &mut Context) -> Result<System>
                                 connection.factor = t.number("factor", 1.0)?;
                                 connection.offset = t.number("offset", 0.0)?;
                             }
-                            n if SKIPPED.contains(&n) => {}
-                            _ => refuse(t, &inside)?,
+                            _ => skip_or_refuse(t, &inside)?,
                         }
                     }
                     system.connections.push(connection);
                 }
             }
-            n if SKIPPED.contains(&n) => {}
-            _ => refuse(child, &inside)?,
+            _ => skip_or_refuse(child, &inside)?,
         }
     }
     Ok(system)
 }
 
-const FMU: &str = "application/x-fmu-sharedlibrary";
-const SSD: &str = "application/x-ssp-definition";
-const SSP: &str = "application/x-ssp-package";
-
-fn read_component(node: &Node, dir: &Path, context: &mut Context) -> Result<Element> {
+/// A component of the system `system` (for messages): an FMU, or a referenced system.
+fn read_component(node: &Node, dir: &Path, system: &str, context: &mut Context) -> Result<Element> {
+    check(node, system)?;
     let name = node.need("name")?.to_string();
     let inside = format!("component {name}");
-    let kind = node.attr("type").unwrap_or(FMU);
-    if ![FMU, SSD, SSP].contains(&kind) {
-        return Err(format!(
-            "<Component name=\"{name}\" type=\"{kind}\">: not a type SSP 1.0 defines; a component is an FMU ({FMU}), an .ssd ({SSD}) or an .ssp ({SSP})"
-        )
-        .into());
-    }
+    let kind = node.attr("type").unwrap_or(FMU_TYPE);
     let source = node.need("source")?;
     let mut connectors = Vec::new();
     let mut parameters = Vec::new();
@@ -613,11 +722,10 @@ fn read_component(node: &Node, dir: &Path, context: &mut Context) -> Result<Elem
         match child.name.as_str() {
             "Connectors" => connectors = read_connectors(child, &inside)?,
             "ParameterBindings" => parameters = read_bindings(child, dir, &inside)?,
-            n if SKIPPED.contains(&n) => {}
-            _ => refuse(child, &inside)?,
+            _ => skip_or_refuse(child, &inside)?,
         }
     }
-    if kind == FMU {
+    if kind == FMU_TYPE {
         // Inside a referenced system (an unpacked package) a source stays in its folder.
         if context.depth > 0 && !stays_inside(source) {
             return Err(format!(
@@ -702,7 +810,7 @@ fn read_reference(
     let path = dir.join(file);
     let canonical =
         std::fs::canonicalize(&path).map_err(|e| format!("{at}: {}: {e}", path.display()))?;
-    let (ssd, key) = if kind == SSP {
+    let (ssd, key) = if kind == SSP_TYPE {
         let inner = fragment.unwrap_or("SystemStructure.ssd");
         if inner.is_empty() || inner.contains(['/', '\\']) || !stays_inside(inner) {
             return Err(format!(
@@ -817,8 +925,8 @@ struct Collected {
     wiring: Wiring,
     components: Vec<FlatComponent>,
     systems: Vec<String>,
-    /// (depth, qualified name, value as text)
-    bindings: Vec<(usize, String, String)>,
+    /// (depth, the parameter under its qualified name)
+    bindings: Vec<(usize, Parameter)>,
     notes: Vec<String>,
     /// Connector ends that a connection of an outer system reaches into (a dotted connector),
     /// and that connection, for the note: the inner connection that ended there gives way.
@@ -885,6 +993,17 @@ fn describe_end(path: &str, end: &End) -> String {
     describe(&(qualify(path, end.element.as_deref()), end.connector.clone()))
 }
 
+/// The conversion `to = factor · from + offset` between two units, or `None` when they
+/// measure different quantities.
+pub(crate) fn between(from: &Unit, to: &Unit) -> Option<(f64, f64)> {
+    (from.exponents == to.exponents).then(|| {
+        (
+            from.factor / to.factor,
+            (from.offset - to.offset) / to.factor,
+        )
+    })
+}
+
 /// The conversion `to = factor · from + offset` from unit `from` to unit `to`.
 pub(crate) fn conversion(
     units: &HashMap<String, Unit>,
@@ -896,14 +1015,68 @@ pub(crate) fn conversion(
             format!("the unit `{name}` is not defined in <ssd:Units>: define it or set suppressUnitConversion=\"true\"")
         })
     };
-    let (a, b) = (get(from)?, get(to)?);
-    if a.exponents != b.exponents {
+    between(get(from)?, get(to)?).ok_or_else(|| {
+        format!("`{from}` cannot be converted to `{to}`: they measure different quantities").into()
+    })
+}
+
+/// A bound value in the unit the component's FMU declares for the variable (`declared`: the
+/// FMU's units, or why they could not be read), and a line for the user when it was
+/// converted. A value without a unit, or in the declared unit, goes in as written.
+fn in_declared_unit(
+    component: &str,
+    variable: &str,
+    p: &Parameter,
+    declared: &std::result::Result<Structure, String>,
+    units: &HashMap<String, Unit>,
+) -> Result<(String, Option<String>)> {
+    let Some(from) = &p.unit else {
+        return Ok((p.value.clone(), None));
+    };
+    let who = format!("parameter {component}.{variable} = {} {from}", p.value);
+    let fmu = declared
+        .as_ref()
+        .map_err(|e| format!("{who}: the unit its FMU declares cannot be read: {e}"))?;
+    let to = fmu.units.get(variable);
+    if to == Some(from) {
+        return Ok((p.value.clone(), None));
+    }
+    let in_to = to.map_or("the unit of the variable".to_string(), |t| {
+        format!("`{t}`, the FMU's unit")
+    });
+    let from_unit = p.unit_in_set.as_ref().or_else(|| units.get(from)).ok_or_else(|| {
+        format!("{who}: the unit `{from}` is defined neither in the parameter set's <ssv:Units> nor in <ssd:Units>: define it there, or give the value in {in_to}")
+    })?;
+    let x = finite(&p.value)
+        .ok_or_else(|| format!("{who}: a value with a unit must be a finite number"))?;
+    let Some(to) = to else {
+        // Without a declared unit the FMU takes the value as it comes: only a coherent SI unit
+        // (factor 1, no offset) says the same number.
+        if (from_unit.factor, from_unit.offset) == (1.0, 0.0) {
+            return Ok((p.value.clone(), None));
+        }
+        let si = from_unit.factor * x + from_unit.offset;
         return Err(format!(
-            "`{from}` cannot be converted to `{to}`: they measure different quantities"
+            "{who}: the FMU declares no unit for {variable}, so `{from}` cannot be converted to it: give the value in SI units ({si}) or declare the variable's unit in the FMU"
         )
         .into());
+    };
+    let to_unit = fmu.unit_definitions.get(to).or_else(|| units.get(to)).ok_or_else(|| {
+        format!("{who}: the FMU's unit `{to}` of {variable} is defined neither in its UnitDefinitions nor in <ssd:Units>: define `{to}` in <ssd:Units>, or give the value in `{to}`")
+    })?;
+    let (factor, offset) = between(from_unit, to_unit).ok_or_else(|| {
+        format!("{who}: `{from}` cannot be converted to `{to}` (the FMU's unit of {variable}): they measure different quantities; give the value in `{to}`")
+    })?;
+    if (factor, offset) == (1.0, 0.0) {
+        return Ok((p.value.clone(), None));
     }
-    Ok((a.factor / b.factor, (a.offset - b.offset) / b.factor))
+    let y = factor * x + offset;
+    Ok((
+        y.to_string(),
+        Some(format!(
+            "{who}: unit conversion {from} -> {to}, the FMU's unit ({to} = {factor} * {from} + {offset}): set to {y} {to}"
+        )),
+    ))
 }
 
 fn collect(
@@ -914,9 +1087,9 @@ fn collect(
     out: &mut Collected,
 ) -> Result {
     out.systems.push(path.to_string());
-    for (name, value) in &system.parameters {
-        out.bindings
-            .push((depth, qualify(path, Some(name)), value.clone()));
+    for p in &system.parameters {
+        let name = qualify(path, Some(&p.name));
+        out.bindings.push((depth, Parameter { name, ..p.clone() }));
     }
     for c in &system.connections {
         let (start_role, start_unit) = role(system, &c.start);
@@ -992,9 +1165,10 @@ fn collect(
         match element {
             Element::Component(c) => {
                 let p = qualify(path, Some(&c.name));
-                for (name, value) in &c.parameters {
+                for b in &c.parameters {
+                    let name = format!("{p}.{}", b.name);
                     out.bindings
-                        .push((depth + 1, format!("{p}.{name}"), value.clone()));
+                        .push((depth + 1, Parameter { name, ..b.clone() }));
                 }
                 out.components.push(FlatComponent {
                     path: p,
@@ -1102,19 +1276,21 @@ fn locate(top: &System, name: &str) -> (String, String) {
 }
 
 impl Flat {
-    /// The system as its connectors give it: the top inputs in, the top outputs out; every
-    /// component input taken to feed its outputs directly.
+    /// The system as its connectors give it: the top inputs in, the top outputs out; the
+    /// components' ModelStructure and units read from their FMUs.
     pub fn new(description: &SystemDescription) -> Result<Flat> {
-        Flat::with_ports(description, &Ports::default(), &|_, _| true)
+        Flat::with_ports(description, &Ports::default(), &crate::structure::of_fmu)
     }
 
-    /// The system with the master's [`Ports`]. `feedthrough(c, x)`
-    /// says whether an output of component `c` depends directly on its input `x` (its
-    /// ModelStructure), which decides the stepping order.
+    /// The system with the master's [`Ports`]. `structure_of(source)` reads what a component's
+    /// FMU declares: which inputs its outputs depend on directly (ModelStructure), which
+    /// decides the stepping order, and the units its parameter values are converted to. For
+    /// an FMU that cannot be read every input is taken as direct, and a value with a unit is
+    /// refused.
     pub fn with_ports(
         description: &SystemDescription,
         ports: &Ports,
-        feedthrough: &dyn Fn(&FlatComponent, &str) -> bool,
+        structure_of: &dyn Fn(&Path) -> Result<Structure>,
     ) -> Result<Flat> {
         let (drive, read) = (&ports.drive, &ports.read);
         let top = &description.system;
@@ -1303,18 +1479,36 @@ impl Flat {
                 inputs.push(name.clone());
             }
         }
+        let structures: Vec<std::result::Result<Structure, String>> = components
+            .iter()
+            .map(|c| structure_of(&c.source).map_err(|e| e.to_string()))
+            .collect();
         // Parameters: the innermost bindings first, so that an outer one overrides them.
         bindings.sort_by_key(|b| std::cmp::Reverse(b.0));
-        for (_, name, value) in bindings {
-            let owner = components
+        for (_, p) in bindings {
+            let (i, owner) = components
                 .iter_mut()
-                .filter(|c| name.starts_with(&format!("{}.", c.path)))
-                .max_by_key(|c| c.path.len())
-                .ok_or_else(|| format!("parameter {name}: no component of that name"))?;
-            let variable = name[owner.path.len() + 1..].to_string();
+                .enumerate()
+                .filter(|(_, c)| p.name.starts_with(&format!("{}.", c.path)))
+                .max_by_key(|(_, c)| c.path.len())
+                .ok_or_else(|| format!("parameter {}: no component of that name", p.name))?;
+            let variable = p.name[owner.path.len() + 1..].to_string();
+            let (value, note) = in_declared_unit(
+                &owner.path,
+                &variable,
+                &p,
+                &structures[i],
+                &description.units,
+            )?;
+            notes.extend(note);
             owner.parameters.push((variable, value));
         }
-        let (order, delayed, lagged) = gauss_seidel_order(&components, feedthrough);
+        let feedthrough = |c: &FlatComponent, input: &str| {
+            structures[index[&c.path]]
+                .as_ref()
+                .map_or(true, |s| s.feedthrough.contains(input))
+        };
+        let (order, delayed, lagged) = gauss_seidel_order(&components, &feedthrough);
         for (i, inputs) in lagged {
             notes.push(format!(
                 "{} steps before the component(s) its input(s) {} come from: it takes their values of the previous communication step, and none of its outputs depends on them directly (ModelStructure), so this is no algebraic loop",
@@ -1524,11 +1718,38 @@ mod tests {
         f.components.iter().find(|c| c.path == path).unwrap()
     }
 
+    type Declared = &'static [(&'static str, &'static [&'static str])];
+
+    /// What the components' FMUs declare, by the file name of their source: (FMU, the inputs
+    /// its outputs depend on directly, its variables' units).
+    fn declaring(direct: Declared, units: Declared) -> impl Fn(&Path) -> Result<Structure> {
+        move |source| {
+            let file = source.file_name().unwrap().to_str().unwrap();
+            let of = |table: Declared| {
+                table
+                    .iter()
+                    .find(|(n, _)| *n == file)
+                    .map_or(&[][..], |(_, v)| *v)
+            };
+            Ok(Structure {
+                feedthrough: of(direct).iter().map(|s| s.to_string()).collect(),
+                units: of(units)
+                    .iter()
+                    .map(|s| {
+                        let (variable, unit) = s.split_once(' ').unwrap();
+                        (variable.to_string(), unit.to_string())
+                    })
+                    .collect(),
+                ..Structure::default()
+            })
+        }
+    }
+
     #[test]
     fn model_structure_orders_the_loop_and_only_a_direct_cycle_is_an_algebraic_loop() {
         let d = SystemDescription::parse(NESTED, Path::new("/d")).unwrap();
         // The valve's flow depends on the pressure at once; the cylinder's outputs are states.
-        let valve_only = |c: &FlatComponent, input: &str| c.path == "axis.valve" && input == "p";
+        let valve_only = declaring(&[("valve.fmu", &["p"])], &[]);
         let f = Flat::with_ports(&d, &Ports::default(), &valve_only).unwrap();
         let paths: Vec<&str> = f.components.iter().map(|c| c.path.as_str()).collect();
         assert_eq!(paths, ["axis.cylinder", "axis.valve"]);
@@ -1541,13 +1762,16 @@ mod tests {
             f.notes
         );
         // The other way round the valve's pressure input lags instead, still no loop.
-        let cylinder_only =
-            |c: &FlatComponent, input: &str| c.path == "axis.cylinder" && input == "q";
+        let cylinder_only = declaring(&[("cylinder.fmu", &["q"])], &[]);
         let f = Flat::with_ports(&d, &Ports::default(), &cylinder_only).unwrap();
         assert_eq!(f.components[0].path, "axis.valve");
         assert!(f.delayed.is_empty());
-        // Both direct: an algebraic loop, broken at a named input.
-        let f = Flat::with_ports(&d, &Ports::default(), &|_, _| true).unwrap();
+        // Both direct: an algebraic loop, broken at a named input. So is every input of an FMU
+        // that cannot be read.
+        let both = declaring(&[("valve.fmu", &["p"]), ("cylinder.fmu", &["q"])], &[]);
+        let f = Flat::with_ports(&d, &Ports::default(), &both).unwrap();
+        assert_eq!(f.delayed, vec![("axis.cylinder".into(), "q".into())]);
+        let f = Flat::with_ports(&d, &Ports::default(), &|_| Err("no FMU".into())).unwrap();
         assert_eq!(f.delayed, vec![("axis.cylinder".into(), "q".into())]);
     }
 
@@ -1572,7 +1796,12 @@ mod tests {
         assert_eq!(valve.source, PathBuf::from("/d/resources/valve.fmu"));
         assert_eq!(
             d.system.parameters,
-            vec![("axis.valve.gain".into(), "3".into())]
+            vec![Parameter {
+                name: "axis.valve.gain".into(),
+                value: "3".into(),
+                unit: None,
+                unit_in_set: None
+            }]
         );
     }
 
@@ -1644,49 +1873,40 @@ mod tests {
 
     #[test]
     fn what_is_not_supported_is_refused_naming_the_element() {
-        let refused = |from: &str, to: &str| {
+        // (what the description says, what it says instead, what the message says)
+        #[rustfmt::skip]
+        let cases = [
+            (r#"<ssc:LinearTransformation factor="1000"/>"#, r#"<ssc:BooleanMappingTransformation/>"#,
+             "<BooleanMappingTransformation> in system top: only LinearTransformation is supported on a connection; convert"),
+            (r#"<ssd:Annotations/>"#, r#"<ssd:SignalDictionaries/>"#,
+             "<SignalDictionaries> in system top: signal dictionaries are not supported; connect the signals directly"),
+            (r#"startElement="cylinder" startConnector="x" endConnector="x""#, r#"startElement="pump" startConnector="x" endConnector="x""#,
+             "axis.x starts at axis.pump.x: no such element"),
+            (r#"<ssv:Parameter name="cylinder.mass">"#, r#"<ssv:Parameter name="piston.mass">"#,
+             "parameter axis.piston.mass: no component of that name"),
+            (r#"<ssd:Connection startConnector="command" endElement="axis" endConnector="i_cmd">"#,
+             r#"<ssd:Connection startConnector="cmd" endElement="axis" endConnector="i_cmd">"#,
+             "axis.valve.i is connected to cmd of the top system, which is connected"),
+            (r#"<ssd:Component name="valve" source="resources/valve.fmu">"#,
+             r#"<ssd:Component name="valve" source="valve.mo" type="application/x-modelica">"#,
+             "<Component name=\"valve\" type=\"application/x-modelica\"> in system axis: not a component type of SSP 1.0; a component is an FMU"),
+            (r#"<ssd:ParameterBinding prefix="axis.valve.">"#, r#"<ssd:ParameterBinding prefix="axis.valve." sourceBase="component">"#,
+             "<ParameterBinding sourceBase=\"component\"> in system top: a parameter source inside the component's FMU is not supported; extract the .ssv"),
+            (r#"<ssd:ParameterBinding prefix="axis.valve.">"#, r##"<ssd:ParameterBinding prefix="axis.valve." source="#outer">"##,
+             "<ParameterBinding source=\"#outer\"> in system top: a reference into the document is not supported; give the .ssv file"),
+            (r#"<ssd:ParameterBinding prefix="axis.valve."><ssd:ParameterValues>"#,
+             r#"<ssd:ParameterBinding prefix="axis.valve."><ssd:ParameterMapping/><ssd:ParameterValues>"#,
+             "<ParameterMapping> in system top: parameter mappings are not supported; give the parameters"),
+            (r#"<ssd:Annotations/>"#, r#"<ssd:Sketch/>"#,
+             "<Sketch> in system top: not an element this reader knows"),
+        ];
+        for (from, to, message) in cases {
             assert!(NESTED.contains(from), "{from}");
             let text = NESTED.replacen(from, to, 1);
             let d = SystemDescription::parse(&text, Path::new("/d"));
-            d.and_then(|d| Flat::new(&d)).unwrap_err().to_string()
-        };
-        let e = refused(
-            r#"<ssc:LinearTransformation factor="1000"/>"#,
-            r#"<ssc:BooleanMappingTransformation/>"#,
-        );
-        assert!(
-            e.contains("<BooleanMappingTransformation> in system top"),
-            "{e}"
-        );
-        let e = refused(r#"<ssd:Annotations/>"#, r#"<ssd:SignalDictionaries/>"#);
-        assert!(
-            e.contains("<SignalDictionaries> in system top: signal dictionaries"),
-            "{e}"
-        );
-        let e = refused(
-            r#"startElement="cylinder" startConnector="x" endConnector="x""#,
-            r#"startElement="pump" startConnector="x" endConnector="x""#,
-        );
-        assert!(
-            e.contains("axis.x starts at axis.pump.x: no such element"),
-            "{e}"
-        );
-        let e = refused(
-            r#"<ssv:Parameter name="cylinder.mass">"#,
-            r#"<ssv:Parameter name="piston.mass">"#,
-        );
-        assert!(
-            e.contains("parameter axis.piston.mass: no component of that name"),
-            "{e}"
-        );
-        let e = refused(
-            r#"<ssd:Connection startConnector="command" endElement="axis" endConnector="i_cmd">"#,
-            r#"<ssd:Connection startConnector="cmd" endElement="axis" endConnector="i_cmd">"#,
-        );
-        assert!(
-            e.contains("axis.valve.i is connected to cmd of the top system, which is connected"),
-            "{e}"
-        );
+            let e = d.and_then(|d| Flat::new(&d)).unwrap_err().to_string();
+            assert!(e.contains(message), "{to}: {e}");
+        }
     }
 
     #[test]
@@ -1812,6 +2032,183 @@ mod tests {
         assert!(e.contains("joins two sources"), "{e}");
     }
 
+    /// A cylinder whose parameters come in other units than its FMU declares: units from the
+    /// set's own `ssv:Units` (g) and from `ssd:Units` (bar, degC, Pa, kg).
+    const PARAMETER_UNITS: &str = r#"<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="p">
+  <ssd:System name="bench">
+    <ssd:Elements>
+      <ssd:Component name="cylinder" source="c.fmu">
+        <ssd:ParameterBindings>
+          <ssd:ParameterBinding><ssd:ParameterValues>
+            <ssv:ParameterSet version="1.0" name="load"><ssv:Parameters>
+              <ssv:Parameter name="mass"><ssv:Real value="100000" unit="g"/></ssv:Parameter>
+              <ssv:Parameter name="p_supply"><ssv:Real value="200" unit="bar"/></ssv:Parameter>
+              <ssv:Parameter name="oil_temperature"><ssv:Real value="40" unit="degC"/></ssv:Parameter>
+              <ssv:Parameter name="x_start"><ssv:Real value="0.05" unit="m"/></ssv:Parameter>
+              <ssv:Parameter name="damping"><ssv:Real value="400" unit="N.s/m"/></ssv:Parameter>
+              <ssv:Parameter name="stops"><ssv:Integer value="2"/></ssv:Parameter>
+            </ssv:Parameters>
+            <ssv:Units><ssc:Unit name="g"><ssc:BaseUnit kg="1" factor="0.001"/></ssc:Unit></ssv:Units>
+            </ssv:ParameterSet>
+          </ssd:ParameterValues></ssd:ParameterBinding>
+        </ssd:ParameterBindings>
+      </ssd:Component>
+    </ssd:Elements>
+  </ssd:System>
+  <ssd:Units>
+    <ssc:Unit name="kg"><ssc:BaseUnit kg="1"/></ssc:Unit>
+    <ssc:Unit name="bar"><ssc:BaseUnit kg="1" m="-1" s="-2" factor="1e5"/></ssc:Unit>
+    <ssc:Unit name="Pa"><ssc:BaseUnit kg="1" m="-1" s="-2"/></ssc:Unit>
+    <ssc:Unit name="K"><ssc:BaseUnit K="1"/></ssc:Unit>
+    <ssc:Unit name="degC"><ssc:BaseUnit K="1" offset="273.15"/></ssc:Unit>
+    <ssc:Unit name="m"><ssc:BaseUnit m="1"/></ssc:Unit>
+    <ssc:Unit name="N.s/m"><ssc:BaseUnit kg="1" s="-1"/></ssc:Unit>
+    <ssc:Unit name="kN.s/m"><ssc:BaseUnit kg="1" s="-1" factor="1000"/></ssc:Unit>
+  </ssd:Units>
+</ssd:SystemStructureDescription>"#;
+
+    /// The cylinder's FMU: its variables' units (damping and stops declare none).
+    const CYLINDER_UNITS: Declared = &[(
+        "c.fmu",
+        &["mass kg", "p_supply Pa", "oil_temperature K", "x_start m"],
+    )];
+
+    fn flat_with_units(text: &str, units: Declared) -> Result<Flat> {
+        let d = SystemDescription::parse(text, Path::new("/d"))?;
+        Flat::with_ports(&d, &Ports::default(), &declaring(&[], units))
+    }
+
+    #[test]
+    fn parameter_values_with_units_are_converted_to_the_units_the_fmu_declares() {
+        let f = flat_with_units(PARAMETER_UNITS, CYLINDER_UNITS).unwrap();
+        let value = |name: &str| -> f64 {
+            let c = component(&f, "cylinder");
+            let (_, v) = c.parameters.iter().find(|(n, _)| n == name).unwrap();
+            v.parse().unwrap()
+        };
+        assert!((value("mass") - 100.0).abs() < 1e-12, "{}", value("mass"));
+        assert_eq!(value("p_supply"), 2e7);
+        assert!((value("oil_temperature") - 313.15).abs() < 1e-12);
+        // In the declared unit, in a coherent SI unit on a variable without one, or without a
+        // unit: the value as written.
+        let written = |name: &str| {
+            let c = component(&f, "cylinder");
+            c.parameters
+                .iter()
+                .find(|(n, _)| n == name)
+                .unwrap()
+                .1
+                .clone()
+        };
+        assert_eq!(
+            [written("x_start"), written("damping"), written("stops")],
+            ["0.05", "400", "2"]
+        );
+        let said = |what: &str| f.notes.iter().any(|n| n.contains(what));
+        assert!(
+            said(
+                "parameter cylinder.p_supply = 200 bar: unit conversion bar -> Pa, the FMU's unit (Pa = 100000 * bar + 0): set to 20000000 Pa"
+            ),
+            "{:?}",
+            f.notes
+        );
+        assert!(said(
+            "parameter cylinder.mass = 100000 g: unit conversion g -> kg"
+        ));
+        assert!(said(
+            "parameter cylinder.oil_temperature = 40 degC: unit conversion degC -> K"
+        ));
+        assert_eq!(
+            f.notes.len(),
+            3,
+            "only the conversions are said: {:?}",
+            f.notes
+        );
+
+        // (what the set says, what it says instead, the refusal)
+        #[rustfmt::skip]
+        let cases = [
+            (r#"value="100000" unit="g""#, r#"value="100000" unit="oz""#,
+             "parameter cylinder.mass = 100000 oz: the unit `oz` is defined neither in the parameter set's <ssv:Units> nor in <ssd:Units>: define it there, or give the value in `kg`, the FMU's unit"),
+            (r#"value="100000" unit="g""#, r#"value="100000" unit="bar""#,
+             "parameter cylinder.mass = 100000 bar: `bar` cannot be converted to `kg` (the FMU's unit of mass): they measure different quantities; give the value in `kg`"),
+            (r#"value="400" unit="N.s/m""#, r#"value="0.4" unit="kN.s/m""#,
+             "parameter cylinder.damping = 0.4 kN.s/m: the FMU declares no unit for damping, so `kN.s/m` cannot be converted to it: give the value in SI units (400) or declare"),
+        ];
+        for (from, to, refusal) in cases {
+            assert!(PARAMETER_UNITS.contains(from), "{from}");
+            let text = PARAMETER_UNITS.replacen(from, to, 1);
+            let e = flat_with_units(&text, CYLINDER_UNITS)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(refusal), "{to}: {e}");
+        }
+        // A unit the FMU declares but nothing defines; an FMU whose units cannot be read.
+        let e = flat_with_units(PARAMETER_UNITS, &[("c.fmu", &["mass lb"])]).unwrap_err();
+        assert!(
+            e.to_string().contains("the FMU's unit `lb` of mass is defined neither in its UnitDefinitions nor in <ssd:Units>"),
+            "{e}"
+        );
+        let d = SystemDescription::parse(PARAMETER_UNITS, Path::new("/d")).unwrap();
+        let e = Flat::with_ports(
+            &d,
+            &Ports::default(),
+            &|_| Err("c.fmu: no such file".into()),
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("parameter cylinder.mass = 100000 g: the unit its FMU declares cannot be read: c.fmu: no such file"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_ssv_file_brings_its_own_units() {
+        let dir = std::env::temp_dir().join(format!("system_units_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("load.ssv"),
+            r#"<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+              xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" version="1.0" name="load">
+            <ssv:Parameters><ssv:Parameter name="mass"><ssv:Real value="2500" unit="g"/></ssv:Parameter></ssv:Parameters>
+            <ssv:Units><ssc:Unit name="g"><ssc:BaseUnit kg="1" factor="0.001"/></ssc:Unit></ssv:Units>
+            </ssv:ParameterSet>"#,
+        )
+        .unwrap();
+        let text = PARAMETER_UNITS.replacen(
+            "<ssd:ParameterBindings>",
+            r#"<ssd:ParameterBindings><ssd:ParameterBinding source="load.ssv"/>"#,
+            1,
+        );
+        // The inline set binds after the file: drop its mass so that the file's is the one.
+        let text = text.replacen(
+            r#"<ssv:Parameter name="mass"><ssv:Real value="100000" unit="g"/></ssv:Parameter>"#,
+            "",
+            1,
+        );
+        std::fs::write(dir.join("SystemStructure.ssd"), text).unwrap();
+        let d = SystemDescription::read(&dir);
+        std::fs::remove_dir_all(&dir).unwrap();
+        let f = Flat::with_ports(
+            &d.unwrap(),
+            &Ports::default(),
+            &declaring(&[], CYLINDER_UNITS),
+        )
+        .unwrap();
+        let c = component(&f, "cylinder");
+        let mass: f64 = c
+            .parameters
+            .iter()
+            .find(|(n, _)| n == "mass")
+            .unwrap()
+            .1
+            .parse()
+            .unwrap();
+        assert!((mass - 2.5).abs() < 1e-12, "{mass}");
+    }
+
     #[test]
     fn a_chain_of_plain_connections_passes_values_bit_for_bit() {
         assert_eq!(compose((1.0, 0.0), (1.0, 0.0)), (1.0, 0.0));
@@ -1916,7 +2313,7 @@ mod tests {
         let dir = scratch_dir("ssd");
         std::fs::create_dir_all(dir.join("sub")).unwrap();
         std::fs::write(dir.join("sub/inner.ssd"), INNER.replace("MASS", "1")).unwrap();
-        std::fs::write(dir.join("outer.ssd"), outer(SSD, "sub/inner.ssd")).unwrap();
+        std::fs::write(dir.join("outer.ssd"), outer(SSD_TYPE, "sub/inner.ssd")).unwrap();
         let d = SystemDescription::read(&dir.join("outer.ssd")).unwrap();
         let f = Flat::new(&d).unwrap();
         std::fs::remove_dir_all(&dir).unwrap();
@@ -1967,7 +2364,7 @@ mod tests {
         }
         zip.finish().unwrap();
         for (source, mass) in [("sub.ssp", "1"), ("sub.ssp#Variant.ssd", "5")] {
-            let text = outer(SSP, source);
+            let text = outer(SSP_TYPE, source);
             let d = SystemDescription::parse(&text, &dir).unwrap();
             let f = Flat::new(&d).unwrap();
             let cyl = component(&f, "plant.cyl");
@@ -1977,7 +2374,7 @@ mod tests {
             drop((d, f));
             assert!(!unpacked.exists(), "{} is left behind", unpacked.display());
         }
-        let e = SystemDescription::parse(&outer(SSP, "sub.ssp#sub/Variant.ssd"), &dir)
+        let e = SystemDescription::parse(&outer(SSP_TYPE, "sub.ssp#sub/Variant.ssd"), &dir)
             .unwrap_err()
             .to_string();
         assert!(
@@ -1992,8 +2389,8 @@ mod tests {
         let dir = scratch_dir("refused");
         std::fs::write(dir.join("inner.ssd"), INNER.replace("MASS", "1")).unwrap();
         // a.ssd holds b.ssd, which holds a.ssd again.
-        std::fs::write(dir.join("a.ssd"), outer(SSD, "b.ssd")).unwrap();
-        std::fs::write(dir.join("b.ssd"), outer(SSD, "a.ssd")).unwrap();
+        std::fs::write(dir.join("a.ssd"), outer(SSD_TYPE, "b.ssd")).unwrap();
+        std::fs::write(dir.join("b.ssd"), outer(SSD_TYPE, "a.ssd")).unwrap();
         let e = SystemDescription::read(&dir.join("a.ssd"))
             .unwrap_err()
             .to_string();
@@ -2010,7 +2407,7 @@ mod tests {
             "file:inner.ssd",
             "sub/../../x.ssd",
         ] {
-            let e = refused(SSD, escaping);
+            let e = refused(SSD_TYPE, escaping);
             assert!(
                 e.contains(&format!(
                     "source=\"{escaping}\">: the source must be a relative path inside the folder"
@@ -2018,16 +2415,14 @@ mod tests {
                 "{e}"
             );
         }
-        let e = refused(SSD, "#axis");
+        let e = refused(SSD_TYPE, "#axis");
         assert!(
             e.contains("a reference to a system of this document is not supported"),
             "{e}"
         );
-        let e = refused(SSD, "inner.ssd#axis");
+        let e = refused(SSD_TYPE, "inner.ssd#axis");
         assert!(e.contains("an .ssd is referenced whole"), "{e}");
-        let e = refused("application/x-modelica", "inner.ssd");
-        assert!(e.contains("not a type SSP 1.0 defines"), "{e}");
-        let text = outer(SSD, "inner.ssd").replace(
+        let text = outer(SSD_TYPE, "inner.ssd").replace(
             r#"<ssd:Connector name="x" kind="output"/></ssd:Connectors>"#,
             r#"<ssd:Connector name="v" kind="output"/></ssd:Connectors>"#,
         );

@@ -60,13 +60,32 @@ impl Wrapper {
             Element::System(_) => true,
         });
         let prefix = format!("{CONTROLLER}.");
-        let mut controller_params = controller.parameters.clone();
+        // The controller's parameters: its own bindings, then the wrapper's (which win), in
+        // the controller's units.
+        let of_controller = |p: &&crate::system::Parameter| p.name.starts_with(&prefix);
+        if let Some(p) = controller
+            .parameters
+            .iter()
+            .chain(plant.system.parameters.iter().filter(of_controller))
+            .find(|p| p.unit.is_some())
+        {
+            return Err(format!(
+                "the controller's parameter {} has a unit: give it in the controller's unit (docs/INTERFACE.md), without one",
+                p.name
+            )
+            .into());
+        }
+        let mut controller_params: Vec<(String, String)> = controller
+            .parameters
+            .iter()
+            .map(|p| (p.name.clone(), p.value.clone()))
+            .collect();
         plant
             .system
             .parameters
-            .retain(|(name, value)| match name.strip_prefix(&prefix) {
+            .retain(|p| match p.name.strip_prefix(&prefix) {
                 Some(rest) => {
-                    controller_params.push((rest.to_string(), value.clone()));
+                    controller_params.push((rest.to_string(), p.value.clone()));
                     false
                 }
                 None => true,
@@ -299,10 +318,12 @@ mod tests {
                 .all(|e| !matches!(e, Element::Component(c) if c.name == CONTROLLER))
         );
         assert_eq!(plant.connections.len(), 1);
-        assert_eq!(
-            plant.parameters,
-            vec![("plant.cyl.mass".to_string(), "100".to_string())]
-        );
+        let bound: Vec<(&str, &str)> = plant
+            .parameters
+            .iter()
+            .map(|p| (p.name.as_str(), p.value.as_str()))
+            .collect();
+        assert_eq!(bound, [("plant.cyl.mass", "100")]);
         let ports = w.ports();
         assert_eq!(ports.drive, vec!["amplifier.u"]);
         assert_eq!(ports.read, vec!["plant.x", "plant.cyl.v"]);
