@@ -20,6 +20,8 @@ pub struct Plant {
     pub mapping: Mapping,
     pub params: Vec<(String, Value)>,
     pub h: f64,
+    /// Where the range of the plant's input (`vars`) comes from, for the user.
+    pub input_range: String,
 }
 
 /// The step the controller's sample period asks for when the command line names none.
@@ -140,6 +142,7 @@ impl PlantArgs {
         Ok(Plant {
             params: Vec::new(),
             h: self.step()?,
+            input_range: "the plant input's declared range through the mapping".to_string(),
             model,
             vars,
             mapping,
@@ -186,6 +189,7 @@ impl PlantArgs {
         Plant {
             params: Vec::new(),
             h: self.step()?,
+            input_range: "the plant input's declared range through the mapping".to_string(),
             model,
             vars,
             mapping,
@@ -215,6 +219,15 @@ impl Plant {
         }
         mapping.check(vars)?;
         self.params = mapping.typed_plant_params(vars)?;
+        // Through an amplifier the command acts only up to where the card saturates.
+        if let Some((limit, why)) = self.model.input_limit(&mapping.input.name, &self.params) {
+            println!("{why}");
+            if let Some(v) = self.vars.get_mut(&mapping.input.name) {
+                v.min = Some(v.min.map_or(-limit, |m| m.max(-limit)));
+                v.max = Some(v.max.map_or(limit, |m| m.min(limit)));
+            }
+            self.input_range = "through the amplifier: where its current stops growing".to_string();
+        }
         Ok(self)
     }
 }
