@@ -6,6 +6,7 @@ import os
 import re
 import subprocess
 import sys
+import sysconfig
 
 import pytest
 
@@ -38,8 +39,8 @@ def shell_commands(text):
     return commands
 
 
-def run(command, tmp_path, env=None):
-    r = subprocess.run(command, shell=True, cwd=ROOT, capture_output=True, text=True, timeout=900,
+def run(command, tmp_path, env=None, cwd=ROOT):
+    r = subprocess.run(command, shell=True, cwd=cwd, capture_output=True, text=True, timeout=900,
                        env={**os.environ, **(env or {})})
     assert r.returncode == 0, f"{command}\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
     return r.stdout
@@ -58,6 +59,82 @@ def run_study(command, tmp_path):
     command = re.sub(r"--out \S+", f"--out {out_dir}", command.replace("FILE.toml", "studies/smoke.toml"))
     run(command, tmp_path)
     assert (out_dir / "results.csv").is_file()
+
+
+def shown_output(text, command):
+    """The lines the README shows under the prompt `$ command` (continuations joined), up to
+    the next prompt or the block's end."""
+    lines, block, i = text.splitlines(), None, 0
+    while i < len(lines):
+        line = lines[i]
+        i += 1
+        if line.startswith("```"):
+            block = line[3:].strip() if block is None else None
+            continue
+        if block not in ("text", "") or not line.startswith("$ "):
+            continue
+        joined = line[2:]
+        while joined.endswith("\\") and i < len(lines):
+            joined = joined[:-1].rstrip() + " " + lines[i].strip()
+            i += 1
+        if joined != command:
+            continue
+        out = []
+        while i < len(lines) and not lines[i].startswith(("```", "$ ")):
+            out.append(lines[i])
+            i += 1
+        return out
+    return []
+
+
+def libpython():
+    return os.path.join(sysconfig.get_config_var("LIBDIR"), sysconfig.get_config_var("INSTSONAME"))
+
+
+def as_shown(prepare):
+    """Runs the command as written (after `prepare`, which builds what it names; the prompt's
+    `.../libpython3.11.so.1.0` is this Python's), and checks that it prints every line the
+    README shows under it, in that order: a line `...` stands for lines left out, `...` in a
+    line for any text (a folder of this machine), and the wall time of a run is not compared."""
+    def check(command, tmp_path):
+        cwd = prepare()
+        shown = [l for l in shown_output(README_TEXT, command)
+                 if l.strip() != "..." and "simulated in" not in l]
+        assert len(shown) >= 5, f"{command}: the README shows no output under it"
+        try:
+            out = run(command.replace(".../libpython3.11.so.1.0", libpython()), tmp_path, cwd=cwd)
+        finally:
+            # `cargo xtask loop` packs this host's FMUs only: the later tests take every platform.
+            subprocess.run(["cargo", "run", "--quiet", "-p", "xtask", "--", "fmu"], cwd=ROOT,
+                           check=True, capture_output=True)
+        printed = iter(out.splitlines())
+        for line in shown:
+            pattern = re.compile(".*".join(re.escape(part) for part in line.split("...")))
+            assert any(pattern.fullmatch(p) for p in printed), \
+                f"{command}: the README shows\n{line}\nand the run printed (in order) no such line:\n{out}"
+    return check
+
+
+def vendor_build():
+    return os.path.join(os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")),
+                        "vendor-plants", "build")
+
+
+def build_vendor_cylinder():
+    """VendorCylinder.fmu in a folder of its own, where the command runs."""
+    folder = os.path.join(vendor_build(), "readme")
+    here = os.path.join(ROOT, "fmu-test", "vendor_plants")
+    subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", os.path.join(here, "VendorCylinder.py"),
+                    os.path.join(here, "bounded.py"), "-d", folder], check=True, stdout=subprocess.DEVNULL)
+    return folder
+
+
+def build_valve_cylinder():
+    """target/vendor-plants/build/valve_cylinder.ssp, as build.py writes it by default."""
+    sys.path.insert(0, os.path.join(ROOT, "fmu-test", "vendor_plants"))
+    import build
+    build.build_system("valve_cylinder", vendor_build())
+    return ROOT
 
 
 def evidence(path, *needles):
@@ -79,14 +156,9 @@ RUNNERS = [
     (r"^cargo xtask study \S+ --out \S+ --scheduler ", evidence("fmu-test/test_study.py", "--scheduler")),
     (r"^cargo xtask study \S+ --out \S+( --workers \d+)?$", run_study),
     (r"^UPDATE_GOLDEN=1 cargo test ", evidence("devtools/src/golden.rs", "UPDATE_GOLDEN")),
-    # `cargo xtask loop` builds the FMUs and runs `closed-loop loop`, as this test does.
-    (r"^cargo xtask loop --plant VendorCylinder\.fmu --input i_coil:80 --position rod_position:2 --param x_start=0\.05",
-     evidence("master/tests/vendor_plants.rs", '"loop"', "i_coil:80", "rod_position:2", "x_start=0.05")),
-    (r"^LD_PRELOAD=\S+ cargo xtask loop --plant target/vendor-plants/build/valve_cylinder\.ssp "
-     r"--amplifier target/fmu/valve_amplifier\.fmu --coils axis\.coil_a,axis\.coil_b "
-     r"--position position:0\.002 --velocity velocity:2 --substeps 2$",
-     evidence("master/tests/vendor_plants.rs", "fn the_valve_and_cylinder_bench_through_the_amplifier_identifies_and_tracks",
-              '"axis.coil_a,axis.coil_b"', '"position:0.002"', '"velocity:2"', '"--substeps"')),
+    (r"^LD_PRELOAD=\S+ cargo xtask loop --plant VendorCylinder\.fmu ", as_shown(build_vendor_cylinder)),
+    (r"^LD_PRELOAD=\S+ cargo xtask loop --plant target/vendor-plants/build/valve_cylinder\.ssp ",
+     as_shown(build_valve_cylinder)),
 ]
 
 
@@ -97,7 +169,8 @@ def runner(command):
     return None
 
 
-COMMANDS = shell_commands(open(README, encoding="utf-8").read())
+README_TEXT = open(README, encoding="utf-8").read()
+COMMANDS = shell_commands(README_TEXT)
 
 
 def test_the_readme_shows_commands_and_each_has_a_runner():
@@ -116,3 +189,6 @@ def test_the_extraction_reads_prompts_continuations_and_comments():
     text = "```sh\ncargo a  # x\n# only a comment\n```\n```text\n$ cargo b \\\n  --c\nout\n```\n```python\ncargo d\n```\n"
     assert shell_commands(text) == ["cargo a", "cargo b --c"]
     assert shell_commands("```\n$ X=1 cargo e\nout\n```\n") == ["X=1 cargo e"]
+    assert shown_output(text, "cargo b --c") == ["out"]
+    assert shown_output("```\n$ a\n1\n2\n$ b\n3\n```\n", "a") == ["1", "2"]
+    assert shown_output("```\n$ a\n1\n2\n$ b\n3\n```\n", "b") == ["3"]

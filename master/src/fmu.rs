@@ -11,7 +11,7 @@ use fmi::fmi2::CallbackFunctions;
 use fmi::fmi2::binding::{self, Fmi2Binding, fmi2Component, fmi2Status};
 use fmi_description::{ModelDescription, Standard};
 use std::collections::{HashMap, HashSet};
-use std::ffi::CString;
+use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -198,7 +198,10 @@ impl Fmu {
         };
         let instance_name = CString::new(name)?;
         // The FMU keeps a pointer to the callbacks for the instance's life: boxed, they stay put.
-        let callbacks = Box::<CallbackFunctions>::default();
+        let callbacks = Box::new(CallbackFunctions {
+            logger: Some(closed_loop_fmi2_logger),
+            ..CallbackFunctions::default()
+        });
         // SAFETY: the strings and the callbacks outlive the call (the callbacks the instance).
         let component = unsafe {
             lib.binding.fmi2Instantiate(
@@ -512,7 +515,44 @@ impl Slave {
     }
 }
 
-/// Forwards the FMUs' log messages (which the `fmi` crate hands to the `log` facade) to stderr.
+unsafe extern "C" {
+    /// src/fmi2_logger.c: formats an FMU's message and calls [`closed_loop_fmi2_log`].
+    fn closed_loop_fmi2_logger(
+        component_environment: *mut c_void,
+        instance_name: *const c_char,
+        // The C enum fmi2Status, as the binding types it (an int in the function's C header).
+        status: fmi2Status,
+        category: *const c_char,
+        message: *const c_char,
+        ...
+    );
+}
+
+/// An FMI 2.0 FMU's message, formatted (src/fmi2_logger.c): warnings, errors and fatal errors
+/// go to stderr; a NULL pointer is read as an empty text.
+#[unsafe(no_mangle)]
+extern "C" fn closed_loop_fmi2_log(
+    status: c_int,
+    instance_name: *const c_char,
+    message: *const c_char,
+) {
+    let text = |p: *const c_char| {
+        if p.is_null() {
+            std::borrow::Cow::Borrowed("")
+        } else {
+            // SAFETY: not NULL, and the FMU (or the formatting buffer) passes a NUL-terminated
+            // string valid for the call.
+            unsafe { CStr::from_ptr(p) }.to_string_lossy()
+        }
+    };
+    // fmi2Warning, fmi2Error, fmi2Fatal: 1, 3, 4 (fmi2Discard's reasons are debug logging).
+    if matches!(status, 1 | 3 | 4) {
+        let _ = instance_name;
+        eprintln!("fmu: {}", text(message));
+    }
+}
+
+/// Forwards the `fmi` crate's own messages (which it hands to the `log` facade) to stderr.
 struct StderrLogger;
 
 impl log::Log for StderrLogger {

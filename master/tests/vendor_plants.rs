@@ -667,3 +667,36 @@ fn parameter_values_in_other_units_are_converted_to_the_fmus_and_identify_the_sa
         );
     }
 }
+
+/// A vendor FMU that fails in fmi2Instantiate and logs it with NULL pointers (pythonfmu's
+/// exporter, when its Python class cannot be imported) is an error naming the FMU and the FMU's
+/// own message, not a crash of the master.
+#[test]
+fn an_fmu_failing_to_instantiate_is_an_error_with_its_message_not_a_crash() {
+    let dir = closed_loop::target_dir()
+        .join("vendor-plants")
+        .join("missing-module");
+    std::fs::create_dir_all(&dir).unwrap();
+    // Without bounded.py, which VendorCylinder.py imports.
+    let status = Command::new(python())
+        .args(["-m", "pythonfmu", "build", "-f"])
+        .arg(root().join("fmu-test/vendor_plants/VendorCylinder.py"))
+        .arg("-d")
+        .arg(&dir)
+        .status()
+        .unwrap();
+    assert!(status.success(), "pythonfmu build failed");
+    let out = Command::new(env!("CARGO_BIN_EXE_closed-loop"))
+        .env("LD_PRELOAD", libpython())
+        .args(["identify", "--plant"])
+        .arg(dir.join("VendorCylinder.fmu"))
+        .args(["--input", "i_coil:80", "--position", "rod_position:2"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{:?}:\n{text}", out.status);
+    assert!(
+        text.contains("No module named 'bounded'") && text.contains("fmi2Instantiate of"),
+        "{text}"
+    );
+}

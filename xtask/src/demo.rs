@@ -14,9 +14,11 @@ use std::process::Command;
 fn run_master(args: &[String], python: Option<&std::path::Path>) -> Result {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut command = Command::new(cargo);
+    // From the folder the user typed the command in, so that the paths given are theirs.
     command
-        .current_dir(workspace_root())
-        .args(["run", "--quiet", "--release", "-p", "closed-loop", "--"])
+        .args(["run", "--quiet", "--release", "--manifest-path"])
+        .arg(workspace_root().join("Cargo.toml"))
+        .args(["-p", "closed-loop", "--"])
         .args(args);
     if let Some(p) = python {
         command.env("TSMCSPO_PYTHON", p);
