@@ -23,11 +23,16 @@ MAPPING = {"input": "command", "position": "angle", "velocity": "rate"}
 
 
 @pytest.fixture(scope="module")
-def system(tmp_path_factory):
-    """The wrapped plant as a folder and as an .ssp archive."""
+def batch():
+    """The batch command the runner calls, built."""
     import subprocess
     subprocess.run(["cargo", "build", "--quiet", "--release", "-p", "closed-loop",
                     "--bin", "closed-loop-batch"], cwd=ROOT, check=True)
+
+
+@pytest.fixture(scope="module")
+def system(batch, tmp_path_factory):
+    """The wrapped plant as a folder and as an .ssp archive."""
     root = tmp_path_factory.mktemp("system")
     folder = root / "wrapped"
     shutil.copytree(WRAPPED, folder)
@@ -121,5 +126,34 @@ def test_a_monte_carlo_over_the_load_inside_the_valve_cylinder_bench(tmp_path, m
     for r in rows:
         assert r["status"] == "ok", r
         assert 0.0 < r["max_error"] < 0.05, r
+    shipped = run_study(Study(SMOKE, data), str(tmp_path / "dask"), workers=1, progress=False)
+    assert metrics(shipped) == metrics(rows)
+
+
+def test_a_grid_inside_the_shipped_split_plant_tracks_as_the_one_fmu_plant(batch, tmp_path):
+    """target/fmu/hydraulic_servo_split.ssp (the plant as its valve and cylinder FMUs) as a
+    study's plant, without a mapping (its connectors carry the plant's names), the grid over
+    parameters inside it named by their path: run for run the max error of the same grid on
+    the one-FMU plant within 0.1 % (1e-4 observed), serially and on a LocalCluster that gets the
+    archive through Dask. Without the encoder: its quantum (0.018 deg) is the size of these
+    errors and turns the coupling's 1e-6 rad into differences of 2 %."""
+    with open(SMOKE, "rb") as f:
+        data = tomllib.load(f)
+    data["study"]["laws"] = ["TSMCSPO"]
+    data["scenario"]["encoder"] = False
+    data["vary"] = {"grid": {"plant.beta_e": {"values": [3e8, 1.5e9]},
+                             "plant.m_load": {"values": [10.0, 50.0]}}}
+    reference = run_study(Study(SMOKE, data), str(tmp_path / "one"), workers=0, progress=False)
+    split = fmu_path("hydraulic_servo_split.ssp")
+    data["plant"] = {"fmu": split, "parameters": {}}
+    data["vary"] = {"grid": {"plant.cylinder.beta_e": {"values": [3e8, 1.5e9]},
+                             "plant.cylinder.m_load": {"values": [10.0, 50.0]}}}
+    rows = run_study(Study(SMOKE, data), str(tmp_path / "split"), workers=0, progress=False)
+    assert [(r["plant.cylinder.beta_e"], r["plant.cylinder.m_load"]) for r in rows] == \
+        [(r["plant.beta_e"], r["plant.m_load"]) for r in reference]
+    for one, two in zip(reference, rows):
+        assert one["status"] == two["status"] == "ok", (one, two)
+        assert abs(two["max_error"] / one["max_error"] - 1.0) < 1e-3, (one, two)
+    assert len({r["max_error"] for r in rows}) == 4, rows
     shipped = run_study(Study(SMOKE, data), str(tmp_path / "dask"), workers=1, progress=False)
     assert metrics(shipped) == metrics(rows)

@@ -452,6 +452,23 @@ pub enum Feedthrough {
     None,
     /// Every output may depend directly on every input (a sampled controller, a gain).
     AllInputs,
+    /// Every output is held from the last step (or initialization), computed from the inputs
+    /// set before it: setting an input changes no output until the next step, so no output
+    /// depends on an input directly (`dependencies=""`), while the initial outputs depend on
+    /// the inputs' initial values.
+    Held,
+}
+
+impl Feedthrough {
+    /// Whether an output depends directly on the inputs at a communication point.
+    pub fn at_communication_points(self) -> bool {
+        self == Feedthrough::AllInputs
+    }
+
+    /// Whether an initial output depends on the inputs' initial values.
+    pub fn at_initialization(self) -> bool {
+        self != Feedthrough::None
+    }
 }
 
 /// Everything `modelDescription.xml` says about one FMU, in one constant.

@@ -352,6 +352,13 @@ mod tests {
         plant.feedthrough = Feedthrough::None;
         let s = model_structure(&plant);
         assert!(s.outputs.iter().all(|u| u.dependencies.is_empty()));
+
+        // Held outputs: none at a communication point, the inputs at initialization.
+        plant.feedthrough = Feedthrough::Held;
+        let s = model_structure(&plant);
+        assert!(s.outputs.iter().all(|u| u.dependencies.is_empty()));
+        let held = s.initial_unknowns.iter().find(|u| u.index == 2).unwrap();
+        assert_eq!(held.dependencies, [1, 4]);
     }
 
     #[test]

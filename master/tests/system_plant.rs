@@ -10,6 +10,9 @@ use closed_loop::system::{Flat, SystemDescription};
 use closed_loop::{Fmu, Value};
 use std::path::{Path, PathBuf};
 
+mod common;
+use common::closed_loop;
+
 /// The own plant wrapped: `fmu-test/systems/wrapped_servo` (its FMU copied in by the tests).
 const SSD: &str = include_str!("../../fmu-test/systems/wrapped_servo/SystemStructure.ssd");
 
@@ -148,21 +151,6 @@ const STIMULATED: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
     </ssd:Connections>
   </ssd:System>
 </ssd:SystemStructureDescription>"#;
-
-/// Runs `closed-loop ARGS`; returns its output, stdout and stderr.
-fn closed_loop(args: &[&str]) -> String {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_closed-loop"))
-        .args(args)
-        .output()
-        .unwrap();
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.status.success(), "closed-loop {args:?} failed:\n{text}");
-    text
-}
 
 /// Packs the files under `dir` into an SSP archive at `ssp` (entry names relative to `dir`).
 fn pack(dir: &Path, ssp: &Path, extra: Option<&str>) {

@@ -11,6 +11,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod common;
+use common::number_after;
+
 fn root() -> PathBuf {
     closed_loop::workspace_root()
 }
@@ -54,40 +57,16 @@ fn build(script: &str, test: &str) -> PathBuf {
     dir.join(script.replace(".py", ".fmu"))
 }
 
-/// Runs `closed-loop ARGS`; returns whether it succeeded and its stdout and stderr.
+/// Runs `closed-loop ARGS` with libpython preloaded; returns whether it succeeded and its
+/// stdout and stderr.
 fn closed_loop_status(args: &[&str]) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_closed-loop"))
-        .env("LD_PRELOAD", libpython())
-        .args(args)
-        .output()
-        .unwrap();
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    (out.status.success(), text)
+    common::closed_loop_status(args, &[("LD_PRELOAD", libpython())])
 }
 
 fn closed_loop(args: &[&str]) -> String {
     let (ok, text) = closed_loop_status(args);
     assert!(ok, "closed-loop {args:?} failed:\n{text}");
     text
-}
-
-/// The number after `key` in the first line that has it.
-fn number_after(text: &str, key: &str) -> f64 {
-    let line = text
-        .lines()
-        .find(|l| l.contains(key))
-        .unwrap_or_else(|| panic!("no `{key}` in:\n{text}"));
-    let rest = &line[line.find(key).unwrap() + key.len()..];
-    rest.split_whitespace()
-        .next()
-        .unwrap()
-        .trim_end_matches(',')
-        .parse()
-        .unwrap_or_else(|e| panic!("`{key}` in `{line}`: {e}"))
 }
 
 fn within(x: f64, truth: f64, rel: f64) -> bool {

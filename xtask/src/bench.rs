@@ -49,7 +49,7 @@ pub fn bench() -> Result {
     let root = workspace_root();
     let readme = std::fs::read_to_string(root.join("benches").join("README.md"))?;
     let commands = commands(&readme)?;
-    crate::ssp::write_ssp(&crate::pack::build_and_pack()?)?;
+    crate::ssp::pack_with_systems(crate::pack::Scope::AllPlatforms)?;
     crate::embedded::build_firmware()?;
     run(cargo().args(["build", "--release", "-p", "closed-loop"]))?;
     for c in &commands {

@@ -7,8 +7,9 @@
 //! none of the cross toolchains. `cargo xtask fmu` and the tests pack every platform.
 
 use crate::Result;
-use crate::pack::{Scope, build_and_pack_with, workspace_root};
+use crate::pack::{Scope, workspace_root};
 use crate::setup::{VenvUse, ensure_libclang, ensure_venv};
+use crate::ssp::pack_with_systems;
 use std::process::Command;
 
 fn run_master(args: &[String], python: Option<&std::path::Path>) -> Result {
@@ -33,7 +34,7 @@ fn run_master(args: &[String], python: Option<&std::path::Path>) -> Result {
 pub fn demo(args: &[String]) -> Result {
     ensure_libclang()?;
     let python = ensure_venv(VenvUse::Plots)?;
-    crate::ssp::write_ssp(&build_and_pack_with(Scope::HostOnly)?)?;
+    pack_with_systems(Scope::HostOnly)?;
     let mut all = vec!["demo".to_string()];
     all.extend(args.iter().cloned());
     run_master(&all, Some(&python))
@@ -48,7 +49,7 @@ pub fn identify(args: &[String]) -> Result {
         );
     }
     ensure_libclang()?;
-    build_and_pack_with(Scope::HostOnly)?;
+    pack_with_systems(Scope::HostOnly)?;
     let mut all = vec!["identify".to_string()];
     all.extend(args.iter().cloned());
     run_master(&all, None)
@@ -59,7 +60,7 @@ pub fn identify(args: &[String]) -> Result {
 pub fn plant_loop(args: &[String]) -> Result {
     ensure_libclang()?;
     let python = ensure_venv(VenvUse::Plots)?;
-    build_and_pack_with(Scope::HostOnly)?;
+    pack_with_systems(Scope::HostOnly)?;
     let mut all = vec!["loop".to_string()];
     all.extend(args.iter().cloned());
     run_master(&all, Some(&python))

@@ -27,18 +27,17 @@ use std::process::ExitCode;
 type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
 
 fn usage() -> &'static str {
-    "usage: cargo xtask <fmu [--host] | embedded | setup | test | bench | demo | identify --plant PATH.fmu | loop --plant PATH.fmu | study FILE --out DIR>\n  fmu also writes target/fmu/hydraulic_servo_tsmcspo.ssp; --host packs this host's binary only"
+    "usage: cargo xtask <fmu [--host] | embedded | setup | test | bench | demo | identify --plant PATH.fmu | loop --plant PATH.fmu | study FILE --out DIR>\n  fmu also writes target/fmu/hydraulic_servo_tsmcspo.ssp (the loop) and hydraulic_servo_split.ssp (the plant as valve + cylinder); --host packs this host's binary only"
 }
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("fmu") => match args[1..].iter().map(String::as_str).collect::<Vec<_>>()[..] {
-            [] => pack::build_and_pack_with(pack::Scope::AllPlatforms),
-            ["--host"] => pack::build_and_pack_with(pack::Scope::HostOnly),
+            [] => ssp::pack_with_systems(pack::Scope::AllPlatforms),
+            ["--host"] => ssp::pack_with_systems(pack::Scope::HostOnly),
             _ => Err(usage().into()),
-        }
-        .and_then(|fmus| ssp::write_ssp(&fmus)),
+        },
         Some("setup") => setup::setup(),
         Some("embedded") => embedded::embedded(),
         Some("demo") => demo::demo(&args[1..]),

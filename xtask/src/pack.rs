@@ -253,12 +253,8 @@ fn cargo_build_release(platform: Platform, scope: Scope) -> Result<BTreeMap<Stri
     Ok(built)
 }
 
-/// Builds every FMU of `FMUS` for every platform and writes `target/fmu/<modelIdentifier>.fmu`.
-/// Returns their paths.
-pub fn build_and_pack() -> Result<Vec<PathBuf>> {
-    build_and_pack_with(Scope::AllPlatforms)
-}
-
+/// Builds every FMU of `FMUS` for the platforms of `scope` and writes
+/// `target/fmu/<modelIdentifier>.fmu` (and the FMI 3.0 archives). Returns the FMI 2.0 paths.
 pub fn build_and_pack_with(scope: Scope) -> Result<Vec<PathBuf>> {
     let platforms = match scope {
         Scope::AllPlatforms => {

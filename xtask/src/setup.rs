@@ -19,7 +19,7 @@
 //! Debian packages are installed with apt-get when running as root, else named in a clear error.
 
 use crate::Result;
-use crate::pack::{build_and_pack, workspace_root};
+use crate::pack::workspace_root;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -556,7 +556,7 @@ pub fn setup() -> Result {
 pub fn run_all_tests() -> Result {
     setup()?;
     let python = venv_python();
-    crate::ssp::write_ssp(&build_and_pack()?)?;
+    crate::ssp::pack_with_systems(crate::pack::Scope::AllPlatforms)?;
     // The firmware tests/embedded.rs runs in QEMU against the FMU's closed loop.
     crate::embedded::build_firmware()?;
     run(cargo().args(["test", "--workspace", "--all-features"]))?;

@@ -4,7 +4,7 @@
 //! Python runner `studies/runner`, which runs chunks of runs on Dask and writes `DIR/results.csv`.
 
 use crate::Result;
-use crate::pack::{build_and_pack, fmu_dir, target_dir, workspace_root};
+use crate::pack::{fmu_dir, target_dir, workspace_root};
 use crate::setup::{VenvUse, ensure_libclang, ensure_venv};
 use std::process::Command;
 
@@ -16,7 +16,7 @@ pub fn study(args: &[String]) -> Result {
     }
     ensure_libclang()?;
     let python = ensure_venv(VenvUse::Everything)?;
-    build_and_pack()?;
+    crate::ssp::pack_with_systems(crate::pack::Scope::AllPlatforms)?;
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(cargo)
         .current_dir(workspace_root())

@@ -231,8 +231,9 @@ pub struct ModelStructure {
 /// Outputs (constant ones included, as the standard requires) and, for Co-Simulation, the
 /// initial unknowns: outputs with initial approx or calculated, and calculated parameters.
 /// Dependencies follow from causality and the description's `feedthrough`: an output depends
-/// on the inputs if the outputs feed through, a constant on nothing; at initialization every
-/// unknown may also depend on every parameter with an exact or approximate start value.
+/// on the inputs if the outputs feed through, a constant on nothing; at initialization an output
+/// depends on the inputs unless its outputs are the state's alone, and every unknown may also
+/// depend on every parameter with an exact or approximate start value.
 pub fn model_structure(md: &ModelDescription) -> ModelStructure {
     let indices = |pred: &dyn Fn(&Variable) -> bool| -> Vec<usize> {
         md.variables
@@ -242,10 +243,15 @@ pub fn model_structure(md: &ModelDescription) -> ModelStructure {
             .map(|(i, _)| i + 1)
             .collect()
     };
-    let inputs = match md.feedthrough {
-        Feedthrough::None => Vec::new(),
-        Feedthrough::AllInputs => indices(&|v| v.causality == Causality::Input),
+    let inputs_if = |feed: bool| {
+        if feed {
+            indices(&|v| v.causality == Causality::Input)
+        } else {
+            Vec::new()
+        }
     };
+    let inputs = inputs_if(md.feedthrough.at_communication_points());
+    let initial_inputs = inputs_if(md.feedthrough.at_initialization());
     let parameters = indices(&|v| {
         v.causality == Causality::Parameter
             && matches!(
@@ -284,7 +290,11 @@ pub fn model_structure(md: &ModelDescription) -> ModelStructure {
             .variables
             .get(index - 1)
             .is_some_and(|v| v.causality == Causality::Output);
-        let mut dependencies = if output { inputs.clone() } else { Vec::new() };
+        let mut dependencies = if output {
+            initial_inputs.clone()
+        } else {
+            Vec::new()
+        };
         dependencies.extend(&parameters);
         dependencies.sort_unstable();
         Unknown {
@@ -300,13 +310,14 @@ pub fn model_structure(md: &ModelDescription) -> ModelStructure {
 }
 
 /// What an initial unknown that depends on inputs may depend on at initialization: the inputs
-/// (if the outputs feed through) and the parameters with an exact or approximate start.
+/// (if the initial outputs depend on them) and the parameters with an exact or approximate
+/// start.
 pub fn initial_dependencies(md: &ModelDescription) -> Vec<usize> {
     md.variables
         .iter()
         .enumerate()
         .filter(|(_, v)| {
-            (md.feedthrough == Feedthrough::AllInputs && v.causality == Causality::Input)
+            (md.feedthrough.at_initialization() && v.causality == Causality::Input)
                 || (v.causality == Causality::Parameter
                     && matches!(
                         v.effective_initial(),

@@ -22,9 +22,11 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
     units: &[units::V, units::S, units::PA, plant_variables::M3_PER_S],
     enumerations: &[],
     default_experiment: plant_variables::DESCRIPTION.default_experiment,
-    // The flows depend on the pressures at the same communication point (and on u when the
-    // spool follows it at once, tau_v = 0).
-    feedthrough: Feedthrough::AllInputs,
+    // A step samples u, p1 and p2 at its start and leaves the flows it computed until the next
+    // step (initialization computes them from the initial inputs): no output depends on an
+    // input directly, so a Gauss-Seidel master steps the valve first, on the new command, and
+    // the cylinder on its flows, as the two are meant to be coupled.
+    feedthrough: Feedthrough::Held,
     variables: &[
         row("u"),
         Variable::real(

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="hydraulic_servo_valve" instantiationToken="{b105b85a-8eae-4851-499b-aa45085b2868}" description="The critically lapped 4/3 servo valve of hydraulic_servo alone (flow terms of eq. 28): command u and chamber pressures p1, p2 in, flows Q1, Q2 into the chambers out" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi3 layer" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="hydraulic_servo_valve" instantiationToken="{bb3e6cfc-7358-c3e7-de0c-e808b98a139f}" description="The critically lapped 4/3 servo valve of hydraulic_servo alone (flow terms of eq. 28): command u and chamber pressures p1, p2 in, flows Q1, Q2 into the chambers out" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi3 layer" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="hydraulic_servo_valve" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -46,9 +46,9 @@
     <Float64 name="kv" valueReference="202" description="valve flow gain = Q_nom/(u_nom·√dp_nom)" causality="calculatedParameter" variability="fixed" initial="calculated"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="10" dependencies="0 1 2"/>
-    <Output valueReference="11" dependencies="0 1 2"/>
-    <Output valueReference="17" dependencies="0 1 2"/>
+    <Output valueReference="10" dependencies=""/>
+    <Output valueReference="11" dependencies=""/>
+    <Output valueReference="17" dependencies=""/>
     <InitialUnknown valueReference="10" dependencies="0 1 2 110 111 120 121 122 123 124 125"/>
     <InitialUnknown valueReference="11" dependencies="0 1 2 110 111 120 121 122 123 124 125"/>
     <InitialUnknown valueReference="17" dependencies="0 1 2 110 111 120 121 122 123 124 125"/>
