@@ -14,7 +14,7 @@ use crate::fmu::{Fmu, Slave, Value};
 use crate::gauss_seidel::SystemSlave;
 use crate::mapping::{VarInfo, var_infos};
 use crate::structure::{self, Structure};
-use crate::system::{Flat, FlatComponent, Inserted, Ports, SystemDescription};
+use crate::system::{Flat, Inserted, Ports, SystemDescription, between};
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -27,6 +27,12 @@ pub trait PlantModel {
     fn variables(&self) -> HashMap<String, VarInfo>;
     /// A new instance, not yet initialized.
     fn new_instance(&self, name: &str) -> Result<Box<dyn PlantInstance + '_>>;
+    /// The largest |value| of the input `input` that still acts on the plant with the
+    /// parameters `set`, and why, where the plant knows more than the input's declared range
+    /// (a system's amplifier card saturates). `None` by default.
+    fn input_limit(&self, _input: &str, _set: &[(String, Value)]) -> Option<(f64, String)> {
+        None
+    }
 }
 
 /// One running plant. Handles come from [`PlantInstance::input`] and
@@ -126,14 +132,9 @@ fn amplifier_output(
                     .cloned()
                     .ok_or_else(|| format!("the unit `{u}` of amplifier.{output} -> {target} is defined neither in the amplifier's UnitDefinitions nor in <ssd:Units>"))
             };
-            let (da, db) = (definition(a)?, definition(b)?);
-            if da.exponents != db.exponents {
-                return Err(format!(
-                    "amplifier.{output} [{a}] cannot drive {target} [{b}]: they measure different quantities"
-                )
-                .into());
-            }
-            let (f, o) = (da.factor / db.factor, (da.offset - db.offset) / db.factor);
+            let (f, o) = between(&definition(a)?, &definition(b)?).ok_or_else(|| {
+                format!("amplifier.{output} [{a}] cannot drive {target} [{b}]: they measure different quantities")
+            })?;
             let note = format!(
                 "amplifier.{output} -> {target}: unit conversion {a} -> {b} ({b} = {f} * {a} + {o})"
             );
@@ -238,18 +239,16 @@ impl SystemPlant {
             substeps: wiring.substeps.max(1),
             unpacked,
         };
-        let structures: RefCell<HashMap<PathBuf, Option<Structure>>> = RefCell::default();
-        let structure_of = |source: &Path| -> Option<Structure> {
-            structures
+        // Read once per FMU. One whose description cannot be read is taken as direct
+        // everywhere; loading it below says what is wrong with it.
+        let structures: RefCell<HashMap<PathBuf, std::result::Result<Structure, String>>> =
+            RefCell::default();
+        let structure_of = |source: &Path| -> Result<Structure> {
+            Ok(structures
                 .borrow_mut()
                 .entry(source.to_path_buf())
-                .or_insert_with(|| structure::of_fmu(source).ok())
-                .clone()
-        };
-        // An FMU whose description cannot be read is taken as direct everywhere; loading it
-        // below says what is wrong with it.
-        let feedthrough = |c: &FlatComponent, input: &str| {
-            structure_of(&c.source).is_none_or(|s| s.feedthrough.contains(input))
+                .or_insert_with(|| structure::of_fmu(source).map_err(|e| e.to_string()))
+                .clone()?)
         };
         let mut ports = wiring.ports.clone();
         let mut notes = Vec::new();
@@ -270,7 +269,7 @@ impl SystemPlant {
                 ports.drive.push(AMPLIFIER_INPUT.into());
             }
         }
-        plant.flat = Flat::with_ports(&plant.description, &ports, &feedthrough)
+        plant.flat = Flat::with_ports(&plant.description, &ports, &structure_of)
             .map_err(|e| format!("{}: {e}", path.display()))?;
         plant.flat.notes.extend(notes);
         for c in &plant.flat.components {
@@ -409,6 +408,72 @@ impl PlantModel for SystemPlant {
         Ok(Box::new(
             SystemSlave::of(&self.flat, &self.fmus, name)?.with_substeps(self.substeps),
         ))
+    }
+
+    /// Through the amplifier: the command at which its current stops growing. Above its dead
+    /// band the card gives |i| = min(i_jump + gain·|u|, i_max) (amplifier/README.md), so the
+    /// current saturates at |u| = (i_max − i_jump)/gain, or sooner where a coil input the
+    /// card drives declares a smaller maximum (taken back through the connection's units).
+    /// The parameters are the card's start values unless `set` gives them.
+    fn input_limit(&self, input: &str, set: &[(String, Value)]) -> Option<(f64, String)> {
+        let card = self
+            .flat
+            .components
+            .iter()
+            .position(|c| c.path == AMPLIFIER)
+            .filter(|_| input == AMPLIFIER_INPUT)?;
+        let parameter = |name: &str| -> Option<f64> {
+            let qualified = format!("{AMPLIFIER}.{name}");
+            set.iter()
+                .rev()
+                .find_map(|(n, v)| match v {
+                    Value::Real(x) if *n == qualified => Some(*x),
+                    _ => None,
+                })
+                .or_else(|| {
+                    let v = self.fmus[card]
+                        .description()
+                        .variables
+                        .iter()
+                        .find(|v| v.name == name)?;
+                    v.start.as_deref()?.trim().parse().ok()
+                })
+        };
+        let (gain, i_jump, i_max) = (
+            parameter("gain")?,
+            parameter("i_jump")?,
+            parameter("i_max")?,
+        );
+        if gain.is_nan() || gain <= 0.0 {
+            return None;
+        }
+        let command = |current: f64| (current - i_jump) / gain;
+        let mut limit = command(i_max);
+        let mut why = format!(
+            "u_max through the amplifier: its current saturates at i_max = {i_max} A, reached at |u| = (i_max - i_jump) / gain = ({i_max} - {i_jump}) / {gain} = {limit} V"
+        );
+        for c in &self.flat.components {
+            for (name, s) in &c.inputs {
+                let driven =
+                    s.component == Some(card) && (s.connector == "i_a" || s.connector == "i_b");
+                let declared = self
+                    .variables
+                    .get(&format!("{}.{name}", c.path))
+                    .and_then(|v| v.max);
+                let (true, Some(max)) = (driven, declared) else {
+                    continue;
+                };
+                let current = (max - s.offset) / s.factor;
+                if s.factor > 0.0 && current < i_max && command(current) < limit {
+                    limit = command(current);
+                    why = format!(
+                        "u_max through the amplifier: {}.{name} declares a maximum of {max} ({current} A at amplifier.{}), reached at |u| = ({current} - {i_jump}) / {gain} = {limit} V, before the card saturates at i_max = {i_max} A",
+                        c.path, s.connector
+                    );
+                }
+            }
+        }
+        (limit.is_finite() && limit > 0.0).then_some((limit, why))
     }
 }
 

@@ -376,9 +376,16 @@ impl Archive {
 
 /// Writes every archive next to the packed FMUs (`fmus` as returned by `pack::build_and_pack_with`).
 pub fn write_ssp(fmus: &[PathBuf]) -> Result {
+    let sources: Vec<&Path> = fmus.iter().map(PathBuf::as_path).collect();
     for archive in ARCHIVES {
         let path = fmu_dir().join(archive.file);
+        let inputs = crate::fresh::Inputs::new(archive.file, &sources, &[])?;
+        if inputs.fresh() {
+            println!("up to date: {}", path.display());
+            continue;
+        }
         archive.write_to(&path, fmus)?;
+        inputs.record(std::slice::from_ref(&path))?;
         println!("wrote {}", path.display());
     }
     Ok(())
