@@ -11,6 +11,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod common;
+use common::number_after;
+
 fn root() -> PathBuf {
     closed_loop::workspace_root()
 }
@@ -54,40 +57,16 @@ fn build(script: &str, test: &str) -> PathBuf {
     dir.join(script.replace(".py", ".fmu"))
 }
 
-/// Runs `closed-loop ARGS`; returns whether it succeeded and its stdout and stderr.
+/// Runs `closed-loop ARGS` with libpython preloaded; returns whether it succeeded and its
+/// stdout and stderr.
 fn closed_loop_status(args: &[&str]) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_closed-loop"))
-        .env("LD_PRELOAD", libpython())
-        .args(args)
-        .output()
-        .unwrap();
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    (out.status.success(), text)
+    common::closed_loop_status(args, &[("LD_PRELOAD", libpython())])
 }
 
 fn closed_loop(args: &[&str]) -> String {
     let (ok, text) = closed_loop_status(args);
     assert!(ok, "closed-loop {args:?} failed:\n{text}");
     text
-}
-
-/// The number after `key` in the first line that has it.
-fn number_after(text: &str, key: &str) -> f64 {
-    let line = text
-        .lines()
-        .find(|l| l.contains(key))
-        .unwrap_or_else(|| panic!("no `{key}` in:\n{text}"));
-    let rest = &line[line.find(key).unwrap() + key.len()..];
-    rest.split_whitespace()
-        .next()
-        .unwrap()
-        .trim_end_matches(',')
-        .parse()
-        .unwrap_or_else(|e| panic!("`{key}` in `{line}`: {e}"))
 }
 
 fn within(x: f64, truth: f64, rel: f64) -> bool {
@@ -589,6 +568,8 @@ fn the_valve_and_cylinder_bench_through_the_amplifier_identifies_and_tracks() {
     for said in [
         "axis.coil_a: the connection from stimulus.i_a into it is replaced by amplifier.i_a",
         "amplifier.i_a -> axis.coil_a: unit conversion A -> mA (mA = 1000 * A + 0)",
+        "u_max through the amplifier: its current saturates at i_max = 0.8 A",
+        "  u_max      = 10.000000 V (through the amplifier: where its current stops growing)",
         "unit conversion m -> mm",
         "is written end to start: read as axis.v -> velocity of the top system",
         "axis.cylinder steps before the component(s) its input(s) q_a, q_b come from",
