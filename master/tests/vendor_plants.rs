@@ -11,6 +11,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod common;
+use common::number_after;
+
 fn root() -> PathBuf {
     closed_loop::workspace_root()
 }
@@ -54,40 +57,16 @@ fn build(script: &str, test: &str) -> PathBuf {
     dir.join(script.replace(".py", ".fmu"))
 }
 
-/// Runs `closed-loop ARGS`; returns whether it succeeded and its stdout and stderr.
+/// Runs `closed-loop ARGS` with libpython preloaded; returns whether it succeeded and its
+/// stdout and stderr.
 fn closed_loop_status(args: &[&str]) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_closed-loop"))
-        .env("LD_PRELOAD", libpython())
-        .args(args)
-        .output()
-        .unwrap();
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    (out.status.success(), text)
+    common::closed_loop_status(args, &[("LD_PRELOAD", libpython())])
 }
 
 fn closed_loop(args: &[&str]) -> String {
     let (ok, text) = closed_loop_status(args);
     assert!(ok, "closed-loop {args:?} failed:\n{text}");
     text
-}
-
-/// The number after `key` in the first line that has it.
-fn number_after(text: &str, key: &str) -> f64 {
-    let line = text
-        .lines()
-        .find(|l| l.contains(key))
-        .unwrap_or_else(|| panic!("no `{key}` in:\n{text}"));
-    let rest = &line[line.find(key).unwrap() + key.len()..];
-    rest.split_whitespace()
-        .next()
-        .unwrap()
-        .trim_end_matches(',')
-        .parse()
-        .unwrap_or_else(|e| panic!("`{key}` in `{line}`: {e}"))
 }
 
 fn within(x: f64, truth: f64, rel: f64) -> bool {
@@ -668,4 +647,37 @@ fn parameter_values_in_other_units_are_converted_to_the_fmus_and_identify_the_sa
             "{key}"
         );
     }
+}
+
+/// A vendor FMU that fails in fmi2Instantiate and logs it with NULL pointers (pythonfmu's
+/// exporter, when its Python class cannot be imported) is an error naming the FMU and the FMU's
+/// own message, not a crash of the master.
+#[test]
+fn an_fmu_failing_to_instantiate_is_an_error_with_its_message_not_a_crash() {
+    let dir = closed_loop::target_dir()
+        .join("vendor-plants")
+        .join("missing-module");
+    std::fs::create_dir_all(&dir).unwrap();
+    // Without bounded.py, which VendorCylinder.py imports.
+    let status = Command::new(python())
+        .args(["-m", "pythonfmu", "build", "-f"])
+        .arg(root().join("fmu-test/vendor_plants/VendorCylinder.py"))
+        .arg("-d")
+        .arg(&dir)
+        .status()
+        .unwrap();
+    assert!(status.success(), "pythonfmu build failed");
+    let out = Command::new(env!("CARGO_BIN_EXE_closed-loop"))
+        .env("LD_PRELOAD", libpython())
+        .args(["identify", "--plant"])
+        .arg(dir.join("VendorCylinder.fmu"))
+        .args(["--input", "i_coil:80", "--position", "rod_position:2"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{:?}:\n{text}", out.status);
+    assert!(
+        text.contains("No module named 'bounded'") && text.contains("fmi2Instantiate of"),
+        "{text}"
+    );
 }
