@@ -10,14 +10,15 @@ mod variables;
 mod state_table;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    println!("cargo::rerun-if-changed=src/variables.rs");
-    println!("cargo::rerun-if-changed=src/state_table.rs");
-    let out_dir = std::path::PathBuf::from(std::env::var("OUT_DIR")?);
     let fmu = fmi_core::codegen::Fmu {
         table: &variables::DESCRIPTION,
         model_exchange: Some(&state_table::MODEL_EXCHANGE),
         scheduled_execution: None,
         documentation: std::path::Path::new("src/documentation.html"),
     };
-    fmu.generate(&out_dir, &[&fmi2::codegen::Fmi2, &fmi3::codegen::Fmi3])
+    fmu.build_script(
+        &["src/variables.rs", "src/state_table.rs"],
+        &[&fmi2::codegen::Fmi2, &fmi3::codegen::Fmi3],
+    )?;
+    Ok(())
 }

@@ -107,6 +107,23 @@ impl Fmu<'_> {
         }
         Ok(())
     }
+
+    /// A build script's work for this FMU: [`Fmu::generate`] into `OUT_DIR` (returned), and
+    /// cargo told to run the script again when the documentation fragment or one of `sources`
+    /// (the files of the tables it compiles, relative to the package) changes.
+    pub fn build_script(
+        &self,
+        sources: &[&str],
+        standards: &[&dyn Generator],
+    ) -> Result<std::path::PathBuf, Box<dyn std::error::Error>> {
+        for source in sources {
+            println!("cargo::rerun-if-changed={source}");
+        }
+        println!("cargo::rerun-if-changed={}", self.documentation.display());
+        let out_dir = std::path::PathBuf::from(std::env::var("OUT_DIR")?);
+        self.generate(&out_dir, standards)?;
+        Ok(out_dir)
+    }
 }
 
 /// What the generator found wrong with a table.

@@ -11,11 +11,10 @@ pub mod variables;
 
 pub mod plant;
 
-mod generated {
-    include!(concat!(env!("OUT_DIR"), "/values.rs"));
-    include!(concat!(env!("OUT_DIR"), "/fmi2.rs"));
-}
-pub use generated::{GUID, MODEL_DESCRIPTION_XML, Values, vr};
+#[macro_use]
+#[path = "../../split_fmu.rs"]
+mod split_fmu;
+split_plant_fmu!(Cylinder);
 
 use fmi_core::{Log, Model, ModelError, Num, StateError, StateReader, StateWriter};
 use plant::integrator::{self, Stats, StepControl, Tolerance};
@@ -34,40 +33,6 @@ pub struct Cylinder {
     stats: Stats,
 }
 
-/// The plant's values with this FMU's parameters (the valve's at the plant's defaults, which
-/// the cylinder's equations do not read).
-pub fn plant_values(v: &Values) -> plant::Values {
-    let mut p = plant::Values {
-        F_ext: v.F_ext,
-        theta_start: v.theta_start,
-        encoder_resolution: v.encoder_resolution,
-        ..Default::default()
-    };
-    p.d_bore = v.d_bore;
-    p.d_rod = v.d_rod;
-    p.stroke = v.stroke;
-    p.V01 = v.V01;
-    p.V02 = v.V02;
-    p.R = v.R;
-    p.x_p0 = v.x_p0;
-    p.beta_e = v.beta_e;
-    p.Ct = v.Ct;
-    p.b = v.b;
-    p.m_piston = v.m_piston;
-    p.J_link = v.J_link;
-    p.m_load = v.m_load;
-    p.r_load = v.r_load;
-    p.g = v.g;
-    p.k_stop = v.k_stop;
-    p.d_stop = v.d_stop;
-    p.delta_stop = v.delta_stop;
-    p.p_vap = v.p_vap;
-    p.p_cav = v.p_cav;
-    p.rtol = v.rtol;
-    p.h_max = v.h_max;
-    p
-}
-
 impl Cylinder {
     pub fn params(&self) -> &Params {
         &self.params
@@ -79,7 +44,7 @@ impl Cylinder {
     }
 
     fn initialize(&mut self) {
-        let p = Params::from_values(&plant_values(&self.values));
+        let p = Params::from_values(&plant::values_of(&self.values));
         self.params = p;
         let inputs = Inputs {
             u: 0.0,
@@ -124,7 +89,7 @@ impl Model for Cylinder {
     fn new() -> Self {
         let values = Values::default();
         let mut m = Cylinder {
-            params: Params::from_values(&plant_values(&values)),
+            params: Params::from_values(&plant::values_of(&values)),
             values,
             y: [0.0; N],
             ctl: StepControl::default(),
@@ -143,7 +108,7 @@ impl Model for Cylinder {
     }
 
     fn check_relations(&self) -> Result<(), ModelError> {
-        plant::params::check(&plant_values(&self.values))
+        plant::params::check(&plant::values_of(&self.values))
     }
 
     fn update_initial_values(&mut self, _start_time: f64) {
@@ -213,15 +178,7 @@ impl Model for Cylinder {
     fn read_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
         r.finite_f64s(&mut self.y, "the cylinder's state")?;
         (self.ctl, self.stats) = integrator::read_state(r)?;
-        self.params = Params::from_values(&plant_values(&self.values));
+        self.params = Params::from_values(&plant::values_of(&self.values));
         Ok(())
     }
 }
-
-fmi2::export_fmi2!(Cylinder);
-
-/// The FMI 3.0 description generated from the same table.
-pub mod fmi3_description {
-    include!(concat!(env!("OUT_DIR"), "/fmi3.rs"));
-}
-fmi3::export_fmi3!(Cylinder, fmi3_description::INSTANTIATION_TOKEN);

@@ -13,11 +13,10 @@ pub mod variables;
 
 pub mod plant;
 
-mod generated {
-    include!(concat!(env!("OUT_DIR"), "/values.rs"));
-    include!(concat!(env!("OUT_DIR"), "/fmi2.rs"));
-}
-pub use generated::{GUID, MODEL_DESCRIPTION_XML, Values, vr};
+#[macro_use]
+#[path = "../../split_fmu.rs"]
+mod split_fmu;
+split_plant_fmu!(ServoValve);
 
 use fmi_core::{Log, Model, ModelError, Num, StateError, StateReader, StateWriter};
 use plant::params::Params;
@@ -28,24 +27,6 @@ pub struct ServoValve {
     params: Params,
     /// The spool's state (the plant's y[XV]), in volts.
     spool: f64,
-}
-
-/// The plant's values with this FMU's parameters (the others at the plant's defaults, which the
-/// valve's equations do not read).
-pub fn plant_values(v: &Values) -> plant::Values {
-    let mut p = plant::Values {
-        u: v.u,
-        ..Default::default()
-    };
-    p.Ps = v.Ps;
-    p.Pt = v.Pt;
-    p.Q_nom = v.Q_nom;
-    p.dp_nom = v.dp_nom;
-    p.u_nom = v.u_nom;
-    p.u_sat = v.u_sat;
-    p.tau_v = v.tau_v;
-    p.dp_reg = v.dp_reg;
-    p
 }
 
 impl ServoValve {
@@ -64,7 +45,7 @@ impl ServoValve {
     }
 
     fn initialize(&mut self) {
-        self.params = Params::from_values(&plant_values(&self.values));
+        self.params = Params::from_values(&plant::values_of(&self.values));
         self.values.kv = self.params.kv;
         let u = if self.values.u.is_finite() {
             self.values.u
@@ -86,7 +67,7 @@ impl Model for ServoValve {
     fn new() -> Self {
         let values = Values::default();
         let mut m = ServoValve {
-            params: Params::from_values(&plant_values(&values)),
+            params: Params::from_values(&plant::values_of(&values)),
             values,
             spool: 0.0,
         };
@@ -103,7 +84,7 @@ impl Model for ServoValve {
     }
 
     fn check_relations(&self) -> Result<(), ModelError> {
-        plant::params::check(&plant_values(&self.values))
+        plant::params::check(&plant::values_of(&self.values))
     }
 
     fn update_initial_values(&mut self, _start_time: f64) {
@@ -147,15 +128,7 @@ impl Model for ServoValve {
 
     fn read_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
         self.spool = r.finite("the spool position")?;
-        self.params = Params::from_values(&plant_values(&self.values));
+        self.params = Params::from_values(&plant::values_of(&self.values));
         Ok(())
     }
 }
-
-fmi2::export_fmi2!(ServoValve);
-
-/// The FMI 3.0 description generated from the same table.
-pub mod fmi3_description {
-    include!(concat!(env!("OUT_DIR"), "/fmi3.rs"));
-}
-fmi3::export_fmi3!(ServoValve, fmi3_description::INSTANTIATION_TOKEN);

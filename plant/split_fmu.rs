@@ -1,0 +1,22 @@
+//! What either half of the split plant (plant/valve, plant/cylinder) declares around its model:
+//! the code its build script generated (../split_build.rs) and its FMI 2.0 and FMI 3.0 exports.
+
+/// In the half's crate root: `generated` (its value struct, FMI 2.0 identity and XML), their
+/// re-exports, `fmi3_description`, and the FMI 2.0 and FMI 3.0 Co-Simulation exports of `$model`.
+macro_rules! split_plant_fmu {
+    ($model:ty) => {
+        mod generated {
+            include!(concat!(env!("OUT_DIR"), "/values.rs"));
+            include!(concat!(env!("OUT_DIR"), "/fmi2.rs"));
+        }
+        pub use generated::{GUID, MODEL_DESCRIPTION_XML, Values, vr};
+
+        fmi2::export_fmi2!($model);
+
+        /// The FMI 3.0 description generated from the same table.
+        pub mod fmi3_description {
+            include!(concat!(env!("OUT_DIR"), "/fmi3.rs"));
+        }
+        fmi3::export_fmi3!($model, fmi3_description::INSTANTIATION_TOKEN);
+    };
+}
