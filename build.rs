@@ -7,13 +7,15 @@
 mod variables;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    println!("cargo::rerun-if-changed=src/variables.rs");
-    let out_dir = std::path::PathBuf::from(std::env::var("OUT_DIR")?);
     let fmu = fmi_core::codegen::Fmu {
         table: &variables::DESCRIPTION,
         model_exchange: None,
         scheduled_execution: Some(&variables::SCHEDULED_EXECUTION),
         documentation: std::path::Path::new("src/documentation.html"),
     };
-    fmu.generate(&out_dir, &[&fmi2::codegen::Fmi2, &fmi3::codegen::Fmi3])
+    fmu.build_script(
+        &["src/variables.rs"],
+        &[&fmi2::codegen::Fmi2, &fmi3::codegen::Fmi3],
+    )?;
+    Ok(())
 }
