@@ -137,6 +137,15 @@ def build_valve_cylinder():
     return ROOT
 
 
+def build_valve_cylinder_loop():
+    """target/vendor-plants/build/valve_cylinder_loop/, the wrapper, as build.py writes it."""
+    sys.path.insert(0, os.path.join(ROOT, "fmu-test", "vendor_plants"))
+    import build
+    build.build_wrapper("valve_cylinder_loop", vendor_build(),
+                        fmu_dir=os.path.dirname(fmu_path("valve_amplifier.fmu")))
+    return ROOT
+
+
 def evidence(path, *needles):
     """The command is run by the test in `path`, which contains every needle."""
     def check(command, tmp_path):
@@ -159,6 +168,8 @@ RUNNERS = [
     (r"^LD_PRELOAD=\S+ cargo xtask loop --plant VendorCylinder\.fmu ", as_shown(build_vendor_cylinder)),
     (r"^LD_PRELOAD=\S+ cargo xtask loop --plant target/vendor-plants/build/valve_cylinder\.ssp ",
      as_shown(build_valve_cylinder)),
+    (r"^LD_PRELOAD=\S+ cargo xtask loop --plant target/vendor-plants/build/valve_cylinder_loop ",
+     as_shown(build_valve_cylinder_loop)),
 ]
 
 
