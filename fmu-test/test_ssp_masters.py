@@ -132,3 +132,34 @@ def test_ecos_runs_the_fmi3_fmus(jacobi, gauss_seidel, law):
     run = in_child("ecos-fmus", os.path.join(fmi3, "tsmcspo.fmu"), os.path.join(fmi3, "hydraulic_servo.fmu"),
                    *section4(law))
     check_table2(compare("ecos (FMI 3.0)", run, jacobi[law], law), law, gauss_seidel)
+
+
+SPLIT_LOOP = "hydraulic_servo_split_tsmcspo.ssp"
+
+
+@pytest.mark.parametrize("master", ["libcosim", "ecos"])
+def test_the_loop_on_the_split_plant_tracks_as_on_the_one_fmu_plant(master):
+    """The shipped loop on the plant as its valve and cylinder FMUs (hydraulic_servo_split_tsmcspo.ssp,
+    its bindings: TSMCSPO, the Figure 6 reference) against the shipped loop on the nonlinear
+    one-FMU plant (`plant.model` = 2), in the same master: both masters step every component
+    in parallel (Jacobi), so the split adds a step of delay at the seam, in both directions; the
+    max error 1-25 s stays within 1.25x (observed: libcosim 1.13x, Ecos 1.17x; the controller's
+    defaults, not tuned to the nonlinear plant, chatter)."""
+    nonlinear = ["--integer", "plant.model=2"]
+    if master == "libcosim":
+        one = in_child("libcosim", fmu_path(SSP), *nonlinear)
+        split = in_child("libcosim", fmu_path(SPLIT_LOOP), "--plant", "cylinder")
+    else:
+        # Ecos applies a set only when init names it, and then after set_integer: the selectors
+        # of the one-FMU loop through set_integer alone.
+        one = in_child("ecos", fmu_path(SSP), "--integer", f"controller.controller={LAWS['TSMCSPO']}",
+                       "--integer", "controller.reference=1", *nonlinear)
+        split = in_child("ecos", fmu_path(SPLIT_LOOP), "--parameter-set", PARAMETER_SET,
+                         "--plant", "cylinder")
+    m_one = metrics(t_axis(len(one["controller.e"])), one["controller.e"])
+    m_split = metrics(t_axis(len(split["controller.e"])), split["controller.e"])
+    print(f"{master}: max error 1-25 s {m_split['max_error']:.4f} deg on the split plant, "
+          f"{m_one['max_error']:.4f} deg on the one FMU")
+    assert np.ptp(split["cylinder.theta"]) > 0.5 and np.ptp(one["plant.theta"]) > 0.5
+    assert m_split["max_error"] <= 1.25 * m_one["max_error"], (m_split, m_one)
+    assert np.max(np.abs(split["cylinder.theta"] - one["plant.theta"])) < 0.05

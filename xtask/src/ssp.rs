@@ -17,6 +17,10 @@
 //! └── resources/
 //!     ├── hydraulic_servo_valve.fmu           component `valve`
 //!     └── hydraulic_servo_cylinder.fmu        component `cylinder`
+//!
+//! target/fmu/hydraulic_servo_split_tsmcspo.ssp   the loop on the split plant, flat (system
+//!                                                `loop`: controller, valve, cylinder), for
+//!                                                SSP masters that read no nested systems
 //! ```
 //!
 //! The loop's connections (INTERFACE.md): plant.theta → controller.theta, plant.omega →
@@ -142,55 +146,112 @@ pub const SPLIT_PLANT: Archive = Archive {
         ("omega", "output", "rad/s"),
         ("theta_meas", "output", "rad"),
     ],
-    components: &[
-        (
-            "valve",
-            "hydraulic_servo_valve.fmu",
-            &[
-                ("u", "input", "V"),
-                ("p1", "input", "Pa"),
-                ("p2", "input", "Pa"),
-                ("Q1", "output", "m3/s"),
-                ("Q2", "output", "m3/s"),
-            ],
-        ),
-        (
-            "cylinder",
-            "hydraulic_servo_cylinder.fmu",
-            &[
-                ("Q1", "input", "m3/s"),
-                ("Q2", "input", "m3/s"),
-                ("theta", "output", "rad"),
-                ("omega", "output", "rad/s"),
-                ("theta_meas", "output", "rad"),
-                ("p1", "output", "Pa"),
-                ("p2", "output", "Pa"),
-            ],
-        ),
-    ],
+    components: &[VALVE, CYLINDER],
     connections: &[
         ("", "u", "valve", "u"),
-        ("valve", "Q1", "cylinder", "Q1"),
-        ("valve", "Q2", "cylinder", "Q2"),
-        ("cylinder", "p1", "valve", "p1"),
-        ("cylinder", "p2", "valve", "p2"),
+        SEAM[0],
+        SEAM[1],
+        SEAM[2],
+        SEAM[3],
         ("cylinder", "theta", "", "theta"),
         ("cylinder", "omega", "", "omega"),
         ("cylinder", "theta_meas", "", "theta_meas"),
     ],
     parameters: None,
-    units: &[
-        ("V", &[("kg", "1"), ("m", "2"), ("s", "-3"), ("A", "-1")]),
-        ("Pa", &[("kg", "1"), ("m", "-1"), ("s", "-2")]),
-        ("m3/s", &[("m", "3"), ("s", "-1")]),
-        ("rad", &[("rad", "1")]),
-        ("rad/s", &[("rad", "1"), ("s", "-1")]),
-    ],
+    units: SPLIT_UNITS,
     stop_time: None,
 };
 
+/// The split plant's valve: command and chamber pressures in, flows out.
+const VALVE: Component = (
+    "valve",
+    "hydraulic_servo_valve.fmu",
+    &[
+        ("u", "input", "V"),
+        ("p1", "input", "Pa"),
+        ("p2", "input", "Pa"),
+        ("Q1", "output", "m3/s"),
+        ("Q2", "output", "m3/s"),
+    ],
+);
+
+/// The split plant's cylinder: flows in, the link and the chamber pressures out.
+const CYLINDER: Component = (
+    "cylinder",
+    "hydraulic_servo_cylinder.fmu",
+    &[
+        ("Q1", "input", "m3/s"),
+        ("Q2", "input", "m3/s"),
+        ("theta", "output", "rad"),
+        ("omega", "output", "rad/s"),
+        ("theta_meas", "output", "rad"),
+        ("p1", "output", "Pa"),
+        ("p2", "output", "Pa"),
+    ],
+);
+
+/// The valve/cylinder seam: the flows into the chambers, the chamber pressures back.
+const SEAM: [Connection; 4] = [
+    ("valve", "Q1", "cylinder", "Q1"),
+    ("valve", "Q2", "cylinder", "Q2"),
+    ("cylinder", "p1", "valve", "p1"),
+    ("cylinder", "p2", "valve", "p2"),
+];
+
+/// The units of the split plant's connectors (and the controller's beside it).
+const SPLIT_UNITS: &[Unit] = &[
+    ("V", &[("kg", "1"), ("m", "2"), ("s", "-3"), ("A", "-1")]),
+    ("Pa", &[("kg", "1"), ("m", "-1"), ("s", "-2")]),
+    ("m3/s", &[("m", "3"), ("s", "-1")]),
+    ("rad", &[("rad", "1")]),
+    ("rad/s", &[("rad", "1"), ("s", "-1")]),
+];
+
+/// The closed loop with the split plant, one flat system of three components (SSP masters
+/// such as OSP libcosim and Ecos read neither nested systems nor system connectors): the
+/// controller's part of the Section 4 set as in [`LOOP`], the plant the nonlinear one.
+pub const SPLIT_LOOP: Archive = Archive {
+    file: "hydraulic_servo_split_tsmcspo.ssp",
+    name: "hydraulic_servo_split_tsmcspo",
+    system: "loop",
+    description: "TSMCSPO controller closing the loop around the nonlinear hydraulic servo as two FMUs, valve and cylinder, 2 ms communication step",
+    connectors: &[],
+    components: &[
+        (
+            "controller",
+            "tsmcspo.fmu",
+            &[
+                ("theta", "input", "rad"),
+                ("omega", "input", "rad/s"),
+                ("u", "output", "V"),
+                ("theta_d", "output", "rad"),
+            ],
+        ),
+        VALVE,
+        CYLINDER,
+    ],
+    connections: &[
+        ("controller", "u", "valve", "u"),
+        SEAM[0],
+        SEAM[1],
+        SEAM[2],
+        SEAM[3],
+        ("cylinder", "theta", "controller", "theta"),
+        ("cylinder", "omega", "controller", "omega"),
+    ],
+    parameters: Some((
+        PARAMETER_SET,
+        &[
+            ("controller", "controller", 4),
+            ("controller", "reference", 1),
+        ],
+    )),
+    units: SPLIT_UNITS,
+    stop_time: Some("40.0"),
+};
+
 /// Every archive `cargo xtask fmu` writes.
-pub const ARCHIVES: &[&Archive] = &[&LOOP, &SPLIT_PLANT];
+pub const ARCHIVES: &[&Archive] = &[&LOOP, &SPLIT_PLANT, &SPLIT_LOOP];
 
 /// An element with attributes, as quick-xml events (quick-xml escapes the attribute values).
 fn start<'a>(name: &'a str, attrs: &[(&'a str, &'a str)]) -> BytesStart<'a> {
