@@ -529,7 +529,7 @@ unsafe extern "C" {
 }
 
 /// An FMI 2.0 FMU's message, formatted (src/fmi2_logger.c): warnings, errors and fatal errors
-/// go to stderr; a NULL pointer is read as an empty text.
+/// go to the `log` facade; a NULL pointer is read as an empty text.
 #[unsafe(no_mangle)]
 extern "C" fn closed_loop_fmi2_log(
     status: c_int,
@@ -546,13 +546,17 @@ extern "C" fn closed_loop_fmi2_log(
         }
     };
     // fmi2Warning, fmi2Error, fmi2Fatal: 1, 3, 4 (fmi2Discard's reasons are debug logging).
-    if matches!(status, 1 | 3 | 4) {
-        let _ = instance_name;
-        eprintln!("fmu: {}", text(message));
+    // Through the `log` facade, as the `fmi` crate's own messages: the binary's logger says
+    // where they go (stderr for `closed-loop`, the run's row for `closed-loop-batch`).
+    let _ = instance_name;
+    match status {
+        1 => log::warn!("{}", text(message)),
+        3 | 4 => log::error!("{}", text(message)),
+        _ => {}
     }
 }
 
-/// Forwards the `fmi` crate's own messages (which it hands to the `log` facade) to stderr.
+/// Forwards the FMUs' and the `fmi` crate's messages (the `log` facade) to stderr.
 struct StderrLogger;
 
 impl log::Log for StderrLogger {
