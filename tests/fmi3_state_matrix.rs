@@ -8,6 +8,7 @@
 
 use fmi::fmi3::binding::{fmi3FMUState, fmi3Instance, fmi3Status};
 use fmi_test_support::fmi3::{DISCARD, ERROR, OK, Raw3};
+use fmi_test_support::state_matrix::{self, States};
 use std::ptr::{null, null_mut};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -102,14 +103,14 @@ fn with_state_of_another_instance(
     }
 }
 
-/// One FMI function, with the states in which the standard allows it and the status it gives
-/// there (some capabilities are off, so "allowed" can still mean fmi3Error).
-struct Cell {
-    name: &'static str,
-    allowed: &'static [S],
-    status_when_allowed: fmi3Status,
-    call: fn(&Raw3, fmi3Instance) -> fmi3Status,
+impl States<Raw3> for S {
+    const ALL: &'static [S] = &ALL;
+    fn enter(api: &Raw3, state: S) -> fmi3Instance {
+        enter(api, state)
+    }
 }
+
+type Cell = state_matrix::Cell<Raw3, S>;
 
 fn cells() -> Vec<Cell> {
     vec![
@@ -379,71 +380,9 @@ fn cells() -> Vec<Cell> {
 
 #[test]
 fn every_function_in_every_state_returns_what_the_standard_says() {
-    let raw = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
-    let mut failures = Vec::new();
-    let mut count = 0;
+    let api = Raw3::load(&devtools::paths::packed_fmu3("tsmcspo"));
     let cells = cells();
-    for cell in &cells {
-        for state in ALL {
-            let c = enter(&raw, state);
-            let status = (cell.call)(&raw, c);
-            let allowed = cell.allowed.contains(&state);
-            let expected = if allowed {
-                cell.status_when_allowed
-            } else {
-                ERROR
-            };
-            count += 1;
-            if status != expected {
-                failures.push(format!(
-                    "{} in {state:?}: got {status}, expected {expected}",
-                    cell.name
-                ));
-            }
-            let log = raw.captured.take();
-            let said = |what: &str| {
-                log.iter()
-                    .any(|(_, _, m)| m.contains(&format!("{}: {what}", cell.name)))
-            };
-            if !allowed && !said("illegal call sequence") {
-                failures.push(format!(
-                    "{} in {state:?}: no 'illegal call sequence' message: {log:?}",
-                    cell.name
-                ));
-            }
-            if allowed && expected == ERROR && !said("not supported") {
-                failures.push(format!(
-                    "{} in {state:?}: no 'not supported' message: {log:?}",
-                    cell.name
-                ));
-            }
-            if status == ERROR {
-                // fmi3Error leaves the instance in the error state: setters are refused there,
-                // getters still answer.
-                let set = raw.set_f64(c, "theta", 0.0);
-                let vr = [raw.vr("theta")];
-                let mut out = [0.0];
-                let get = unsafe {
-                    raw.lib
-                        .fmi3GetFloat64(c, vr.as_ptr(), 1, out.as_mut_ptr(), 1)
-                };
-                if set != ERROR || get != OK {
-                    failures.push(format!(
-                        "{} in {state:?}: after fmi3Error set gave {set}, get gave {get}",
-                        cell.name
-                    ));
-                }
-            }
-            unsafe { raw.lib.fmi3FreeInstance(c) };
-        }
-    }
-    assert_eq!(count, cells.len() * ALL.len());
-    assert!(
-        failures.is_empty(),
-        "{} of {count} cells disagree with the standard:\n{}",
-        failures.len(),
-        failures.join("\n")
-    );
+    state_matrix::assert_agrees(&api, &cells, "theta", cells.len() * ALL.len());
 }
 
 #[test]

@@ -8,6 +8,7 @@
 
 use fmi::fmi2::binding::{self, fmi2Component, fmi2FMUstate};
 use fmi_test_support::fmi2::Raw;
+use fmi_test_support::state_matrix::{self, States};
 use std::ptr::{null, null_mut};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -94,14 +95,14 @@ fn with_state_of_another_instance(
     }
 }
 
-/// One FMI function, with the states in which the standard allows it and the status it gives
-/// there (some capabilities are off, so "allowed" can still mean fmi2Error or fmi2Discard).
-struct Cell {
-    name: &'static str,
-    allowed: &'static [S],
-    status_when_allowed: u32,
-    call: fn(&Raw, fmi2Component) -> u32,
+impl States<Raw> for S {
+    const ALL: &'static [S] = &ALL;
+    fn enter(api: &Raw, state: S) -> fmi2Component {
+        enter(api, state)
+    }
 }
+
+type Cell = state_matrix::Cell<Raw, S>;
 
 fn cells() -> Vec<Cell> {
     let get_states: &'static [S] = &[
@@ -379,65 +380,9 @@ fn cells() -> Vec<Cell> {
 
 #[test]
 fn every_function_in_every_state_returns_what_the_standard_says() {
-    let raw = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
-    let mut failures = Vec::new();
-    let mut count = 0;
-    for cell in cells() {
-        for state in ALL {
-            let c = enter(&raw, state);
-            let status = (cell.call)(&raw, c);
-            let allowed = cell.allowed.contains(&state);
-            let expected = if allowed {
-                cell.status_when_allowed
-            } else {
-                ERROR
-            };
-            count += 1;
-            if status != expected {
-                failures.push(format!(
-                    "{} in {state:?}: got {status}, expected {expected}",
-                    cell.name
-                ));
-            }
-            let log = raw.captured.take();
-            if !allowed {
-                let said = log
-                    .iter()
-                    .any(|(_, _, m)| m.contains(&format!("{}: illegal call sequence", cell.name)));
-                if !said {
-                    failures.push(format!(
-                        "{} in {state:?}: no 'illegal call sequence' message: {log:?}",
-                        cell.name
-                    ));
-                }
-            }
-            if status == ERROR {
-                // fmi2Error leaves the instance in the error state: setters are refused there,
-                // getters still answer.
-                unsafe {
-                    let vr = [raw.vr("theta")];
-                    let v = [0.0];
-                    let set = raw.lib.fmi2SetReal(c, vr.as_ptr(), 1, v.as_ptr());
-                    let mut out = [0.0];
-                    let get = raw.lib.fmi2GetReal(c, vr.as_ptr(), 1, out.as_mut_ptr());
-                    if set != ERROR || get != OK {
-                        failures.push(format!(
-                            "{} in {state:?}: after fmi2Error set gave {set}, get gave {get}",
-                            cell.name
-                        ));
-                    }
-                }
-            }
-            unsafe { raw.lib.fmi2FreeInstance(c) };
-        }
-    }
-    assert_eq!(count, 30 * ALL.len());
-    assert!(
-        failures.is_empty(),
-        "{} of {count} cells disagree with the standard:\n{}",
-        failures.len(),
-        failures.join("\n")
-    );
+    let api = Raw::load(&devtools::paths::packed_fmu("tsmcspo"));
+    let cells = cells();
+    state_matrix::assert_agrees(&api, &cells, "theta", 30 * ALL.len());
 }
 
 #[test]

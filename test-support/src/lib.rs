@@ -2,7 +2,8 @@
 //! - [`capture`]: a logger that keeps every message an FMU logs (FMI 2.0 and FMI 3.0);
 //! - [`alloc`]: a global allocator that counts the allocations of one thread;
 //! - [`fmi2`], [`fmi3`]: the raw C API of a packed FMU, its shared library loaded from the
-//!   archive, with the capturing logger registered.
+//!   archive, with the capturing logger registered;
+//! - [`state_matrix`]: every function of a C API called in every state, against the standard.
 //!
 //! A dev-dependency only: it is never part of an FMU. A failed load or call fails the test that
 //! made it, so the helpers panic with the reason. The helpers that take an instance pass it to
@@ -14,3 +15,4 @@ pub mod alloc;
 pub mod capture;
 pub mod fmi2;
 pub mod fmi3;
+pub mod state_matrix;
