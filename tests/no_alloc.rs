@@ -50,6 +50,24 @@ mod saturation {
             self.0.load(Ordering::SeqCst)
         }
     }
+
+    /// The set-up and the run of either standard: `set_limits` with [`VALUE_REFERENCES`] and
+    /// [`VALUES`], `initialize`, then `sample(t)` at each of the [`SAMPLES`] sample times with
+    /// the allocations counted; returns their count.
+    pub fn allocations_while_saturated(
+        set_limits: impl FnOnce(&[u32], &[f64]),
+        initialize: impl FnOnce(),
+        mut sample: impl FnMut(f64),
+    ) -> usize {
+        set_limits(&VALUE_REFERENCES, &VALUES);
+        initialize();
+        let (allocations, ()) = super::count_allocations(|| {
+            for k in 0..SAMPLES {
+                sample(TS * k as f64);
+            }
+        });
+        allocations
+    }
 }
 
 /// fmi2DoStep.
@@ -167,19 +185,17 @@ mod fmi2_do_step {
                 1,
             );
             assert!(!c.is_null());
-            let (vr, v) = (saturation::VALUE_REFERENCES, saturation::VALUES);
-            assert_eq!(
-                tsmcspo::fmi2SetReal(c, vr.as_ptr(), 2, v.as_ptr()),
-                Fmi2Status::Ok
+            let allocations = saturation::allocations_while_saturated(
+                |vr, v| {
+                    let status = tsmcspo::fmi2SetReal(c, vr.as_ptr(), vr.len(), v.as_ptr());
+                    assert_eq!(status, Fmi2Status::Ok);
+                },
+                || {
+                    assert_eq!(tsmcspo::fmi2EnterInitializationMode(c), Fmi2Status::Ok);
+                    assert_eq!(tsmcspo::fmi2ExitInitializationMode(c), Fmi2Status::Ok);
+                },
+                |t| assert_eq!(tsmcspo::fmi2DoStep(c, t, saturation::TS, 1), Fmi2Status::Ok),
             );
-            assert_eq!(tsmcspo::fmi2EnterInitializationMode(c), Fmi2Status::Ok);
-            assert_eq!(tsmcspo::fmi2ExitInitializationMode(c), Fmi2Status::Ok);
-            let (allocations, ()) = count_allocations(|| {
-                for k in 0..saturation::SAMPLES {
-                    let t = saturation::TS * k as f64;
-                    assert_eq!(tsmcspo::fmi2DoStep(c, t, saturation::TS, 1), Fmi2Status::Ok);
-                }
-            });
             tsmcspo::fmi2FreeInstance(c);
             assert_eq!(warnings.count(), 1);
             assert_eq!(allocations, 0);
@@ -378,26 +394,24 @@ mod fmi3_do_step {
             let logger: Fmi3LogMessageCallback = Some(counting_logger);
             let c = instance(scheduled, warnings.environment(), logger);
             unsafe {
-                let vr = saturation::VALUE_REFERENCES;
-                let v = saturation::VALUES;
-                assert_eq!(
-                    tsmcspo::fmi3SetFloat64(c, vr.as_ptr(), 2, v.as_ptr(), 2),
-                    Fmi3Status::Ok
-                );
-                initialize(c);
                 let (mut e, mut t, mut r, mut last) = (false, false, false, 0.0);
-                let (allocations, ()) = count_allocations(|| {
-                    for k in 0..saturation::SAMPLES {
-                        let time = saturation::TS * k as f64;
+                let allocations = saturation::allocations_while_saturated(
+                    |vr, v| {
+                        let (n, m) = (vr.len(), v.len());
+                        let status = tsmcspo::fmi3SetFloat64(c, vr.as_ptr(), n, v.as_ptr(), m);
+                        assert_eq!(status, Fmi3Status::Ok);
+                    },
+                    || initialize(c),
+                    |time| {
                         let status = if scheduled {
                             tsmcspo::fmi3ActivateModelPartition(c, CLOCK, time)
                         } else {
                             let h = saturation::TS;
                             tsmcspo::fmi3DoStep(c, time, h, 1, &mut e, &mut t, &mut r, &mut last)
                         };
-                        assert_eq!(status, Fmi3Status::Ok, "sample {k}");
-                    }
-                });
+                        assert_eq!(status, Fmi3Status::Ok, "sample at {time} s");
+                    },
+                );
                 tsmcspo::fmi3FreeInstance(c);
                 let what = if scheduled { "activation" } else { "step" };
                 assert_eq!(warnings.count(), 1, "{what}");
