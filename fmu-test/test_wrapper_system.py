@@ -44,9 +44,10 @@ def built(tmp_path_factory):
 
 
 def closed_loop(*args, ok=True):
+    """closed-loop ARGS; asserts that it succeeds (`ok`), fails (not `ok`), or neither (None)."""
     r = subprocess.run([os.path.join(target_dir(), "release", "closed-loop"), *args], cwd=ROOT,
                        capture_output=True, text=True, env={**os.environ, "LD_PRELOAD": LIBPYTHON})
-    assert (r.returncode == 0) == ok, f"{args}\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
+    assert ok is None or (r.returncode == 0) == ok, f"{args}\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
     return r.stdout + r.stderr
 
 
@@ -103,6 +104,27 @@ def test_flags_that_say_what_the_wrapper_says_are_refused(built):
                     ok=False)
     assert "is a wrapper: its connections say where the controller plugs in, so --position, " \
            "--amplifier, --coils cannot" in e, e
+
+
+def test_the_cards_parameters_bound_in_the_wrapper_set_u_max(built, tmp_path):
+    """u_max through the amplifier comes from the card's gain as the wrapper binds it (0.16 A/V,
+    twice the card's default), not from the FMU's start value."""
+    ssd = os.path.join(built["wrapper"], "SystemStructure.ssd")
+    text = open(ssd, encoding="utf-8").read()
+    card = '<ssd:Component name="amplifier" source="resources/valve_amplifier.fmu">'
+    assert card in text
+    bound = text.replace(card, card + """
+        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+          <ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+              version="1.0" name="card"><ssv:Parameters>
+            <ssv:Parameter name="gain"><ssv:Real value="0.16"/></ssv:Parameter>
+          </ssv:Parameters></ssv:ParameterSet>
+        </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>""")
+    wrapper = os.path.join(built["wrapper"], "bound_gain.ssd")
+    with open(wrapper, "w", encoding="utf-8") as f:
+        f.write(bound)
+    out = closed_loop("identify", "--plant", wrapper, *IDENTIFY, "--out", str(tmp_path), ok=None)
+    assert "reached at |u| = (i_max - i_jump) / gain = (0.8 - 0) / 0.16 = 5 V" in out, out
 
 
 def study(plant, mapping, parameter):

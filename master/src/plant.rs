@@ -362,7 +362,8 @@ impl PlantModel for SystemPlant {
     /// band the card gives |i| = min(i_jump + gain·|u|, i_max) (amplifier/README.md), so the
     /// current saturates at |u| = (i_max − i_jump)/gain, or sooner where a coil input the
     /// card drives declares a smaller maximum (taken back through the connection's units).
-    /// The parameters are the card's start values unless `set` gives them.
+    /// The parameters are those `set` gives, else the system's bindings of the card (a
+    /// wrapper's), else the card's start values.
     fn input_limit(&self, input: &str, set: &[(String, Value)]) -> Option<(f64, String)> {
         let card = self
             .flat
@@ -377,6 +378,13 @@ impl PlantModel for SystemPlant {
                 .find_map(|(n, v)| match v {
                     Value::Real(x) if *n == qualified => Some(*x),
                     _ => None,
+                })
+                .or_else(|| {
+                    // A binding in the system (a wrapper's ParameterBindings of the card).
+                    let bound = self.flat.components[card].parameters.iter().rev();
+                    bound
+                        .filter(|(n, _)| n == name)
+                        .find_map(|(_, v)| v.trim().parse().ok())
                 })
                 .or_else(|| {
                     let v = self.fmus[card]

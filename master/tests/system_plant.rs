@@ -501,3 +501,95 @@ fn the_batch_lists_the_amplifiers_parameters_beside_the_systems() {
         .collect();
     assert!(cards.is_empty(), "{cards:?}");
 }
+
+/// A system of one component `hydraulic` (the plant FMU at `source`) marked
+/// `implementation="ModelExchange"`, its u and theta on the system's connectors.
+fn marked_model_exchange(dir: &Path, source: &str) {
+    std::fs::create_dir_all(dir).unwrap();
+    let ssd = format!(
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="me">
+  <ssd:System name="plant">
+    <ssd:Connectors>
+      <ssd:Connector name="u" kind="input"/>
+      <ssd:Connector name="theta" kind="output"/>
+    </ssd:Connectors>
+    <ssd:Elements>
+      <ssd:Component name="hydraulic" source="{source}" implementation="ModelExchange"/>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startConnector="u" endElement="hydraulic" endConnector="u"/>
+      <ssd:Connection startElement="hydraulic" startConnector="theta" endConnector="theta"/>
+    </ssd:Connections>
+  </ssd:System>
+</ssd:SystemStructureDescription>"#
+    );
+    std::fs::write(dir.join("SystemStructure.ssd"), ssd).unwrap();
+}
+
+/// The plant FMU copied to `to` with its modelDescription.xml's `<CoSimulation .../>` element
+/// removed: an FMU that offers Model Exchange alone.
+fn model_exchange_only(to: &Path) {
+    use std::io::{Read, Write};
+    let mut from = zip::ZipArchive::new(std::fs::File::open(plant_fmu()).unwrap()).unwrap();
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(to).unwrap());
+    let options = zip::write::SimpleFileOptions::default();
+    for i in 0..from.len() {
+        let mut entry = from.by_index(i).unwrap();
+        let mut bytes = Vec::new();
+        entry.read_to_end(&mut bytes).unwrap();
+        if entry.name() == "modelDescription.xml" {
+            let xml = String::from_utf8(bytes).unwrap();
+            let start = xml
+                .find("<CoSimulation")
+                .expect("the plant offers Co-Simulation");
+            let end = start + xml[start..].find("/>").unwrap() + 2;
+            bytes = format!("{}{}", &xml[..start], &xml[end..]).into_bytes();
+        }
+        zip.start_file(entry.name(), options).unwrap();
+        zip.write_all(&bytes).unwrap();
+    }
+    zip.finish().unwrap();
+}
+
+/// A component marked Model Exchange whose FMU also offers Co-Simulation runs as
+/// Co-Simulation, and the summary says so; one whose FMU offers Model Exchange alone is refused
+/// with the component's path, the FMU and what to do.
+#[test]
+fn a_model_exchange_component_runs_as_co_simulation_or_is_refused_by_name() {
+    use closed_loop::plant::{Wiring, load_plant};
+    use closed_loop::system::Ports;
+    let dir = std::env::temp_dir().join(format!("system_plant_me_{}", std::process::id()));
+    let wiring = Wiring {
+        ports: Ports {
+            drive: vec!["u".into()],
+            read: vec!["theta".into()],
+            insert: Vec::new(),
+        },
+        amplifier: None,
+        substeps: 1,
+    };
+    marked_model_exchange(&dir, "hydraulic_servo.fmu");
+    std::fs::copy(plant_fmu(), dir.join("hydraulic_servo.fmu")).unwrap();
+    let (_, summary) = load_plant(&dir, &wiring).unwrap();
+    assert!(
+        summary.iter().any(|line| line.contains(
+            "component hydraulic is marked implementation=\"ModelExchange\"; its FMU offers Co-Simulation too, which the master runs"
+        )),
+        "{summary:#?}"
+    );
+
+    let only = dir.join("me_only.fmu");
+    model_exchange_only(&only);
+    marked_model_exchange(&dir, "me_only.fmu");
+    let e = load_plant(&dir, &wiring)
+        .err()
+        .expect("refused")
+        .to_string();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(
+        e.contains("component hydraulic: its FMU")
+            && e.contains("me_only.fmu offers Model Exchange only; this master runs Co-Simulation components: export it with Co-Simulation"),
+        "{e}"
+    );
+}
