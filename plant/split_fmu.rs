@@ -20,3 +20,39 @@ macro_rules! split_plant_fmu {
         fmi3::export_fmi3!($model, fmi3_description::INSTANTIATION_TOKEN);
     };
 }
+
+/// Inside `impl Model for $model`: the items both halves have alike. Their values are the
+/// generated `Values`, their parameters are checked by the plant's own relations, and any change
+/// of the start values or the end of initialization re-runs the half's `initialize`.
+macro_rules! split_plant_model_items {
+    () => {
+        type Values = Values;
+        const DESCRIPTION: &'static fmi_core::ModelDescription = &variables::DESCRIPTION;
+        const GUID: &'static str = GUID;
+
+        fn values(&self) -> &Values {
+            &self.values
+        }
+
+        fn values_mut(&mut self) -> &mut Values {
+            &mut self.values
+        }
+
+        fn check_relations(&self) -> Result<(), ModelError> {
+            plant::params::check(&plant::values_of(&self.values))
+        }
+
+        fn update_initial_values(&mut self, _start_time: f64) {
+            self.initialize();
+        }
+
+        fn exit_initialization(
+            &mut self,
+            _start_time: f64,
+            _log: &mut dyn Log,
+        ) -> Result<(), ModelError> {
+            self.initialize();
+            Ok(())
+        }
+    };
+}

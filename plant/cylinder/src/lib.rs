@@ -82,9 +82,7 @@ impl Cylinder {
 }
 
 impl Model for Cylinder {
-    type Values = Values;
-    const DESCRIPTION: &'static fmi_core::ModelDescription = &variables::DESCRIPTION;
-    const GUID: &'static str = GUID;
+    split_plant_model_items!();
 
     fn new() -> Self {
         let values = Values::default();
@@ -97,31 +95,6 @@ impl Model for Cylinder {
         };
         m.initialize();
         m
-    }
-
-    fn values(&self) -> &Values {
-        &self.values
-    }
-
-    fn values_mut(&mut self) -> &mut Values {
-        &mut self.values
-    }
-
-    fn check_relations(&self) -> Result<(), ModelError> {
-        plant::params::check(&plant::values_of(&self.values))
-    }
-
-    fn update_initial_values(&mut self, _start_time: f64) {
-        self.initialize();
-    }
-
-    fn exit_initialization(
-        &mut self,
-        _start_time: f64,
-        _log: &mut dyn Log,
-    ) -> Result<(), ModelError> {
-        self.initialize();
-        Ok(())
     }
 
     fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
