@@ -8,22 +8,7 @@ fn golden(path: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }
 
-#[test]
-fn reviewed_fmi2_and_fmi3_model_descriptions_are_current() {
-    let result = devtools::golden::check_both_descriptions(
-        &golden(""),
-        (
-            valve_amplifier::MODEL_DESCRIPTION_XML,
-            valve_amplifier::GUID,
-        ),
-        (
-            valve_amplifier::fmi3_description::MODEL_DESCRIPTION_XML,
-            valve_amplifier::fmi3_description::INSTANTIATION_TOKEN,
-        ),
-        fmi_core::hash::guid_of,
-    );
-    assert_eq!(result, Ok(()));
-}
+devtools::reviewed_descriptions_are_current!(valve_amplifier);
 
 /// amplifier/README.md is the amplifier's interface document: it names every variable of the
 /// table, with its unit.

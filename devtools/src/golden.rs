@@ -116,6 +116,29 @@ fn check_or_update(path: &Path, update: bool, fresh: &str) -> Result<(), String>
     }
 }
 
+/// The test every FMU crate has, in its `tests/model_description.rs`: its reviewed copies of
+/// both descriptions are current and each identity is the hash of its description
+/// ([`check_both_descriptions`] with `fmi_core::hash::guid_of`). `$fmu` is the crate, which
+/// exports `MODEL_DESCRIPTION_XML`, `GUID` and `fmi3_description`.
+#[macro_export]
+macro_rules! reviewed_descriptions_are_current {
+    ($fmu:ident) => {
+        #[test]
+        fn reviewed_fmi2_and_fmi3_model_descriptions_are_current() {
+            let result = $crate::golden::check_both_descriptions(
+                std::path::Path::new(env!("CARGO_MANIFEST_DIR")),
+                ($fmu::MODEL_DESCRIPTION_XML, $fmu::GUID),
+                (
+                    $fmu::fmi3_description::MODEL_DESCRIPTION_XML,
+                    $fmu::fmi3_description::INSTANTIATION_TOKEN,
+                ),
+                fmi_core::hash::guid_of,
+            );
+            assert_eq!(result, Ok(()));
+        }
+    };
+}
+
 #[cfg(test)]
 mod tests {
     #![allow(clippy::unwrap_used)]
