@@ -121,11 +121,12 @@ def vendor_build():
 
 
 def build_vendor_cylinder():
-    """VendorCylinder.fmu in a folder of its own, where the command runs."""
-    folder = os.path.join(vendor_build(), "readme")
-    here = os.path.join(ROOT, "fmu-test", "vendor_plants")
-    subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", os.path.join(here, "VendorCylinder.py"),
-                    os.path.join(here, "bounded.py"), "-d", folder], check=True, stdout=subprocess.DEVNULL)
+    """VendorCylinder.fmu as build.py writes it (the README: in target/vendor-plants/build/fmus),
+    where the command runs."""
+    sys.path.insert(0, os.path.join(ROOT, "fmu-test", "vendor_plants"))
+    import build
+    folder = os.path.join(vendor_build(), "fmus")
+    build.build_fmu("VendorCylinder.py", folder)
     return folder
 
 

@@ -2,7 +2,7 @@
 
     .venv/bin/python fmu-test/vendor_plants/build.py [OUT]     (default: target/vendor-plants/build)
 
-OUT/fmus/NAME.fmu for every FMU here, and for every system folder here (valve_cylinder/, motor/)
+OUT/fmus/NAME.fmu for every FMU here (VendorCylinder.fmu, the README's first plant, among them), and for every system folder here (valve_cylinder/, motor/)
 OUT/NAME/ (SystemStructure.ssd, its .ssv files and resources/*.fmu) and OUT/NAME.ssp, the same
 as an archive. OUT/NAME/ for every wrapper here (valve_cylinder_loop/: the user's system as one
 component beside the controller and the amplifier, see its SystemStructure.ssd), with the system's
@@ -18,9 +18,10 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
-# The helper modules every FMU script imports; ValveCylinderAxis also imports LoadCylinder.
+# The helper modules every FMU script imports; some import one more.
 HELPERS = ("declared.py", "hydraulics.py")
-EXTRA = {"ValveCylinderAxis.py": ("LoadCylinder.py",)}
+EXTRA = {"ValveCylinderAxis.py": ("LoadCylinder.py",), "VendorCylinder.py": ("bounded.py",),
+         "VendorDrive.py": ("bounded.py",)}
 SYSTEMS = {
     "valve_cylinder": ("CoilStimulus.py", "TwoCoilValve.py", "LoadCylinder.py"),
     "motor": ("MotorElectrical.py", "MotorMechanical.py"),
@@ -92,7 +93,8 @@ def build_wrapper(name, out, fmu_dir=None):
 
 def main(argv):
     out = Path(argv[1]) if len(argv) > 1 else default_out()
-    scripts = sorted({s for group in SYSTEMS.values() for s in group} | {"ValveCylinderAxis.py"})
+    singles = {"ValveCylinderAxis.py", "VendorCylinder.py", "VendorDrive.py"}
+    scripts = sorted({s for group in SYSTEMS.values() for s in group} | singles)
     for script in scripts:
         print(build_fmu(script, out / "fmus"))
     for name in SYSTEMS:

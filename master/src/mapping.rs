@@ -258,6 +258,25 @@ fn names_of(vars: &HashMap<String, VarInfo>, causality: &str) -> String {
     }
 }
 
+/// "the plant has no variable `m_load`", with the variables of that name inside the
+/// components of a system (`axis.cylinder.m_load`) as the names to give.
+fn unknown_variable(vars: &HashMap<String, VarInfo>, name: &str, who: &str) -> String {
+    let suffix = format!(".{name}");
+    let mut inside: Vec<&str> = vars
+        .keys()
+        .filter(|k| k.ends_with(&suffix))
+        .map(String::as_str)
+        .collect();
+    inside.sort_unstable();
+    match inside.as_slice() {
+        [] => format!("the {who} has no variable named `{name}`"),
+        _ => format!(
+            "the {who} has no variable named `{name}`; a system's variables are named by their component's path: {}",
+            inside.join(", ")
+        ),
+    }
+}
+
 /// Text values to the types the FMU declares (Integer, Enumeration, Boolean → Int).
 pub fn typed(
     params: &[(String, String)],
@@ -269,8 +288,13 @@ pub fn typed(
         .map(|(name, text)| {
             let info = vars
                 .get(name)
-                .ok_or_else(|| format!("the {who} has no variable `{name}`"))?;
-            let bad = || format!("{who} parameter {name} = `{text}`: not a {}", info.kind);
+                .ok_or_else(|| unknown_variable(vars, name, who))?;
+            let bad = || match info.kind.as_str() {
+                "Real" => format!(
+                    "{who} parameter {name} = `{text}`: not a Real (a plain number, in the unit the FMU declares for it)"
+                ),
+                kind => format!("{who} parameter {name} = `{text}`: not a {kind}"),
+            };
             let v = match info.kind.as_str() {
                 "Real" => Value::Real(
                     text.parse::<f64>()
@@ -296,7 +320,7 @@ pub fn typed(
 pub fn value_of(vars: &HashMap<String, VarInfo>, name: &str, x: f64, who: &str) -> Result<Value> {
     let info = vars
         .get(name)
-        .ok_or_else(|| format!("the {who} has no variable named `{name}`"))?;
+        .ok_or_else(|| unknown_variable(vars, name, who))?;
     match info.kind.as_str() {
         "Real" => Ok(Value::Real(x)),
         "Integer" | "Enumeration" if x.fract() == 0.0 && x.abs() <= f64::from(i32::MAX) => {

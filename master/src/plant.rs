@@ -447,6 +447,13 @@ pub fn load_plant(path: &Path, wiring: &Wiring) -> Result<(Box<dyn PlantModel>, 
             path.display()
         )
         .into())
+    } else if wiring.substeps != 1 {
+        Err(format!(
+            "substeps {}: {} is one FMU, stepped once per step of the controller; substeps couple a system's components (wrap the FMU in an .ssd of one component, or give a smaller step)",
+            wiring.substeps,
+            path.display()
+        )
+        .into())
     } else {
         Ok((Box::new(Fmu::load(path)?), Vec::new()))
     }

@@ -1411,6 +1411,25 @@ impl Flat {
                             offset,
                         });
                     }
+                    if at.0.is_empty() {
+                        // A name the top system does not have: a mistyped --position, or a
+                        // connection from a connector nobody declared.
+                        let names: Vec<&str> =
+                            top.connectors.iter().map(|c| c.name.as_str()).collect();
+                        let what = if describe(&at) == asked {
+                            format!("the top system has no connector `{}`", at.1)
+                        } else {
+                            format!(
+                                "{asked} is connected to {}, which is not a connector of the top system",
+                                describe(&at)
+                            )
+                        };
+                        return Err(format!(
+                            "{what}; it has: {} (a connector inside is named by its path, e.g. axis.cylinder.x)",
+                            names.join(", ")
+                        )
+                        .into());
+                    }
                     return Err(format!(
                         "{asked} is connected to {}, which is connected to nothing",
                         describe(&at)
@@ -1886,7 +1905,7 @@ mod tests {
              "parameter axis.piston.mass: no component of that name"),
             (r#"<ssd:Connection startConnector="command" endElement="axis" endConnector="i_cmd">"#,
              r#"<ssd:Connection startConnector="cmd" endElement="axis" endConnector="i_cmd">"#,
-             "axis.valve.i is connected to cmd of the top system, which is connected"),
+             "axis.valve.i is connected to cmd of the top system, which is not a connector of the top system; it has: command, position"),
             (r#"<ssd:Component name="valve" source="resources/valve.fmu">"#,
              r#"<ssd:Component name="valve" source="valve.mo" type="application/x-modelica">"#,
              "<Component name=\"valve\" type=\"application/x-modelica\"> in system axis: not a component type of SSP 1.0; a component is an FMU"),

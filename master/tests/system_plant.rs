@@ -593,3 +593,72 @@ fn a_model_exchange_component_runs_as_co_simulation_or_is_refused_by_name() {
         "{e}"
     );
 }
+
+/// Mistakes in naming the plant's ports and parameters on the command line are errors that
+/// name the mistake and what there is, never a run on something else: a mistyped top
+/// connector, `--velocity` without the mapping it belongs to, substeps out of range or for one
+/// FMU, a component's parameter by its bare name, a value with a unit.
+#[test]
+fn mistaken_plant_flags_are_errors_that_say_what_there_is() {
+    let dir = std::env::temp_dir().join(format!("system_plant_flags_{}", std::process::id()));
+    fixture(&dir);
+    let (system, fmu) = (dir.to_str().unwrap(), plant_fmu());
+    let fmu = fmu.to_str().unwrap();
+    let mapped = [
+        "--plant",
+        system,
+        "--input",
+        "command",
+        "--position",
+        "angle",
+    ];
+    let refused = |args: &[&str]| -> String {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_closed-loop"))
+            .arg("identify")
+            .args(args)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout).to_string()
+            + &String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?} ran:\n{text}");
+        text
+    };
+    let cases: [(Vec<&str>, &str); 6] = [
+        (
+            vec![
+                "--plant",
+                system,
+                "--input",
+                "command",
+                "--position",
+                "angel",
+            ],
+            "the top system has no connector `angel`; it has: command, angle, rate",
+        ),
+        (
+            vec!["--plant", fmu, "--velocity", "omga"],
+            "the command-line mapping needs both --input and --position (--velocity goes with them)",
+        ),
+        (
+            [&mapped[..], &["--substeps", "0"]].concat(),
+            "--substeps 0: a whole number 1..=1000",
+        ),
+        (
+            vec!["--plant", fmu, "--substeps", "3"],
+            "is one FMU, stepped once per step of the controller",
+        ),
+        (
+            [&mapped[..], &["--param", "beta_e=5e8"]].concat(),
+            "has no variable named `beta_e`; a system's variables are named by their component's path: servo.hydraulic.beta_e",
+        ),
+        (
+            [&mapped[..], &["--param", "servo.hydraulic.beta_e=5e8 Pa"]].concat(),
+            "servo.hydraulic.beta_e = `5e8 Pa`: not a Real (a plain number, in the unit the FMU declares for it)",
+        ),
+    ];
+    for (args, expected) in cases {
+        let text = refused(&args);
+        assert!(text.contains(expected), "{args:?}:\n{text}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

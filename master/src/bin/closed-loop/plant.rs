@@ -98,14 +98,19 @@ impl PlantArgs {
                 );
             }
             (None, Some(i), Some(p)) => Mapping::from_cli(i, p, self.velocity.as_deref(), &params)?,
-            (None, None, None) => {
+            (None, None, None) if self.velocity.is_none() => {
                 // The project's own names: u in, theta and omega out.
                 let mut m = Mapping::hydraulic_servo(false);
                 m.plant_params = mapping::parse_params(&params)?;
                 m.measured = None;
                 m
             }
-            _ => return Err("the command-line mapping needs both --input and --position".into()),
+            _ => {
+                return Err(
+                    "the command-line mapping needs both --input and --position (--velocity goes with them)"
+                        .into(),
+                );
+            }
         };
         if let Some(p) = &self.plant {
             mapping.plant = Some(p.clone());
@@ -132,7 +137,7 @@ impl PlantArgs {
         let wiring = Wiring {
             ports,
             amplifier,
-            substeps: self.substeps.unwrap_or(1),
+            substeps: self.substeps()?,
         };
         let (model, notes) = load_plant(&path, &wiring)?;
         for line in &notes {
@@ -175,7 +180,7 @@ impl PlantArgs {
         let wiring = Wiring {
             ports: wrapper.ports(),
             amplifier: None,
-            substeps: self.substeps.unwrap_or(1),
+            substeps: self.substeps()?,
         };
         let mut mapping = wrapper.mapping.clone();
         mapping.plant = Some(path.to_path_buf());
@@ -195,6 +200,15 @@ impl PlantArgs {
             mapping,
         }
         .checked()
+    }
+
+    /// `--substeps N`, 1 when absent; as a study's `substeps`, a whole number 1..=1000.
+    fn substeps(&self) -> Result<usize> {
+        match self.substeps {
+            None => Ok(1),
+            Some(n @ 1..=1000) => Ok(n),
+            Some(n) => Err(format!("--substeps {n}: a whole number 1..=1000").into()),
+        }
     }
 
     fn step(&self) -> Result<f64> {

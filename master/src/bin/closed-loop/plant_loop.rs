@@ -90,9 +90,18 @@ pub fn loop_cmd(a: &LoopArgs) -> Result {
             );
         }
     }
+    // The controller's own default, which never binds (its modelDescription's start value).
+    let default_u_max = controller
+        .description()
+        .variable("u_max")
+        .and_then(|v| v.start.as_deref()?.trim().parse::<f64>().ok())
+        .unwrap_or(f64::INFINITY);
     if !cparams.iter().any(|(n, _)| n == "u_max") {
-        if let Some(u) = p.mapping.u_max(&p.vars) {
-            cparams.push(("u_max".into(), format!("{u:e}")));
+        match p.mapping.u_max(&p.vars) {
+            Some(u) => cparams.push(("u_max".into(), format!("{u:e}"))),
+            None => println!(
+                "u_max: the plant's input declares no range and the controller's parameters give none, so the controller's default ({default_u_max} V) applies and never binds; give u_max in controller.ssv for a real valve"
+            ),
         }
     }
     for (n, v) in mapping::typed(&cparams, &cvars, "controller")? {
@@ -110,7 +119,7 @@ pub fn loop_cmd(a: &LoopArgs) -> Result {
             Value::Real(x) => Some(*x),
             Value::Int(_) => None,
         })
-        .unwrap_or(1000.0);
+        .unwrap_or(default_u_max);
     cfg.plant_mapping = Some(p.mapping.clone());
     let trace = timed_run(&controller, p.model.as_ref(), &cfg)?;
     std::fs::create_dir_all(&a.out)?;
