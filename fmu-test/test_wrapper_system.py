@@ -89,7 +89,7 @@ def test_the_wrapper_identifies_and_loops_byte_for_byte_as_the_flags(built, tmp_
                 "--controller-params", ssv, "--out", str(flags))
     run = closed_loop("loop", "--plant", built["wrapper"], *LOOP, "--controller-params", ssv,
                       "--out", str(wrapper))
-    assert "max error 1-25 s" in run and "WARNING" not in run, run
+    assert "max error 1-8 s" in run and "WARNING" not in run, run
     assert read(flags / "loop.csv") == read(wrapper / "loop.csv")
     assert len(read(wrapper / "loop.csv").splitlines()) > 4000  # 8 s at 2 ms
     # The wrapper packed as an .ssp (the bench's .ssp inside it): the same identification.

@@ -597,7 +597,8 @@ fn a_model_exchange_component_runs_as_co_simulation_or_is_refused_by_name() {
 /// Mistakes in naming the plant's ports and parameters on the command line are errors that
 /// name the mistake and what there is, never a run on something else: a mistyped top
 /// connector, `--velocity` without the mapping it belongs to, substeps out of range or for one
-/// FMU, a component's parameter by its bare name, a value with a unit.
+/// FMU, a component's parameter by its bare name, a value with a unit, a loop too short for the
+/// max-error window.
 #[test]
 fn mistaken_plant_flags_are_errors_that_say_what_there_is() {
     let dir = std::env::temp_dir().join(format!("system_plant_flags_{}", std::process::id()));
@@ -605,6 +606,7 @@ fn mistaken_plant_flags_are_errors_that_say_what_there_is() {
     let (system, fmu) = (dir.to_str().unwrap(), plant_fmu());
     let fmu = fmu.to_str().unwrap();
     let mapped = [
+        "identify",
         "--plant",
         system,
         "--input",
@@ -614,7 +616,6 @@ fn mistaken_plant_flags_are_errors_that_say_what_there_is() {
     ];
     let refused = |args: &[&str]| -> String {
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_closed-loop"))
-            .arg("identify")
             .args(args)
             .output()
             .unwrap();
@@ -623,9 +624,10 @@ fn mistaken_plant_flags_are_errors_that_say_what_there_is() {
         assert!(!out.status.success(), "{args:?} ran:\n{text}");
         text
     };
-    let cases: [(Vec<&str>, &str); 6] = [
+    let cases: [(Vec<&str>, &str); 7] = [
         (
             vec![
+                "identify",
                 "--plant",
                 system,
                 "--input",
@@ -636,7 +638,7 @@ fn mistaken_plant_flags_are_errors_that_say_what_there_is() {
             "the top system has no connector `angel`; it has: command, angle, rate",
         ),
         (
-            vec!["--plant", fmu, "--velocity", "omga"],
+            vec!["identify", "--plant", fmu, "--velocity", "omga"],
             "the command-line mapping needs both --input and --position (--velocity goes with them)",
         ),
         (
@@ -644,8 +646,12 @@ fn mistaken_plant_flags_are_errors_that_say_what_there_is() {
             "--substeps 0: a whole number 1..=1000",
         ),
         (
-            vec!["--plant", fmu, "--substeps", "3"],
+            vec!["identify", "--plant", fmu, "--substeps", "3"],
             "is one FMU, stepped once per step of the controller",
+        ),
+        (
+            vec!["loop", "--plant", fmu, "--t-end", "0.5"],
+            "--t-end 0.5: the max error is taken from t = 1 s on; give more than 1 s",
         ),
         (
             [&mapped[..], &["--param", "beta_e=5e8"]].concat(),

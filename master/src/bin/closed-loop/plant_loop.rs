@@ -38,6 +38,13 @@ fn start_position(p: &Plant) -> Result<f64> {
 }
 
 pub fn loop_cmd(a: &LoopArgs) -> Result {
+    if !(a.t_end > 1.0 && a.t_end.is_finite()) {
+        return Err(format!(
+            "--t-end {}: the max error is taken from t = 1 s on; give more than 1 s",
+            a.t_end
+        )
+        .into());
+    }
     let p = a.plant.resolve()?;
     let controller = load(&a.fmu_dir, "tsmcspo")?;
     let cvars = mapping::model_variables(controller.path())?;
@@ -126,8 +133,10 @@ pub fn loop_cmd(a: &LoopArgs) -> Result {
     let csv = a.out.join("loop.csv");
     trace.write_csv(&csv)?;
     let m = metrics_of(&trace);
+    // The max error is taken over 1 s <= t < 25 s (the demo's window), cut at the run's end.
+    let window_end = a.t_end.min(25.0);
     let text = format!(
-        "{} on {}: max error 1-25 s {:.5} deg at {:.2} s (start-up {:.5} deg), steady state {:.6} deg, undershoot {:.5} deg, settling {:.2} s, max |u| {:.3} V of u_max {u_max}\n",
+        "{} on {}: max error 1-{window_end} s {:.5} deg at {:.2} s (start-up {:.5} deg), steady state {:.6} deg, undershoot {:.5} deg, settling {:.2} s, max |u| {:.3} V of u_max {u_max}\n",
         a.law,
         p.model.path().display(),
         m.max_error,
