@@ -112,7 +112,8 @@ def bench_study(ssp):
         data = tomllib.load(f)
     data["study"]["laws"] = ["TSMCSPO"]
     # identify's recommendation for the bench (README, "A plant that is an SSP system").
-    # theta_d0: the reference starts where the bench starts (x_start = 0.05 m, 2 rad/m).
+    # theta_d0: where the bench starts (x_start = 0.05 m, 2 rad/m); without it the study takes
+    # it from the plant (test_the_reference_starts_where_the_bench_starts_without_theta_d0).
     data["controller"]["parameters"].update(J1=0.798376, D1=15.54248, lambda_d=20.0, theta_d0=0.1)
     data["scenario"].update(t_end=3.0, window=[0.5, 3.0], encoder=False)
     data["plant"] = {"fmu": ssp, "parameters": {}, "mapping": {
@@ -140,6 +141,26 @@ def test_a_monte_carlo_over_the_load_inside_the_valve_cylinder_bench(tmp_path, m
         assert 0.0 < r["max_error"] < 0.05, r
     shipped = run_study(Study(SMOKE, data), str(tmp_path / "dask"), workers=1, progress=False)
     assert metrics(shipped) == metrics(rows)
+
+
+def test_the_reference_starts_where_the_bench_starts_without_theta_d0(tmp_path, monkeypatch):
+    """As `loop` does, a study starts the built-in reference at the plant's start when the run
+    gives no theta_d0: on the bench (x_start = 0.05 m, 2 rad/m, so 0.1 rad) the rows equal
+    those with theta_d0 = 0.1 given, and are `ok`, where a reference from 0 would start with a
+    0.1 rad jump and saturate."""
+    ssp = build_bench(tmp_path, monkeypatch)
+    given = bench_study(ssp)
+    derived = bench_study(ssp)
+    del derived["controller"]["parameters"]["theta_d0"]
+    for data in (given, derived):
+        data["vary"] = {"grid": {"plant.axis.cylinder.mass": {"values": [80.0, 120.0]}}}
+    rows_given = run_study(Study(SMOKE, given), str(tmp_path / "given"), workers=0, progress=False)
+    rows_derived = run_study(Study(SMOKE, derived), str(tmp_path / "derived"), workers=0,
+                             progress=False)
+    assert [r["status"] for r in rows_derived] == ["ok", "ok"], rows_derived
+    for a, b in zip(rows_given, rows_derived):
+        assert b["max_error"] == pytest.approx(a["max_error"], rel=1e-9, abs=1e-12), (a, b)
+        assert b["max_u"] == pytest.approx(a["max_u"], rel=1e-9, abs=1e-12), (a, b)
 
 
 def test_the_amplifiers_parameters_are_varied_from_their_own_nominal(batch, tmp_path, monkeypatch):

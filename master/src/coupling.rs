@@ -51,6 +51,9 @@ pub struct LoopConfig {
     pub plant_mapping: Option<Mapping>,
     /// A reference from samples (the controller's `reference` = 0), else the controller's own.
     pub reference: Option<ReferenceSamples>,
+    /// Without samples: start the controller's built-in reference where the plant starts
+    /// (its `theta_d0` = the fed-back θ at t = 0, set in the controller's initialization).
+    pub reference_from_plant_start: bool,
     pub coupling: Coupling,
 }
 
@@ -65,6 +68,7 @@ impl LoopConfig {
             encoder: false,
             plant_mapping: None,
             reference: None,
+            reference_from_plant_start: false,
             coupling: Coupling::GaussSeidel,
         }
     }
@@ -400,6 +404,8 @@ pub fn run_loop(
     c.controller.set_reals(&c.ctrl_in, &meas[1..3])?;
     if let Some(r) = &cfg.reference {
         c.controller.set_reals(&c.ctrl_ref, &r.at(0.0))?;
+    } else if cfg.reference_from_plant_start {
+        c.controller.set("theta_d0", Value::Real(meas[1]))?;
     }
     c.controller.exit_initialization_mode()?;
     let mut out = [0.0; 7];

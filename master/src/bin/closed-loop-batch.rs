@@ -119,6 +119,9 @@ fn config(loaded: &Loaded, run: &Map<String, Json>, id: &str) -> Result<LoopConf
     }
     cfg.encoder = run.get("encoder").and_then(Json::as_bool).unwrap_or(false);
     cfg.controller = parameters(&loaded.controller_vars, run, "controller")?;
+    // As `loop` does: the built-in reference starts where the plant starts, unless the run
+    // gives theta_d0 (the own plant starts at 0, the controller's default).
+    cfg.reference_from_plant_start = !cfg.controller.iter().any(|(n, _)| n == "theta_d0");
     cfg.plant = parameters(&loaded.plant_vars, run, "plant")?;
     cfg.plant_mapping = loaded.mapping.clone();
     Ok(cfg)
