@@ -624,7 +624,11 @@ fn mistaken_plant_flags_are_errors_that_say_what_there_is() {
         assert!(!out.status.success(), "{args:?} ran:\n{text}");
         text
     };
-    let cases: [(Vec<&str>, &str); 7] = [
+    let cases: [(Vec<&str>, &str); 8] = [
+        (
+            vec!["identify", "--ssd", "mapping.ssd", "--velocity", "omega"],
+            "give the mapping either as --ssd or as --input/--position/--velocity, not both",
+        ),
         (
             vec![
                 "identify",

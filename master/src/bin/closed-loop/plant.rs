@@ -87,14 +87,15 @@ impl PlantArgs {
             (None, None) => None,
         };
         let mut mapping = match (&self.ssd, &input, &self.position) {
-            (Some(ssd), None, None) => {
+            (Some(ssd), None, None) if self.velocity.is_none() => {
                 let mut m = Mapping::from_ssd(ssd)?;
                 m.plant_params.extend(mapping::parse_params(&params)?);
                 m
             }
             (Some(_), _, _) => {
                 return Err(
-                    "give the mapping either as --ssd or as --input/--position, not both".into(),
+                    "give the mapping either as --ssd or as --input/--position/--velocity, not both"
+                        .into(),
                 );
             }
             (None, Some(i), Some(p)) => Mapping::from_cli(i, p, self.velocity.as_deref(), &params)?,
