@@ -246,8 +246,55 @@ impl SystemPlant {
                 .fmus
                 .push(Fmu::load(&c.source).map_err(|e| format!("component {}: {e}", c.path))?);
         }
+        plant.check_connectors()?;
         plant.variables = plant.collect_variables();
         Ok(plant)
+    }
+
+    /// Every connector the wiring sets or reads on a component is a variable of its FMU: a
+    /// mistyped name (in the SSD, or a flag's `axis.valve.i`) is refused here, before anything
+    /// runs, with the names the FMU has.
+    fn check_connectors(&self) -> Result<()> {
+        let missing = |i: usize, name: &str, role: &str| -> Result<()> {
+            let d = self.fmus[i].description();
+            if d.variable(name).is_some() {
+                return Ok(());
+            }
+            let named = |causality: &str| {
+                let names: Vec<&str> = d
+                    .variables
+                    .iter()
+                    .filter(|v| v.causality == causality)
+                    .map(|v| v.name.as_str())
+                    .collect();
+                if names.is_empty() {
+                    "none".to_string()
+                } else {
+                    names.join(", ")
+                }
+            };
+            Err(format!(
+                "component {}: its FMU has no variable `{name}` ({role}); its inputs: {}; outputs: {}",
+                self.flat.components[i].path,
+                named("input"),
+                named("output")
+            )
+            .into())
+        };
+        for (i, c) in self.flat.components.iter().enumerate() {
+            for (input, source) in &c.inputs {
+                missing(i, input, "an input the wiring sets")?;
+                if let Some(j) = source.component {
+                    missing(j, &source.connector, "an output the wiring reads")?;
+                }
+            }
+        }
+        for (name, source) in &self.flat.outputs {
+            if let Some(j) = source.component {
+                missing(j, &source.connector, &format!("read as {name}"))?;
+            }
+        }
+        Ok(())
     }
 
     /// The components' variables under their qualified names, the inputs the master sets and

@@ -595,8 +595,8 @@ fn a_model_exchange_component_runs_as_co_simulation_or_is_refused_by_name() {
 }
 
 /// Mistakes in naming the plant's ports and parameters on the command line are errors that
-/// name the mistake and what there is, never a run on something else: a mistyped top
-/// connector, `--velocity` without the mapping it belongs to, substeps out of range or for one
+/// name the mistake and what there is, before anything runs and never a run on something else:
+/// a mistyped top connector or one inside a component, `--velocity` without the mapping it belongs to, substeps out of range or for one
 /// FMU, a component's parameter by its bare name, a value with a unit, a loop too short for the
 /// max-error window.
 #[test]
@@ -624,7 +624,19 @@ fn mistaken_plant_flags_are_errors_that_say_what_there_is() {
         assert!(!out.status.success(), "{args:?} ran:\n{text}");
         text
     };
-    let cases: [(Vec<&str>, &str); 8] = [
+    let cases: [(Vec<&str>, &str); 9] = [
+        (
+            vec![
+                "identify",
+                "--plant",
+                system,
+                "--input",
+                "command",
+                "--position",
+                "servo.hydraulic.thetaa",
+            ],
+            "component servo.hydraulic: its FMU has no variable `thetaa` (read as servo.hydraulic.thetaa); its inputs: u, F_ext",
+        ),
         (
             vec!["identify", "--ssd", "mapping.ssd", "--velocity", "omega"],
             "give the mapping either as --ssd or as --input/--position/--velocity, not both",
