@@ -605,15 +605,19 @@ fn mistaken_plant_flags_are_errors_that_say_what_there_is() {
     fixture(&dir);
     let (system, fmu) = (dir.to_str().unwrap(), plant_fmu());
     let fmu = fmu.to_str().unwrap();
-    let mapped = [
-        "identify",
-        "--plant",
-        system,
-        "--input",
-        "command",
-        "--position",
-        "angle",
-    ];
+    // identify on the wrapped plant with `position` as its position.
+    let at = |position: &'static str| {
+        vec![
+            "identify",
+            "--plant",
+            system,
+            "--input",
+            "command",
+            "--position",
+            position,
+        ]
+    };
+    let mapped = at("angle");
     let refused = |args: &[&str]| -> String {
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_closed-loop"))
             .args(args)
@@ -626,15 +630,7 @@ fn mistaken_plant_flags_are_errors_that_say_what_there_is() {
     };
     let cases: [(Vec<&str>, &str); 9] = [
         (
-            vec![
-                "identify",
-                "--plant",
-                system,
-                "--input",
-                "command",
-                "--position",
-                "servo.hydraulic.thetaa",
-            ],
+            at("servo.hydraulic.thetaa"),
             "component servo.hydraulic: its FMU has no variable `thetaa` (read as servo.hydraulic.thetaa); its inputs: u, F_ext",
         ),
         (
@@ -642,15 +638,7 @@ fn mistaken_plant_flags_are_errors_that_say_what_there_is() {
             "give the mapping either as --ssd or as --input/--position/--velocity, not both",
         ),
         (
-            vec![
-                "identify",
-                "--plant",
-                system,
-                "--input",
-                "command",
-                "--position",
-                "angel",
-            ],
+            at("angel"),
             "the top system has no connector `angel`; it has: command, angle, rate",
         ),
         (
