@@ -351,7 +351,7 @@ fn unused_lines(root: &Node, unused: &Unused, d: &ModelDescription) -> Vec<Strin
     {
         if i.needs_execution_tool {
             lines.push(format!(
-                "needsExecutionTool=\"true\" of {}: the master starts no tool, so the FMU runs only where the one it needs is reachable (a pythonfmu FMU: its Python's libpython in the process, see LD_PRELOAD in the README)",
+                "needsExecutionTool=\"true\" of {}: the importer starts no tool, so the FMU runs only where the one it needs is reachable (an FMU that embeds Python needs that Python's libpython in the process, e.g. through LD_PRELOAD)",
                 i.model_identifier
             ));
         }

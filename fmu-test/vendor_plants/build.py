@@ -45,15 +45,22 @@ def build_fmu(script, out):
     return out / script.replace(".py", ".fmu")
 
 
-def build_system(name, out):
-    """The system folder out/name/ and the archive out/name.ssp; returns (folder, archive)."""
-    out = Path(out)
+def fresh_folder(name, out):
+    """out/name/ emptied, with HERE/name's SystemStructure.ssd and an empty resources/;
+    returns (folder, resources)."""
     folder = out / name
     if folder.exists():
         shutil.rmtree(folder)
     resources = folder / "resources"
     resources.mkdir(parents=True)
     shutil.copy(HERE / name / "SystemStructure.ssd", folder / "SystemStructure.ssd")
+    return folder, resources
+
+
+def build_system(name, out):
+    """The system folder out/name/ and the archive out/name.ssp; returns (folder, archive)."""
+    out = Path(out)
+    folder, resources = fresh_folder(name, out)
     for ssv in sorted((HERE / name).glob("*.ssv")):
         shutil.copy(ssv, resources / ssv.name)
     for script in SYSTEMS[name]:
@@ -76,12 +83,7 @@ def build_wrapper(name, out, fmu_dir=None):
     out = Path(out)
     system, fmus = WRAPPERS[name]
     fmu_dir = Path(fmu_dir) if fmu_dir else default_out().parent.parent / "fmu"
-    folder = out / name
-    if folder.exists():
-        shutil.rmtree(folder)
-    resources = folder / "resources"
-    resources.mkdir(parents=True)
-    shutil.copy(HERE / name / "SystemStructure.ssd", folder / "SystemStructure.ssd")
+    folder, resources = fresh_folder(name, out)
     _, system_archive = build_system(system, out)
     shutil.copy(system_archive, resources / system_archive.name)
     for fmu in fmus:

@@ -144,16 +144,22 @@ impl PlantArgs {
         for line in &notes {
             println!("{line}");
         }
+        self.plant(model, mapping)
+    }
+
+    /// The plant with its variables, this command line's step, the mapping checked and the
+    /// parameters typed.
+    fn plant(&self, model: Box<dyn PlantModel>, mapping: Mapping) -> Result<Plant> {
         let vars = model.variables();
-        Ok(Plant {
+        Plant {
             params: Vec::new(),
             h: self.step()?,
             input_range: "the plant input's declared range through the mapping".to_string(),
             model,
             vars,
             mapping,
-        })
-        .and_then(Plant::checked)
+        }
+        .checked()
     }
 
     /// A wrapper says where the controller plugs in: the flags that say it too are refused,
@@ -190,17 +196,7 @@ impl PlantArgs {
         for line in wrapper.notes.iter().chain(&system.summary()) {
             println!("{line}");
         }
-        let model: Box<dyn PlantModel> = Box::new(system);
-        let vars = model.variables();
-        Plant {
-            params: Vec::new(),
-            h: self.step()?,
-            input_range: "the plant input's declared range through the mapping".to_string(),
-            model,
-            vars,
-            mapping,
-        }
-        .checked()
+        self.plant(Box::new(system), mapping)
     }
 
     /// `--substeps N`, 1 when absent; as a study's `substeps`, a whole number 1..=1000.
