@@ -1,7 +1,7 @@
-"""Every command the README shows in a shell block is run: here, as written (placeholders filled
-in), or by the test named beside it, which must still contain what shows it runs that command.
-A command added to the README without a runner fails this test; so does a runner that went
-away. The benchmarks' commands are run by `cargo xtask bench` (xtask/src/bench.rs)."""
+"""Every command the README shows in a shell block, and every command of the docs/ pages the
+README links, is run: here, as written (placeholders filled in), or by the test named beside it,
+which must still contain what shows it runs that command. A command added to a page without a
+runner fails this test; so does a runner that went away. The benchmarks' commands are run by `cargo xtask bench` (xtask/src/bench.rs)."""
 import os
 import re
 import subprocess
@@ -13,6 +13,15 @@ import pytest
 from loop_helpers import ROOT, fmu_path
 
 README = os.path.join(ROOT, "README.md")
+
+
+def linked_pages(readme_text):
+    """The docs/ pages the README links, in the order it first links them."""
+    pages = []
+    for target in re.findall(r"\]\((docs/[^)#]+\.md)", readme_text):
+        if target not in pages:
+            pages.append(target)
+    return pages
 
 
 def shell_commands(text):
@@ -98,9 +107,11 @@ def as_shown(prepare):
     line for any text (a folder of this machine), and the wall time of a run is not compared."""
     def check(command, tmp_path):
         cwd = prepare()
-        shown = [l for l in shown_output(README_TEXT, command)
+        page, text = next(((p, t) for p, t in PAGES.items() if shown_output(t, command)),
+                          ("README.md", ""))
+        shown = [l for l in shown_output(text, command)
                  if l.strip() != "..." and "simulated in" not in l]
-        assert len(shown) >= 5, f"{command}: the README shows no output under it"
+        assert len(shown) >= 5, f"{command}: no page shows output under it"
         try:
             out = run(command.replace(".../libpython3.11.so.1.0", libpython()), tmp_path, cwd=cwd)
         finally:
@@ -111,7 +122,7 @@ def as_shown(prepare):
         for line in shown:
             pattern = re.compile(".*".join(re.escape(part) for part in line.split("...")))
             assert any(pattern.fullmatch(p) for p in printed), \
-                f"{command}: the README shows\n{line}\nand the run printed (in order) no such line:\n{out}"
+                f"{command}: {page} shows\n{line}\nand the run printed (in order) no such line:\n{out}"
     return check
 
 
@@ -182,7 +193,17 @@ def runner(command):
 
 
 README_TEXT = open(README, encoding="utf-8").read()
-COMMANDS = shell_commands(README_TEXT)
+PAGES = {"README.md": README_TEXT}
+for _page in linked_pages(README_TEXT):
+    with open(os.path.join(ROOT, _page), encoding="utf-8") as _f:
+        PAGES[_page] = _f.read()
+COMMANDS = list(dict.fromkeys(c for text in PAGES.values() for c in shell_commands(text)))
+
+
+def test_the_readme_links_every_docs_page():
+    """A page in docs/ that the landing page does not link is a page no reader finds."""
+    pages = sorted(f"docs/{f}" for f in os.listdir(os.path.join(ROOT, "docs")) if f.endswith(".md"))
+    assert [p for p in pages if p not in PAGES] == []
 
 
 def test_the_readme_shows_commands_and_each_has_a_runner():
