@@ -126,6 +126,20 @@ def as_shown(prepare):
     return check
 
 
+def run_own_plant(command, tmp_path):
+    """identify and loop on the shipped plant, in the order the README shows them (loop reads
+    identify's controller.ssv)."""
+    try:
+        for c in COMMANDS:
+            if c.startswith(("cargo xtask identify --plant target/fmu/", "cargo xtask loop --plant target/fmu/")):
+                run(c, tmp_path)
+            if c == command:
+                break
+    finally:
+        subprocess.run(["cargo", "run", "--quiet", "-p", "xtask", "--", "fmu"], cwd=ROOT,
+                       check=True, capture_output=True)
+
+
 def vendor_build():
     return os.path.join(os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")),
                         "vendor-plants", "build")
@@ -176,6 +190,7 @@ RUNNERS = [
     (r"^cargo xtask study studies/beta_mass\.toml ", evidence("benches/study.py", "beta_mass.toml")),
     (r"^cargo xtask study \S+ --out \S+ --scheduler ", evidence("fmu-test/test_study.py", "--scheduler")),
     (r"^cargo xtask study \S+ --out \S+( --workers \d+)?$", run_study),
+    (r"^cargo xtask (identify|loop) --plant target/fmu/", run_own_plant),
     (r"^UPDATE_GOLDEN=1 cargo test ", evidence("devtools/src/golden.rs", "UPDATE_GOLDEN")),
     (r"^LD_PRELOAD=\S+ cargo xtask loop --plant VendorCylinder\.fmu ", as_shown(build_vendor_cylinder)),
     (r"^LD_PRELOAD=\S+ cargo xtask loop --plant target/vendor-plants/build/valve_cylinder\.ssp ",
