@@ -14,6 +14,9 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# The components of the shipped loops (xtask/src/ssp.rs: CONTROLLER, PLANT).
+SSP_CONTROLLER = "tsmcspo"
+SSP_PLANT = "servo"
 DEG = 180.0 / np.pi
 _packed = False
 

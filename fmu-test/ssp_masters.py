@@ -8,9 +8,10 @@ returns an error, and a test must report that as a failure, not die with it.
 
 Each runs 40 s (or --t-end) at h = 2 ms and writes, per step k, the controller's `e`
 (theta - theta_d at its sample t_k), `u` and `theta_d`, and the plant's `theta` (of the
-component `--plant`, default `plant`), as the master reports them after its step k. `--integer controller.controller=1` sets an Integer through the
-master's own API before initialization: libcosim `integer_initial_value`, Ecos `set_integer`
-(Ecos addresses variables as `component::name`)."""
+component `--plant`, default `servo`), as the master reports them after its step k, under the
+shipped loops' component names (`tsmcspo`, `servo`). `--integer tsmcspo.controller=1` sets an
+Integer through the master's own API before initialization: libcosim `integer_initial_value`,
+Ecos `set_integer` (Ecos addresses variables as `component::name`)."""
 import argparse
 import os
 import sys
@@ -19,14 +20,16 @@ import zipfile
 
 import numpy as np
 
+from loop_helpers import SSP_CONTROLLER as CONTROLLER, SSP_PLANT as PLANT
+
 H = 0.002
 
 
 def observed(plant):
-    return [("controller", "e"), ("controller", "u"), ("controller", "theta_d"), (plant, "theta")]
+    return [(CONTROLLER, "e"), (CONTROLLER, "u"), (CONTROLLER, "theta_d"), (plant, "theta")]
 
 
-def libcosim(ssp, integers, t_end, h, plant="plant"):
+def libcosim(ssp, integers, t_end, h, plant=PLANT):
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimObserver import CosimObserver
 
@@ -38,7 +41,7 @@ def libcosim(ssp, integers, t_end, h, plant="plant"):
                                                  step_size=int(round(h * 1e9)))
         observer = CosimObserver.create_last_value()
         execution.add_observer(observer)
-        components = {"controller", plant} | {name.split(".", 1)[0] for name, _ in integers}
+        components = {CONTROLLER, plant} | {name.split(".", 1)[0] for name, _ in integers}
         index = {c: execution.slave_index_from_instance_name(c) for c in components}
         refs = {c: {v.name.decode(): v.reference for v in execution.slave_variables(i)}
                 for c, i in index.items()}
@@ -54,7 +57,7 @@ def libcosim(ssp, integers, t_end, h, plant="plant"):
         return out
 
 
-def ecos_run(sim, integers, t_end, h, parameter_set, plant="plant"):
+def ecos_run(sim, integers, t_end, h, parameter_set, plant=PLANT):
     for name, value in integers:
         component, variable = name.split(".", 1)
         sim.set_integer(f"{component}::{variable}", value)
@@ -69,7 +72,7 @@ def ecos_run(sim, integers, t_end, h, parameter_set, plant="plant"):
     return out
 
 
-def ecos(ssp, integers, t_end, h, parameter_set, plant="plant"):
+def ecos(ssp, integers, t_end, h, parameter_set, plant=PLANT):
     from ecospy import EcosSimulation
 
     sim = EcosSimulation(step_size=h, ssp_path=ssp)
@@ -80,15 +83,16 @@ def ecos(ssp, integers, t_end, h, parameter_set, plant="plant"):
 
 
 def ecos_fmus(controller, plant, integers, t_end, h):
-    """The loop of INTERFACE.md built with Ecos's own structure API (any FMI version)."""
+    """The loop of INTERFACE.md built with Ecos's own structure API (any FMI version), its
+    components named as in the shipped loop."""
     from ecospy import EcosSimulation, EcosSimulationStructure
 
     structure = EcosSimulationStructure()
-    structure.add_model("controller", controller)
-    structure.add_model("plant", plant)
-    for source, sink in [("plant::theta", "controller::theta"), ("plant::omega", "controller::omega"),
-                         ("controller::u", "plant::u")]:
-        structure.make_real_connection(source, sink)
+    structure.add_model(CONTROLLER, controller)
+    structure.add_model(PLANT, plant)
+    for source, sink in [("theta", "theta"), ("omega", "omega")]:
+        structure.make_real_connection(f"{PLANT}::{source}", f"{CONTROLLER}::{sink}")
+    structure.make_real_connection(f"{CONTROLLER}::u", f"{PLANT}::u")
     sim = EcosSimulation(step_size=h, structure=structure)
     try:
         return ecos_run(sim, integers, t_end, h, None)
@@ -104,7 +108,7 @@ def main(argv):
     ap.add_argument("--parameter-set")
     ap.add_argument("--out", required=True)
     ap.add_argument("--t-end", type=float, default=40.0)
-    ap.add_argument("--plant", default="plant", help="the component whose theta is observed")
+    ap.add_argument("--plant", default=PLANT, help="the component whose theta is observed")
     a = ap.parse_args(argv)
     integers = [(s.split("=")[0], int(s.split("=")[1])) for s in a.integer]
     inputs = a.paths

@@ -17,8 +17,8 @@ import pytest
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
 
-from loop_helpers import (Slave, fmu_path, metrics, native_identify, native_run, script_loop, section4,
-                          section5, theta_start)
+from loop_helpers import (SSP_CONTROLLER, SSP_PLANT, Slave, fmu_path, metrics, native_identify, native_run,
+                          script_loop, section4, section5, theta_start)
 
 SSP = "hydraulic_servo_tsmcspo.ssp"
 
@@ -48,9 +48,9 @@ def test_script_loop_matches_native_master_nonlinear():
 def jacobi_loop(params, h, t_end):
     """fmpy.ssp's stepping, call for call: connectors start at 0, both FMUs step with the
     connector values of the previous step, time accumulates."""
-    c = Slave("tsmcspo.fmu", "controller")
-    p = Slave("hydraulic_servo.fmu", "plant")
-    for s, prefix in [(c, "controller."), (p, "plant.")]:
+    c = Slave("tsmcspo.fmu", SSP_CONTROLLER)
+    p = Slave("hydraulic_servo.fmu", SSP_PLANT)
+    for s, prefix in [(c, f"{SSP_CONTROLLER}."), (p, f"{SSP_PLANT}.")]:
         s.fmu.setupExperiment(startTime=0.0)
         for name, value in params.items():
             if name.startswith(prefix):
@@ -87,18 +87,19 @@ def test_ssp_in_fmpy_matches_the_script_loop():
                 prefixed.append(Parameter(name=f"{component.name}.{q.name}", type=q.type, value=q.value))
     pset = ParameterSet(name="section4_tsmcspo", parameters=prefixed)
     params = {q.name: q.value for q in pset.parameters}
-    assert params == {"controller.controller": "4", "controller.reference": "1", "plant.model": "1"}
+    assert params == {f"{SSP_CONTROLLER}.controller": "4", f"{SSP_CONTROLLER}.reference": "1",
+                      f"{SSP_PLANT}.model": "1"}
     h, t_end = 0.002, 10.0
     r = simulate_ssp(path, stop_time=t_end, step_size=h, parameter_set=pset)
     ref = jacobi_loop(params, h, t_end)
     assert len(r) == len(ref["time"])
-    for ssp_name, name in [("plant.theta", "theta"), ("controller.u", "u"),
-                           ("controller.theta_d", "theta_d")]:
+    for ssp_name, name in [(f"{SSP_PLANT}.theta", "theta"), (f"{SSP_CONTROLLER}.u", "u"),
+                           (f"{SSP_CONTROLLER}.theta_d", "theta_d")]:
         d = np.max(np.abs(r[ssp_name] - ref[name]))
         assert d <= 1e-9, (ssp_name, d)
     # The Jacobi coupling (one step of delay on u) still tracks: within a few times the native
     # master's TSMCSPO error.
-    e = np.rad2deg(r["plant.theta"] - r["controller.theta_d"])
+    e = np.rad2deg(r[f"{SSP_PLANT}.theta"] - r[f"{SSP_CONTROLLER}.theta_d"])
     assert np.max(np.abs(e[r["time"] >= 1.0])) < 0.05
 
 

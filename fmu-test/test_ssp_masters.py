@@ -19,7 +19,8 @@ import tempfile
 import numpy as np
 import pytest
 
-from loop_helpers import LAWS, fmu_path, metrics, native_run, target_dir
+from loop_helpers import LAWS, SSP_CONTROLLER as CONTROLLER, SSP_PLANT as PLANT, fmu_path, metrics, native_run, \
+    target_dir
 
 SSP = "hydraulic_servo_tsmcspo.ssp"
 PARAMETER_SET = "section4_tsmcspo"
@@ -64,7 +65,7 @@ def gauss_seidel():
 
 
 def compare(master, run, native, law):
-    e = run["controller.e"]
+    e = run[f"{CONTROLLER}.e"]
     assert len(e) == len(native["e"]) == 20000
     # The same calls in the same order: the same error, step for step.
     d = np.max(np.abs(e - native["e"]))
@@ -73,7 +74,7 @@ def compare(master, run, native, law):
           f"steady state {m['steady_state']:.6f} deg")
     assert d <= 1e-9, (master, law, d)
     # The plant moves: the bindings (or the master's own setter) took effect.
-    assert np.max(np.abs(run["plant.theta"])) > 0.1, "the loop did not move: parameters not applied"
+    assert np.max(np.abs(run[f"{PLANT}.theta"])) > 0.1, "the loop did not move: parameters not applied"
     return m
 
 
@@ -96,8 +97,8 @@ def check_table2(m, law, gauss_seidel):
 
 def section4(law):
     """The Section 4 selectors, through a master's own Integer setter."""
-    return ["--integer", f"controller.controller={LAWS[law]}", "--integer", "controller.reference=1",
-            "--integer", "plant.model=1"]
+    return ["--integer", f"{CONTROLLER}.controller={LAWS[law]}", "--integer", f"{CONTROLLER}.reference=1",
+            "--integer", f"{PLANT}.model=1"]
 
 
 def test_libcosim_runs_the_shipped_ssp_with_its_bindings(jacobi, gauss_seidel):
@@ -107,7 +108,7 @@ def test_libcosim_runs_the_shipped_ssp_with_its_bindings(jacobi, gauss_seidel):
 
 def test_libcosim_sets_the_law_through_integer_initial_value(jacobi, gauss_seidel):
     # Over the SSP's bindings: the law alone.
-    run = in_child("libcosim", fmu_path(SSP), "--integer", f"controller.controller={LAWS['SMC']}")
+    run = in_child("libcosim", fmu_path(SSP), "--integer", f"{CONTROLLER}.controller={LAWS['SMC']}")
     check_table2(compare("libcosim", run, jacobi["SMC"], "SMC"), "SMC", gauss_seidel)
 
 
@@ -118,7 +119,7 @@ def test_ecos_runs_the_shipped_ssp_with_its_bindings(jacobi, gauss_seidel):
 
 def test_ecos_applies_no_binding_unless_init_names_the_set():
     run = in_child("ecos", fmu_path(SSP), "--t-end", "2")
-    assert np.max(np.abs(run["plant.theta"])) == 0.0, "Ecos applied a binding init did not name"
+    assert np.max(np.abs(run[f"{PLANT}.theta"])) == 0.0, "Ecos applied a binding init did not name"
 
 
 def test_ecos_sets_the_law_through_set_integer(jacobi, gauss_seidel):
@@ -141,25 +142,25 @@ SPLIT_LOOP = "hydraulic_servo_split_tsmcspo.ssp"
 def test_the_loop_on_the_split_plant_tracks_as_on_the_one_fmu_plant(master):
     """The shipped loop on the plant as its valve and cylinder FMUs (hydraulic_servo_split_tsmcspo.ssp,
     its bindings: TSMCSPO, the Figure 6 reference) against the shipped loop on the nonlinear
-    one-FMU plant (`plant.model` = 2), in the same master: both masters step every component
+    one-FMU plant (`servo.model` = 2), in the same master: both masters step every component
     in parallel (Jacobi), so the split adds a step of delay at the seam, in both directions; the
     max error 1-25 s stays within 1.25x (observed: libcosim 1.13x, Ecos 1.17x; the controller's
     defaults, not tuned to the nonlinear plant, chatter)."""
-    nonlinear = ["--integer", "plant.model=2"]
+    nonlinear = ["--integer", f"{PLANT}.model=2"]
     if master == "libcosim":
         one = in_child("libcosim", fmu_path(SSP), *nonlinear)
         split = in_child("libcosim", fmu_path(SPLIT_LOOP), "--plant", "cylinder")
     else:
         # Ecos applies a set only when init names it, and then after set_integer: the selectors
         # of the one-FMU loop through set_integer alone.
-        one = in_child("ecos", fmu_path(SSP), "--integer", f"controller.controller={LAWS['TSMCSPO']}",
-                       "--integer", "controller.reference=1", *nonlinear)
+        one = in_child("ecos", fmu_path(SSP), "--integer", f"{CONTROLLER}.controller={LAWS['TSMCSPO']}",
+                       "--integer", f"{CONTROLLER}.reference=1", *nonlinear)
         split = in_child("ecos", fmu_path(SPLIT_LOOP), "--parameter-set", PARAMETER_SET,
                          "--plant", "cylinder")
-    m_one = metrics(t_axis(len(one["controller.e"])), one["controller.e"])
-    m_split = metrics(t_axis(len(split["controller.e"])), split["controller.e"])
+    m_one = metrics(t_axis(len(one[f"{CONTROLLER}.e"])), one[f"{CONTROLLER}.e"])
+    m_split = metrics(t_axis(len(split[f"{CONTROLLER}.e"])), split[f"{CONTROLLER}.e"])
     print(f"{master}: max error 1-25 s {m_split['max_error']:.4f} deg on the split plant, "
           f"{m_one['max_error']:.4f} deg on the one FMU")
-    assert np.ptp(split["cylinder.theta"]) > 0.5 and np.ptp(one["plant.theta"]) > 0.5
+    assert np.ptp(split["cylinder.theta"]) > 0.5 and np.ptp(one[f"{PLANT}.theta"]) > 0.5
     assert m_split["max_error"] <= 1.25 * m_one["max_error"], (m_split, m_one)
-    assert np.max(np.abs(split["cylinder.theta"] - one["plant.theta"])) < 0.05
+    assert np.max(np.abs(split["cylinder.theta"] - one[f"{PLANT}.theta"])) < 0.05

@@ -7,8 +7,8 @@
 //! │                                           component's Section 4 parameters as its inline
 //! │                                           ParameterBinding
 //! └── resources/
-//!     ├── tsmcspo.fmu                         component `controller`
-//!     └── hydraulic_servo.fmu                 component `plant`
+//!     ├── tsmcspo.fmu                         component `tsmcspo`
+//!     └── hydraulic_servo.fmu                 component `servo`
 //!
 //! target/fmu/hydraulic_servo_split.ssp        the plant as two FMUs (system `hydraulic_servo`)
 //! ├── SystemStructure.ssd                     system connectors u [V] in, theta [rad],
@@ -19,17 +19,24 @@
 //!     └── hydraulic_servo_cylinder.fmu        component `cylinder`
 //!
 //! target/fmu/hydraulic_servo_split_tsmcspo.ssp   the loop on the split plant, flat (system
-//!                                                `loop`: controller, valve, cylinder), for
+//!                                                `loop`: tsmcspo, valve, cylinder), for
 //!                                                SSP masters that read no nested systems
 //! ```
 //!
-//! The loop's connections (INTERFACE.md): plant.theta → controller.theta, plant.omega →
-//! controller.omega, controller.u → plant.u. The parameter set `section4_tsmcspo` is the paper's
+//! The loop's connections (INTERFACE.md): servo.theta → tsmcspo.theta, servo.omega →
+//! tsmcspo.omega, tsmcspo.u → servo.u. The parameter set `section4_tsmcspo` is the paper's
 //! Section 4 with TSMCSPO: the reduced plant (`model` = 1) and the built-in Figure 6 reference
 //! (`reference` = 1). Each component carries its own part as a ParameterBinding on the
 //! component, named without the component prefix: the placement OSP libcosim and Ecos apply
-//! (both ignore system-level bindings named `controller.reference`; SSP allows either). The
+//! (both ignore system-level bindings named `tsmcspo.reference`; SSP allows either). The
 //! selectors are Integer variables, given as `ssv:Integer`.
+//!
+//! OMSimulator's Python front end resolves a binding's name against the component's path
+//! (`model.root.tsmcspo`): a declared connector of that name is found as it is; any other name
+//! loses each segment that equals a segment of the path. So the components are named after no
+//! variable (a component `controller` turned its selector `controller` into the component
+//! itself), and every bound parameter is also declared as a `parameter` connector of its
+//! component (the plant's `model` is otherwise dropped as OMSimulator's own top level).
 //!
 //! What a user of each master does with the loop (docs/loop.md): libcosim applies the bindings
 //! by itself; Ecos applies them when `init(parameter_set="section4_tsmcspo")` names the set;
@@ -84,6 +91,13 @@ pub struct Archive {
     stop_time: Option<&'static str>,
 }
 
+/// The controller's component in the loops: named after no variable of its FMU (nor of the
+/// plant's), so OMSimulator resolves the selector `controller` to the variable.
+pub const CONTROLLER: &str = "tsmcspo";
+
+/// The one-FMU plant's component in [`LOOP`].
+pub const PLANT: &str = "servo";
+
 /// The closed loop of Section 4.
 pub const LOOP: Archive = Archive {
     file: "hydraulic_servo_tsmcspo.ssp",
@@ -93,7 +107,7 @@ pub const LOOP: Archive = Archive {
     connectors: &[],
     components: &[
         (
-            "controller",
+            CONTROLLER,
             "tsmcspo.fmu",
             &[
                 ("theta", "input", ""),
@@ -104,7 +118,7 @@ pub const LOOP: Archive = Archive {
             ],
         ),
         (
-            "plant",
+            PLANT,
             "hydraulic_servo.fmu",
             &[
                 ("u", "input", ""),
@@ -115,16 +129,16 @@ pub const LOOP: Archive = Archive {
         ),
     ],
     connections: &[
-        ("plant", "theta", "controller", "theta"),
-        ("plant", "omega", "controller", "omega"),
-        ("controller", "u", "plant", "u"),
+        (PLANT, "theta", CONTROLLER, "theta"),
+        (PLANT, "omega", CONTROLLER, "omega"),
+        (CONTROLLER, "u", PLANT, "u"),
     ],
     parameters: Some((
         PARAMETER_SET,
         &[
-            ("controller", "controller", 4),
-            ("controller", "reference", 1),
-            ("plant", "model", 1),
+            (CONTROLLER, "controller", 4),
+            (CONTROLLER, "reference", 1),
+            (PLANT, "model", 1),
         ],
     )),
     units: &[],
@@ -218,7 +232,7 @@ pub const SPLIT_LOOP: Archive = Archive {
     connectors: &[],
     components: &[
         (
-            "controller",
+            CONTROLLER,
             "tsmcspo.fmu",
             &[
                 ("theta", "input", "rad"),
@@ -231,20 +245,17 @@ pub const SPLIT_LOOP: Archive = Archive {
         CYLINDER,
     ],
     connections: &[
-        ("controller", "u", "valve", "u"),
+        (CONTROLLER, "u", "valve", "u"),
         SEAM[0],
         SEAM[1],
         SEAM[2],
         SEAM[3],
-        ("cylinder", "theta", "controller", "theta"),
-        ("cylinder", "omega", "controller", "omega"),
+        ("cylinder", "theta", CONTROLLER, "theta"),
+        ("cylinder", "omega", CONTROLLER, "omega"),
     ],
     parameters: Some((
         PARAMETER_SET,
-        &[
-            ("controller", "controller", 4),
-            ("controller", "reference", 1),
-        ],
+        &[(CONTROLLER, "controller", 4), (CONTROLLER, "reference", 1)],
     )),
     units: SPLIT_UNITS,
     stop_time: Some("40.0"),
@@ -262,23 +273,31 @@ fn start<'a>(name: &'a str, attrs: &[(&'a str, &'a str)]) -> BytesStart<'a> {
     e
 }
 
-/// `ssd:Connectors` with each connector's `ssc:Real` (and its unit).
-fn connectors(w: &mut Writer<Vec<u8>>, connectors: &[Connector]) -> Result {
-    if connectors.is_empty() {
+/// `ssd:Connectors`: each connector with its `ssc:Real` (and its unit), then each bound
+/// parameter in `bound` as a `parameter` connector with its `ssc:Integer` (the name under which
+/// OMSimulator finds a binding as it is written).
+fn connectors(w: &mut Writer<Vec<u8>>, connectors: &[Connector], bound: &[&str]) -> Result {
+    if connectors.is_empty() && bound.is_empty() {
         return Ok(());
     }
     w.write_event(Event::Start(BytesStart::new("ssd:Connectors")))?;
-    for (name, kind, unit) in connectors {
-        w.write_event(Event::Start(start(
-            "ssd:Connector",
-            &[("name", name), ("kind", kind)],
-        )))?;
+    let reals = connectors.iter().map(|(name, kind, unit)| {
         let real = if unit.is_empty() {
             start("ssc:Real", &[])
         } else {
             start("ssc:Real", &[("unit", unit)])
         };
-        w.write_event(Event::Empty(real))?;
+        (*name, *kind, real)
+    });
+    let integers = bound
+        .iter()
+        .map(|name| (*name, "parameter", start("ssc:Integer", &[])));
+    for (name, kind, value_type) in reals.chain(integers) {
+        w.write_event(Event::Start(start(
+            "ssd:Connector",
+            &[("name", name), ("kind", kind)],
+        )))?;
+        w.write_event(Event::Empty(value_type))?;
         w.write_event(Event::End(BytesEnd::new("ssd:Connector")))?;
     }
     w.write_event(Event::End(BytesEnd::new("ssd:Connectors")))?;
@@ -314,7 +333,7 @@ impl Archive {
             "ssd:System",
             &[("name", self.system), ("description", self.description)],
         )))?;
-        connectors(&mut w, self.connectors)?;
+        connectors(&mut w, self.connectors, &[])?;
         w.write_event(Event::Start(BytesStart::new("ssd:Elements")))?;
         for (name, fmu, own) in self.components {
             let source = format!("resources/{fmu}");
@@ -326,7 +345,8 @@ impl Archive {
                     ("source", &source),
                 ],
             )))?;
-            connectors(&mut w, own)?;
+            let bound: Vec<&str> = self.bound(name).map(|(_, n, _)| *n).collect();
+            connectors(&mut w, own, &bound)?;
             self.parameter_binding(&mut w, name)?;
             w.write_event(Event::End(BytesEnd::new("ssd:Component")))?;
         }
@@ -367,16 +387,22 @@ impl Archive {
         Ok(String::from_utf8(bytes)?)
     }
 
+    /// The component's part of the parameter set: (component, variable, value).
+    fn bound<'a>(
+        &self,
+        component: &'a str,
+    ) -> impl Iterator<Item = &'static (&'static str, &'static str, i32)> + 'a {
+        let parameters = self.parameters.map_or(&[][..], |(_, p)| p);
+        parameters.iter().filter(move |(c, ..)| *c == component)
+    }
+
     /// The component's part of the parameter set, as its inline ParameterBinding (after its
     /// Connectors, as SSP 1.0 orders them), the names without the component prefix.
     fn parameter_binding(&self, w: &mut Writer<Vec<u8>>, component: &str) -> Result {
-        let Some((set, parameters)) = self.parameters else {
+        let Some((set, _)) = self.parameters else {
             return Ok(());
         };
-        let own: Vec<_> = parameters
-            .iter()
-            .filter(|(c, ..)| *c == component)
-            .collect();
+        let own: Vec<_> = self.bound(component).collect();
         if own.is_empty() {
             return Ok(());
         }
@@ -553,36 +579,49 @@ mod tests {
     }
 
     #[test]
-    fn parameters_are_bound_on_their_component_without_its_prefix() {
-        let xml = LOOP.system_structure().unwrap();
-        let mut reader = quick_xml::Reader::from_str(&xml);
-        let (mut component, mut bound) = (None, Vec::new());
-        loop {
-            match reader.read_event().unwrap() {
-                Event::Start(e) if e.name().as_ref() == b"ssd:Component" => {
-                    let name = e.try_get_attribute("name").unwrap().unwrap();
-                    component = Some(String::from_utf8(name.value.to_vec()).unwrap());
+    fn parameters_are_bound_on_their_component_without_its_prefix_and_declared_as_its_connectors() {
+        let name_of = |e: &BytesStart| {
+            let name = e.try_get_attribute("name").unwrap().unwrap();
+            String::from_utf8(name.value.to_vec()).unwrap()
+        };
+        for archive in [&LOOP, &SPLIT_LOOP] {
+            let xml = archive.system_structure().unwrap();
+            let mut reader = quick_xml::Reader::from_str(&xml);
+            let (mut component, mut connector) = (None, None);
+            let (mut bound, mut declared) = (Vec::new(), Vec::new());
+            loop {
+                match reader.read_event().unwrap() {
+                    Event::Start(e) if e.name().as_ref() == b"ssd:Component" => {
+                        component = Some(name_of(&e));
+                    }
+                    Event::End(e) if e.name().as_ref() == b"ssd:Component" => component = None,
+                    Event::Start(e) if e.name().as_ref() == b"ssd:Connector" => {
+                        let kind = e.try_get_attribute("kind").unwrap().unwrap();
+                        connector = (kind.value.as_ref() == b"parameter").then(|| name_of(&e));
+                    }
+                    Event::Empty(e) if e.name().as_ref() == b"ssc:Integer" => {
+                        let name = connector
+                            .take()
+                            .expect("an Integer connector not a parameter");
+                        declared.push((component.clone().expect("outside a component"), name));
+                    }
+                    Event::Start(e) if e.name().as_ref() == b"ssv:Parameter" => {
+                        let name = component.clone().expect("a binding outside a component");
+                        bound.push((name, name_of(&e)));
+                    }
+                    Event::Eof => break,
+                    _ => {}
                 }
-                Event::End(e) if e.name().as_ref() == b"ssd:Component" => component = None,
-                Event::Start(e) if e.name().as_ref() == b"ssv:Parameter" => {
-                    let name = e.try_get_attribute("name").unwrap().unwrap();
-                    let name = String::from_utf8(name.value.to_vec()).unwrap();
-                    bound.push((
-                        component.clone().expect("a binding outside a component"),
-                        name,
-                    ));
-                }
-                Event::Eof => break,
-                _ => {}
             }
+            let expected: Vec<_> = archive
+                .parameters
+                .unwrap()
+                .1
+                .iter()
+                .map(|(c, n, _)| (c.to_string(), n.to_string()))
+                .collect();
+            assert_eq!(bound, expected, "{}", archive.file);
+            assert_eq!(declared, expected, "{}", archive.file);
         }
-        let expected: Vec<_> = LOOP
-            .parameters
-            .unwrap()
-            .1
-            .iter()
-            .map(|(c, n, _)| (c.to_string(), n.to_string()))
-            .collect();
-        assert_eq!(bound, expected);
     }
 }
