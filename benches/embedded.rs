@@ -6,7 +6,7 @@
 
 use closed_loop::replay::record;
 use closed_loop::scenarios::section4;
-use closed_loop::{Fmu, Value, fmu_dir};
+use closed_loop::{Fmu, Value};
 use devtools::firmware;
 use std::process::Command;
 
@@ -51,8 +51,8 @@ fn main() {
         "firmware {}: flash {flash} B, static RAM {ram} B (+ stack: the controller is 1 KiB of it)",
         elf.display()
     );
-    let controller = Fmu::load(&fmu_dir().join("tsmcspo.fmu")).unwrap();
-    let plant = Fmu::load(&fmu_dir().join("hydraulic_servo.fmu")).unwrap();
+    let controller = Fmu::load(&devtools::paths::packed_fmu("tsmcspo")).unwrap();
+    let plant = Fmu::load(&devtools::paths::packed_fmu("hydraulic_servo")).unwrap();
     let mut saturated = section4("TSMCSPO")
         .unwrap()
         .controller("u_max", Value::Real(15.0));

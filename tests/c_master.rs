@@ -68,7 +68,7 @@ fn work_dir() -> PathBuf {
         ("fmi3/hydraulic_servo", FMI3.2),
         ("fmi3/tsmcspo_clocked", FMI3_SE.1),
     ] {
-        extract(&devtools::paths::packed_fmu(fmu), &run.join(folder));
+        extract(&devtools::paths::portable_fmu(fmu), &run.join(folder));
     }
     run
 }

@@ -64,7 +64,7 @@ const FMI2_ME_FUNCTIONS: [&str; 10] = [
 /// The archive's file names, and its binary for `platform` ("linux64.so", "win64.dll")
 /// written to a temporary file.
 fn unpack_binary(name: &str, folder: &str, suffix: &str) -> (Vec<String>, std::path::PathBuf) {
-    let file = std::fs::File::open(devtools::paths::packed_fmu(name)).unwrap();
+    let file = std::fs::File::open(devtools::paths::portable_fmu(name)).unwrap();
     let mut archive = zip::ZipArchive::new(file).unwrap();
     let names: Vec<String> = archive.file_names().map(String::from).collect();
     let mut binary = Vec::new();
@@ -238,7 +238,7 @@ fn win64_binaries_export_fmi2_and_need_only_system_dlls() {
 
 #[test]
 fn documentation_lists_every_variable_with_its_unit() {
-    let file = std::fs::File::open(devtools::paths::packed_fmu("tsmcspo")).unwrap();
+    let file = std::fs::File::open(devtools::paths::portable_fmu("tsmcspo")).unwrap();
     let mut archive = zip::ZipArchive::new(file).unwrap();
     let mut html = String::new();
     archive
@@ -267,7 +267,7 @@ fn interface_document_names_every_variable_of_both_fmus() {
     let doc =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/INTERFACE.md")).unwrap();
     for name in ["tsmcspo", "hydraulic_servo"] {
-        let import = fmi_test_support::fmi2::import(&devtools::paths::packed_fmu(name));
+        let import = fmi_test_support::fmi2::import(&devtools::paths::portable_fmu(name));
         for v in &import.model_description().model_variables.variables {
             assert!(
                 doc.contains(&format!("`{}`", v.name)),
@@ -294,7 +294,7 @@ fn fmi3_archives_carry_the_fmi2_binaries_under_their_own_model_identifier() {
             .unwrap();
         bytes
     };
-    let fmi3_dir = devtools::paths::packed_fmu("tsmcspo")
+    let fmi3_dir = devtools::paths::portable_fmu("tsmcspo")
         .parent()
         .unwrap()
         .join("fmi3");
@@ -332,7 +332,7 @@ fn fmi3_archives_carry_the_fmi2_binaries_under_their_own_model_identifier() {
             xml.contains(&format!("<{interface} modelIdentifier=\"{name}\"")),
             "{name}: <{interface}> names the archive's binaries"
         );
-        let fmi2 = devtools::paths::packed_fmu(package);
+        let fmi2 = devtools::paths::portable_fmu(package);
         for (tuple, folder, suffix) in [
             ("x86_64-linux", "linux64", "so"),
             ("x86_64-windows", "win64", "dll"),

@@ -17,26 +17,59 @@ pub fn target_dir() -> PathBuf {
         .unwrap_or_else(|| workspace_root().join("target"))
 }
 
-/// Where `cargo xtask fmu` packs the FMUs.
+/// Where `cargo xtask fmu` packs the portable FMUs (a binary for every platform): the archives
+/// that ship. Nothing else writes here.
 pub fn fmu_dir() -> PathBuf {
     target_dir().join("fmu")
 }
 
-/// Packs the FMUs once per test binary by `cargo xtask fmu` (a build with nothing to do when
-/// nothing changed). A failed pack fails the test that asked.
+/// Where a host-only pack goes (`cargo xtask fmu --host`, and the demo, identify and loop that
+/// run it): this host's binary alone, for development. Kept apart from [`fmu_dir`] so that the
+/// archives there are always the portable ones.
+pub fn host_fmu_dir() -> PathBuf {
+    target_dir().join("fmu-host")
+}
+
+/// Which FMUs a test binary asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Pack {
+    /// This host's binary (`cargo xtask fmu --host`): what a test of the FMUs' behaviour needs.
+    Host,
+    /// Every platform (`cargo xtask fmu`): for the tests of the shipped archives themselves
+    /// (packaging, Wine, the platforms' binaries).
+    Portable,
+}
+
+impl Pack {
+    fn dir(self) -> PathBuf {
+        match self {
+            Pack::Host => host_fmu_dir(),
+            Pack::Portable => fmu_dir(),
+        }
+    }
+}
+
+/// Packs the FMUs once per test binary and kind by `cargo xtask fmu [--host]` (a build with
+/// nothing to do when nothing changed). A failed pack fails the test that asked.
 #[allow(clippy::panic)]
-fn pack_once() {
-    static PACKED: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
-    let packed = PACKED.get_or_init(|| {
+fn pack_once(pack: Pack) {
+    static HOST: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
+    static PORTABLE: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
+    let (once, args): (_, &[&str]) = match pack {
+        Pack::Host => (&HOST, &["fmu", "--host"]),
+        Pack::Portable => (&PORTABLE, &["fmu"]),
+    };
+    let packed = once.get_or_init(|| {
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         let status = std::process::Command::new(cargo)
             .current_dir(workspace_root())
-            .args(["run", "--quiet", "-p", "xtask", "--", "fmu"])
+            .args(["run", "--quiet", "-p", "xtask", "--"])
+            .args(args)
             .status()
-            .map_err(|e| format!("running cargo xtask fmu: {e}"))?;
+            .map_err(|e| format!("running cargo xtask {}: {e}", args.join(" ")))?;
         match status.success() {
             true => Ok(()),
-            false => Err(format!("cargo xtask fmu failed: {status}")),
+            false => Err(format!("cargo xtask {} failed: {status}", args.join(" "))),
         }
     });
     if let Err(e) = packed {
@@ -44,10 +77,10 @@ fn pack_once() {
     }
 }
 
-/// The packed archive `<dir>/<name>.fmu` below [`fmu_dir`], packed first.
-fn packed(dir: PathBuf, name: &str) -> PathBuf {
-    pack_once();
-    let path = dir.join(format!("{name}.fmu"));
+/// The packed archive `<relative>/<name>.fmu` below the folder of `pack`, packed first.
+fn packed(pack: Pack, relative: &str, name: &str) -> PathBuf {
+    pack_once(pack);
+    let path = pack.dir().join(relative).join(format!("{name}.fmu"));
     assert!(
         path.exists(),
         "{} is missing after cargo xtask fmu",
@@ -66,14 +99,28 @@ pub const PACKED_FMUS: [&str; 5] = [
     "hydraulic_servo_cylinder",
 ];
 
-/// The FMI 2.0 archive `target/fmu/<name>.fmu`, packed once per test binary.
+/// The FMI 2.0 archive `target/fmu-host/<name>.fmu` (this host's binary), packed once per test
+/// binary.
 pub fn packed_fmu(name: &str) -> PathBuf {
-    packed(fmu_dir(), name)
+    packed(Pack::Host, "", name)
 }
 
-/// The FMI 3.0 archive `target/fmu/fmi3/<name>.fmu`, packed once per test binary.
+/// The FMI 3.0 archive `target/fmu-host/fmi3/<name>.fmu` (this host's binary), packed once per
+/// test binary.
 pub fn packed_fmu3(name: &str) -> PathBuf {
-    packed(fmu_dir().join("fmi3"), name)
+    packed(Pack::Host, "fmi3", name)
+}
+
+/// The shipped FMI 2.0 archive `target/fmu/<name>.fmu` (every platform), packed once per test
+/// binary: for the tests of the archives and of the other platforms' binaries.
+pub fn portable_fmu(name: &str) -> PathBuf {
+    packed(Pack::Portable, "", name)
+}
+
+/// The shipped FMI 3.0 archive `target/fmu/fmi3/<name>.fmu` (every platform), packed once per
+/// test binary.
+pub fn portable_fmu3(name: &str) -> PathBuf {
+    packed(Pack::Portable, "fmi3", name)
 }
 
 /// The shared library of this host in an unpacked FMI 3.0 archive `dir`:
@@ -101,5 +148,6 @@ mod tests {
         assert!(root.join("Cargo.toml").is_file());
         assert!(root.join("devtools").join("Cargo.toml").is_file());
         assert!(fmu_dir().ends_with("fmu"));
+        assert!(host_fmu_dir().ends_with("fmu-host"));
     }
 }

@@ -3,11 +3,12 @@
 //! both FMUs, then run the native master `closed-loop` (master/), which loads the `.fmu` files
 //! through the FMI C API. xtask itself does not depend on `fmi`: it is what installs libclang.
 //!
-//! The three build only what they run: this host's binary in the FMUs (`cargo xtask fmu --host`),
-//! none of the cross toolchains. `cargo xtask fmu` and the tests pack every platform.
+//! The three build only what they run: this host's binary in the FMUs (`cargo xtask fmu --host`,
+//! into target/fmu-host/, which the master is pointed at), none of the cross toolchains.
+//! target/fmu/ keeps the portable FMUs of `cargo xtask fmu`.
 
 use crate::Result;
-use crate::pack::{Scope, workspace_root};
+use crate::pack::{Scope, host_fmu_dir, workspace_root};
 use crate::setup::{VenvUse, ensure_libclang, ensure_venv};
 use crate::ssp::pack_with_systems;
 use std::process::Command;
@@ -32,23 +33,31 @@ fn run_master(args: &[String], python: Option<&std::path::Path>) -> Result {
     }
 }
 
+/// `command` with `args`, and the host-only FMUs' folder unless `args` names one: the master's
+/// default, target/fmu/, holds the portable FMUs, which these tasks do not build.
+fn with_host_fmus(command: &str, args: &[String]) -> Vec<String> {
+    let mut all = vec![command.to_string()];
+    all.extend(args.iter().cloned());
+    if !args.iter().any(|a| a == "--fmu-dir") {
+        all.push("--fmu-dir".into());
+        all.push(host_fmu_dir().display().to_string());
+    }
+    all
+}
+
 /// `cargo xtask demo [ARGS]`: Section 4's Table 2, Section 5's analogue, Figure 2, plots.
 pub fn demo(args: &[String]) -> Result {
     ensure_libclang()?;
     let python = ensure_venv(VenvUse::Plots)?;
     pack_with_systems(Scope::HostOnly)?;
-    let mut all = vec!["demo".to_string()];
-    all.extend(args.iter().cloned());
-    run_master(&all, Some(&python))
+    run_master(&with_host_fmus("demo", args), Some(&python))
 }
 
 /// `cargo xtask identify (--ssd FILE.ssd | --plant PATH.fmu [--input ... --position ...]) [ARGS]`:
 /// J1, D1, the dead band and the controller's recommended parameters for any plant FMU.
 pub fn identify(args: &[String]) -> Result {
     if !args.iter().any(|a| a == "--plant" || a == "--ssd") {
-        return Err(
-            "usage: cargo xtask identify (--ssd FILE.ssd | --plant PATH.fmu [--input NAME[:GAIN[:OFFSET]] --position NAME[:GAIN] [--velocity NAME[:GAIN]]]) [--param NAME=VALUE] [--amplitude A] [--offset U0] [--out DIR]".into(),
-        );
+        return Err(crate::help(Some("identify")).into());
     }
     ensure_libclang()?;
     pack_with_systems(Scope::HostOnly)?;
@@ -63,7 +72,5 @@ pub fn plant_loop(args: &[String]) -> Result {
     ensure_libclang()?;
     let python = ensure_venv(VenvUse::Plots)?;
     pack_with_systems(Scope::HostOnly)?;
-    let mut all = vec!["loop".to_string()];
-    all.extend(args.iter().cloned());
-    run_master(&all, Some(&python))
+    run_master(&with_host_fmus("loop", args), Some(&python))
 }

@@ -42,7 +42,7 @@ pub const FMUS: &[FmuPackage] = &[
     },
 ];
 
-pub use devtools::paths::{fmu_dir, target_dir, workspace_root};
+pub use devtools::paths::{fmu_dir, host_fmu_dir, target_dir, workspace_root};
 
 /// An FMI 2.0 platform the FMUs carry a binary for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -109,6 +109,17 @@ pub enum Scope {
     AllPlatforms,
     /// The host's platform only, a plain `cargo build --release` (`cargo xtask fmu --host`).
     HostOnly,
+}
+
+impl Scope {
+    /// Where the archives go: `target/fmu/` holds the portable ones only, so that what a user
+    /// finds there always ships; a host-only pack goes to `target/fmu-host/`.
+    pub fn dir(self) -> PathBuf {
+        match self {
+            Scope::AllPlatforms => fmu_dir(),
+            Scope::HostOnly => host_fmu_dir(),
+        }
+    }
 }
 
 struct Built {
@@ -248,7 +259,8 @@ fn cargo_build_release(platform: Platform, scope: Scope) -> Result<BTreeMap<Stri
 }
 
 /// Builds every FMU of `FMUS` for the platforms of `scope` and writes
-/// `target/fmu/<modelIdentifier>.fmu` (and the FMI 3.0 archives). Returns the FMI 2.0 paths.
+/// `<scope's folder>/<modelIdentifier>.fmu` (and the FMI 3.0 archives below its `fmi3/`).
+/// Returns the FMI 2.0 paths.
 pub fn build_and_pack_with(scope: Scope) -> Result<Vec<PathBuf>> {
     let platforms = match scope {
         Scope::AllPlatforms => {
@@ -269,12 +281,12 @@ use `cargo xtask fmu --host` for this host's binary"
     for &platform in &platforms {
         builds.push((platform, cargo_build_release(platform, scope)?));
     }
-    let dir = fmu_dir();
+    let dir = scope.dir();
     std::fs::create_dir_all(&dir)?;
     let mut written = Vec::new();
     for fmu in FMUS {
         let fmi2_path = dir.join(format!("{}.fmu", fmu.model_identifier));
-        let inputs = fmu_inputs(fmu, &builds)?;
+        let inputs = fmu_inputs(fmu, &dir, &builds)?;
         if inputs.fresh() {
             println!(
                 "up to date: {} and its FMI 3.0 archive(s)",
@@ -320,7 +332,7 @@ use `cargo xtask fmu --host` for this host's binary"
         let mut archives = vec![path.clone()];
         if let Some(out_dir) = &fmi3_out_dir {
             archives.extend(crate::pack3::write_fmi3_fmu_for_platforms(
-                fmu, out_dir, &binaries,
+                fmu, out_dir, &dir, &binaries,
             )?);
         }
         inputs.record(&archives)?;
@@ -329,9 +341,13 @@ use `cargo xtask fmu --host` for this host's binary"
     Ok(written)
 }
 
-/// What the archives of `fmu` are packed from: its binary of every platform built and what its
-/// build scripts generated (descriptions, documentation pages).
-fn fmu_inputs(fmu: &FmuPackage, builds: &[(Platform, BTreeMap<String, Built>)]) -> Result<Inputs> {
+/// What the archives of `fmu` in `dir` are packed from: its binary of every platform built and
+/// what its build scripts generated (descriptions, documentation pages).
+fn fmu_inputs(
+    fmu: &FmuPackage,
+    dir: &Path,
+    builds: &[(Platform, BTreeMap<String, Built>)],
+) -> Result<Inputs> {
     let mut binaries = Vec::new();
     let mut generated = Vec::new();
     for (_, built) in builds {
@@ -341,7 +357,16 @@ fn fmu_inputs(fmu: &FmuPackage, builds: &[(Platform, BTreeMap<String, Built>)]) 
         binaries.push(b.cdylib.as_path());
         generated.push(b.out_dir.as_path());
     }
-    Inputs::new(fmu.model_identifier, &binaries, &generated)
+    Inputs::new(&pack_key(dir, fmu.model_identifier), &binaries, &generated)
+}
+
+/// The record's key of the archives `name` in `dir`: one per folder, so that a host-only pack
+/// and a portable one do not write each other's archives again.
+pub fn pack_key(dir: &Path, name: &str) -> String {
+    match dir.file_name() {
+        Some(folder) => format!("{}-{name}", folder.to_string_lossy()),
+        None => name.to_string(),
+    }
 }
 
 fn write_fmu(

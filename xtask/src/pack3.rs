@@ -7,7 +7,7 @@
 //! generated from the same variable table into `OUT_DIR/fmi3/`.
 
 use crate::Result;
-use crate::pack::{FmuPackage, Platform, fmu_dir};
+use crate::pack::{FmuPackage, Platform};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -34,6 +34,7 @@ pub struct PlatformBinary<'a> {
 pub fn write_fmi3_fmu_for_platforms(
     fmu: &FmuPackage,
     out_dir: &Path,
+    dir: &Path,
     built: &[(Platform, Vec<u8>)],
 ) -> Result<Vec<PathBuf>> {
     let binaries: Vec<PlatformBinary> = built
@@ -51,14 +52,14 @@ pub fn write_fmi3_fmu_for_platforms(
             }
         })
         .collect();
-    let mut written = vec![write_fmi3_fmu_for(fmu, out_dir, &binaries)?];
+    let mut written = vec![write_fmi3_fmu_for(fmu, out_dir, dir, &binaries)?];
     // A model with a Scheduled Execution FMU: its build wrote `fmi3_scheduled/` too.
     if out_dir
         .join(SCHEDULED)
         .join("modelDescription.xml")
         .exists()
     {
-        written.push(write_archive(out_dir, SCHEDULED, &binaries)?);
+        written.push(write_archive(out_dir, SCHEDULED, dir, &binaries)?);
     }
     Ok(written)
 }
@@ -78,15 +79,16 @@ fn model_identifier_of(xml: &str) -> Result<String> {
         .ok_or_else(|| "the FMI 3.0 modelDescription.xml declares no interface".into())
 }
 
-/// Writes the FMI 3.0 `.fmu` of one FMU whose build wrote `out_dir`, with one binary per
-/// platform, each under `binaries/<tuple>/`. Returns its path.
+/// Writes the FMI 3.0 `.fmu` of one FMU whose build wrote `out_dir` into `dir/fmi3/`, with one
+/// binary per platform, each under `binaries/<tuple>/`. Returns its path.
 pub fn write_fmi3_fmu_for(
     fmu: &FmuPackage,
     out_dir: &Path,
+    dir: &Path,
     binaries: &[PlatformBinary],
 ) -> Result<PathBuf> {
-    let path = write_archive(out_dir, "fmi3", binaries)?;
-    let expected = fmu_dir()
+    let path = write_archive(out_dir, "fmi3", dir, binaries)?;
+    let expected = dir
         .join("fmi3")
         .join(format!("{}.fmu", fmu.model_identifier));
     if path != expected {
@@ -100,13 +102,18 @@ pub fn write_fmi3_fmu_for(
     Ok(path)
 }
 
-/// Writes `target/fmu/fmi3/<modelIdentifier>.fmu` from the description and documentation page
+/// Writes `<dir>/fmi3/<modelIdentifier>.fmu` from the description and documentation page
 /// in `out_dir/<folder>/`, with the binaries under the description's modelIdentifier (one
 /// binary serves every FMU of a model: the FMI 3.0 functions tell them apart by token).
-fn write_archive(out_dir: &Path, folder: &str, binaries: &[PlatformBinary]) -> Result<PathBuf> {
+fn write_archive(
+    out_dir: &Path,
+    folder: &str,
+    dir: &Path,
+    binaries: &[PlatformBinary],
+) -> Result<PathBuf> {
     let xml = std::fs::read_to_string(out_dir.join(folder).join("modelDescription.xml"))?;
     let model_identifier = model_identifier_of(&xml)?;
-    let dir = fmu_dir().join("fmi3");
+    let dir = dir.join("fmi3");
     std::fs::create_dir_all(&dir)?;
     let path = dir.join(format!("{model_identifier}.fmu"));
     let file = std::fs::File::create(&path)?;

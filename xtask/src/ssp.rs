@@ -47,7 +47,7 @@
 //! first on the flows of the previous step, then the valve on the new pressures.
 
 use crate::Result;
-use crate::pack::{Scope, build_and_pack_with, fmu_dir};
+use crate::pack::{Scope, build_and_pack_with, pack_key};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use std::io::Write;
@@ -435,12 +435,13 @@ impl Archive {
     }
 }
 
-/// Writes every archive next to the packed FMUs (`fmus` as returned by `pack::build_and_pack_with`).
-pub fn write_ssp(fmus: &[PathBuf]) -> Result {
+/// Writes every archive into `dir`, next to the packed FMUs (`fmus` as returned by
+/// `pack::build_and_pack_with`).
+pub fn write_ssp(dir: &Path, fmus: &[PathBuf]) -> Result {
     let sources: Vec<&Path> = fmus.iter().map(PathBuf::as_path).collect();
     for archive in ARCHIVES {
-        let path = fmu_dir().join(archive.file);
-        let inputs = crate::fresh::Inputs::new(archive.file, &sources, &[])?;
+        let path = dir.join(archive.file);
+        let inputs = crate::fresh::Inputs::new(&pack_key(dir, archive.file), &sources, &[])?;
         if inputs.fresh() {
             println!("up to date: {}", path.display());
             continue;
@@ -453,9 +454,9 @@ pub fn write_ssp(fmus: &[PathBuf]) -> Result {
 }
 
 /// Builds and packs the FMUs for `scope`, then writes the archives of their systems: what every
-/// task that runs them needs in target/fmu/.
+/// task that runs them needs in the scope's folder (`Scope::dir`).
 pub fn pack_with_systems(scope: Scope) -> Result {
-    write_ssp(&build_and_pack_with(scope)?)
+    write_ssp(&scope.dir(), &build_and_pack_with(scope)?)
 }
 
 #[cfg(test)]
