@@ -1,13 +1,9 @@
-//! Generates, from the plant's variable table (src/variables.rs) and state table
-//! (src/state_table.rs) and into OUT_DIR only: the value struct, and for FMI 2.0 and FMI 3.0
-//! each modelDescription.xml declaring Model Exchange and Co-Simulation, its GUID or token and
-//! documentation/index.html (around src/documentation.html).
+//! Generates, from the plant's variable table and state table (`hydraulic_servo_model`'s
+//! `variables` and `state_table`) and into OUT_DIR only: for FMI 2.0 and FMI 3.0 each
+//! modelDescription.xml declaring Model Exchange and Co-Simulation, its GUID or token and
+//! documentation/index.html (around src/documentation.html). The value struct is the model's.
 
-#[path = "src/variables.rs"]
-mod variables;
-
-#[path = "src/state_table.rs"]
-mod state_table;
+use hydraulic_servo_model::{state_table, variables};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let fmu = fmi_core::codegen::Fmu {
@@ -17,7 +13,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         documentation: std::path::Path::new("src/documentation.html"),
     };
     fmu.build_script(
-        &["src/variables.rs", "src/state_table.rs"],
+        // The tables are in a crate the script depends on: cargo runs it again when they change.
+        &[],
         &[&fmi2::codegen::Fmi2, &fmi3::codegen::Fmi3],
     )?;
     Ok(())

@@ -1,4 +1,6 @@
-//! The plant FMU `hydraulic_servo`: the paper's hydraulic servo (Wang et al. 2019, Section 3.1).
+//! The plant FMU `hydraulic_servo`: the paper's hydraulic servo (Wang et al. 2019, Section 3.1)
+//! as an FMI 2.0 and FMI 3.0 Co-Simulation and Model Exchange FMU. The model is the crate
+//! `hydraulic_servo_model` (plant/model), re-exported here:
 //!
 //! - `variables`: the variable table (interface, parameters, units);
 //! - `params`: parameters as the equations use them, and their checks;
@@ -7,26 +9,23 @@
 //! - `reduced`: model 1, the identified 2nd-order model (eq. 32, 35);
 //! - `integrator`: the DOPRI5 embedded pair with step control;
 //! - `encoder`: the encoder's quantization of theta;
-//! - `continuous`, `state_table`: the same model as a continuous-time model (Model Exchange);
-//! - this file: the glue to the FMI layer (`fmi_core::Model`).
+//! - `state_table`: the Model Exchange states and event indicators;
+//!
+//! and in this crate: `continuous`, the same model as a continuous-time model (Model Exchange);
+//! this file, the glue to the FMI layer (`fmi_core::Model`).
 
 pub mod continuous;
-pub mod encoder;
-pub mod integrator;
-pub mod nonlinear;
-pub mod params;
-pub mod reduced;
-pub mod state_table;
 #[cfg(feature = "test-support")]
 pub mod test_support;
-pub mod valve;
-pub mod variables;
+pub use hydraulic_servo_model::{
+    Values, encoder, enums, integrator, nonlinear, params, reduced, state_table, valve, variables,
+    vr,
+};
 
 mod generated {
-    include!(concat!(env!("OUT_DIR"), "/values.rs"));
     include!(concat!(env!("OUT_DIR"), "/fmi2.rs"));
 }
-pub use generated::{GUID, MODEL_DESCRIPTION_XML, Values, enums, vr};
+pub use generated::{GUID, MODEL_DESCRIPTION_XML};
 
 use fmi_core::{Log, Model, ModelError, StateError, StateReader, StateWriter};
 use integrator::{Failure, Stats, StepControl, Tolerance};

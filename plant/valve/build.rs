@@ -1,7 +1,9 @@
-//! The valve's build script: its table (src/variables.rs, whose rows are the plant's) and the
-//! split plant's generation (../split_build.rs).
+//! The valve's build script: the split plant's generation (`hydraulic_servo_split::build`) of
+//! its table (`hydraulic_servo_split::valve`, whose rows are the plant's).
 
-#[path = "src/variables.rs"]
-mod variables;
-
-include!("../split_build.rs");
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    hydraulic_servo_split::build::build_script(
+        &hydraulic_servo_split::valve::DESCRIPTION,
+        &[&fmi2::codegen::Fmi2, &fmi3::codegen::Fmi3],
+    )
+}

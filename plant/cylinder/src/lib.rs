@@ -1,19 +1,18 @@
 //! The FMU `hydraulic_servo_cylinder`: the plant `hydraulic_servo` split at the valve/cylinder
 //! seam, cylinder side. Flows Q1, Q2 into the chambers and the load F_ext in; chamber
 //! pressures, piston and link angle out. The equations are the plant's own
-//! (`nonlinear::cylinder_rhs`, the same integrator and vapour bound, from plant/src compiled
-//! here in the module `plant`): with the valve FMU it is the plant's model, coupled by a master.
+//! (`nonlinear::cylinder_rhs`, the same integrator and vapour bound, from
+//! `hydraulic_servo_model`, re-exported here in the module `plant`): with the valve FMU it is the
+//! plant's model, coupled by a master.
 //!
 //! A step [t, t + h) integrates eq. 25-28 with the flows held, with the plant's DOPRI5 pair and
 //! step control (rtol, h_max); a failed integration is a Discard with the reason.
 
-pub mod variables;
+pub use hydraulic_servo_split::cylinder as variables;
 
 pub mod plant;
 
-#[macro_use]
-#[path = "../../split_fmu.rs"]
-mod split_fmu;
+use hydraulic_servo_split::{split_plant_fmu, split_plant_model_items};
 split_plant_fmu!(Cylinder);
 
 use fmi_core::{Log, Model, ModelError, Num, StateError, StateReader, StateWriter};

@@ -1,21 +1,20 @@
 //! The FMU `hydraulic_servo_valve`: the plant `hydraulic_servo` split at the valve/cylinder
 //! seam, valve side. Command u and chamber pressures p1, p2 in; the flows Q1, Q2 into the
-//! chambers out. The equations are the plant's own (plant/src/valve.rs and params.rs, compiled
-//! here in the module `plant`), so the two halves coupled by a master are the plant's model with
-//! a coupling error, which is what they are for (fmu-test/test_split_plant.py).
+//! chambers out. The equations are the plant's own (`hydraulic_servo_model::valve` and
+//! `params`, re-exported here in the module `plant`), so the two halves coupled by a master are
+//! the plant's model with a coupling error, which is what they are for
+//! (fmu-test/test_split_plant.py).
 //!
 //! A step [t, t + h) with u held: the spool x_v runs toward sat(u) with its lag tau_v (exact for
 //! the held command; at once for tau_v = 0, the default), and Q1, Q2 are the valve's flows at
 //! the step's end spool against the pressures set at t. After DoStep(t, h) they are the flows a
 //! master holds over the cylinder's step [t, t + h).
 
-pub mod variables;
+pub use hydraulic_servo_split::valve as variables;
 
 pub mod plant;
 
-#[macro_use]
-#[path = "../../split_fmu.rs"]
-mod split_fmu;
+use hydraulic_servo_split::{split_plant_fmu, split_plant_model_items};
 split_plant_fmu!(ServoValve);
 
 use fmi_core::{Log, Model, ModelError, Num, StateError, StateReader, StateWriter};

@@ -1,8 +1,6 @@
 //! The model's parameters in the form the right-hand sides use (derived quantities computed once),
 //! and the parameter checks of fmi2ExitInitializationMode.
 
-// `super`, not `crate`: the split valve and cylinder FMUs (plant/valve, plant/cylinder) compile
-// these equations inside a module of theirs, beside the plant's value struct.
 use super::Values;
 use fmi_core::{ModelError, Num, require};
 

@@ -1,14 +1,10 @@
 //! The split cylinder FMU's variable table. Its parameters, its load input and its outputs are
-//! the plant's rows (plant/src/variables.rs: the same names, value references, defaults, ranges
-//! and units); the flows in are the seam to the valve FMU.
+//! the plant's rows (`hydraulic_servo_model::variables`: the same names, value references,
+//! defaults, ranges and units); the flows in are the seam to the valve FMU.
 
 use fmi_core::description::*;
 use fmi_core::units;
-
-#[allow(dead_code)]
-#[path = "../../src/variables.rs"]
-pub mod plant_variables;
-
+use hydraulic_servo_model::variables as plant_variables;
 use plant_variables::row;
 
 pub const DESCRIPTION: ModelDescription = ModelDescription {

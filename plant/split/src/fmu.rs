@@ -1,8 +1,10 @@
 //! What either half of the split plant (plant/valve, plant/cylinder) declares around its model:
-//! the code its build script generated (../split_build.rs) and its FMI 2.0 and FMI 3.0 exports.
+//! the code its build script generated (`build`) and its FMI 2.0 and FMI 3.0 exports. The
+//! macros expand in the half's crate, with its `fmi2`, `fmi3` and `fmi_core`.
 
 /// In the half's crate root: `generated` (its value struct, FMI 2.0 identity and XML), their
 /// re-exports, `fmi3_description`, and the FMI 2.0 and FMI 3.0 Co-Simulation exports of `$model`.
+#[macro_export]
 macro_rules! split_plant_fmu {
     ($model:ty) => {
         mod generated {
@@ -24,6 +26,7 @@ macro_rules! split_plant_fmu {
 /// Inside `impl Model for $model`: the items both halves have alike. Their values are the
 /// generated `Values`, their parameters are checked by the plant's own relations, and any change
 /// of the start values or the end of initialization re-runs the half's `initialize`.
+#[macro_export]
 macro_rules! split_plant_model_items {
     () => {
         type Values = Values;

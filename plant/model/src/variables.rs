@@ -474,10 +474,10 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
     ],
 };
 
-/// The plant's row `name`, for the tables of the split valve and cylinder FMUs (plant/valve,
-/// plant/cylinder), which take their parameters and outputs from here. A name that is not in
-/// the table stops the build.
-#[allow(dead_code, clippy::panic)] // a build script compiles this file too; const: panics at compile time only
+/// The plant's row `name`, for the tables of the split valve and cylinder FMUs (plant/split),
+/// which take their parameters and outputs from here. A name that is not in the table stops the
+/// build.
+#[allow(clippy::panic)] // const: panics at compile time only
 pub const fn row(name: &str) -> Variable {
     let rows = DESCRIPTION.variables;
     let mut i = 0;
@@ -490,7 +490,6 @@ pub const fn row(name: &str) -> Variable {
     panic!("no such plant variable")
 }
 
-#[allow(dead_code)]
 const fn same_str(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
     if a.len() != b.len() {
