@@ -1,9 +1,10 @@
 //! What tests of FMUs share, for any FMU, in one place:
 //! - [`capture`]: a logger that keeps every message an FMU logs (FMI 2.0 and FMI 3.0);
 //! - [`alloc`]: a global allocator that counts the allocations of one thread;
-//! - [`fmi2`], [`fmi3`]: the raw C API of a packed FMU, its shared library loaded from the
-//!   archive, with the capturing logger registered;
-//! - [`state_matrix`]: every function of a C API called in every state, against the standard.
+//! - `fmi2`, `fmi3` (feature `loaders`): the raw C API of a packed FMU, its shared library loaded
+//!   from the archive, with the capturing logger registered;
+//! - `state_matrix` (feature `loaders`): every function of a C API called in every state,
+//!   against the standard.
 //!
 //! A dev-dependency only: it is never part of an FMU. A failed load or call fails the test that
 //! made it, so the helpers panic with the reason. The helpers that take an instance pass it to
@@ -13,6 +14,9 @@
 
 pub mod alloc;
 pub mod capture;
+#[cfg(feature = "loaders")]
 pub mod fmi2;
+#[cfg(feature = "loaders")]
 pub mod fmi3;
+#[cfg(feature = "loaders")]
 pub mod state_matrix;
