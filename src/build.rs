@@ -3,7 +3,8 @@
 //! documentation/index.html (around src/documentation.html), with the Scheduled Execution FMU
 //! tsmcspo_clocked of the same table.
 
-#[path = "src/variables.rs"]
+// The build script sits beside the table it compiles, so the table is its module `variables`
+// as it is the library's.
 mod variables;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -2,7 +2,8 @@
 //! value struct, and for FMI 2.0 and FMI 3.0 each modelDescription.xml (Co-Simulation), its GUID
 //! or token and documentation/index.html (around src/documentation.html).
 
-#[path = "src/variables.rs"]
+// The build script sits beside the table it compiles, so the table is its module `variables`
+// as it is the library's.
 mod variables;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
