@@ -106,7 +106,10 @@ fn the_interface_document_lists_every_variable() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/INTERFACE.md");
     for (fmu, table) in [
         ("tsmcspo", &tsmcspo::variables::DESCRIPTION),
-        ("hydraulic_servo", &hydraulic_servo::variables::DESCRIPTION),
+        (
+            "hydraulic_servo",
+            &hydraulic_servo_model::variables::DESCRIPTION,
+        ),
     ] {
         let text = std::fs::read_to_string(&path).unwrap();
         let hand_written = fmi_core::codegen::interface::hand_written_rows(&text, BEGIN, END);

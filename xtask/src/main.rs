@@ -1,5 +1,5 @@
 //! `cargo xtask <task>`: the project's developer tasks; `cargo xtask <task> --help` prints what a
-//! task does and takes, and builds nothing ([`HELP`] is the list).
+//! task does and takes, and builds nothing (`HELP` is the list).
 
 mod bench;
 mod demo;
