@@ -418,6 +418,16 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_host_only_pack_and_a_portable_one_go_to_their_own_folders_and_records() {
+        assert_eq!(Scope::AllPlatforms.dir(), fmu_dir());
+        assert_eq!(Scope::HostOnly.dir(), host_fmu_dir());
+        assert_ne!(fmu_dir(), host_fmu_dir());
+        let key = |scope: Scope| pack_key(&scope.dir(), "tsmcspo");
+        assert_eq!(key(Scope::AllPlatforms), "fmu-tsmcspo");
+        assert_eq!(key(Scope::HostOnly), "fmu-host-tsmcspo");
+    }
+
+    #[test]
     fn only_x86_64_linux_and_windows_hosts_have_a_binary_folder() {
         assert_eq!(platform_of("linux", "x86_64").unwrap(), Platform::Linux64);
         assert_eq!(platform_of("windows", "x86_64").unwrap(), Platform::Win64);
