@@ -112,12 +112,7 @@ def as_shown(prepare):
         shown = [l for l in shown_output(text, command)
                  if l.strip() != "..." and "simulated in" not in l]
         assert len(shown) >= 5, f"{command}: no page shows output under it"
-        try:
-            out = run(command.replace(".../libpython3.11.so.1.0", libpython()), tmp_path, cwd=cwd)
-        finally:
-            # `cargo xtask loop` packs this host's FMUs only: the later tests take every platform.
-            subprocess.run(["cargo", "run", "--quiet", "-p", "xtask", "--", "fmu"], cwd=ROOT,
-                           check=True, capture_output=True)
+        out = run(command.replace(".../libpython3.11.so.1.0", libpython()), tmp_path, cwd=cwd)
         printed = iter(out.splitlines())
         for line in shown:
             pattern = re.compile(".*".join(re.escape(part) for part in line.split("...")))
@@ -129,15 +124,11 @@ def as_shown(prepare):
 def run_own_plant(command, tmp_path):
     """identify and loop on the shipped plant, in the order the README shows them (loop reads
     identify's controller.ssv)."""
-    try:
-        for c in COMMANDS:
-            if c.startswith(("cargo xtask identify --plant target/fmu/", "cargo xtask loop --plant target/fmu/")):
-                run(c, tmp_path)
-            if c == command:
-                break
-    finally:
-        subprocess.run(["cargo", "run", "--quiet", "-p", "xtask", "--", "fmu"], cwd=ROOT,
-                       check=True, capture_output=True)
+    for c in COMMANDS:
+        if c.startswith(("cargo xtask identify --plant target/fmu-host/", "cargo xtask loop --plant target/fmu-host/")):
+            run(c, tmp_path)
+        if c == command:
+            break
 
 
 def vendor_build():
@@ -190,7 +181,7 @@ RUNNERS = [
     (r"^cargo xtask study studies/beta_mass\.toml ", evidence("benches/study.py", "beta_mass.toml")),
     (r"^cargo xtask study \S+ --out \S+ --scheduler ", evidence("fmu-test/test_study.py", "--scheduler")),
     (r"^cargo xtask study \S+ --out \S+( --workers \d+)?$", run_study),
-    (r"^cargo xtask (identify|loop) --plant target/fmu/", run_own_plant),
+    (r"^cargo xtask (identify|loop) --plant target/fmu-host/", run_own_plant),
     (r"^UPDATE_GOLDEN=1 cargo test ", evidence("devtools/src/golden.rs", "UPDATE_GOLDEN")),
     (r"^LD_PRELOAD=\S+ cargo xtask loop --plant VendorCylinder\.fmu ", as_shown(build_vendor_cylinder)),
     (r"^LD_PRELOAD=\S+ cargo xtask loop --plant target/vendor-plants/build/valve_cylinder\.ssp ",
