@@ -133,7 +133,9 @@ impl Controller {
     /// The sample instant `tk`, the next of `st`: the law, the check of its outputs, the
     /// saturation warning. What fmi2DoStep/fmi3DoStep run for each instant in their step and
     /// fmi3ActivateModelPartition for its tick. On an error the caller drops `st` (a copy), so the
-    /// state stays that of the last good instant.
+    /// state stays that of the last good instant. Inlined into its callers, which run it every
+    /// sample.
+    #[inline(always)]
     fn sample(&self, st: &mut Internal, tk: f64, log: &mut dyn Log) -> Result<Outputs, ModelError> {
         let o = self.core.sample(&mut st.core, tk, &self.inputs());
         if let Some((name, x)) = o.first_non_finite() {

@@ -104,6 +104,8 @@ impl Outputs {
     }
 
     /// The first output that is not finite, if any: such a sample is refused by the caller.
+    /// Inlined: its caller runs it every sample.
+    #[inline(always)]
     pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
         // Fast path: a sum of finite values is finite or overflows to ±inf, and a NaN or an
         // infinity makes the sum NaN or infinite: a finite sum proves every value finite.
@@ -120,6 +122,12 @@ impl Outputs {
         if sum.is_finite() {
             return None;
         }
+        self.first_non_finite_by_name()
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn first_non_finite_by_name(&self) -> Option<(&'static str, f64)> {
         self.named().into_iter().find(|(_, x)| !x.is_finite())
     }
 }

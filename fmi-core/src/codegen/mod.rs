@@ -475,10 +475,12 @@ pub fn rust_values(md: &ModelDescription) -> Result<String, TableError> {
     }
     let _ = writeln!(w, "}}\n");
     rust_enumerations(w, md);
+    // The accessors are inlined into the typed get and set bodies (one jump table each), where
+    // an importer calls them every step.
     let _ = writeln!(w, "impl fmi_core::VariableValues for Values {{");
     let _ = writeln!(
         w,
-        "    fn index_of(vr: u32) -> Option<usize> {{\n        match vr {{"
+        "    #[inline(always)]\n    fn index_of(vr: u32) -> Option<usize> {{\n        match vr {{"
     );
     for (i, v) in md.variables.iter().enumerate() {
         let _ = writeln!(w, "            {} => Some({i}),", v.value_reference);
@@ -515,12 +517,12 @@ pub fn rust_values(md: &ModelDescription) -> Result<String, TableError> {
         };
         let _ = writeln!(
             w,
-            "    fn {kind}(&self, vr: u32) -> Option<{ty}> {{\n{}    }}",
+            "    #[inline(always)]\n    fn {kind}(&self, vr: u32) -> Option<{ty}> {{\n{}    }}",
             arms(false)
         );
         let _ = writeln!(
             w,
-            "    fn {kind}_mut(&mut self, vr: u32) -> Option<&mut {ty}> {{\n{}    }}",
+            "    #[inline(always)]\n    fn {kind}_mut(&mut self, vr: u32) -> Option<&mut {ty}> {{\n{}    }}",
             arms(true)
         );
     }

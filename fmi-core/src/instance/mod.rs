@@ -358,8 +358,13 @@ impl<S: Standard, M: Model> Instance<S, M> {
 
     /// In initialization mode, lets the model bring its outputs up to date before a get; in
     /// Model Exchange, with the time, states and inputs the importer set.
+    #[inline]
     pub fn refresh(&mut self) {
-        if self.state == State::InitializationMode && self.dirty {
+        // Nothing was set since the last update: the every-step get of a stepping instance.
+        if !self.dirty {
+            return;
+        }
+        if self.state == State::InitializationMode {
             self.model.update_initial_values(self.start_time);
             self.dirty = false;
         }

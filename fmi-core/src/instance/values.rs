@@ -5,10 +5,11 @@
 use super::{Instance, Standard, State, Status, instance_mut, run};
 use crate::description::{BaseType, Causality, Value, Variable};
 use crate::model::{Model, VariableValues};
-use crate::raw::{slice, slice_mut};
+use crate::raw;
 use crate::rules::{self, SetPhase};
 use core::ffi::c_void;
 use core::marker::PhantomData;
+use core::slice;
 
 /// One typed get/set pair of a standard, as its C API passes the values.
 pub trait ValueType {
@@ -24,6 +25,9 @@ pub trait ValueType {
     fn read<V: VariableValues>(values: &V, vr: u32) -> Option<Self::Out>;
     /// The table's value of `x`, or `None` if it does not fit (an Int64 beyond 32 bits).
     fn value(x: Self::In) -> Option<Value>;
+    /// Writes `x` into the slot of `vr` of this type: `false` if there is none (or `x` does
+    /// not fit). Typed, so that a set writes its slot without going through [`Value`].
+    fn write<V: VariableValues>(values: &mut V, vr: u32, x: Self::In) -> bool;
     /// The independent variable, for the one type that reads it.
     fn time(_t: f64) -> Option<Self::Out> {
         None
@@ -121,6 +125,10 @@ impl<N: TypeNames> ValueType for Float64<N> {
     fn value(x: f64) -> Option<Value> {
         Some(Value::Real(x))
     }
+    #[inline(always)]
+    fn write<V: VariableValues>(values: &mut V, vr: u32, x: f64) -> bool {
+        values.real_mut(vr).map(|slot| *slot = x).is_some()
+    }
     fn time(t: f64) -> Option<f64> {
         Some(t)
     }
@@ -146,6 +154,10 @@ impl<N: TypeNames, const ENUMERATIONS: bool> ValueType for Int32<N, ENUMERATIONS
     fn value(x: i32) -> Option<Value> {
         Some(Value::Integer(x))
     }
+    #[inline(always)]
+    fn write<V: VariableValues>(values: &mut V, vr: u32, x: i32) -> bool {
+        values.integer_mut(vr).map(|slot| *slot = x).is_some()
+    }
 }
 
 impl<N: TypeNames> ValueType for Int64<N> {
@@ -160,6 +172,16 @@ impl<N: TypeNames> ValueType for Int64<N> {
     }
     fn value(x: i64) -> Option<Value> {
         i32::try_from(x).ok().map(Value::Integer)
+    }
+    #[inline(always)]
+    fn write<V: VariableValues>(values: &mut V, vr: u32, x: i64) -> bool {
+        match (i32::try_from(x), values.integer_mut(vr)) {
+            (Ok(x), Some(slot)) => {
+                *slot = x;
+                true
+            }
+            _ => false,
+        }
     }
 }
 
@@ -176,27 +198,18 @@ impl<N: TypeNames, Out: CBoolean, In: CBoolean> ValueType for Boolean<N, Out, In
     fn value(b: In) -> Option<Value> {
         Some(Value::Boolean(b.is_true()))
     }
-}
-
-/// Writes `x` into the slot of its type, returning the value it replaces, or `None` if `r`
-/// has no slot of that type.
-fn write_value<V: VariableValues>(values: &mut V, r: u32, x: Value) -> Option<Value> {
-    match x {
-        Value::Real(x) => values
-            .real_mut(r)
-            .map(|slot| Value::Real(core::mem::replace(slot, x))),
-        Value::Integer(x) => values
-            .integer_mut(r)
-            .map(|slot| Value::Integer(core::mem::replace(slot, x))),
-        Value::Boolean(x) => values
-            .boolean_mut(r)
-            .map(|slot| Value::Boolean(core::mem::replace(slot, x))),
+    #[inline(always)]
+    fn write<V: VariableValues>(values: &mut V, vr: u32, b: In) -> bool {
+        values
+            .boolean_mut(vr)
+            .map(|slot| *slot = b.is_true())
+            .is_some()
     }
 }
 
 impl<S: Standard, M: Model> Instance<S, M> {
     /// The table variable behind `vr`, if it is read and written as `wanted` (`matches`).
-    #[inline]
+    #[inline(always)]
     pub fn variable(
         &self,
         function: &str,
@@ -231,7 +244,7 @@ impl<S: Standard, M: Model> Instance<S, M> {
     }
 
     /// Whether the standard lets the importer set `v` in the current state.
-    #[inline]
+    #[inline(always)]
     fn settable(&self, v: &Variable) -> bool {
         let phase = match self.state {
             State::Instantiated | State::InitializationMode => SetPhase::Configuring,
@@ -249,8 +262,9 @@ impl<S: Standard, M: Model> Instance<S, M> {
     }
 
     /// Checks one value of a set: a variable of this type, settable in this state, of the
-    /// table's type, finite and in range.
-    fn check_set<T: ValueType>(&self, r: u32, x: T::In) -> Result<(Value, bool), Status> {
+    /// table's type, finite and in range. `Ok(true)` for a parameter.
+    #[inline(always)]
+    fn check_set<T: ValueType>(&self, r: u32, x: T::In) -> Result<bool, Status> {
         let function = T::Names::SET;
         if S::TIME_VALUE_REFERENCE == Some(r) {
             return Err(self.fail(
@@ -273,12 +287,13 @@ impl<S: Standard, M: Model> Instance<S, M> {
         rules::check_value(M::DESCRIPTION, v, value).map_err(|(refusal, message)| {
             self.fail(function, Status::refusing(refusal), &message)
         })?;
-        Ok((value, v.causality == Causality::Parameter))
+        Ok(v.causality == Causality::Parameter)
     }
 
     /// The value of `r` as `T`: the independent variable where the standard has it, a table
     /// variable, or a Real declared beside the table (the derivatives and, where the standard
     /// declares them as variables, the event indicators); `None` if it is none of these.
+    #[inline(always)]
     fn value_of<T: ValueType>(&self, r: u32) -> Option<Result<T::Out, String>> {
         if S::TIME_VALUE_REFERENCE == Some(r)
             && let Some(t) = T::time(self.time)
@@ -306,6 +321,7 @@ impl<S: Standard, M: Model> Instance<S, M> {
     }
 
     /// Reads `refs` into `out`.
+    #[inline(always)]
     pub fn get_values<T: ValueType>(&mut self, refs: &[u32], out: &mut [T::Out]) -> Status {
         let function = T::Names::GET;
         self.refresh();
@@ -333,71 +349,96 @@ impl<S: Standard, M: Model> Instance<S, M> {
     /// its type, finite, in range) before any is written, and a tunable parameter set while
     /// stepping that the model's check refuses restores every value of the call. So a refused
     /// call changes nothing.
+    #[inline(always)]
     pub fn set_values<T: ValueType>(&mut self, refs: &[u32], values: &[T::In]) -> Status {
-        let function = T::Names::SET;
-        let mut tunes = false;
+        let mut parameters = false;
         for (r, x) in refs.iter().zip(values) {
             match self.check_set::<T>(*r, *x) {
-                Ok((_, parameter)) => tunes |= parameter,
+                Ok(parameter) => parameters |= parameter,
                 Err(status) => return status,
             }
         }
-        // A copy to restore, taken only when a tunable parameter is set while stepping: no copy
-        // on the inputs' hot path.
-        let tunes = tunes
+        if parameters
             && matches!(
                 self.state,
                 State::StepMode | State::EventMode | State::ClockActivationMode
-            );
-        let before = tunes.then(|| self.model.values().clone());
-        for (r, x) in refs.iter().zip(values) {
-            let written =
-                T::value(*x).and_then(|value| write_value(self.model.values_mut(), *r, value));
-            if written.is_none() {
-                if let Some(before) = before {
-                    *self.model.values_mut() = before;
-                }
-                return self.fail(
-                    function,
-                    Status::Error,
-                    &format!("value reference {r} has no {} slot", T::Names::NAME),
-                );
-            }
+            )
+        {
+            return self.tune::<T>(refs, values);
+        }
+        if let Err(status) = self.write_values::<T>(refs, values) {
+            return status;
         }
         self.mark_dirty();
-        if let Some(before) = before {
-            if let Err(e) = self.model.check_parameters() {
-                *self.model.values_mut() = before;
-                return self.model_error(function, &e);
+        Status::Ok
+    }
+
+    /// Writes values `check_set` passed; `Err` (logged) for a value reference without a slot of
+    /// the type, after the values before it were written.
+    #[inline(always)]
+    fn write_values<T: ValueType>(&mut self, refs: &[u32], values: &[T::In]) -> Result<(), Status> {
+        for (r, x) in refs.iter().zip(values) {
+            if !T::write(self.model.values_mut(), *r, *x) {
+                return Err(self.fail(
+                    T::Names::SET,
+                    Status::Error,
+                    &format!("value reference {r} has no {} slot", T::Names::NAME),
+                ));
             }
-            self.model.parameters_changed();
         }
+        Ok(())
+    }
+
+    /// The set of a call with a tunable parameter while stepping: from a copy of the values,
+    /// restored if a write or the model's check of the parameters fails. Out of line: the
+    /// copy is never taken on the inputs' hot path.
+    #[cold]
+    #[inline(never)]
+    fn tune<T: ValueType>(&mut self, refs: &[u32], values: &[T::In]) -> Status {
+        let before = self.model.values().clone();
+        if let Err(status) = self.write_values::<T>(refs, values) {
+            *self.model.values_mut() = before;
+            return status;
+        }
+        self.mark_dirty();
+        if let Err(e) = self.model.check_parameters() {
+            *self.model.values_mut() = before;
+            return self.model_error(T::Names::SET, &e);
+        }
+        self.model.parameters_changed();
         Status::Ok
     }
 }
 
-/// The checks every get and set starts with: non-null arrays, and one value per value
-/// reference (every variable of these FMUs is a scalar; FMI 2.0 passes `n_values = nvr`).
-fn check_arrays<S: Standard, M: Model>(
+/// Whether the arrays pass the checks every get and set starts with: non-null arrays, and
+/// one value per value reference (every variable of these FMUs is a scalar; FMI 2.0 passes
+/// `n_values = nvr`). Two comparisons on the importer's every-step call; the refusal
+/// ([`refuse_arrays`]) is out of line.
+#[inline(always)]
+fn arrays_pass(null: bool, nvr: usize, n_values: usize) -> bool {
+    !(nvr > 0 && null) && n_values == nvr
+}
+
+/// Why the arrays fail [`arrays_pass`].
+#[cold]
+#[inline(never)]
+fn refuse_arrays<S: Standard, M: Model>(
     inst: &Instance<S, M>,
     function: &str,
     null: bool,
     nvr: usize,
     n_values: usize,
-) -> Result<(), Status> {
+) -> Status {
     if nvr > 0 && null {
-        return Err(inst.fail(function, Status::Error, S::NULL_ARRAYS));
+        return inst.fail(function, Status::Error, S::NULL_ARRAYS);
     }
-    if n_values != nvr {
-        return Err(inst.fail(
-            function,
-            Status::Error,
-            &format!(
-                "nValues = {n_values} but nValueReferences = {nvr}: every variable of this FMU is a scalar"
-            ),
-        ));
-    }
-    Ok(())
+    inst.fail(
+        function,
+        Status::Error,
+        &format!(
+            "nValues = {n_values} but nValueReferences = {nvr}: every variable of this FMU is a scalar"
+        ),
+    )
 }
 
 /// A typed get of either standard, allowed in `allowed`.
@@ -416,12 +457,19 @@ pub unsafe fn get<S: Standard, M: Model, T: ValueType>(
     let instance = unsafe { instance_mut::<S, M>(c) };
     run(instance, T::Names::GET, allowed, |inst| {
         let null = vr.is_null() || value.is_null();
-        if let Err(status) = check_arrays(inst, T::Names::GET, null, nvr, n_values) {
-            return status;
+        if !arrays_pass(null, nvr, n_values) {
+            return refuse_arrays(inst, T::Names::GET, null, nvr, n_values);
+        }
+        if nvr == 1 {
+            // SAFETY: one element each (the caller's contract), checked non-null; `value` is
+            // the importer's output, aliased by neither.
+            let (r, out) = unsafe { (&*vr, &mut *value) };
+            // The importer's every-step get of one output: a body of its own, without loops.
+            return inst.get_values::<T>(slice::from_ref(r), slice::from_mut(out));
         }
         // SAFETY: both arrays hold `nvr` elements (the caller's contract), checked
         // non-null; `value` is the importer's output array, aliased by neither.
-        let (refs, out) = unsafe { (slice(vr, nvr), slice_mut(value, nvr)) };
+        let (refs, out) = unsafe { (raw::slice(vr, nvr), raw::slice_mut(value, nvr)) };
         inst.get_values::<T>(refs, out)
     })
 }
@@ -442,11 +490,17 @@ pub unsafe fn set<S: Standard, M: Model, T: ValueType>(
     let instance = unsafe { instance_mut::<S, M>(c) };
     run(instance, T::Names::SET, allowed, |inst| {
         let null = vr.is_null() || value.is_null();
-        if let Err(status) = check_arrays(inst, T::Names::SET, null, nvr, n_values) {
-            return status;
+        if !arrays_pass(null, nvr, n_values) {
+            return refuse_arrays(inst, T::Names::SET, null, nvr, n_values);
+        }
+        if nvr == 1 {
+            // SAFETY: one element each (the caller's contract), checked non-null.
+            let (r, x) = unsafe { (&*vr, &*value) };
+            // The importer's every-step set of one input: a body of its own, without loops.
+            return inst.set_values::<T>(slice::from_ref(r), slice::from_ref(x));
         }
         // SAFETY: both arrays hold `nvr` elements (the caller's contract), checked non-null.
-        let (refs, values) = unsafe { (slice(vr, nvr), slice(value, nvr)) };
+        let (refs, values) = unsafe { (raw::slice(vr, nvr), raw::slice(value, nvr)) };
         inst.set_values::<T>(refs, values)
     })
 }
@@ -472,7 +526,7 @@ pub unsafe fn no_variables_of_type<S: Standard, M: Model>(
             return inst.fail(function, Status::Error, S::NULL_ARRAYS);
         }
         // SAFETY: `vr` holds `nvr` elements (the contract), checked non-null if nvr > 0.
-        match unsafe { slice(vr, nvr) }.first() {
+        match unsafe { raw::slice(vr, nvr) }.first() {
             None => Status::Ok,
             Some(&r) if S::TIME_VALUE_REFERENCE == Some(r) => inst.fail(
                 function,
