@@ -5,7 +5,6 @@ use crate::Result;
 use fmi_description::ModelDescription;
 use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 pub struct Unpacked {
     pub path: PathBuf,
@@ -26,7 +25,7 @@ impl Unpacked {
             .read_to_string(&mut xml)?;
         let description = ModelDescription::parse(&xml)
             .map_err(|e| format!("cannot import {}: {e}", path.display()))?;
-        let dir = fresh_dir(path);
+        let dir = ssp_description::fresh_dir("closed-loop", path);
         zip.extract(&dir)
             .map_err(|e| format!("unpacking {}: {e}", path.display()))?;
         Ok(Unpacked {
@@ -70,62 +69,11 @@ impl Unpacked {
     }
 }
 
-/// A temporary folder of this process to unpack the archive at `path` into, named after it
-/// and unique (a counter), not yet created.
-pub fn fresh_dir(path: &Path) -> PathBuf {
-    static UNPACKED: AtomicU64 = AtomicU64::new(0);
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    std::env::temp_dir().join(format!(
-        "closed-loop-{}-{}-{stem}",
-        std::process::id(),
-        UNPACKED.fetch_add(1, Ordering::Relaxed)
-    ))
-}
-
 impl Drop for Unpacked {
     fn drop(&mut self) {
         // A loaded library stays mapped; its files can go.
         let _ = std::fs::remove_dir_all(&self.dir);
     }
-}
-
-/// Whether an archive entry's name lands inside the folder it is unpacked into: relative (no
-/// leading `/` or `\\`, no drive letter) and without a `..` component (either separator).
-pub fn stays_inside(name: &str) -> bool {
-    let bytes = name.as_bytes();
-    let absolute = name.starts_with(['/', '\\'])
-        || (bytes.len() >= 2 && bytes[1] == b':' && bytes[0].is_ascii_alphabetic());
-    !absolute && !name.contains('\0') && name.split(['/', '\\']).all(|part| part != "..")
-}
-
-/// Unpacks a `.ssp` archive into a fresh temporary folder; an entry that would land outside
-/// it (`..`, an absolute path, a drive letter) or a symbolic link is refused before anything
-/// is written.
-pub fn unpack_ssp(path: &Path) -> Result<PathBuf> {
-    let file =
-        std::fs::File::open(path).map_err(|e| format!("cannot open {}: {e}", path.display()))?;
-    let mut zip = zip::ZipArchive::new(file)
-        .map_err(|e| format!("{} is not an SSP archive: {e}", path.display()))?;
-    for i in 0..zip.len() {
-        let entry = zip.by_index_raw(i)?;
-        if !stays_inside(entry.name()) || entry.is_symlink() {
-            return Err(format!(
-                "{}: the entry `{}` would land outside the archive's folder; refused",
-                path.display(),
-                entry.name()
-            )
-            .into());
-        }
-    }
-    let dir = fresh_dir(path);
-    zip.extract(&dir).map_err(|e| {
-        let _ = std::fs::remove_dir_all(&dir);
-        format!("unpacking {}: {e}", path.display())
-    })?;
-    Ok(dir)
 }
 
 /// `file:///...` with every byte outside RFC 3986's unreserved characters and `/` escaped.

@@ -15,7 +15,8 @@
 //!   system's ParameterBindings, inline or in a `.ssv` file (`source=`), and the controller's as
 //!   `controller.NAME`. An `ssd:Annotation type="org.tsmcspo.mapping"` may name the plant's exact
 //!   position (`<Truth connector="theta" factor="1"/>`) when `theta` is an encoder reading, so the
-//!   metrics use the exact angle. [`Mapping::from_ssd`].
+//!   metrics use the exact angle. [`Mapping::from_ssd`] reads it as a [`wrapper`](crate::wrapper)
+//!   whose plant is one FMU, with the same reader and rules (prefixes, units, refusals).
 //! - **Command line**: `--input NAME[:GAIN[:OFFSET]] --position NAME[:GAIN] [--velocity
 //!   NAME[:GAIN]] [--param NAME=VALUE ...]`, where GAIN may be a number, `deg` (π/180) or `rpm`
 //!   (π/30). [`Port::parse`].
@@ -23,7 +24,6 @@
 use crate::Result;
 use crate::fmu::Value;
 use fmi_description::ModelDescription;
-use quick_xml::events::{BytesStart, Event};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -147,14 +147,6 @@ impl Mapping {
     /// The position recorded as the trace's `theta_meas`.
     pub fn measured(&self) -> &Port {
         self.measured.as_ref().unwrap_or(&self.position)
-    }
-
-    /// Reads an SSP 1.0 `.ssd` (see the module's documentation).
-    pub fn from_ssd(path: &Path) -> Result<Mapping> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let dir = path.parent().unwrap_or(Path::new("."));
-        parse_ssd(&text, dir).map_err(|e| format!("{}: {e}", path.display()).into())
     }
 
     /// The plant's parameters as values of the type its modelDescription.xml declares.
@@ -333,28 +325,6 @@ pub fn value_of(vars: &HashMap<String, VarInfo>, name: &str, x: f64, who: &str) 
     }
 }
 
-fn attr(e: &BytesStart, key: &str) -> Result<Option<String>> {
-    for a in e.attributes() {
-        let a = a?;
-        if a.key.local_name().as_ref() == key.as_bytes() {
-            return Ok(Some(a.unescape_value()?.into_owned()));
-        }
-    }
-    Ok(None)
-}
-
-fn attr_f64(e: &BytesStart, key: &str, default: f64) -> Result<f64> {
-    match attr(e, key)? {
-        None => Ok(default),
-        Some(s) => finite(&s).ok_or_else(|| format!("{key}=\"{s}\" is not a finite number").into()),
-    }
-}
-
-/// An XML attribute's number: a finite f64, surrounding blanks allowed.
-pub(crate) fn finite(text: &str) -> Option<f64> {
-    text.trim().parse::<f64>().ok().filter(|x| x.is_finite())
-}
-
 /// The modelDescription.xml of a packed FMU: every variable's type, causality and range.
 pub fn model_variables(fmu: &Path) -> Result<HashMap<String, VarInfo>> {
     Ok(var_infos(&ModelDescription::from_fmu(fmu)?))
@@ -387,238 +357,33 @@ pub fn var_infos(d: &ModelDescription) -> HashMap<String, VarInfo> {
         .collect()
 }
 
-/// The parameters of an SSV file (or an inline ParameterSet) as (name, text).
-fn parse_parameter_set(reader: &mut quick_xml::Reader<&[u8]>) -> Result<Vec<(String, String)>> {
-    let mut out = Vec::new();
-    let mut name: Option<String> = None;
-    loop {
-        match reader.read_event()? {
-            Event::Start(e) | Event::Empty(e) => match e.local_name().as_ref() {
-                b"Parameter" => name = attr(&e, "name")?,
-                b"Real" | b"Integer" | b"Boolean" | b"Enumeration" | b"String" => {
-                    if let (Some(n), Some(v)) = (name.clone(), attr(&e, "value")?) {
-                        out.push((n, v));
-                    }
-                }
-                _ => {}
-            },
-            Event::End(e) if e.local_name().as_ref() == b"ParameterSet" => break,
-            Event::Eof => break,
-            _ => {}
-        }
-    }
-    Ok(out)
-}
-
-/// Reads the parameters of a `.ssv` file.
+/// Reads the parameters of a `.ssv` file as (name, text).
 pub fn read_ssv(path: &Path) -> Result<Vec<(String, String)>> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let mut reader = quick_xml::Reader::from_str(&text);
-    parse_parameter_set(&mut reader).map_err(|e| format!("{}: {e}", path.display()).into())
+    Ok(ssp_description::read_ssv(path)?
+        .into_iter()
+        .map(|p| (p.name, p.value))
+        .collect())
 }
 
-/// Writes a `.ssv` parameter set (SSP 1.0) with quick-xml, which escapes names and values.
+/// Writes a `.ssv` parameter set (SSP 1.0).
 pub fn write_ssv(path: &Path, set_name: &str, params: &[(String, Value)]) -> Result {
-    use quick_xml::events::{BytesDecl, BytesEnd};
-    let mut w = quick_xml::Writer::new_with_indent(Vec::new(), b' ', 2);
-    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    let mut set = BytesStart::new("ssv:ParameterSet");
-    set.push_attribute((
-        "xmlns:ssv",
-        "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
-    ));
-    set.push_attribute(("version", "1.0"));
-    set.push_attribute(("name", set_name));
-    w.write_event(Event::Start(set))?;
-    w.write_event(Event::Start(BytesStart::new("ssv:Parameters")))?;
-    for (name, v) in params {
-        let mut p = BytesStart::new("ssv:Parameter");
-        p.push_attribute(("name", name.as_str()));
-        w.write_event(Event::Start(p))?;
-        let (tag, text) = match v {
-            Value::Real(x) => ("ssv:Real", format!("{x:e}")),
-            Value::Int(i) => ("ssv:Integer", i.to_string()),
-        };
-        let mut e = BytesStart::new(tag);
-        e.push_attribute(("value", text.as_str()));
-        w.write_event(Event::Empty(e))?;
-        w.write_event(Event::End(BytesEnd::new("ssv:Parameter")))?;
-    }
-    w.write_event(Event::End(BytesEnd::new("ssv:Parameters")))?;
-    w.write_event(Event::End(BytesEnd::new("ssv:ParameterSet")))?;
-    let mut bytes = w.into_inner();
-    bytes.push(b'\n');
-    std::fs::write(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()).into())
-}
-
-fn parse_ssd(text: &str, dir: &Path) -> Result<Mapping> {
-    let mut reader = quick_xml::Reader::from_str(text);
-    let mut components: Vec<(String, String)> = Vec::new();
-    // (start element, start connector, end element, end connector, factor, offset)
-    let mut connections: Vec<(String, String, String, String, f64, f64)> = Vec::new();
-    let mut params: Vec<(String, String)> = Vec::new();
-    let mut truth: Option<Port> = None;
-    let mut in_mapping_annotation = false;
-    loop {
-        match reader.read_event()? {
-            Event::Start(e) | Event::Empty(e) => match e.local_name().as_ref() {
-                b"Component" => components.push((
-                    attr(&e, "name")?.unwrap_or_default(),
-                    attr(&e, "source")?.unwrap_or_default(),
-                )),
-                b"Connection" => connections.push((
-                    attr(&e, "startElement")?.unwrap_or_default(),
-                    attr(&e, "startConnector")?.unwrap_or_default(),
-                    attr(&e, "endElement")?.unwrap_or_default(),
-                    attr(&e, "endConnector")?.unwrap_or_default(),
-                    1.0,
-                    0.0,
-                )),
-                b"LinearTransformation" => {
-                    let c = connections
-                        .last_mut()
-                        .ok_or("a LinearTransformation outside a Connection")?;
-                    c.4 = attr_f64(&e, "factor", 1.0)?;
-                    c.5 = attr_f64(&e, "offset", 0.0)?;
-                }
-                b"ParameterBinding" => {
-                    if let Some(src) = attr(&e, "source")? {
-                        params.extend(read_ssv(&dir.join(src))?);
-                    }
-                }
-                b"ParameterSet" => params.extend(parse_parameter_set(&mut reader)?),
-                b"Annotation" => {
-                    in_mapping_annotation =
-                        attr(&e, "type")?.as_deref() == Some("org.tsmcspo.mapping");
-                }
-                b"Truth" if in_mapping_annotation => {
-                    truth = Some(Port {
-                        name: attr(&e, "connector")?.ok_or("<Truth> needs connector=")?,
-                        gain: attr_f64(&e, "factor", 1.0)?,
-                        offset: 0.0,
-                    });
-                }
-                _ => {}
-            },
-            Event::End(e) if e.local_name().as_ref() == b"Annotation" => {
-                in_mapping_annotation = false;
-            }
-            Event::Eof => break,
-            _ => {}
-        }
-    }
-    let controller = components
+    let values: Vec<(String, ssp_description::ssv::Value)> = params
         .iter()
-        .find(|(n, _)| n == "controller")
-        .map(|(n, _)| n.clone())
-        .ok_or("no component named `controller`")?;
-    let plants: Vec<&(String, String)> = components
-        .iter()
-        .filter(|(n, _)| *n != controller)
-        .collect();
-    let (plant, source) = match plants.as_slice() {
-        [one] => (one.0.clone(), one.1.clone()),
-        _ => {
-            return Err(format!(
-                "expected one plant component beside `controller`, found {}",
-                plants.len()
-            )
-            .into());
-        }
-    };
-    let to_controller = |connector: &str| {
-        connections
-            .iter()
-            .find(|c| c.0 == plant && c.2 == controller && c.3 == connector)
-            .map(|c| Port {
-                name: c.1.clone(),
-                gain: c.4,
-                offset: c.5,
-            })
-    };
-    let input = connections
-        .iter()
-        .find(|c| c.0 == controller && c.1 == "u" && c.2 == plant)
-        .map(|c| Port {
-            name: c.3.clone(),
-            gain: c.4,
-            offset: c.5,
+        .map(|(name, v)| {
+            let v = match *v {
+                Value::Real(x) => ssp_description::ssv::Value::Real(x),
+                Value::Int(i) => ssp_description::ssv::Value::Integer(i),
+            };
+            (name.clone(), v)
         })
-        .ok_or_else(|| format!("no connection controller.u -> {plant}.*"))?;
-    let position = to_controller("theta")
-        .ok_or_else(|| format!("no connection {plant}.* -> controller.theta"))?;
-    for p in [Some(&input), Some(&position)] {
-        if p.is_some_and(|p| p.gain == 0.0) {
-            return Err("a LinearTransformation factor of 0 disconnects the variable".into());
-        }
-    }
-    let split = |prefix: &str| -> Vec<(String, String)> {
-        params
-            .iter()
-            .filter_map(|(n, v)| {
-                n.strip_prefix(prefix)
-                    .and_then(|rest| rest.strip_prefix('.'))
-                    .map(|rest| (rest.to_string(), v.clone()))
-            })
-            .collect()
-    };
-    Ok(Mapping {
-        plant: (!source.is_empty()).then(|| dir.join(&source)),
-        input,
-        position,
-        velocity: to_controller("omega"),
-        truth,
-        measured: None,
-        plant_params: split(&plant),
-        controller_params: split(&controller),
-    })
+        .collect();
+    ssp_description::write_ssv(path, set_name, &values)
 }
 
 #[cfg(test)]
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-
-    const SSD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
-  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
-  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="x">
-  <ssd:System name="loop">
-    <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
-      <ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>
-        <ssv:Parameter name="cyl.x_start"><ssv:Real value="0.1"/></ssv:Parameter>
-        <ssv:Parameter name="controller.reference"><ssv:Integer value="1"/></ssv:Parameter>
-      </ssv:Parameters></ssv:ParameterSet>
-    </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
-    <ssd:Elements>
-      <ssd:Component name="controller" source="resources/tsmcspo.fmu"/>
-      <ssd:Component name="cyl" source="Cyl &amp; Co.fmu"/>
-    </ssd:Elements>
-    <ssd:Connections>
-      <ssd:Connection startElement="controller" startConnector="u" endElement="cyl" endConnector="i_coil">
-        <ssc:LinearTransformation factor="80" offset="2.5"/>
-      </ssd:Connection>
-      <ssd:Connection startElement="cyl" startConnector="rod" endElement="controller" endConnector="theta">
-        <ssc:LinearTransformation factor="2"/>
-      </ssd:Connection>
-    </ssd:Connections>
-  </ssd:System>
-</ssd:SystemStructureDescription>"#;
-
-    #[test]
-    fn reads_connections_transformations_and_parameters() {
-        let m = parse_ssd(SSD, Path::new("/d")).unwrap();
-        assert_eq!(m.plant, Some(PathBuf::from("/d/Cyl & Co.fmu")));
-        assert_eq!(
-            (m.input.name.as_str(), m.input.gain, m.input.offset),
-            ("i_coil", 80.0, 2.5)
-        );
-        assert_eq!((m.position.name.as_str(), m.position.gain), ("rod", 2.0));
-        assert_eq!(m.velocity, None);
-        assert_eq!(m.plant_params, vec![("x_start".into(), "0.1".into())]);
-        assert_eq!(m.controller_params, vec![("reference".into(), "1".into())]);
-    }
 
     #[test]
     fn cli_form_and_input_range() {
@@ -645,24 +410,5 @@ mod tests {
         assert!(Port::parse("x:0").is_err());
         assert!(Port::parse("x:abc").is_err());
         assert!(m.check(&vars).is_err(), "x is not a plant output");
-    }
-
-    #[test]
-    fn ssv_round_trip_with_escaping() {
-        let path = std::env::temp_dir().join(format!("mapping_test_{}.ssv", std::process::id()));
-        let params = vec![
-            ("J1".to_string(), Value::Real(0.025)),
-            ("a<&\"b".to_string(), Value::Int(3)),
-        ];
-        write_ssv(&path, "x & y", &params).unwrap();
-        let back = read_ssv(&path).unwrap();
-        std::fs::remove_file(&path).unwrap();
-        assert_eq!(
-            back,
-            vec![
-                ("J1".into(), "2.5e-2".into()),
-                ("a<&\"b".into(), "3".into())
-            ]
-        );
     }
 }

@@ -3,8 +3,8 @@
 //! (ModelStructure), for the stepping order of a system ([`crate::system::Flat`]).
 
 use crate::Result;
-use crate::system::{BASE_UNITS, Unit};
 use quick_xml::events::{BytesStart, Event};
+use ssp_description::{BASE_UNITS, Unit};
 use std::collections::{HashMap, HashSet};
 use std::io::Read;
 use std::path::Path;

@@ -19,7 +19,8 @@
 use crate::Result;
 use crate::mapping::{Mapping, Port};
 use crate::plant::is_system;
-use crate::system::{Element, End, Ports, SystemDescription, compose, conversion, role};
+use crate::structure::Structure;
+use crate::system::{Element, End, Flat, Ports, SystemDescription, compose, conversion, role};
 use std::path::Path;
 
 /// The component a wrapper's controller is.
@@ -205,6 +206,80 @@ impl Wrapper {
     }
 }
 
+/// The annotation type of the mapping form's `<Truth connector="..." factor="..."/>`.
+const MAPPING_ANNOTATION: &str = "org.tsmcspo.mapping";
+
+impl Mapping {
+    /// Reads the mapping form of an SSP 1.0 `.ssd`: a wrapper whose plant is one FMU component
+    /// (see [`crate::mapping`]), read by the same reader and with the same rules as any
+    /// wrapper; its connectors are named as the plant FMU names them.
+    pub fn from_ssd(path: &Path) -> Result<Mapping> {
+        Mapping::from_description(&SystemDescription::open(path)?, &crate::structure::of_fmu)
+            .map_err(|e| format!("{}: {e}", path.display()).into())
+    }
+
+    /// The mapping form of a read description; `structure_of` reads the units the plant FMU
+    /// declares, to which its parameter values are converted.
+    pub fn from_description(
+        description: &SystemDescription,
+        structure_of: &dyn Fn(&Path) -> Result<Structure>,
+    ) -> Result<Mapping> {
+        let wrapper = Wrapper::split(description)?.ok_or("no component named `controller`")?;
+        let plant = match wrapper.plant.system.elements.as_slice() {
+            [Element::Component(c)] => c,
+            elements => {
+                return Err(format!(
+                    "expected one plant component beside `controller`, found {}",
+                    elements.len()
+                )
+                .into());
+            }
+        };
+        let prefix = format!("{}.", plant.name);
+        let of_plant = |port: Port| Port {
+            name: port
+                .name
+                .strip_prefix(&prefix)
+                .map_or(port.name.clone(), str::to_string),
+            ..port
+        };
+        let flat = Flat::with_ports(&wrapper.plant, &Ports::default(), structure_of)?;
+        let plant_params = flat
+            .components
+            .into_iter()
+            .next()
+            .map(|c| c.parameters)
+            .unwrap_or_default();
+        let mut truth = None;
+        for annotation in &description.annotations {
+            if annotation.kind != MAPPING_ANNOTATION {
+                continue;
+            }
+            for t in annotation.content.iter().filter(|t| t.name == "Truth") {
+                truth = Some(Port {
+                    name: t
+                        .attr("connector")
+                        .ok_or("<Truth> needs connector=")?
+                        .to_string(),
+                    gain: t.number("factor", 1.0)?,
+                    offset: 0.0,
+                });
+            }
+        }
+        let mapping = wrapper.mapping;
+        Ok(Mapping {
+            plant: Some(plant.source.clone()),
+            input: of_plant(mapping.input),
+            position: of_plant(mapping.position),
+            velocity: mapping.velocity.map(of_plant),
+            truth,
+            measured: None,
+            plant_params,
+            controller_params: mapping.controller_params,
+        })
+    }
+}
+
 /// The wrapper at `path`, if the system there is one (its top holds a component
 /// `controller`); `None` for an FMU or a plain system.
 pub fn open(path: &Path) -> Result<Option<Wrapper>> {
@@ -367,5 +442,136 @@ mod tests {
             r#"startElement="amplifier" startConnector="i_a" endElement="amplifier""#,
         );
         assert!(e.contains("no connection from controller.u"), "{e}");
+    }
+
+    /// The mapping form: the controller and one plant FMU, parameters bound at the top.
+    const MAPPING_FORM: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="x">
+  <ssd:System name="loop">
+    <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+      <ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>
+        <ssv:Parameter name="cyl.x_start"><ssv:Real value="0.1"/></ssv:Parameter>
+        <ssv:Parameter name="controller.reference"><ssv:Integer value="1"/></ssv:Parameter>
+      </ssv:Parameters></ssv:ParameterSet>
+    </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+    <ssd:Elements>
+      <ssd:Component name="controller" source="resources/tsmcspo.fmu"/>
+      <ssd:Component name="cyl" source="Cyl &amp; Co.fmu"/>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="controller" startConnector="u" endElement="cyl" endConnector="i_coil">
+        <ssc:LinearTransformation factor="80" offset="2.5"/>
+      </ssd:Connection>
+      <ssd:Connection startElement="cyl" startConnector="rod" endElement="controller" endConnector="theta">
+        <ssc:LinearTransformation factor="2"/>
+      </ssd:Connection>
+    </ssd:Connections>
+  </ssd:System>
+</ssd:SystemStructureDescription>"#;
+
+    fn no_fmu(_: &Path) -> Result<Structure> {
+        Err("no FMU".into())
+    }
+
+    fn mapping_form(
+        text: &str,
+        structure_of: &dyn Fn(&Path) -> Result<Structure>,
+    ) -> Result<Mapping> {
+        Mapping::from_description(
+            &SystemDescription::parse(text, Path::new("/d"))?,
+            structure_of,
+        )
+    }
+
+    #[test]
+    fn the_mapping_form_reads_connections_transformations_and_parameters() {
+        let m = mapping_form(MAPPING_FORM, &no_fmu).unwrap();
+        assert_eq!(m.plant, Some(std::path::PathBuf::from("/d/Cyl & Co.fmu")));
+        assert_eq!(
+            (m.input.name.as_str(), m.input.gain, m.input.offset),
+            ("i_coil", 80.0, 2.5)
+        );
+        assert_eq!((m.position.name.as_str(), m.position.gain), ("rod", 2.0));
+        assert_eq!(m.velocity, None);
+        assert_eq!(m.plant_params, vec![("x_start".into(), "0.1".into())]);
+        assert_eq!(m.controller_params, vec![("reference".into(), "1".into())]);
+    }
+
+    /// `--ssd FILE` and a wrapper read a file with one reader: the binding's prefix, the
+    /// connectors' units, a value's unit and the refusals count the same for both.
+    #[test]
+    fn the_mapping_form_and_a_wrapper_read_a_file_the_same_way() {
+        let text = MAPPING_FORM
+            .replace(
+                r#"<ssd:ParameterBinding><ssd:ParameterValues>"#,
+                r#"<ssd:ParameterBinding prefix="cyl."><ssd:ParameterValues>"#,
+            )
+            .replace(r#"name="cyl.x_start"><ssv:Real value="0.1"/>"#, r#"name="mass"><ssv:Real value="500" unit="g"/>"#)
+            .replace(r#"name="controller.reference"><ssv:Integer value="1"/>"#, r#"name="x_start"><ssv:Real value="0.1"/>"#)
+            .replace(
+                r#"<ssd:Component name="controller" source="resources/tsmcspo.fmu"/>"#,
+                r#"<ssd:Component name="controller" source="resources/tsmcspo.fmu">
+        <ssd:Connectors><ssd:Connector name="u" kind="output"><ssc:Real unit="V"/></ssd:Connector></ssd:Connectors>
+      </ssd:Component>"#,
+            )
+            .replace(
+                r#"<ssd:Component name="cyl" source="Cyl &amp; Co.fmu"/>"#,
+                r#"<ssd:Component name="cyl" source="Cyl &amp; Co.fmu">
+        <ssd:Connectors><ssd:Connector name="i_coil" kind="input"><ssc:Real unit="mV"/></ssd:Connector></ssd:Connectors>
+      </ssd:Component>"#,
+            )
+            .replace(
+                "</ssd:SystemStructureDescription>",
+                r#"<ssd:Units>
+    <ssc:Unit name="V"><ssc:BaseUnit kg="1" m="2" s="-3" A="-1"/></ssc:Unit>
+    <ssc:Unit name="mV"><ssc:BaseUnit kg="1" m="2" s="-3" A="-1" factor="0.001"/></ssc:Unit>
+    <ssc:Unit name="g"><ssc:BaseUnit kg="1" factor="0.001"/></ssc:Unit>
+    <ssc:Unit name="kg"><ssc:BaseUnit kg="1"/></ssc:Unit>
+  </ssd:Units>
+</ssd:SystemStructureDescription>"#,
+            );
+        let kilograms = |_: &Path| -> Result<Structure> {
+            Ok(Structure {
+                units: [("mass".to_string(), "kg".to_string())].into(),
+                ..Structure::default()
+            })
+        };
+        let m = mapping_form(&text, &kilograms).unwrap();
+        let w = split(&text).unwrap().unwrap();
+        // The same command port (V to mV converted, then the transformation), named as the
+        // plant FMU names it beside the wrapper's element path.
+        assert_eq!((m.input.gain, m.input.offset), (80_000.0, 2.5));
+        assert_eq!(
+            (
+                w.mapping.input.name.as_str(),
+                w.mapping.input.gain,
+                w.mapping.input.offset
+            ),
+            ("cyl.i_coil", m.input.gain, m.input.offset)
+        );
+        assert_eq!(w.mapping.position.name, format!("cyl.{}", m.position.name));
+        // The prefix applied, the grams converted to the FMU's kilograms, as the system plant
+        // of the wrapper gets them.
+        assert_eq!(
+            m.plant_params,
+            vec![
+                ("mass".into(), "0.5".into()),
+                ("x_start".into(), "0.1".into())
+            ]
+        );
+        let flat = Flat::with_ports(&w.plant, &w.ports(), &kilograms).unwrap();
+        assert_eq!(flat.components[0].parameters, m.plant_params);
+        // What one refuses the other refuses, with the same words.
+        let refused = text.replace("<ssd:Elements>", "<ssd:SignalDictionaries/><ssd:Elements>");
+        let e = mapping_form(&refused, &no_fmu).unwrap_err().to_string();
+        assert!(
+            e.contains(
+                "<SignalDictionaries> in system loop: signal dictionaries are not supported"
+            ),
+            "{e}"
+        );
+        assert_eq!(e, split(&refused).unwrap_err().to_string());
     }
 }
