@@ -11,9 +11,11 @@
 
 mod fmi2_schema;
 mod fmi3_schema;
+mod model_structure;
 pub mod schema;
 mod shared_schema;
 
+pub use model_structure::{BaseUnit, Output};
 use schema::{Node, Refusal, Unused};
 
 /// What reading an FMU archive can fail of: the file, the archive, the description.
@@ -51,6 +53,8 @@ pub struct Variable {
     pub min: Option<f64>,
     pub max: Option<f64>,
     pub start: Option<String>,
+    /// The declared unit (FMI 2.0: of a `Real`), a name in [`ModelDescription::unit_definitions`].
+    pub unit: Option<String>,
     /// The line of the variable's element.
     pub line: usize,
 }
@@ -91,6 +95,10 @@ pub struct ModelDescription {
     pub model_exchange: Option<Interface>,
     pub scheduled_execution: Option<Interface>,
     pub variables: Vec<Variable>,
+    /// `UnitDefinitions` by name.
+    pub unit_definitions: HashMap<String, BaseUnit>,
+    /// ModelStructure's outputs and the variables they depend on.
+    pub outputs: Vec<Output>,
     /// What the document carries that this master does not use, one line each (for a warning).
     pub unused: Vec<String>,
 }
@@ -184,6 +192,8 @@ fn parse(xml: &str) -> Result<ModelDescription, Refusal> {
         model_exchange: interface("ModelExchange"),
         scheduled_execution: interface("ScheduledExecution"),
         variables,
+        unit_definitions: model_structure::unit_definitions(&root),
+        outputs: model_structure::outputs(&root, standard)?,
         unused: Vec::new(),
     };
     check_value_references(&description)?;
@@ -197,7 +207,7 @@ fn is_true(value: Option<&str>) -> bool {
     matches!(value.map(str::trim), Some("true" | "1"))
 }
 
-fn number(value: Option<&str>) -> Option<f64> {
+pub(crate) fn number(value: Option<&str>) -> Option<f64> {
     value.and_then(|v| v.trim().parse().ok())
 }
 
@@ -245,6 +255,9 @@ fn fmi2_variables(root: &Node) -> Vec<Variable> {
                 min: number(ty.attribute("min")).or(declared.0),
                 max: number(ty.attribute("max")).or(declared.1),
                 start: ty.attribute("start").map(str::to_owned),
+                unit: (ty.name == "Real")
+                    .then(|| ty.attribute("unit").map(str::to_owned))
+                    .flatten(),
                 line: v.line,
             })
         })
@@ -276,6 +289,7 @@ fn fmi3_variables(root: &Node) -> Vec<Variable> {
                 min: number(v.attribute("min")).or(declared.0),
                 max: number(v.attribute("max")).or(declared.1),
                 start: v.attribute("start").map(str::to_owned),
+                unit: v.attribute("unit").map(str::to_owned),
                 line: v.line,
             })
         })

@@ -1,5 +1,6 @@
 #![allow(clippy::unwrap_used, clippy::panic)]
 use super::*;
+use std::collections::HashSet;
 use std::path::PathBuf;
 
 /// Descriptions written the way exporters write them (`accepted/`), and ones the FMI XSDs
@@ -137,4 +138,84 @@ fn duplicate_names_are_refused_with_both_lines() {
     let fmi1 = xml.replace("fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"");
     let e = ModelDescription::parse(&fmi1).unwrap_err();
     assert!(e.0.reason.contains("reads FMI 2.0 and 3.0"), "{e}");
+}
+
+#[test]
+fn fmi2_outputs_name_the_inputs_they_depend_on() {
+    let d = ModelDescription::parse(
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="v" guid="g">
+        <CoSimulation modelIdentifier="v" canHandleVariableCommunicationStepSize="true"/>
+        <UnitDefinitions><Unit name="mA"><BaseUnit A="1" factor="0.001"/></Unit></UnitDefinitions>
+        <ModelVariables>
+          <ScalarVariable name="i" valueReference="0" causality="input"><Real unit="mA" start="0"/></ScalarVariable>
+          <ScalarVariable name="p" valueReference="1" causality="input"><Real start="0"/></ScalarVariable>
+          <ScalarVariable name="spool" valueReference="2"><Real/></ScalarVariable>
+          <ScalarVariable name="q" valueReference="3" causality="output"><Real/></ScalarVariable>
+          <ScalarVariable name="x" valueReference="4" causality="output"><Real/></ScalarVariable>
+        </ModelVariables>
+        <ModelStructure><Outputs>
+          <Unknown index="4" dependencies="2 3"/>
+          <Unknown index="5" dependencies=""/>
+        </Outputs></ModelStructure></fmiModelDescription>"#,
+    )
+    .unwrap();
+    assert_eq!(d.direct_inputs(), HashSet::from(["p".to_string()]));
+    assert_eq!(d.variable("i").unwrap().unit.as_deref(), Some("mA"));
+    assert_eq!(
+        d.unit_definitions["mA"],
+        BaseUnit {
+            exponents: [0, 0, 0, 1, 0, 0, 0, 0],
+            factor: 0.001,
+            offset: 0.0
+        }
+    );
+    let all = ModelDescription::parse(
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="v" guid="g"><ModelExchange modelIdentifier="v"/>
+        <ModelVariables>
+          <ScalarVariable name="i" valueReference="0" causality="input"><Real start="0"/></ScalarVariable>
+          <ScalarVariable name="q" valueReference="3" causality="output"><Real/></ScalarVariable>
+        </ModelVariables>
+        <ModelStructure><Outputs><Unknown index="2"/></Outputs></ModelStructure></fmiModelDescription>"#,
+    )
+    .unwrap();
+    assert_eq!(all.direct_inputs(), HashSet::from(["i".to_string()]));
+    let dangling = ModelDescription::parse(
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="v" guid="g"><ModelExchange modelIdentifier="v"/>
+        <ModelVariables>
+          <ScalarVariable name="q" valueReference="3" causality="output"><Real/></ScalarVariable>
+        </ModelVariables>
+        <ModelStructure><Outputs><Unknown index="1" dependencies="7"/></Outputs></ModelStructure></fmiModelDescription>"#,
+    )
+    .unwrap_err();
+    assert!(
+        dangling
+            .to_string()
+            .contains("a dependency `7` names no variable"),
+        "{dangling}"
+    );
+}
+
+#[test]
+fn fmi3_outputs_refer_to_value_references() {
+    let d = ModelDescription::parse(
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="v" instantiationToken="g">
+        <CoSimulation modelIdentifier="v" canGetAndSetFMUState="true"/>
+        <ModelVariables>
+          <Float64 name="u" valueReference="7" causality="input" start="0" unit="V"/>
+          <Float64 name="w" valueReference="8" causality="input" start="0"/>
+          <Float64 name="y" valueReference="9" causality="output"/>
+        </ModelVariables>
+        <ModelStructure><Output valueReference="9" dependencies="8"/></ModelStructure>
+        </fmiModelDescription>"#,
+    )
+    .unwrap();
+    assert_eq!(d.direct_inputs(), HashSet::from(["w".to_string()]));
+    assert_eq!(d.variable("u").unwrap().unit.as_deref(), Some("V"));
+    assert_eq!(
+        d.outputs,
+        [Output {
+            name: "y".into(),
+            dependencies: Some(vec!["w".into()])
+        }]
+    );
 }

@@ -3,6 +3,8 @@
 
 use crate::Result;
 use fmi_description::ModelDescription;
+use ssp_description::Unit;
+use std::collections::{HashMap, HashSet};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
@@ -73,6 +75,54 @@ impl Drop for Unpacked {
     fn drop(&mut self) {
         // A loaded library stays mapped; its files can go.
         let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+/// What a system master needs of a component's FMU, from its description: the interfaces,
+/// the inputs some output depends on directly (ModelStructure; for the stepping order) and the
+/// units (for values given in other units).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Structure {
+    pub co_simulation: bool,
+    pub model_exchange: bool,
+    /// The inputs some output depends on directly (an output without `dependencies` depends
+    /// on every input, as both standards say).
+    pub feedthrough: HashSet<String>,
+    /// The declared unit of each variable that has one.
+    pub units: HashMap<String, String>,
+    /// `UnitDefinitions`, as the SSD's units.
+    pub unit_definitions: HashMap<String, Unit>,
+}
+
+impl Structure {
+    pub fn of(d: &ModelDescription) -> Structure {
+        Structure {
+            co_simulation: d.co_simulation.is_some(),
+            model_exchange: d.model_exchange.is_some(),
+            feedthrough: d.direct_inputs(),
+            units: d
+                .variables
+                .iter()
+                .filter_map(|v| Some((v.name.clone(), v.unit.clone()?)))
+                .collect(),
+            unit_definitions: d
+                .unit_definitions
+                .iter()
+                .map(|(name, u)| {
+                    let unit = Unit {
+                        exponents: u.exponents,
+                        factor: u.factor,
+                        offset: u.offset,
+                    };
+                    (name.clone(), unit)
+                })
+                .collect(),
+        }
+    }
+
+    /// The structure of the FMU at `fmu`.
+    pub fn of_fmu(fmu: &Path) -> Result<Structure> {
+        Ok(Structure::of(&ModelDescription::from_fmu(fmu)?))
     }
 }
 

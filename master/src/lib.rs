@@ -23,7 +23,6 @@ pub mod metrics;
 pub mod plant;
 pub mod replay;
 pub mod scenarios;
-pub mod structure;
 pub mod system;
 pub mod wrapper;
 

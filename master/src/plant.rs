@@ -9,10 +9,10 @@
 //! (`axis.valve.gain`), so a mapping names them and a study varies them as one FMU's.
 
 use crate::Result;
+use crate::archive::Structure;
 use crate::fmu::{Fmu, Slave, Value};
 use crate::gauss_seidel::SystemSlave;
 use crate::mapping::{VarInfo, var_infos};
-use crate::structure::{self, Structure};
 use crate::system::{Flat, Inserted, Ports, SystemDescription, between};
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -195,13 +195,13 @@ impl SystemPlant {
             Ok(structures
                 .borrow_mut()
                 .entry(source.to_path_buf())
-                .or_insert_with(|| structure::of_fmu(source).map_err(|e| e.to_string()))
+                .or_insert_with(|| Structure::of_fmu(source).map_err(|e| e.to_string()))
                 .clone()?)
         };
         let mut ports = wiring.ports.clone();
         let mut notes = Vec::new();
         if let Some(amplifier) = &wiring.amplifier {
-            let s = structure::of_fmu(&amplifier.source)?;
+            let s = Structure::of_fmu(&amplifier.source)?;
             let mut outputs = Vec::new();
             for (output, coil) in ["i_a", "i_b"].iter().zip(&amplifier.coils) {
                 let (o, t, f, off, note) = amplifier_output(&plant.description, &s, output, coil)?;
@@ -222,7 +222,7 @@ impl SystemPlant {
         plant.flat.notes.extend(notes);
         for c in &plant.flat.components {
             let s =
-                structure::of_fmu(&c.source).map_err(|e| format!("component {}: {e}", c.path))?;
+                Structure::of_fmu(&c.source).map_err(|e| format!("component {}: {e}", c.path))?;
             if !s.co_simulation {
                 let offers = if s.model_exchange {
                     "Model Exchange only"

@@ -19,7 +19,7 @@
 //! ModelStructure: only a cycle of direct dependencies is an algebraic loop).
 
 use crate::Result;
-use crate::structure::Structure;
+use crate::archive::Structure;
 use ssp_description::finite;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -363,7 +363,7 @@ impl Flat {
     /// The system as its connectors give it: the top inputs in, the top outputs out; the
     /// components' ModelStructure and units read from their FMUs.
     pub fn new(description: &SystemDescription) -> Result<Flat> {
-        Flat::with_ports(description, &Ports::default(), &crate::structure::of_fmu)
+        Flat::with_ports(description, &Ports::default(), &Structure::of_fmu)
     }
 
     /// The system with the master's [`Ports`]. `structure_of(source)` reads what a component's

@@ -17,9 +17,9 @@
 //! controller (other connections into it, an offset on the position) is refused by name.
 
 use crate::Result;
+use crate::archive::Structure;
 use crate::mapping::{Mapping, Port};
 use crate::plant::is_system;
-use crate::structure::Structure;
 use crate::system::{Element, End, Flat, Ports, SystemDescription, compose, conversion, role};
 use std::path::Path;
 
@@ -214,7 +214,7 @@ impl Mapping {
     /// (see [`crate::mapping`]), read by the same reader and with the same rules as any
     /// wrapper; its connectors are named as the plant FMU names them.
     pub fn from_ssd(path: &Path) -> Result<Mapping> {
-        Mapping::from_description(&SystemDescription::open(path)?, &crate::structure::of_fmu)
+        Mapping::from_description(&SystemDescription::open(path)?, &Structure::of_fmu)
             .map_err(|e| format!("{}: {e}", path.display()).into())
     }
 
