@@ -48,11 +48,11 @@
 //! misses as perturbation, so J1 is not critical: D1 matters more.
 
 use crate::Result;
-use crate::coupling::transform;
-use crate::fmu::Value;
-use crate::linalg::{LeastSquares, least_squares};
-use crate::mapping::Mapping;
+use crate::analysis::linalg::{LeastSquares, least_squares};
+use crate::cosim::transform;
+use crate::import::fmu::Value;
 use crate::plant::PlantModel;
+use crate::plant::mapping::Mapping;
 
 /// The excitation experiment's settings.
 #[derive(Clone, Debug)]

@@ -1,30 +1,40 @@
-//! The native FMI 2.0 master of the TSMCSPO closed loop.
+//! The native FMI 2.0 and 3.0 master of the TSMCSPO closed loop.
 //!
-//! It loads the packed controller FMU `tsmcspo.fmu` and plant FMU `hydraulic_servo.fmu`
-//! ([`archive`]: unpacked, the description read by `fmi_description` as the FMI XSDs read it)
-//! through the FMI 2.0 C API (the `fmi` crate's raw bindings), couples them every 2 ms as INTERFACE.md says
-//! ([`coupling`]), computes the paper's Table 2 ([`metrics`](mod@metrics)), identifies J1 and D1 of eq. 32
-//! from any plant FMU ([`ident`]) and measures the observer's Figure 2 ([`bode`]). Any other
-//! plant FMU couples through a [`mapping`] of its variables, and a plant may be an SSP system of
-//! FMI 2.0 and 3.0 Co-Simulation FMUs ([`plant`], [`system`], [`gauss_seidel`]). Nothing here runs the
-//! Rust models: the FMUs are the only way in (the controller crate is linked for its design
-//! rules only, which [`ident`] applies to its recommendation).
+//! It loads the packed controller FMU `tsmcspo.fmu` and any plant: one FMU, or an SSP system of
+//! FMI 2.0 and 3.0 Co-Simulation FMUs. It couples them every 2 ms as INTERFACE.md says, computes
+//! the paper's Table 2 ([`metrics`](mod@metrics)), identifies J1 and D1 of eq. 32 from any plant
+//! ([`ident`]) and measures the observer's Figure 2 ([`bode`]). Nothing here runs the Rust
+//! models: the FMUs are the only way in (the controller crate is linked for its design rules
+//! only, which [`ident`] applies to its recommendation).
+//!
+//! In layers, each using only the ones before it:
+//! - [`import`]: FMI 2.0/3.0 archives unpacked, descriptions read by `fmi_description`,
+//!   binaries called through the raw C API;
+//! - [`ssp`]: SSP systems read by `ssp_description`, resolved for a master ([`system::Flat`]);
+//! - [`plant`]: what the loops drive (the traits, the FMU plant, the system plant, the
+//!   amplifier's insertion), the [`mapping`] of a plant to the controller and the [`wrapper`];
+//! - [`cosim`]: the Gauss-Seidel master of a system and the transformations between FMUs;
+//! - [`closed_loop`] (the loop, its replay, the demo's scenarios), [`analysis`], [`ident`] and
+//!   [`metrics`](mod@metrics);
+//! - the command line (`src/bin`), one module per command.
 
-pub mod archive;
-pub mod bode;
-pub mod clocked;
-pub mod coupling;
-pub mod fmu;
-pub mod gauss_seidel;
+// The layers, each using only those above it in this list.
+pub mod analysis;
+pub mod closed_loop;
+pub mod cosim;
 pub mod ident;
-pub mod linalg;
-pub mod mapping;
+pub mod import;
 pub mod metrics;
 pub mod plant;
-pub mod replay;
-pub mod scenarios;
-pub mod system;
-pub mod wrapper;
+pub mod ssp;
+
+// The modules under their names before the layers, for the command line, tests and benches.
+pub use analysis::{bode, linalg};
+pub use closed_loop::{coupling, replay, scenarios};
+pub use cosim::gauss_seidel;
+pub use import::{archive, clocked, fmu};
+pub use plant::{mapping, wrapper};
+pub use ssp::system;
 
 pub type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error + Send + Sync>>;
 

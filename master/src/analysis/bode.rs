@@ -8,8 +8,8 @@
 //! squares to p·sin(ωt) + q·cos(ωt) + r over whole periods: gain √(p² + q²)/A, phase atan2(q, p).
 
 use crate::Result;
-use crate::fmu::{Fmu, Value};
-use crate::linalg::least_squares;
+use crate::analysis::linalg::least_squares;
+use crate::import::fmu::{Fmu, Value};
 
 /// One frequency point: measured and eq. 16.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -8,12 +8,14 @@
 //! master drives or reads, and every component's variables under their qualified names
 //! (`axis.valve.gain`), so a mapping names them and a study varies them as one FMU's.
 
+pub mod mapping;
+pub mod wrapper;
+
 use crate::Result;
-use crate::archive::Structure;
-use crate::fmu::{Fmu, Slave, Value};
-use crate::gauss_seidel::SystemSlave;
-use crate::mapping::{VarInfo, var_infos};
-use crate::system::{Flat, Inserted, Ports, SystemDescription, between};
+use crate::import::archive::Structure;
+use crate::import::fmu::{Fmu, Slave, Value};
+use crate::plant::mapping::{VarInfo, var_infos};
+use crate::ssp::system::{Flat, Inserted, Ports, SystemDescription, between};
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -147,12 +149,12 @@ fn amplifier_output(
 /// An SSP system as a plant: the description resolved ([`Flat`]) and every component's FMU
 /// loaded once.
 pub struct SystemPlant {
-    path: PathBuf,
+    pub(crate) path: PathBuf,
     pub flat: Flat,
     pub description: SystemDescription,
-    fmus: Vec<Fmu>,
-    variables: HashMap<String, VarInfo>,
-    substeps: usize,
+    pub(crate) fmus: Vec<Fmu>,
+    pub(crate) variables: HashMap<String, VarInfo>,
+    pub(crate) substeps: usize,
 }
 
 /// Whether `path` names a system (`.ssp`, `.ssd`, or a folder) rather than one FMU.
@@ -392,26 +394,16 @@ fn min_of(a: Option<f64>, b: Option<f64>) -> Option<f64> {
     }
 }
 
-impl PlantModel for SystemPlant {
-    fn path(&self) -> &Path {
-        &self.path
-    }
-    fn variables(&self) -> HashMap<String, VarInfo> {
-        self.variables.clone()
-    }
-    fn new_instance(&self, name: &str) -> Result<Box<dyn PlantInstance + '_>> {
-        Ok(Box::new(
-            SystemSlave::of(&self.flat, &self.fmus, name)?.with_substeps(self.substeps),
-        ))
-    }
-
+// The system's instances are the Gauss-Seidel master's (`PlantModel for SystemPlant`, in
+// cosim::gauss_seidel); what the amplifier card limits is the plant's own.
+impl SystemPlant {
     /// Through the amplifier: the command at which its current stops growing. Above its dead
     /// band the card gives |i| = min(i_jump + gain·|u|, i_max) (amplifier/README.md), so the
     /// current saturates at |u| = (i_max − i_jump)/gain, or sooner where a coil input the
     /// card drives declares a smaller maximum (taken back through the connection's units).
     /// The parameters are those `set` gives, else the system's bindings of the card (a
     /// wrapper's), else the card's start values.
-    fn input_limit(&self, input: &str, set: &[(String, Value)]) -> Option<(f64, String)> {
+    pub fn amplifier_limit(&self, input: &str, set: &[(String, Value)]) -> Option<(f64, String)> {
         let card = self
             .flat
             .components

@@ -1,8 +1,8 @@
 //! The paper's scenarios as loop configurations, shared by the demo, the tests and the benches.
 
 use crate::Result;
-use crate::coupling::LoopConfig;
-use crate::fmu::{Fmu, Value};
+use crate::closed_loop::coupling::LoopConfig;
+use crate::import::fmu::{Fmu, Value};
 
 /// The four laws of Table 2 and their `controller` selector values.
 pub const LAWS: [(&str, i32); 4] = [("SMC", 1), ("SMCSPO", 2), ("TSMC", 3), ("TSMCSPO", 4)];

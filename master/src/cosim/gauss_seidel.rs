@@ -5,12 +5,14 @@
 //! The value references, the buffers and the order are resolved once in [`SystemSlave::new`];
 //! a step allocates nothing.
 
+use super::transform;
 use crate::Result;
-use crate::coupling::transform;
-use crate::fmu::{Fmu, Slave, Value};
-use crate::mapping::{Port, typed, var_infos};
-use crate::plant::PlantInstance;
-use crate::system::{Flat, Source};
+use crate::import::fmu::{Fmu, Slave, Value};
+use crate::plant::mapping::{Port, VarInfo, typed, var_infos};
+use crate::plant::{PlantInstance, PlantModel, SystemPlant};
+use crate::ssp::system::{Flat, Source};
+use std::collections::HashMap;
+use std::path::Path;
 
 /// Where an input's value is read: a slot of a component's outputs or of the top inputs.
 #[derive(Clone, Debug)]
@@ -304,5 +306,23 @@ impl PlantInstance for SystemSlave {
     }
     fn terminate(&mut self) -> Result {
         SystemSlave::terminate(self)
+    }
+}
+
+/// A system plant's instances are this master's.
+impl PlantModel for SystemPlant {
+    fn path(&self) -> &Path {
+        &self.path
+    }
+    fn variables(&self) -> HashMap<String, VarInfo> {
+        self.variables.clone()
+    }
+    fn new_instance(&self, name: &str) -> Result<Box<dyn PlantInstance + '_>> {
+        Ok(Box::new(
+            SystemSlave::of(&self.flat, &self.fmus, name)?.with_substeps(self.substeps),
+        ))
+    }
+    fn input_limit(&self, input: &str, set: &[(String, Value)]) -> Option<(f64, String)> {
+        self.amplifier_limit(input, set)
     }
 }

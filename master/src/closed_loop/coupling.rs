@@ -17,8 +17,9 @@
 //! holding the plant's state at t_k and the controller's output computed at t_k.
 
 use crate::Result;
-use crate::fmu::{Fmu, Slave, Value};
-use crate::mapping::{Mapping, Port, VELOCITY_FILTER};
+use crate::cosim::transform;
+use crate::import::fmu::{Fmu, Slave, Value};
+use crate::plant::mapping::{Mapping, VELOCITY_FILTER};
 use crate::plant::{PlantInstance, PlantModel};
 use std::io::Write;
 use std::path::Path;
@@ -239,16 +240,6 @@ impl ReferenceSamples {
             (None, Some(b)) => [b[1], 0.0, 0.0],
             (None, None) => [0.0; 3],
         }
-    }
-}
-
-/// `gain·x + offset`, exactly `x` for the identity (so the own plant's loop is bit for bit
-/// the same through a mapping: −0.0 stays −0.0).
-pub fn transform(port: &Port, x: f64) -> f64 {
-    if port.gain == 1.0 && port.offset == 0.0 {
-        x
-    } else {
-        port.gain * x + port.offset
     }
 }
 

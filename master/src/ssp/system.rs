@@ -19,7 +19,7 @@
 //! ModelStructure: only a cycle of direct dependencies is an algebraic loop).
 
 use crate::Result;
-use crate::archive::Structure;
+use crate::import::archive::Structure;
 use ssp_description::finite;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};

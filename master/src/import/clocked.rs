@@ -11,7 +11,7 @@
 //! Int32 variables are read from the clocked description.
 
 use crate::Result;
-use crate::archive::Unpacked;
+use crate::import::archive::Unpacked;
 use fmi::fmi3::binding::{self, Fmi3Binding, fmi3Instance, fmi3Status};
 use fmi_description::{ModelDescription, Standard};
 use std::collections::HashSet;

@@ -15,14 +15,14 @@
 //!   system's ParameterBindings, inline or in a `.ssv` file (`source=`), and the controller's as
 //!   `controller.NAME`. An `ssd:Annotation type="org.tsmcspo.mapping"` may name the plant's exact
 //!   position (`<Truth connector="theta" factor="1"/>`) when `theta` is an encoder reading, so the
-//!   metrics use the exact angle. [`Mapping::from_ssd`] reads it as a [`wrapper`](crate::wrapper)
+//!   metrics use the exact angle. [`Mapping::from_ssd`] reads it as a [`wrapper`](crate::plant::wrapper)
 //!   whose plant is one FMU, with the same reader and rules (prefixes, units, refusals).
 //! - **Command line**: `--input NAME[:GAIN[:OFFSET]] --position NAME[:GAIN] [--velocity
 //!   NAME[:GAIN]] [--param NAME=VALUE ...]`, where GAIN may be a number, `deg` (π/180) or `rpm`
 //!   (π/30). [`Port::parse`].
 
 use crate::Result;
-use crate::fmu::Value;
+use crate::import::fmu::Value;
 use fmi_description::ModelDescription;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};

@@ -2,11 +2,11 @@
 //! slaves of it. The description is read by [`fmi_description`] (which takes what the
 //! FMI XSDs take), the binary driven through the `fmi` crate's raw bindings. The controller's
 //! FMI 3.0 Scheduled Execution FMU and FMI 3.0 Co-Simulation FMUs (a plant system's
-//! components) stand behind the same slaves ([`crate::clocked`]).
+//! components) stand behind the same slaves ([`crate::import::clocked`]).
 
 use crate::Result;
-use crate::archive::Unpacked;
-use crate::clocked::{ClockedFmu, ClockedInstance};
+use crate::import::archive::Unpacked;
+use crate::import::clocked::{ClockedFmu, ClockedInstance};
 use fmi::fmi2::CallbackFunctions;
 use fmi::fmi2::binding::{self, Fmi2Binding, fmi2Component, fmi2Status};
 use fmi_description::{ModelDescription, Standard};
@@ -516,7 +516,7 @@ impl Slave {
 }
 
 unsafe extern "C" {
-    /// src/fmi2_logger.c: formats an FMU's message and calls [`closed_loop_fmi2_log`].
+    /// src/import/fmi2_logger.c: formats an FMU's message and calls [`closed_loop_fmi2_log`].
     fn closed_loop_fmi2_logger(
         component_environment: *mut c_void,
         instance_name: *const c_char,
@@ -528,7 +528,7 @@ unsafe extern "C" {
     );
 }
 
-/// An FMI 2.0 FMU's message, formatted (src/fmi2_logger.c): warnings, errors and fatal errors
+/// An FMI 2.0 FMU's message, formatted (src/import/fmi2_logger.c): warnings, errors and fatal errors
 /// go to the `log` facade; a NULL pointer is read as an empty text.
 #[unsafe(no_mangle)]
 extern "C" fn closed_loop_fmi2_log(

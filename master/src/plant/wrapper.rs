@@ -1,5 +1,5 @@
 //! A wrapper: an SSP 1.0 system that holds the user's plant unchanged as one element (a
-//! referenced `.ssp` or `.ssd`, see [`system`](crate::system)) beside a component named
+//! referenced `.ssp` or `.ssd`, see [`system`](crate::ssp::system)) beside a component named
 //! `controller`, and says with its connections where the controller plugs in:
 //!
 //! ```text
@@ -17,10 +17,10 @@
 //! controller (other connections into it, an offset on the position) is refused by name.
 
 use crate::Result;
-use crate::archive::Structure;
-use crate::mapping::{Mapping, Port};
+use crate::import::archive::Structure;
 use crate::plant::is_system;
-use crate::system::{Element, End, Flat, Ports, SystemDescription, compose, conversion, role};
+use crate::plant::mapping::{Mapping, Port};
+use crate::ssp::system::{Element, End, Flat, Ports, SystemDescription, compose, conversion, role};
 use std::path::Path;
 
 /// The component a wrapper's controller is.
@@ -63,7 +63,7 @@ impl Wrapper {
         let prefix = format!("{CONTROLLER}.");
         // The controller's parameters: its own bindings, then the wrapper's (which win), in
         // the controller's units.
-        let of_controller = |p: &&crate::system::Parameter| p.name.starts_with(&prefix);
+        let of_controller = |p: &&crate::ssp::system::Parameter| p.name.starts_with(&prefix);
         if let Some(p) = controller
             .parameters
             .iter()
@@ -211,7 +211,7 @@ const MAPPING_ANNOTATION: &str = "org.tsmcspo.mapping";
 
 impl Mapping {
     /// Reads the mapping form of an SSP 1.0 `.ssd`: a wrapper whose plant is one FMU component
-    /// (see [`crate::mapping`]), read by the same reader and with the same rules as any
+    /// (see [`crate::plant::mapping`]), read by the same reader and with the same rules as any
     /// wrapper; its connectors are named as the plant FMU names them.
     pub fn from_ssd(path: &Path) -> Result<Mapping> {
         Mapping::from_description(&SystemDescription::open(path)?, &Structure::of_fmu)

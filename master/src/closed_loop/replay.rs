@@ -3,8 +3,8 @@
 //! the controller core and must answer the same u bit for bit (`cargo xtask embedded`).
 
 use crate::Result;
-use crate::coupling::{LoopConfig, run_loop};
-use crate::fmu::{Fmu, Value};
+use crate::closed_loop::coupling::{LoopConfig, run_loop};
+use crate::import::fmu::{Fmu, Value};
 use std::path::Path;
 
 /// The controller inputs theta, omega, theta_ref, omega_ref, alpha_ref, in the core's order.
