@@ -76,21 +76,6 @@ pub fn packed_fmu3(name: &str) -> PathBuf {
     packed(fmu_dir().join("fmi3"), name)
 }
 
-/// The shared library of this host in an unpacked FMI 3.0 archive `dir`:
-/// `binaries/<arch>-<os>/<model_identifier>.<so|dll|dylib>`.
-pub fn fmi3_host_binary(dir: &Path, model_identifier: &str) -> PathBuf {
-    dir.join("binaries")
-        .join(format!(
-            "{}-{}",
-            std::env::consts::ARCH,
-            std::env::consts::OS
-        ))
-        .join(format!(
-            "{model_identifier}{}",
-            std::env::consts::DLL_SUFFIX
-        ))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

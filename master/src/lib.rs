@@ -43,7 +43,7 @@ pub use fmu::{Fmu, Slave, Value};
 pub use mapping::Mapping;
 pub use metrics::{Metrics, metrics};
 
-pub use devtools::paths::{fmu_dir, target_dir, workspace_root};
+pub use import::locate::{fmu_dir, target_dir, workspace_root};
 use std::path::PathBuf;
 
 /// Where the demo writes its CSVs and plots.

@@ -126,6 +126,21 @@ impl Structure {
     }
 }
 
+/// The shared library of this host in an unpacked FMI 3.0 archive `dir`:
+/// `binaries/<arch>-<os>/<model_identifier>.<so|dll|dylib>`.
+pub fn fmi3_host_binary(dir: &Path, model_identifier: &str) -> PathBuf {
+    dir.join("binaries")
+        .join(format!(
+            "{}-{}",
+            std::env::consts::ARCH,
+            std::env::consts::OS
+        ))
+        .join(format!(
+            "{model_identifier}{}",
+            std::env::consts::DLL_SUFFIX
+        ))
+}
+
 /// `file:///...` with every byte outside RFC 3986's unreserved characters and `/` escaped.
 pub fn file_uri(path: &Path) -> String {
     let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());

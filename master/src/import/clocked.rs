@@ -11,9 +11,9 @@
 //! Int32 variables are read from the clocked description.
 
 use crate::Result;
-use crate::import::archive::Unpacked;
-use fmi::fmi3::binding::{self, Fmi3Binding, fmi3Instance, fmi3Status};
+use crate::import::archive::{Unpacked, fmi3_host_binary};
 use fmi_description::{ModelDescription, Standard};
+use fmi::fmi3::binding::{self, Fmi3Binding, fmi3Instance, fmi3Status};
 use std::collections::HashSet;
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::path::Path;
@@ -97,7 +97,7 @@ impl ClockedFmu {
             )
         })?;
         d.warn_unused("closed-loop", path);
-        let library = devtools::paths::fmi3_host_binary(&unpacked.dir, &model_identifier);
+        let library = fmi3_host_binary(&unpacked.dir, &model_identifier);
         // SAFETY: the library is an FMI 3.0 binary; loading it runs no code of ours.
         let lib = unsafe { Fmi3Binding::new(&library) }
             .map_err(|e| format!("loading {}: {e}", library.display()))?;
@@ -122,7 +122,7 @@ impl ClockedFmu {
             )
         })?;
         d.warn_unused("closed-loop", path);
-        let library = devtools::paths::fmi3_host_binary(&unpacked.dir, &cs.model_identifier);
+        let library = fmi3_host_binary(&unpacked.dir, &cs.model_identifier);
         // SAFETY: the library is an FMI 3.0 binary; loading it runs its initializers only.
         let lib = unsafe { Fmi3Binding::new(&library) }
             .map_err(|e| format!("loading {}: {e}", library.display()))?;

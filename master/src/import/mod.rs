@@ -4,3 +4,4 @@
 pub mod archive;
 pub mod clocked;
 pub mod fmu;
+pub mod locate;
