@@ -13,7 +13,7 @@
 use crate::Result;
 use crate::import::archive::{Unpacked, fmi3_host_binary};
 use fmi_description::{ModelDescription, Standard};
-use fmi::fmi3::binding::{self, Fmi3Binding, fmi3Instance, fmi3Status};
+use fmi_sys::fmi3::{self as binding, Fmi3Binding, fmi3Instance, fmi3Status};
 use std::collections::HashSet;
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::path::Path;

@@ -7,9 +7,10 @@
 use crate::Result;
 use crate::import::archive::Unpacked;
 use crate::import::clocked::{ClockedFmu, ClockedInstance};
-use fmi::fmi2::CallbackFunctions;
-use fmi::fmi2::binding::{self, Fmi2Binding, fmi2Component, fmi2Status};
 use fmi_description::{ModelDescription, Standard};
+use fmi_sys::fmi2::{
+    self as binding, Fmi2Binding, fmi2CallbackFunctions, fmi2Component, fmi2Status,
+};
 use std::collections::{HashMap, HashSet};
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::path::Path;
@@ -198,9 +199,12 @@ impl Fmu {
         };
         let instance_name = CString::new(name)?;
         // The FMU keeps a pointer to the callbacks for the instance's life: boxed, they stay put.
-        let callbacks = Box::new(CallbackFunctions {
+        let callbacks = Box::new(fmi2CallbackFunctions {
             logger: Some(closed_loop_fmi2_logger),
-            ..CallbackFunctions::default()
+            allocateMemory: Some(libc::calloc),
+            freeMemory: Some(libc::free),
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
         });
         // SAFETY: the strings and the callbacks outlive the call (the callbacks the instance).
         let component = unsafe {
@@ -209,7 +213,7 @@ impl Fmu {
                 binding::fmi2Type_fmi2CoSimulation,
                 lib.guid.as_ptr(),
                 lib.resources.as_ptr(),
-                (&*callbacks as *const CallbackFunctions).cast(),
+                &*callbacks,
                 0,
                 // loggingOn: warnings and the reasons of discards are debug logging (README,
                 // "Logging"); the stderr logger shows warnings and errors of them.
@@ -260,7 +264,7 @@ fn tables(d: &ModelDescription) -> (HashMap<String, u32>, HashSet<String>, HashS
 struct Instance {
     library: Arc<Library>,
     component: fmi2Component,
-    _callbacks: Box<CallbackFunctions>,
+    _callbacks: Box<fmi2CallbackFunctions>,
 }
 
 impl Drop for Instance {
