@@ -3,9 +3,10 @@
 
 use crate::Result;
 use fmi_description::ModelDescription;
+use ssp_description::Unit;
+use std::collections::{HashMap, HashSet};
 use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 pub struct Unpacked {
     pub path: PathBuf,
@@ -26,7 +27,7 @@ impl Unpacked {
             .read_to_string(&mut xml)?;
         let description = ModelDescription::parse(&xml)
             .map_err(|e| format!("cannot import {}: {e}", path.display()))?;
-        let dir = fresh_dir(path);
+        let dir = ssp_description::fresh_dir("closed-loop", path);
         zip.extract(&dir)
             .map_err(|e| format!("unpacking {}: {e}", path.display()))?;
         Ok(Unpacked {
@@ -70,21 +71,6 @@ impl Unpacked {
     }
 }
 
-/// A temporary folder of this process to unpack the archive at `path` into, named after it
-/// and unique (a counter), not yet created.
-pub fn fresh_dir(path: &Path) -> PathBuf {
-    static UNPACKED: AtomicU64 = AtomicU64::new(0);
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    std::env::temp_dir().join(format!(
-        "closed-loop-{}-{}-{stem}",
-        std::process::id(),
-        UNPACKED.fetch_add(1, Ordering::Relaxed)
-    ))
-}
-
 impl Drop for Unpacked {
     fn drop(&mut self) {
         // A loaded library stays mapped; its files can go.
@@ -92,40 +78,67 @@ impl Drop for Unpacked {
     }
 }
 
-/// Whether an archive entry's name lands inside the folder it is unpacked into: relative (no
-/// leading `/` or `\\`, no drive letter) and without a `..` component (either separator).
-pub fn stays_inside(name: &str) -> bool {
-    let bytes = name.as_bytes();
-    let absolute = name.starts_with(['/', '\\'])
-        || (bytes.len() >= 2 && bytes[1] == b':' && bytes[0].is_ascii_alphabetic());
-    !absolute && !name.contains('\0') && name.split(['/', '\\']).all(|part| part != "..")
+/// What a system master needs of a component's FMU, from its description: the interfaces,
+/// the inputs some output depends on directly (ModelStructure; for the stepping order) and the
+/// units (for values given in other units).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Structure {
+    pub co_simulation: bool,
+    pub model_exchange: bool,
+    /// The inputs some output depends on directly (an output without `dependencies` depends
+    /// on every input, as both standards say).
+    pub feedthrough: HashSet<String>,
+    /// The declared unit of each variable that has one.
+    pub units: HashMap<String, String>,
+    /// `UnitDefinitions`, as the SSD's units.
+    pub unit_definitions: HashMap<String, Unit>,
 }
 
-/// Unpacks a `.ssp` archive into a fresh temporary folder; an entry that would land outside
-/// it (`..`, an absolute path, a drive letter) or a symbolic link is refused before anything
-/// is written.
-pub fn unpack_ssp(path: &Path) -> Result<PathBuf> {
-    let file =
-        std::fs::File::open(path).map_err(|e| format!("cannot open {}: {e}", path.display()))?;
-    let mut zip = zip::ZipArchive::new(file)
-        .map_err(|e| format!("{} is not an SSP archive: {e}", path.display()))?;
-    for i in 0..zip.len() {
-        let entry = zip.by_index_raw(i)?;
-        if !stays_inside(entry.name()) || entry.is_symlink() {
-            return Err(format!(
-                "{}: the entry `{}` would land outside the archive's folder; refused",
-                path.display(),
-                entry.name()
-            )
-            .into());
+impl Structure {
+    pub fn of(d: &ModelDescription) -> Structure {
+        Structure {
+            co_simulation: d.co_simulation.is_some(),
+            model_exchange: d.model_exchange.is_some(),
+            feedthrough: d.direct_inputs(),
+            units: d
+                .variables
+                .iter()
+                .filter_map(|v| Some((v.name.clone(), v.unit.clone()?)))
+                .collect(),
+            unit_definitions: d
+                .unit_definitions
+                .iter()
+                .map(|(name, u)| {
+                    let unit = Unit {
+                        exponents: u.exponents,
+                        factor: u.factor,
+                        offset: u.offset,
+                    };
+                    (name.clone(), unit)
+                })
+                .collect(),
         }
     }
-    let dir = fresh_dir(path);
-    zip.extract(&dir).map_err(|e| {
-        let _ = std::fs::remove_dir_all(&dir);
-        format!("unpacking {}: {e}", path.display())
-    })?;
-    Ok(dir)
+
+    /// The structure of the FMU at `fmu`.
+    pub fn of_fmu(fmu: &Path) -> Result<Structure> {
+        Ok(Structure::of(&ModelDescription::from_fmu(fmu)?))
+    }
+}
+
+/// The shared library of this host in an unpacked FMI 3.0 archive `dir`:
+/// `binaries/<arch>-<os>/<model_identifier>.<so|dll|dylib>`.
+pub fn fmi3_host_binary(dir: &Path, model_identifier: &str) -> PathBuf {
+    dir.join("binaries")
+        .join(format!(
+            "{}-{}",
+            std::env::consts::ARCH,
+            std::env::consts::OS
+        ))
+        .join(format!(
+            "{model_identifier}{}",
+            std::env::consts::DLL_SUFFIX
+        ))
 }
 
 /// `file:///...` with every byte outside RFC 3986's unreserved characters and `/` escaped.

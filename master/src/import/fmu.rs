@@ -2,14 +2,15 @@
 //! slaves of it. The description is read by [`fmi_description`] (which takes what the
 //! FMI XSDs take), the binary driven through the `fmi` crate's raw bindings. The controller's
 //! FMI 3.0 Scheduled Execution FMU and FMI 3.0 Co-Simulation FMUs (a plant system's
-//! components) stand behind the same slaves ([`crate::clocked`]).
+//! components) stand behind the same slaves ([`crate::import::clocked`]).
 
 use crate::Result;
-use crate::archive::Unpacked;
-use crate::clocked::{ClockedFmu, ClockedInstance};
-use fmi::fmi2::CallbackFunctions;
-use fmi::fmi2::binding::{self, Fmi2Binding, fmi2Component, fmi2Status};
+use crate::import::archive::Unpacked;
+use crate::import::clocked::{ClockedFmu, ClockedInstance};
 use fmi_description::{ModelDescription, Standard};
+use fmi_sys::fmi2::{
+    self as binding, Fmi2Binding, fmi2CallbackFunctions, fmi2Component, fmi2Status,
+};
 use std::collections::{HashMap, HashSet};
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::path::Path;
@@ -198,9 +199,12 @@ impl Fmu {
         };
         let instance_name = CString::new(name)?;
         // The FMU keeps a pointer to the callbacks for the instance's life: boxed, they stay put.
-        let callbacks = Box::new(CallbackFunctions {
+        let callbacks = Box::new(fmi2CallbackFunctions {
             logger: Some(closed_loop_fmi2_logger),
-            ..CallbackFunctions::default()
+            allocateMemory: Some(libc::calloc),
+            freeMemory: Some(libc::free),
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
         });
         // SAFETY: the strings and the callbacks outlive the call (the callbacks the instance).
         let component = unsafe {
@@ -209,7 +213,7 @@ impl Fmu {
                 binding::fmi2Type_fmi2CoSimulation,
                 lib.guid.as_ptr(),
                 lib.resources.as_ptr(),
-                (&*callbacks as *const CallbackFunctions).cast(),
+                &*callbacks,
                 0,
                 // loggingOn: warnings and the reasons of discards are debug logging (README,
                 // "Logging"); the stderr logger shows warnings and errors of them.
@@ -260,7 +264,7 @@ fn tables(d: &ModelDescription) -> (HashMap<String, u32>, HashSet<String>, HashS
 struct Instance {
     library: Arc<Library>,
     component: fmi2Component,
-    _callbacks: Box<CallbackFunctions>,
+    _callbacks: Box<fmi2CallbackFunctions>,
 }
 
 impl Drop for Instance {
@@ -516,7 +520,7 @@ impl Slave {
 }
 
 unsafe extern "C" {
-    /// src/fmi2_logger.c: formats an FMU's message and calls [`closed_loop_fmi2_log`].
+    /// src/import/fmi2_logger.c: formats an FMU's message and calls [`closed_loop_fmi2_log`].
     fn closed_loop_fmi2_logger(
         component_environment: *mut c_void,
         instance_name: *const c_char,
@@ -528,7 +532,7 @@ unsafe extern "C" {
     );
 }
 
-/// An FMI 2.0 FMU's message, formatted (src/fmi2_logger.c): warnings, errors and fatal errors
+/// An FMI 2.0 FMU's message, formatted (src/import/fmi2_logger.c): warnings, errors and fatal errors
 /// go to the `log` facade; a NULL pointer is read as an empty text.
 #[unsafe(no_mangle)]
 extern "C" fn closed_loop_fmi2_log(
