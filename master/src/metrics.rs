@@ -109,6 +109,73 @@ pub fn metrics_window(t: &[f64], e_rad: &[f64], t_from: f64, t_to: f64) -> Metri
     }
 }
 
+/// What the tuner's objective and a real valve's constraints read, over the window
+/// [t_from, t_to): the RMS error, how long the command sits at its limit, and how much it chatters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CommandFigures {
+    /// sqrt(mean e²) over the window, in degrees.
+    pub rms_error: f64,
+    /// Time |u| ≥ u_max over the window, in s (samples at the limit × the step).
+    pub time_saturated: f64,
+    /// Sign changes of u per second of window (a zero sample keeps the previous sign).
+    pub sign_changes_per_s: f64,
+    /// Total variation Σ|u[k] − u[k−1]| per second of window, in V/s.
+    pub variation_per_s: f64,
+}
+
+/// [`CommandFigures`] of a trace (`t` in s, `e` in rad, `u` in V, equally spaced samples).
+pub fn command_figures(
+    t: &[f64],
+    e_rad: &[f64],
+    u: &[f64],
+    u_max: f64,
+    t_from: f64,
+    t_to: f64,
+) -> CommandFigures {
+    let n = t.len().min(e_rad.len()).min(u.len());
+    let h = if n > 1 { t[1] - t[0] } else { 0.0 };
+    let inside: Vec<usize> = (0..n).filter(|&i| t[i] >= t_from && t[i] < t_to).collect();
+    let count = inside.len();
+    // The window's duration as its samples cover it, so figures per second do not depend on
+    // whether the last sample falls on t_to.
+    let duration = count as f64 * h;
+    let per_second = |x: f64| if duration > 0.0 { x / duration } else { 0.0 };
+    let squares: f64 = inside.iter().map(|&i| (e_rad[i] * DEG).powi(2)).sum();
+    let rms_error = if count > 0 {
+        (squares / count as f64).sqrt()
+    } else {
+        0.0
+    };
+    let at_limit = inside.iter().filter(|&&i| u[i].abs() >= u_max).count();
+    let mut sign_changes = 0usize;
+    let mut last_sign = 0.0_f64;
+    let mut variation = 0.0;
+    for (k, &i) in inside.iter().enumerate() {
+        let sign = if u[i] > 0.0 {
+            1.0
+        } else if u[i] < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        if sign != 0.0 {
+            if last_sign != 0.0 && sign != last_sign {
+                sign_changes += 1;
+            }
+            last_sign = sign;
+        }
+        if k > 0 {
+            variation += (u[i] - u[inside[k - 1]]).abs();
+        }
+    }
+    CommandFigures {
+        rms_error,
+        time_saturated: at_limit as f64 * h,
+        sign_changes_per_s: per_second(sign_changes as f64),
+        variation_per_s: per_second(variation),
+    }
+}
+
 /// The paper's Table 2, per law: max error, steady-state error, undershoot (None for "-"),
 /// settling time.
 pub const PAPER_TABLE2: [(&str, f64, f64, Option<f64>, f64); 4] = [
@@ -180,6 +247,124 @@ pub fn table2(rows: &[(&str, Metrics)]) -> String {
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
+
+    /// 0..10 s at h = 0.01: the window [1, 9) holds 800 samples, 8 s.
+    fn window_samples() -> Vec<f64> {
+        (0..1000).map(|k| k as f64 * 0.01).collect()
+    }
+
+    #[test]
+    fn rms_error_of_a_constant_and_of_a_square_wave() {
+        let t = window_samples();
+        let e: Vec<f64> = t.iter().map(|_| 0.5 / DEG).collect();
+        let u = vec![1.0; t.len()];
+        let f = command_figures(&t, &e, &u, 10.0, 1.0, 9.0);
+        assert!((f.rms_error - 0.5).abs() < 1e-12, "{}", f.rms_error);
+        // ±2° alternating: RMS 2°, whatever the sign; outside the window it is ignored.
+        let e: Vec<f64> = t
+            .iter()
+            .enumerate()
+            .map(|(k, &t)| {
+                let d = if t < 1.0 {
+                    100.0
+                } else if k % 2 == 0 {
+                    2.0
+                } else {
+                    -2.0
+                };
+                d / DEG
+            })
+            .collect();
+        let f = command_figures(&t, &e, &u, 10.0, 1.0, 9.0);
+        assert!((f.rms_error - 2.0).abs() < 1e-12, "{}", f.rms_error);
+    }
+
+    #[test]
+    fn time_at_the_limit_counts_the_samples_at_either_bound() {
+        let t = window_samples();
+        let e = vec![0.0; t.len()];
+        // +u_max for 2 <= t < 3, -u_max for 5 <= t < 5.5, at the limit before the window too.
+        let u: Vec<f64> = t
+            .iter()
+            .map(|&t| {
+                if t < 1.0 || (2.0..3.0).contains(&(t + 1e-9)) {
+                    5.0
+                } else if (5.0..5.5).contains(&(t + 1e-9)) {
+                    -5.0
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        let f = command_figures(&t, &e, &u, 5.0, 1.0, 9.0);
+        assert!(
+            (f.time_saturated - 1.5).abs() < 1e-9,
+            "{}",
+            f.time_saturated
+        );
+        let none = command_figures(&t, &e, &u, 6.0, 1.0, 9.0);
+        assert_eq!(none.time_saturated, 0.0);
+    }
+
+    #[test]
+    fn chattering_of_a_square_wave_and_of_a_smooth_command() {
+        let t = window_samples();
+        let e = vec![0.0; t.len()];
+        // ±1 V flipping every sample in the window: 799 sign changes in 8 s, variation 2 V each.
+        let u: Vec<f64> = (0..t.len())
+            .map(|k| if k % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
+        let f = command_figures(&t, &e, &u, 10.0, 1.0, 9.0);
+        assert!(
+            (f.sign_changes_per_s - 799.0 / 8.0).abs() < 1e-9,
+            "{}",
+            f.sign_changes_per_s
+        );
+        assert!(
+            (f.variation_per_s - 2.0 * 799.0 / 8.0).abs() < 1e-9,
+            "{}",
+            f.variation_per_s
+        );
+        // A ramp from -1 to 1 V over the window with zeros held: one sign change, 2 V of
+        // variation in 8 s.
+        let u: Vec<f64> = t
+            .iter()
+            .map(|&t| ((t - 4.5) / 3.5).clamp(-1.0, 1.0))
+            .collect();
+        let f = command_figures(&t, &e, &u, 10.0, 1.0, 9.0);
+        assert!(
+            (f.sign_changes_per_s - 1.0 / 8.0).abs() < 1e-9,
+            "{}",
+            f.sign_changes_per_s
+        );
+        assert!(
+            (f.variation_per_s - 2.0 / 8.0).abs() < 1e-6,
+            "{}",
+            f.variation_per_s
+        );
+        // Zeros between two positive samples are no change of sign.
+        let u: Vec<f64> = (0..t.len())
+            .map(|k| if k % 3 == 0 { 0.0 } else { 1.0 })
+            .collect();
+        let f = command_figures(&t, &e, &u, 10.0, 1.0, 9.0);
+        assert_eq!(f.sign_changes_per_s, 0.0);
+    }
+
+    #[test]
+    fn an_empty_window_gives_zeros_not_nan() {
+        let t = window_samples();
+        let e = vec![1.0; t.len()];
+        let f = command_figures(&t, &e, &e, 0.5, 20.0, 30.0);
+        assert_eq!(
+            f,
+            CommandFigures {
+                rms_error: 0.0,
+                time_saturated: 0.0,
+                sign_changes_per_s: 0.0,
+                variation_per_s: 0.0
+            }
+        );
+    }
 
     #[test]
     fn figures_of_a_synthetic_error() {

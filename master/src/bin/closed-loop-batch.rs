@@ -14,10 +14,14 @@
 //!   RUN = {"id": "...", "h": 0.002, "t_end": 40.0, "encoder": true,
 //!          "controller": {"controller": 4, "lambda_d": 10.0, ...},
 //!          "plant": {"model": 2, "beta_e": 1e9, ...},
-//!          "window": [1.0, 25.0], "unstable_deg": 10.0, "trace": "PATH.csv" | null}
+//!          "window": [1.0, 25.0], "unstable_deg": 10.0, "trace": "PATH.csv" | null,
+//!          "reference_csv": "PATH.csv" | null}   (columns t, theta_ref [, omega_ref, alpha_ref],
+//!                                                as loop --reference-csv; absent: Figure 6)
 //! stdout: one JSON line per run, in input order, as each run finishes:
 //!   {"id": "...", "status": "ok" | "saturated" | "unstable" | "fmu_error", "message": "...",
 //!    "max_error": deg, "t_max_error": s, "steady_state": deg, "max_u": V, "settling_time": s,
+//!    "rms_error": deg, "time_saturated": s, "sign_changes_per_s": 1/s, "variation_per_s": V/s
+//!    (RMS error, time at ±u_max, sign changes and total variation of u, over the window),
 //!    "seconds": wall time of the run (for benchmarks; not a result: it differs every time)}
 //! ```
 //!
@@ -27,12 +31,12 @@
 //! round-trip form, so the runner reads back exactly the doubles computed here.
 
 use closed_loop::mapping::{Mapping, VarInfo, value_of, var_infos};
-use closed_loop::metrics::{DEG, metrics_window};
+use closed_loop::metrics::{DEG, command_figures, metrics_window};
 use closed_loop::plant::{
     AMPLIFIER, AMPLIFIER_INPUT, Amplifier, PlantModel, SystemPlant, Wiring, is_system, load_plant,
 };
 use closed_loop::system::Ports;
-use closed_loop::{Fmu, LoopConfig, Result, Trace, run_loop};
+use closed_loop::{Fmu, LoopConfig, ReferenceSamples, Result, Trace, run_loop};
 use serde_json::{Map, Value as Json, json};
 use std::collections::HashMap;
 use std::io::{Read, Write};
@@ -119,9 +123,19 @@ fn config(loaded: &Loaded, run: &Map<String, Json>, id: &str) -> Result<LoopConf
     }
     cfg.encoder = run.get("encoder").and_then(Json::as_bool).unwrap_or(false);
     cfg.controller = parameters(&loaded.controller_vars, run, "controller")?;
-    // As `loop` does: the built-in reference starts where the plant starts, unless the run
-    // gives theta_d0 (the own plant starts at 0, the controller's default).
-    cfg.reference_from_plant_start = !cfg.controller.iter().any(|(n, _)| n == "theta_d0");
+    match run.get("reference_csv").and_then(Json::as_str) {
+        // As `loop --reference-csv`: the samples drive the controller's reference inputs.
+        Some(csv) => {
+            cfg.reference = Some(ReferenceSamples::from_csv(Path::new(csv))?);
+            cfg.controller
+                .push(("reference".into(), closed_loop::Value::Int(0)));
+        }
+        // As `loop` does: the built-in reference starts where the plant starts, unless the
+        // run gives theta_d0 (the own plant starts at 0, the controller's default).
+        None => {
+            cfg.reference_from_plant_start = !cfg.controller.iter().any(|(n, _)| n == "theta_d0");
+        }
+    }
     cfg.plant = parameters(&loaded.plant_vars, run, "plant")?;
     cfg.plant_mapping = loaded.mapping.clone();
     Ok(cfg)
@@ -156,6 +170,7 @@ fn summary(trace: &Trace, run: &Map<String, Json>, u_max: f64) -> Result<Json> {
     let e = trace.error();
     let u = trace.column("u");
     let m = metrics_window(&t, &e, window.0, window.1);
+    let c = command_figures(&t, &e, &u, u_max, window.0, window.1);
     let max_u = max_abs(&u);
     let worst_e = max_abs(&e) * DEG;
     let finite = e.iter().chain(&u).all(|x| x.is_finite());
@@ -182,6 +197,10 @@ fn summary(trace: &Trace, run: &Map<String, Json>, u_max: f64) -> Result<Json> {
         "steady_state": m.steady_state,
         "max_u": max_u,
         "settling_time": m.settling_time,
+        "rms_error": c.rms_error,
+        "time_saturated": c.time_saturated,
+        "sign_changes_per_s": c.sign_changes_per_s,
+        "variation_per_s": c.variation_per_s,
     }))
 }
 
