@@ -71,7 +71,8 @@ LAWS = {"SMC": 1, "SMCSPO": 2, "TSMC": 3, "TSMCSPO": 4}
 SCENARIO_DEFAULTS = {"t_end": 40.0, "h": 0.002, "encoder": False, "window": [1.0, 25.0],
                      "unstable_deg": 10.0}
 KNOWN = {
-    "": {"study", "controller", "plant", "scenario", "vary", "derived"},
+    # [tune]: the tuner's (tune.py); a study of a tune's file runs its start point.
+    "": {"study", "controller", "plant", "scenario", "vary", "derived", "tune"},
     "study": {"name", "description", "laws"},
     "controller": {"fmu", "parameters"},
     "plant": {"fmu", "parameters", "mapping"},

@@ -162,5 +162,7 @@ def run_shipped_chunk(plugin_name, runs, plant_mapping=None):
     if plugin is None or plugin.paths is None:
         raise RuntimeError(f"worker has not unpacked the study files ({plugin_name})")
     p = plugin.paths
+    if "reference" in p:  # the reference CSV shipped with the files, at its path here
+        runs = [{**r, "reference_csv": p["reference"]} for r in runs]
     return run_chunk(p["batch"], p["controller"], p["plant"], runs, plant_mapping,
                      p.get("amplifier"))

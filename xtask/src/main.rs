@@ -12,6 +12,7 @@
 //! - `identify` fits J1 and D1 of eq. 32 to any plant FMU through a mapping
 //! - `loop`     the closed loop on the user's plant FMU
 //! - `study`    a robustness study (parameter sweep, Monte Carlo) on Dask (studies/)
+//! - `tune`     closed-loop tuning of the controller on the user's plant, robust, on Dask
 
 mod bench;
 mod demo;
@@ -22,6 +23,7 @@ mod pack3;
 mod setup;
 mod ssp;
 mod study;
+mod tune;
 
 use std::process::ExitCode;
 
@@ -47,6 +49,7 @@ fn main() -> ExitCode {
         Some("test") => setup::run_all_tests(),
         Some("bench") => bench::bench(),
         Some("study") => study::study(&args[1..]),
+        Some("tune") => tune::tune(&args[1..]),
         _ => Err(usage().into()),
     };
     match result {

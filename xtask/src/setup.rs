@@ -337,6 +337,7 @@ impl VenvUse {
                     "ziglang",
                     "libcosimpy",
                     "ecospy",
+                    "cma",
                 ],
                 None,
             ),

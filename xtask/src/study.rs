@@ -14,21 +14,34 @@ pub fn study(args: &[String]) -> Result {
     if args.first().is_none_or(|a| a.starts_with('-')) || !args.iter().any(|a| a == "--out") {
         return Err(USAGE.into());
     }
+    python_runner("runner", &["closed-loop-batch"], args)
+}
+
+/// Builds what the Python runner needs (libclang and the venv, the packed FMUs, the release
+/// `bins` of closed-loop) and runs `python -m MODULE ARGS` with `studies/` on its path.
+pub fn python_runner(module: &str, bins: &[&str], args: &[String]) -> Result {
     ensure_libclang()?;
     let python = ensure_venv(VenvUse::Everything)?;
     crate::ssp::pack_with_systems(crate::pack::Scope::AllPlatforms)?;
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(cargo)
-        .current_dir(workspace_root())
-        .args(["build", "--quiet", "--release", "-p", "closed-loop"])
-        .args(["--bin", "closed-loop-batch"])
-        .status()?;
+    let mut build = Command::new(cargo);
+    build.current_dir(workspace_root()).args([
+        "build",
+        "--quiet",
+        "--release",
+        "-p",
+        "closed-loop",
+    ]);
+    for bin in bins {
+        build.args(["--bin", bin]);
+    }
+    let status = build.status()?;
     if !status.success() {
-        return Err(format!("building closed-loop-batch failed with {status}").into());
+        return Err(format!("building {} failed with {status}", bins.join(", ")).into());
     }
     let root = workspace_root();
     let status = Command::new(&python)
-        .args(["-m", "runner"])
+        .args(["-m", module])
         .args(args)
         .env("PYTHONPATH", root.join("studies"))
         .env("TSMCSPO_FMU_DIR", fmu_dir())
@@ -40,6 +53,6 @@ pub fn study(args: &[String]) -> Result {
     if status.success() {
         Ok(())
     } else {
-        Err(format!("study {} failed with {status}", args.join(" ")).into())
+        Err(format!("{module} {} failed with {status}", args.join(" ")).into())
     }
 }
