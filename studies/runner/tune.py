@@ -393,7 +393,9 @@ class Evaluator:
                 self._record(results)
             else:
                 from distributed import as_completed
-                size = max(1, math.ceil(len(todo) / (2 * max(self.n_workers, 1))))
+                # One chunk per worker: each chunk is a batch process that loads the FMUs, and
+                # a generation's runs take about the same time.
+                size = max(1, math.ceil(len(todo) / max(self.n_workers, 1)))
                 chunks = [todo[i:i + size] for i in range(0, len(todo), size)]
                 futures = [self.client.submit(self.shipped["run_shipped_chunk"], self.plugin_name,
                                               c, mapping, pure=False, retries=1) for c in chunks]
