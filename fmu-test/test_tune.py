@@ -1,4 +1,5 @@
-"""The tuner (studies/runner/tune.py, `cargo xtask tune`): the same trials.csv and controller.ssv
+"""The tuner (studies/runner/tune.py, `cargo xtask tune`): from the plant flags, identify first and
+`loop` reading the tuned controller.ssv to the tune's max error; the same trials.csv and controller.ssv
 serially and on 2 workers; an interrupted tune resumes from its journal to the same result; a
 point the controller refuses is a refused trial; constraints hold for the chosen trial; a robust
 tune of the own nonlinear plant over a ±30 % Monte Carlo lowers the p99 of identify's
@@ -10,6 +11,7 @@ The own plant's loops here are 3-4 s long (the window from 1 s), so a tune takes
 import copy
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -278,3 +280,27 @@ def test_a_tune_on_a_vendor_fixture_halves_identifys_objective_and_finds_the_gri
                               amplifier)
     grid_best = min(r["max_error"] for r in results if r["status"] in ("ok", "saturated"))
     assert best <= 1.1 * grid_best, (best, grid_best, tuned)
+
+
+def test_from_the_plant_flags_identify_runs_first_and_loop_reads_the_tuned_controller(tmp_path):
+    from runner.tune_cli import main
+    plant = fmu_path("hydraulic_servo.fmu")
+    out = tmp_path / "tune"
+    assert main(["--plant", plant, "--model", "2", "--tune", "lambda_d,gamma", "--budget", "9",
+                 "--t-end", "4", "--workers", "0", "--no-plots", "--out", str(out)]) == 0
+    identified = read_ssv(str(out / "identify" / "controller.ssv"))
+    with open(out / "trials.csv") as f:
+        header, *rows = [line.split(",") for line in f.read().splitlines()]
+    col = {c: i for i, c in enumerate(header)}
+    # Trial 0 is identify's recommendation as loop applies it.
+    assert float(rows[0][col["lambda_d"]]) == identified["lambda_d"]
+    assert float(rows[0][col["gamma"]]) == 1.0
+    best = min((r for r in rows if r[col["status"]] == "ok"),
+               key=lambda r: float(r[col["objective"]]))
+    exe = os.path.join(os.path.dirname(batch_exe()), "closed-loop")
+    shown = subprocess.run([exe, "loop", "--plant", plant, "--model", "2", "--controller-params",
+                            str(out / "controller.ssv"), "--t-end", "4", "--no-plots", "--out",
+                            str(tmp_path / "loop")], check=True, capture_output=True, text=True)
+    (loop_max,) = re.findall(r"max error 1-4 s ([\d.]+) deg", shown.stdout)
+    assert float(loop_max) == pytest.approx(float(best[col["max_error"]]), abs=6e-6)
+    assert float(best[col["max_error"]]) <= float(rows[0][col["max_error"]])
