@@ -304,3 +304,24 @@ def test_from_the_plant_flags_identify_runs_first_and_loop_reads_the_tuned_contr
     (loop_max,) = re.findall(r"max error 1-4 s ([\d.]+) deg", shown.stdout)
     assert float(loop_max) == pytest.approx(float(best[col["max_error"]]), abs=6e-6)
     assert float(best[col["max_error"]]) <= float(rows[0][col["max_error"]])
+
+
+def test_a_reference_csv_ships_to_the_workers_and_drives_the_loop(serial, tmp_path):
+    out, _ = serial
+    csv = tmp_path / "ref.csv"
+    t = np.arange(0.0, 3.5, 0.002)
+    w = 2 * np.pi * 0.5
+    a = 0.02  # rad
+    with open(csv, "w") as f:
+        f.write("t,theta_ref,omega_ref,alpha_ref\n")
+        for x in map(float, t):
+            f.write(f"{x!r},{a * np.sin(w * x):.17g},{a * w * np.cos(w * x):.17g},"
+                    f"{-a * w * w * np.sin(w * x):.17g}\n")
+    data = own_plant(budget=5, reference_csv=str(csv))
+    serially = run_tune(tune_of(data), str(tmp_path / "serial"), workers=0, progress=False)
+    run_tune(tune_of(data), str(tmp_path / "dask"), workers=2, progress=False)
+    assert text(tmp_path / "dask", "trials.csv") == text(tmp_path / "serial", "trials.csv")
+    # Not Figure 6's loop: the same controller tracks the sine with another error.
+    figure6 = text(out, "trials.csv").splitlines()[1]
+    assert serially[0]["max_error"] != float(figure6.split(",")[6])
+    assert serially[0]["status"] == "ok" and serially[0]["max_error"] < 0.1
