@@ -10,6 +10,7 @@ mod pack3;
 mod setup;
 mod ssp;
 mod study;
+mod tune;
 
 use std::process::ExitCode;
 
@@ -86,6 +87,7 @@ const HELP: &[(&str, &str)] = &[
   `closed-loop loop`. `cargo run -p closed-loop -- loop --help` describes every option.",
     ),
     ("study", study::USAGE),
+    ("tune", tune::USAGE),
 ];
 
 /// The list of tasks, or the help of `task` when it is one.
@@ -133,6 +135,7 @@ fn main() -> ExitCode {
         Some("test") => setup::run_all_tests(),
         Some("bench") => bench::bench(),
         Some("study") => study::study(&args[1..]),
+        Some("tune") => tune::tune(&args[1..]),
         _ => Err(help(None).into()),
     };
     match result {
