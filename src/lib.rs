@@ -29,7 +29,8 @@ mod generated {
 pub use generated::{GUID, MODEL_DESCRIPTION_XML, Values, enums, vr};
 
 use fmi_core::{
-    Log, Model, ModelError, StateError, StateReader, StateWriter, VariableValues, require,
+    Clock, Log, Model, ModelError, Num, StateError, StateReader, StateWriter, VariableValues,
+    require,
 };
 use sampler::Sampler;
 use spo::Spo;
@@ -56,6 +57,48 @@ impl Internal {
             core: tsmcspo_control::State::new(t0, ts),
             saturated: 0,
         }
+    }
+
+    /// The invariants of the controller's state, which a restored FMU state must keep: before
+    /// initialization no sample has run; after it the sample clock is the one initialization
+    /// started at the start time with the period Ts, and it stands at the time (every instant
+    /// before it run, none after it). The observer's states are estimates: finite is all
+    /// (`read_state`).
+    fn check(&self, ts: f64, clock: &Clock) -> Result<(), ModelError> {
+        let sampler = &self.core.sampler;
+        let refused = |what: String| Err(ModelError::error(what));
+        if !clock.initialized {
+            if sampler.next != 0 {
+                return refused(format!(
+                    "the sampler's next sample index {} is not 0 before initialization",
+                    sampler.next
+                ));
+            }
+            return Ok(());
+        }
+        if sampler.ts != ts {
+            return refused(format!(
+                "the sampler's period {} s is not Ts = {} s",
+                Num(sampler.ts),
+                Num(ts)
+            ));
+        }
+        if sampler.t0 != clock.start_time {
+            return refused(format!(
+                "the sampler's start time {} s is not the start time {} s",
+                Num(sampler.t0),
+                Num(clock.start_time)
+            ));
+        }
+        if !sampler.stands_at(clock.time, clock.scheduled) {
+            return refused(format!(
+                "the sampler's next sample index {} (t = {} s) does not follow the time t = {} s: every sample before the time has run, and none after it",
+                sampler.next,
+                Num(sampler.instant(sampler.next)),
+                Num(clock.time)
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -291,12 +334,6 @@ impl Model for Controller {
         r.finite_f64s(&mut x, "the observer's state")?;
         let theta_prev = r.finite("the angle of the last sample")?;
         let u_bar_prev = r.finite("the u_bar held since the last sample")?;
-        // The sampler runs at the period Ts it was made with (a fixed parameter).
-        if ts != self.values.Ts {
-            return Err(StateError::InvalidValue(
-                "the sampler's period (it must be Ts)",
-            ));
-        }
         self.state = Internal {
             core: tsmcspo_control::State {
                 sampler: Sampler { t0, ts, next },
@@ -308,6 +345,10 @@ impl Model for Controller {
         };
         self.update_design();
         Ok(())
+    }
+
+    fn check_state(&self, clock: &Clock) -> Result<(), ModelError> {
+        self.state.check(self.values.Ts, clock)
     }
 }
 

@@ -4,7 +4,10 @@
 //!   is refused by DeSerialize, so that SetFMUstate never gets it, and the instance goes on;
 //! - a NaN over any f64 of the variables or the model's own state is refused; a NaN written over
 //!   any other 8 bytes (straddling two fields, or over a counter) is refused, or the state it
-//!   makes restores and steps: OK with finite outputs, or a step refused with a message.
+//!   makes restores and steps: OK with finite outputs, or a step refused with a message;
+//! - a finite value that no run reaches, in one field of the model's own state (a sample clock
+//!   ahead of or behind the time, a piston outside its cylinder), is refused by DeSerialize with
+//!   a message that names the field.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use devtools::paths::PACKED_FMUS as FMUS;
@@ -254,6 +257,14 @@ fn internal_f64_offsets(fmu: &str) -> Vec<usize> {
 /// among them: its `read_state` computes them again from lambda_d and eps_0, whatever the state
 /// holds, as initialization does.
 fn f64_offsets(fmu: &str) -> Vec<usize> {
+    let (mut offsets, at) = variables_layout(fmu);
+    offsets.extend(internal_f64_offsets(fmu).into_iter().map(|o| at + o));
+    offsets
+}
+
+/// The payload offsets (from the first variable) of the variables' f64 that a restore checks,
+/// and where the model's own state starts.
+fn variables_layout(fmu: &str) -> (Vec<usize>, usize) {
     use fmi::fmi2::schema::{Causality, ScalarVariableElement as E};
     let raw = Raw::load(&devtools::paths::packed_fmu(fmu));
     let recomputed = |c: &Causality| fmu == "tsmcspo" && *c == Causality::CalculatedParameter;
@@ -277,8 +288,7 @@ fn f64_offsets(fmu: &str) -> Vec<usize> {
             E::String => panic!("no String variables"),
         }
     }
-    offsets.extend(internal_f64_offsets(fmu).into_iter().map(|o| at + o));
-    offsets
+    (offsets, at)
 }
 
 fn a_state_in_a_machine_state_no_state_is_taken_in_is_refused(api: &dyn Api, fmu: &str) {
@@ -411,5 +421,115 @@ fn fmi3_a_nan_anywhere_in_the_model_state_is_refused_or_computes() {
             &Raw3::load(&devtools::paths::packed_fmu3(fmu)),
             fmu,
         );
+    }
+}
+
+/// One forged field of a model's own state: its offset there, the bytes written over it (from
+/// the genuine ones), and what the refusal must name.
+struct Forgery {
+    at: usize,
+    patch: fn(&[u8]) -> Vec<u8>,
+    names: &'static str,
+}
+
+fn f64_bytes(x: f64) -> Vec<u8> {
+    x.to_le_bytes().to_vec()
+}
+
+fn next_sample(genuine: &[u8], change: i64) -> Vec<u8> {
+    let next = u64::from_le_bytes(genuine[..8].try_into().unwrap());
+    next.checked_add_signed(change)
+        .unwrap()
+        .to_le_bytes()
+        .to_vec()
+}
+
+/// The states no run reaches, per FMU, at the offsets of `internal_f64_offsets`: the
+/// controller's sample clock (t0, then the next sample index at 16); the plant's x_p, p1, p2 and
+/// x_v (0, 16, 24, 32); the cylinder's x_p and p1; the valve's spool; the amplifier's ramp
+/// (from, since, target, value at 0, 8, 16, 24).
+fn forgeries(fmu: &str) -> Vec<Forgery> {
+    let f = |at, patch, names| Forgery { at, patch, names };
+    match fmu {
+        "tsmcspo" => vec![
+            f(
+                16,
+                |_| 1_000_000u64.to_le_bytes().to_vec(),
+                "next sample index 1000000",
+            ),
+            f(16, |b| next_sample(b, 1), "the sampler's next sample index"),
+            f(
+                16,
+                |b| next_sample(b, -1),
+                "the sampler's next sample index",
+            ),
+            f(0, |_| f64_bytes(1e300), "the sampler's start time"),
+            f(0, |_| f64_bytes(-0.002), "the sampler's start time"),
+            f(8, |_| f64_bytes(0.001), "the sampler's period"),
+        ],
+        "hydraulic_servo" => vec![
+            f(0, |_| f64_bytes(-1.0), "x_p = -1 m"),
+            f(0, |_| f64_bytes(5.0), "x_p = 5 m"),
+            f(16, |_| f64_bytes(-1e7), "p1 = -10000000 Pa"),
+            f(24, |_| f64_bytes(-1e7), "p2 = -10000000 Pa"),
+            f(32, |_| f64_bytes(20.0), "x_v = 20 V"),
+        ],
+        "hydraulic_servo_cylinder" => vec![
+            f(0, |_| f64_bytes(-1.0), "x_p = -1 m"),
+            f(16, |_| f64_bytes(-1e7), "p1 = -10000000 Pa"),
+        ],
+        "hydraulic_servo_valve" => vec![f(0, |_| f64_bytes(-20.0), "x_v = -20 V")],
+        "valve_amplifier" => vec![
+            f(8, |_| f64_bytes(1e300), "the ramp's start since = "),
+            f(8, |_| f64_bytes(-1.0), "since = -1 s"),
+            f(24, |_| f64_bytes(5.0), "u_ramped = 5 V"),
+        ],
+        other => panic!("no forgeries for {other}"),
+    }
+}
+
+/// Each forgery of `fmu`, the checksum recomputed, is refused by DeSerialize (so SetFMUstate
+/// never gets it) with a message naming the field; Reset brings the instance back. Returns how
+/// many were refused.
+fn a_state_no_run_reaches_is_refused_naming_the_field(api: &dyn Api, fmu: &str) -> usize {
+    let c = api.stepped();
+    let bytes = api.serialize(c);
+    let internal = payload_start(&api.identity()) + 1 + 16 + variables_layout(fmu).1;
+    let mut refused = 0;
+    for forgery in forgeries(fmu) {
+        let at = internal + forgery.at;
+        let patch = (forgery.patch)(&bytes[at..at + 8]);
+        api.take_log();
+        let (status, s) = api.deserialize(c, &forge(&bytes, at, &patch));
+        let log = api.take_log();
+        assert_eq!(status, Returned::Error, "{fmu}: {}: {log:?}", forgery.names);
+        assert!(s.is_null());
+        assert!(
+            log.iter().any(|(_, _, m)| m.contains(forgery.names)),
+            "{fmu}: the refusal does not name {:?}: {log:?}",
+            forgery.names
+        );
+        refused += 1;
+        assert_eq!(api.reset(c), Returned::Ok, "{fmu}: {:?}", api.take_log());
+    }
+    api.free(c);
+    refused
+}
+
+#[test]
+fn fmi2_a_state_no_run_reaches_is_refused_naming_the_field() {
+    for fmu in FMUS {
+        let api = Raw::load(&devtools::paths::packed_fmu(fmu));
+        let refused = a_state_no_run_reaches_is_refused_naming_the_field(&api, fmu);
+        println!("FMI 2.0 {fmu}: {refused} forged states refused");
+    }
+}
+
+#[test]
+fn fmi3_a_state_no_run_reaches_is_refused_naming_the_field() {
+    for fmu in FMUS {
+        let api = Raw3::load(&devtools::paths::packed_fmu3(fmu));
+        let refused = a_state_no_run_reaches_is_refused_naming_the_field(&api, fmu);
+        println!("FMI 3.0 {fmu}: {refused} forged states refused");
     }
 }

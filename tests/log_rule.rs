@@ -103,13 +103,14 @@ const H: f64 = 0.002;
 /// warning): 1 s of 2 ms samples and a few more.
 const SATURATED_STEPS: usize = 510;
 
-/// The calls the scenario makes, through one standard's C API: `set` and `step` return whether
-/// the status was OK, Discard or Error (0, 2, 3).
+/// The calls the scenario makes, through one standard's C API: `set`, `initialize` and `step`
+/// return the status, OK, Warning, Discard or Error (0, 1, 2, 3).
 trait Api {
     fn instantiate(&self, logging_on: bool) -> *mut c_void;
     fn set_debug_logging(&self, c: *mut c_void, on: bool, names: &[*const c_char]) -> i32;
     fn set(&self, c: *mut c_void, name: &str, x: f64) -> i32;
-    fn initialize(&self, c: *mut c_void);
+    /// Initialization at t = 0; the status of ExitInitializationMode.
+    fn initialize(&self, c: *mut c_void) -> i32;
     fn step(&self, c: *mut c_void, t: f64) -> i32;
     fn free(&self, c: *mut c_void);
     fn take_log(&self) -> Vec<(i32, String, String)>;
@@ -133,11 +134,11 @@ impl Api for Raw {
     fn set(&self, c: *mut c_void, name: &str, x: f64) -> i32 {
         unsafe { self.lib.fmi2SetReal(c, &self.vr(name), 1, &x) as i32 }
     }
-    fn initialize(&self, c: *mut c_void) {
+    fn initialize(&self, c: *mut c_void) -> i32 {
         unsafe {
             assert_eq!(self.lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
             assert_eq!(self.lib.fmi2EnterInitializationMode(c), 0);
-            assert_eq!(self.lib.fmi2ExitInitializationMode(c), 0);
+            self.lib.fmi2ExitInitializationMode(c) as i32
         }
     }
     fn step(&self, c: *mut c_void, t: f64) -> i32 {
@@ -170,16 +171,13 @@ impl Api for Raw3 {
     fn set(&self, c: *mut c_void, name: &str, x: f64) -> i32 {
         self.set_f64(c, name, x) as i32
     }
-    fn initialize(&self, c: *mut c_void) {
+    fn initialize(&self, c: *mut c_void) -> i32 {
         unsafe {
             let status = self
                 .lib
                 .fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0);
             assert_eq!(status, fmi_test_support::fmi3::OK);
-            assert_eq!(
-                self.lib.fmi3ExitInitializationMode(c),
-                fmi_test_support::fmi3::OK
-            );
+            self.lib.fmi3ExitInitializationMode(c) as i32
         }
     }
     fn step(&self, c: *mut c_void, t: f64) -> i32 {
@@ -207,11 +205,15 @@ fn each_category_lets_through_its_own_messages_and_errors_always_pass(api: &dyn 
         assert_eq!(api.set(c, "u_max", 1e-3), 0);
         assert_eq!(api.set(c, "theta_ref", 1.0), 0);
         // The event: the law's initialization message.
-        api.initialize(c);
-        // The warning: u at its limit for more than 1 s.
-        for k in 0..SATURATED_STEPS {
-            assert_eq!(api.step(c, k as f64 * H), 0);
-        }
+        assert_eq!(api.initialize(c), 0);
+        // The warning: u at its limit for more than 1 s. The step that logs it returns
+        // Warning (1) whether or not its category lets the message through; the others OK.
+        let statuses: Vec<i32> = (0..SATURATED_STEPS)
+            .map(|k| api.step(c, k as f64 * H))
+            .collect();
+        let warnings = statuses.iter().filter(|&&s| s == 1).count();
+        assert!(statuses.iter().all(|&s| s <= 1), "{what} {setup:?}");
+        assert_eq!(warnings, 1, "{what} {setup:?}");
         // The discard: a non-finite input.
         assert_eq!(api.set(c, "theta", f64::NAN), 2);
         // The error: a parameter out of its range.
@@ -234,6 +236,138 @@ fn fmi2_each_category_lets_through_its_own_messages_and_errors_always_pass() {
 fn fmi3_each_category_lets_through_its_own_messages_and_errors_always_pass() {
     each_category_lets_through_its_own_messages_and_errors_always_pass(
         &Raw3::load(&devtools::paths::packed_fmu3("tsmcspo")),
+        "FMI 3.0",
+    );
+}
+
+/// A call that logs a warning returns Warning (FMI 2.0 §2.1.3), whether or not the warning's
+/// category lets the message through: the call itself, and no other.
+const WARNING: i32 = 1;
+
+/// One call on an instance, returning its status.
+type Call = Box<dyn Fn(&dyn Api, *mut c_void) -> i32>;
+
+fn call(f: impl Fn(&dyn Api, *mut c_void) -> i32 + 'static) -> Call {
+    Box::new(f)
+}
+
+fn set(name: &'static str, x: f64) -> Call {
+    call(move |api, c| api.set(c, name, x))
+}
+
+fn initialize() -> Call {
+    call(|api, c| api.initialize(c))
+}
+
+/// Steps k = 0, 1, ... of 2 ms.
+fn steps(n: usize) -> impl Iterator<Item = Call> {
+    (0..n).map(|k| call(move |api, c| api.step(c, k as f64 * H)))
+}
+
+/// The status of each of `calls` in a fresh instance of `api` with `loggingOn`, and the
+/// statuses of the messages each logged.
+fn statuses_and_messages(api: &dyn Api, logging_on: bool, calls: &[Call]) -> Vec<(i32, Vec<i32>)> {
+    let c = api.instantiate(logging_on);
+    api.take_log();
+    let out = calls
+        .iter()
+        .map(|call| {
+            let status = call(api, c);
+            let logged = api.take_log().into_iter().map(|(s, _, _)| s).collect();
+            (status, logged)
+        })
+        .collect();
+    api.free(c);
+    out
+}
+
+/// The one call of `calls` that returns Warning; every other returns OK, and the warning reaches
+/// the logger from that call exactly, where logging is on. Checked with logging on and off.
+fn the_call_that_warns(api: &dyn Api, calls: &[Call], what: &str) -> usize {
+    let mut warned_at = Vec::new();
+    for logging_on in [true, false] {
+        let results = statuses_and_messages(api, logging_on, calls);
+        let warned: Vec<usize> = (0..results.len())
+            .filter(|&i| results[i].0 == WARNING)
+            .collect();
+        assert_eq!(
+            warned.len(),
+            1,
+            "{what}, loggingOn {logging_on}: {results:?}"
+        );
+        for (i, (status, logged)) in results.iter().enumerate() {
+            let expected = if i == warned[0] { WARNING } else { 0 };
+            assert_eq!(*status, expected, "{what}: call {i}: {logged:?}");
+            let warnings = logged.iter().filter(|&&s| s == WARNING).count();
+            let logged_one = usize::from(logging_on && i == warned[0]);
+            assert_eq!(warnings, logged_one, "{what}: call {i} logged {logged:?}");
+        }
+        warned_at.push(warned[0]);
+    }
+    assert_eq!(warned_at[0], warned_at[1], "{what}");
+    warned_at[0]
+}
+
+fn every_call_returns_ok(api: &dyn Api, calls: &[Call], what: &str) {
+    let results = statuses_and_messages(api, true, calls);
+    assert!(results.iter().all(|(s, _)| *s == 0), "{what}: {results:?}");
+}
+
+/// The controller: u saturates at u_max = 1 mV against theta = 0.5 rad; after more than 1 s of
+/// 2 ms samples, step 500 (the 501st) logs that u has been at its limit and returns Warning.
+fn the_controller_s_saturation_warning_returns_warning(api: &dyn Api, what: &str) {
+    let mut calls = vec![initialize(), set("theta", 0.5), set("u_max", 1e-3)];
+    calls.extend(steps(SATURATED_STEPS));
+    assert_eq!(the_call_that_warns(api, &calls, what), 3 + 500, "{what}");
+}
+
+/// The plant: a spool time constant below 1 µs is run as instantaneous, which
+/// ExitInitializationMode says with a warning; tau_v = 0 says nothing.
+fn the_plant_s_instantaneous_spool_warning_returns_warning(api: &dyn Api, what: &str) {
+    let mut calls = vec![set("tau_v", 5e-7), initialize()];
+    calls.extend(steps(2));
+    assert_eq!(the_call_that_warns(api, &calls, what), 1);
+    every_call_returns_ok(api, &[initialize(), call(|api, c| api.step(c, 0.0))], what);
+}
+
+/// The amplifier: a 400 Hz dither with 2 ms steps lies above half the step rate; the first step
+/// says so with a warning, the later ones do not repeat it; a 100 Hz dither says nothing.
+fn the_amplifier_s_dither_warning_returns_warning(api: &dyn Api, what: &str) {
+    let dithered = |frequency| {
+        let mut calls = vec![
+            set("dither_amplitude", 0.1),
+            set("dither_frequency", frequency),
+            initialize(),
+        ];
+        calls.extend(steps(3));
+        calls
+    };
+    assert_eq!(the_call_that_warns(api, &dithered(400.0), what), 3);
+    every_call_returns_ok(api, &dithered(100.0), what);
+}
+
+/// Each FMU's warning through one standard: `load` gives the FMU of that name.
+fn every_fmu_s_warning_returns_warning(load: impl Fn(&str) -> Box<dyn Api>, standard: &str) {
+    let what = |fmu| format!("{standard} {fmu}");
+    the_controller_s_saturation_warning_returns_warning(&*load("tsmcspo"), &what("tsmcspo"));
+    let plant = "hydraulic_servo";
+    the_plant_s_instantaneous_spool_warning_returns_warning(&*load(plant), &what(plant));
+    let amplifier = "valve_amplifier";
+    the_amplifier_s_dither_warning_returns_warning(&*load(amplifier), &what(amplifier));
+}
+
+#[test]
+fn fmi2_a_call_that_logs_a_warning_returns_warning_in_every_fmu() {
+    every_fmu_s_warning_returns_warning(
+        |fmu| Box::new(Raw::load(&devtools::paths::packed_fmu(fmu))),
+        "FMI 2.0",
+    );
+}
+
+#[test]
+fn fmi3_a_call_that_logs_a_warning_returns_warning_in_every_fmu() {
+    every_fmu_s_warning_returns_warning(
+        |fmu| Box::new(Raw3::load(&devtools::paths::packed_fmu3(fmu))),
         "FMI 3.0",
     );
 }

@@ -122,7 +122,9 @@ mod fmi2_do_step {
                             );
                             // Steps of 0.7 Ts, Ts and 2.5 Ts: zero, one or several samples per step.
                             let h = [0.0014, 0.002, 0.005][k % 3];
-                            assert_eq!(tsmcspo::fmi2DoStep(c, t, h, 1), Fmi2Status::Ok);
+                            // Some laws saturate here: the step that says so returns Warning.
+                            let status = tsmcspo::fmi2DoStep(c, t, h, 1);
+                            assert!(matches!(status, Fmi2Status::Ok | Fmi2Status::Warning));
                             t += h;
                         }
                     });
@@ -174,6 +176,7 @@ mod fmi2_do_step {
         // reads only the fixed ones is called soundly on the platforms we build for.
         callbacks.logger = Some(unsafe { std::mem::transmute::<Fixed, Variadic>(counting_logger) });
         let guid = CString::new(tsmcspo::GUID).unwrap();
+        let mut returned_warning = 0;
         unsafe {
             let c = tsmcspo::fmi2Instantiate(
                 c"a".as_ptr(),
@@ -194,10 +197,16 @@ mod fmi2_do_step {
                     assert_eq!(tsmcspo::fmi2EnterInitializationMode(c), Fmi2Status::Ok);
                     assert_eq!(tsmcspo::fmi2ExitInitializationMode(c), Fmi2Status::Ok);
                 },
-                |t| assert_eq!(tsmcspo::fmi2DoStep(c, t, saturation::TS, 1), Fmi2Status::Ok),
+                |t| {
+                    let status = tsmcspo::fmi2DoStep(c, t, saturation::TS, 1);
+                    assert!(matches!(status, Fmi2Status::Ok | Fmi2Status::Warning));
+                    returned_warning += usize::from(status == Fmi2Status::Warning);
+                },
             );
             tsmcspo::fmi2FreeInstance(c);
             assert_eq!(warnings.count(), 1);
+            // The step that logged the warning returned fmi2Warning, and only that one.
+            assert_eq!(returned_warning, 1);
             assert_eq!(allocations, 0);
         }
     }
@@ -307,7 +316,8 @@ mod fmi3_do_step {
                         let h = [0.0014, 0.002, 0.005][k % 3];
                         let status =
                             tsmcspo::fmi3DoStep(c, time, h, 1, &mut e, &mut t, &mut r, &mut last);
-                        assert_eq!(status, Fmi3Status::Ok);
+                        // Some laws saturate here: the step that says so returns Warning.
+                        assert!(matches!(status, Fmi3Status::Ok | Fmi3Status::Warning));
                         // Each step starts where the last one ended.
                         time = last;
                         let vr = [tsmcspo::vr::u];
@@ -393,6 +403,7 @@ mod fmi3_do_step {
             let warnings = Warnings::default();
             let logger: Fmi3LogMessageCallback = Some(counting_logger);
             let c = instance(scheduled, warnings.environment(), logger);
+            let mut returned_warning = 0;
             unsafe {
                 let (mut e, mut t, mut r, mut last) = (false, false, false, 0.0);
                 let allocations = saturation::allocations_while_saturated(
@@ -409,12 +420,16 @@ mod fmi3_do_step {
                             let h = saturation::TS;
                             tsmcspo::fmi3DoStep(c, time, h, 1, &mut e, &mut t, &mut r, &mut last)
                         };
-                        assert_eq!(status, Fmi3Status::Ok, "sample at {time} s");
+                        let ok = matches!(status, Fmi3Status::Ok | Fmi3Status::Warning);
+                        assert!(ok, "sample at {time} s: {status:?}");
+                        returned_warning += usize::from(status == Fmi3Status::Warning);
                     },
                 );
                 tsmcspo::fmi3FreeInstance(c);
                 let what = if scheduled { "activation" } else { "step" };
                 assert_eq!(warnings.count(), 1, "{what}");
+                // The call that logged the warning returned fmi3Warning, and only that one.
+                assert_eq!(returned_warning, 1, "{what}");
                 assert_eq!(allocations, 0, "{what}");
             }
         }

@@ -124,6 +124,34 @@ impl Ramp {
     }
 }
 
+impl Ramp {
+    /// The ramp's invariants at `time`, the end of the last step, for a run started at
+    /// `start_time`, which a restored state must keep: the command last changed within the
+    /// run, and the ramp lies on its way from `from` to `target` (up to rounding).
+    pub fn check(&self, start_time: f64, time: f64) -> Result<(), String> {
+        use fmi_core::Num;
+        if !(self.since >= start_time && self.since <= time) {
+            return Err(format!(
+                "the ramp's start since = {} s lies outside the run [{}, {}] s",
+                Num(self.since),
+                Num(start_time),
+                Num(time)
+            ));
+        }
+        let (low, high) = (self.from.min(self.target), self.from.max(self.target));
+        let rounding = 4.0 * f64::EPSILON * high.abs().max(low.abs());
+        if !(self.value >= low - rounding && self.value <= high + rounding) {
+            return Err(format!(
+                "the ramp's value u_ramped = {} V lies outside its way from {} V to the command {} V",
+                Num(self.value),
+                Num(self.from),
+                Num(self.target)
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// The card's outputs after a step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Currents {

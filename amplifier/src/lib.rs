@@ -22,6 +22,9 @@ use fmi_core::{Log, Model, ModelError, Num, StateError, StateReader, StateWriter
 pub struct ValveAmplifier {
     values: Values,
     ramp: Ramp,
+    /// The dither-above-half-the-step-rate warning was logged since initialization (a log
+    /// matter only, so not part of the serialized FMU state).
+    dither_warned: bool,
 }
 
 impl ValveAmplifier {
@@ -59,6 +62,7 @@ impl ValveAmplifier {
             0.0
         };
         self.ramp = Ramp::settled(u, t);
+        self.dither_warned = false;
         let c = card::currents(&self.settings(), u, t, 0.0);
         self.set_outputs(c);
     }
@@ -89,6 +93,7 @@ impl Model for ValveAmplifier {
         let mut m = ValveAmplifier {
             values: Values::default(),
             ramp: Ramp::settled(0.0, 0.0),
+            dither_warned: false,
         };
         m.initialize(0.0);
         m
@@ -125,7 +130,7 @@ impl Model for ValveAmplifier {
         Ok(())
     }
 
-    fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+    fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError> {
         let u = self.values.u;
         if !u.is_finite() {
             return Err(ModelError::discard(format!(
@@ -134,6 +139,14 @@ impl Model for ValveAmplifier {
             )));
         }
         let s = self.settings();
+        // A step holds the dither's mean: at or above half the step rate little or none of it
+        // reaches the valve (`card`), so say so once.
+        if !self.dither_warned && s.dither_amplitude > 0.0 && 2.0 * s.dither_frequency * h >= 1.0 {
+            self.dither_warned = true;
+            log.warning(
+                "dither_frequency is at or above half the communication rate, 1/(2h): a step carries the dither's mean over the step, little or none of it (none at whole periods); shorten the step or lower dither_frequency",
+            );
+        }
         self.ramp.advance(u, t, t + h, s.slew_rate);
         let c = card::currents(&s, self.ramp.value, t, h);
         self.set_outputs(c);
@@ -156,6 +169,16 @@ impl Model for ValveAmplifier {
             value,
         };
         Ok(())
+    }
+
+    /// Before initialization the ramp is settled again at its end.
+    fn check_state(&self, clock: &fmi_core::Clock) -> Result<(), ModelError> {
+        if !clock.initialized {
+            return Ok(());
+        }
+        self.ramp
+            .check(clock.start_time, clock.time)
+            .map_err(ModelError::error)
     }
 }
 

@@ -42,6 +42,20 @@ impl Sampler {
     pub fn done(&mut self) {
         self.next += 1;
     }
+
+    /// Whether a run can leave the sampler here at time `t`: every instant before `t` has
+    /// run (`due` has none), and none after it. `t` is the end of a step, whose instant at `t`
+    /// (within the tolerance of `due`) belongs to the next step, or with `ticked` the time of a
+    /// tick just run, whose instant has run.
+    pub fn stands_at(&self, t: f64, ticked: bool) -> bool {
+        let tol = 1e-6 * self.ts + 4.0 * f64::EPSILON * t.abs();
+        let none_after_t = match self.next.checked_sub(1) {
+            None => true,
+            Some(last) if ticked => self.instant(last) <= t + tol,
+            Some(last) => self.instant(last) < t - tol,
+        };
+        self.due(t).is_none() && none_after_t
+    }
 }
 
 #[cfg(test)]
@@ -114,6 +128,55 @@ mod tests {
                 assert_eq!(next, expected_done, "after step at {t}");
             }
         }
+    }
+
+    #[test]
+    fn a_run_leaves_the_sampler_standing_at_its_time_and_nothing_else_does() {
+        let mut s = Sampler::new(0.5, 0.002);
+        let mut t = 0.5;
+        for h in [0.0007, 0.002, 0.005, 0.0031].repeat(50) {
+            while s.due(t + h).is_some() {
+                s.done();
+            }
+            t += h;
+            assert!(s.stands_at(t, false), "after the step to {t}");
+            let ahead = Sampler {
+                next: s.next + 1,
+                ..s
+            };
+            assert!(!ahead.stands_at(t, false), "one sample ahead at {t}");
+            if s.next > 0 {
+                let behind = Sampler {
+                    next: s.next - 1,
+                    ..s
+                };
+                assert!(!behind.stands_at(t, false), "one sample behind at {t}");
+            }
+        }
+        // Ticks: before the first and after each, at its instant.
+        let mut tick = Sampler::new(0.0, 0.002);
+        assert!(tick.stands_at(0.0, true));
+        for k in 0..100 {
+            let tk = tick.instant(k);
+            tick.done();
+            assert!(tick.stands_at(tk, true), "after the tick at {tk}");
+            assert!(
+                !Sampler {
+                    next: k + 2,
+                    ..tick
+                }
+                .stands_at(tk, true)
+            );
+            assert!(!Sampler { next: k, ..tick }.stands_at(tk + 0.002, true));
+        }
+        assert!(
+            !Sampler {
+                next: 1_000_000,
+                ..tick
+            }
+            .stands_at(0.04, false)
+        );
+        assert!(!Sampler { t0: 1e300, ..tick }.stands_at(0.04, false));
     }
 
     #[test]

@@ -47,6 +47,6 @@ pub mod units;
 
 pub use description::ModelDescription;
 pub use instance::{Interface, State, Status};
-pub use model::{ErrorKind, Log, Model, ModelError, NoLog, VariableValues, require};
+pub use model::{Clock, ErrorKind, Log, Model, ModelError, NoLog, VariableValues, require};
 pub use state::{StateError, StateReader, StateWriter};
 pub use text::Num;

@@ -135,6 +135,28 @@ pub trait Model: Clone + Send + 'static {
     /// written for SerializeFMUstate. `read_state` reads exactly what this wrote.
     fn write_state(&self, writer: &mut StateWriter);
     fn read_state(&mut self, reader: &mut StateReader) -> Result<(), StateError>;
+
+    /// The invariants of the model's own state against the instance's `clock`, on a
+    /// deserialized FMU state after `read_state`: a checksum proves the bytes undamaged, not
+    /// that a run can reach them (a sample clock ahead of the time, a piston outside its
+    /// cylinder). The message names the field and its value.
+    fn check_state(&self, _clock: &Clock) -> Result<(), ModelError> {
+        Ok(())
+    }
+}
+
+/// Where an FMU state stands in time, for [`Model::check_state`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clock {
+    /// Taken after ExitInitializationMode: the model's state is the one initialization made
+    /// at `start_time` and the steps (or ticks) since brought to `time`.
+    pub initialized: bool,
+    pub start_time: f64,
+    /// The end of the last successful step, or the time of the last tick run.
+    pub time: f64,
+    /// The instance runs the model's ticks (FMI 3.0 Scheduled Execution): a tick at `time`
+    /// has run, where a step ending at `time` leaves it to the next step.
+    pub scheduled: bool,
 }
 
 /// Formats a parameter range violation the same way everywhere.

@@ -433,8 +433,9 @@ pub unsafe fn activate_model_partition<M: ScheduledModel>(
         let (model, mut log) = inst.split();
         match model.activate(&mut log) {
             Ok(()) => {
+                let status = log.status();
                 inst.set_time(activation_time);
-                Status::Ok
+                status
             }
             Err(e) => inst.fail(F, Status::Error, &e.message),
         }

@@ -36,6 +36,7 @@ pub struct Tolerance<const N: usize> {
     pub h_max: f64,
 }
 
+/// Counters since initialization; each stops at u32::MAX (a long run never wraps them to 0).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Stats {
     pub accepted: u32,
@@ -178,7 +179,7 @@ where
     let mut yt = [0.0; N];
     let mut y_new = [0.0; N];
     f(y, &mut k1);
-    stats.evaluations += 1;
+    stats.evaluations = stats.evaluations.saturating_add(1);
     if !all_finite(&k1) {
         return Err(Failure::NonFinite { t });
     }
@@ -224,7 +225,7 @@ where
                 + h_step * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
         }
         f(&y_new, &mut k7);
-        stats.evaluations += 6;
+        stats.evaluations = stats.evaluations.saturating_add(6);
 
         // error estimate, RMS norm
         let mut sum = 0.0;
@@ -238,7 +239,7 @@ where
         let err = (sum / N as f64).sqrt();
 
         if !err.is_finite() || !all_finite(&y_new) || !all_finite(&k7) {
-            stats.rejected += 1;
+            stats.rejected = stats.rejected.saturating_add(1);
             h = 0.25 * h_step;
             reject_last = true;
             if h < h_min {
@@ -249,7 +250,7 @@ where
 
         if err <= 1.0 {
             // accept
-            stats.accepted += 1;
+            stats.accepted = stats.accepted.saturating_add(1);
             t = if last { t1 } else { t + h_step };
             *y = y_new;
             project(y);
@@ -258,7 +259,7 @@ where
                 k1 = k7;
             } else {
                 f(y, &mut k1);
-                stats.evaluations += 1;
+                stats.evaluations = stats.evaluations.saturating_add(1);
             }
             let e = err.max(1e-10);
             let mut fac = SAFETY * libm::pow(e, -ALPHA) * libm::pow(ctl.err_old, BETA);
@@ -272,7 +273,7 @@ where
             h = if last { h.max(h_next) } else { h_next }.min(tol.h_max);
             reject_last = false;
         } else {
-            stats.rejected += 1;
+            stats.rejected = stats.rejected.saturating_add(1);
             let fac = (SAFETY * libm::pow(err, -0.2)).max(FAC_MIN);
             h = h_step * fac;
             reject_last = true;

@@ -242,6 +242,14 @@ impl Model for HydraulicServo {
         log: &mut dyn Log,
     ) -> Result<(), ModelError> {
         self.initialize();
+        let tau_v = self.values.tau_v;
+        if tau_v > 0.0 && tau_v < params::TAU_V_INSTANT {
+            log.warning(&format!(
+                "tau_v = {} s is below {} s: the spool runs as instantaneous (tau_v = 0), which the integrator resolves without the steps such a lag needs",
+                fmi_core::Num(tau_v),
+                fmi_core::Num(params::TAU_V_INSTANT)
+            ));
+        }
         if log.events_enabled() {
             log.event(&format!(
                 "model {} initialized at theta = {} rad, p1 = p2 = {} Pa, omega_h = {} rad/s",
@@ -286,6 +294,14 @@ impl Model for HydraulicServo {
         (self.ctl, self.stats) = integrator::read_state(r)?;
         self.params = Params::from_values(&self.values);
         Ok(())
+    }
+
+    /// Before initialization the state is made again from the parameters at its end.
+    fn check_state(&self, clock: &fmi_core::Clock) -> Result<(), ModelError> {
+        if !clock.initialized {
+            return Ok(());
+        }
+        nonlinear::check_state(&self.params, &self.y).map_err(ModelError::error)
     }
 }
 

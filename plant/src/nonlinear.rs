@@ -137,6 +137,45 @@ pub fn initial_state(p: &Params, theta: f64, inp: &Inputs) -> [f64; N] {
     ]
 }
 
+/// The physical range of a state y = (x_p, v_p, P1, P2[, x_v]) (the plant's, or the split
+/// cylinder's first four), an invariant of every state a run reaches:
+/// - x_p leaves both chambers more than the 1 % of their dead volume that `volumes` floors them
+///   at (the stroke [0, L] and the end stops' penetration);
+/// - P1, P2 lie above the vapour bound less p_cav (`project` holds them at p_vap; a Model
+///   Exchange solver crosses it a little before the event projects);
+/// - the spool, if part of y, within its saturation (`valve::check_spool`).
+pub fn check_state(p: &Params, y: &[f64]) -> Result<(), String> {
+    use fmi_core::Num;
+    let (Some(&x), Some(&p1), Some(&p2)) = (y.get(X), y.get(P1), y.get(P2)) else {
+        return Err(format!("the state has {} components, not {N}", y.len()));
+    };
+    let (x_min, x_max) = (-0.99 * p.v01 / p.a1, p.stroke + 0.99 * p.v02 / p.a2);
+    if !(x > x_min && x < x_max) {
+        return Err(format!(
+            "the piston position x_p = {} m lies outside ({}, {}) m, where both chambers keep fluid (the stroke [0, {}] m and the end stops)",
+            Num(x),
+            Num(x_min),
+            Num(x_max),
+            Num(p.stroke)
+        ));
+    }
+    let p_min = p.p_vap - p.p_cav;
+    for (name, pressure) in [("p1", p1), ("p2", p2)] {
+        if pressure < p_min {
+            return Err(format!(
+                "the chamber pressure {name} = {} Pa lies below p_vap - p_cav = {} Pa (pressures stay above the vapour bound p_vap = {} Pa)",
+                Num(pressure),
+                Num(p_min),
+                Num(p.p_vap)
+            ));
+        }
+    }
+    match y.get(XV) {
+        Some(&x_v) => valve::check_spool(p, x_v),
+        None => Ok(()),
+    }
+}
+
 /// Absolute tolerance scales of the components (multiplied by rtol): 10 mm, 10 mm/s, 1 MPa, 1 V.
 pub const SCALE: [f64; N] = [1e-2, 1e-2, 1e6, 1e6, 1.0];
 

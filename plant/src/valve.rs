@@ -19,6 +19,20 @@ pub fn saturate(u: f64, u_sat: f64) -> f64 {
     u.clamp(-u_sat, u_sat)
 }
 
+/// The spool's physical range, an invariant of every state: it starts at sat(u) and its lag
+/// runs toward sat(u), so |x_v| ≤ u_sat.
+pub fn check_spool(p: &Params, x_v: f64) -> Result<(), String> {
+    if x_v.abs() <= p.u_sat {
+        Ok(())
+    } else {
+        Err(format!(
+            "the spool position x_v = {} V lies beyond its saturation u_sat = {} V",
+            fmi_core::Num(x_v),
+            fmi_core::Num(p.u_sat)
+        ))
+    }
+}
+
 /// Flows into chamber 1 and chamber 2 \[m³/s\] for spool position `xv` \[V\] and chamber pressures.
 ///
 /// x_v ≥ 0 opens P→A and B→T, x_v < 0 opens A→T and P→B (critically lapped: no overlap, no

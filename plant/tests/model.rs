@@ -165,3 +165,29 @@ fn variable_communication_steps() {
     }
     assert!((a.values().theta - b.values().theta).abs() < 1e-8);
 }
+
+/// Every integrator counter stops at u32::MAX alike: a long run never wraps one back to 0.
+#[test]
+fn the_integrator_s_counters_saturate_alike() {
+    use hydraulic_servo::integrator::{Stats, StepControl, Tolerance, integrate};
+    let mut stats = Stats {
+        accepted: u32::MAX - 1,
+        rejected: u32::MAX,
+        evaluations: u32::MAX - 3,
+    };
+    let tol = Tolerance {
+        rtol: 1e-6,
+        atol: [1e-9],
+        h_max: 0.01,
+    };
+    let mut y = [1.0];
+    let decay = |y: &[f64; 1], dy: &mut [f64; 1]| dy[0] = -y[0];
+    let mut ctl = StepControl::default();
+    integrate(decay, |_| {}, &mut y, 0.0, 1.0, &tol, &mut ctl, &mut stats).unwrap();
+    let all_at_max = Stats {
+        accepted: u32::MAX,
+        rejected: u32::MAX,
+        evaluations: u32::MAX,
+    };
+    assert_eq!(stats, all_at_max);
+}

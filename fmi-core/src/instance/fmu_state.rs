@@ -3,8 +3,8 @@
 //! identity (FMI 2.0 GUID, FMI 3.0 instantiation token), so that no instance accepts the state
 //! of another FMU or of the other standard.
 
-use super::{Instance, Standard, State, Status, instance_mut, run};
-use crate::model::{Model, check_table};
+use super::{Instance, Interface, Standard, State, Status, instance_mut, run};
+use crate::model::{Clock, Model, check_table};
 use crate::raw::slice;
 use crate::state::{self, Saved, StateError};
 use core::ffi::c_void;
@@ -105,8 +105,8 @@ impl<S: Standard, M: Model> Instance<S, M> {
     /// that the bytes were not damaged, not that this FMU wrote them. Taken in a state where
     /// GetFMUstate hands out states (never Fatal), finite times, every variable finite and in
     /// its declared range, the parameters' relations once initialized (before, the importer may
-    /// set them in any order), and the model's own state passed its `read_state` (finite,
-    /// within its invariants).
+    /// set them in any order), and the model's own state passed its `read_state` (finite) and
+    /// its invariants against the state's times (`Model::check_state`).
     fn check_restored(&self, s: &Snapshot<M>) -> Result<(), String> {
         if s.state.bit() & S::STATES == 0 {
             return Err(format!(
@@ -118,9 +118,17 @@ impl<S: Standard, M: Model> Instance<S, M> {
             return Err("its start time or last successful time is not finite".to_string());
         }
         check_table(M::DESCRIPTION, s.model.values(), true).map_err(|e| e.message)?;
-        if !matches!(s.state, State::Instantiated | State::InitializationMode) {
+        let initialized = !matches!(s.state, State::Instantiated | State::InitializationMode);
+        if initialized {
             s.model.check_relations().map_err(|e| e.message)?;
         }
+        let clock = Clock {
+            initialized,
+            start_time: s.start_time,
+            time: s.time,
+            scheduled: self.interface == Interface::ScheduledExecution,
+        };
+        s.model.check_state(&clock).map_err(|e| e.message)?;
         Ok(())
     }
 }

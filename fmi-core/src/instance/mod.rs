@@ -234,12 +234,25 @@ pub struct Logger<'a, S: Standard> {
     name: &'a CStr,
     callbacks: &'a S::Callbacks,
     filter: LogFilter,
+    /// The model logged a warning through this logger, whether or not the filter let it pass.
+    warned: bool,
 }
 
 impl<S: Standard> Logger<'_, S> {
     pub fn log(&self, status: Status, message: &str) {
         if S::passes(&self.filter, status) {
             S::emit(self.callbacks, self.name, status, message);
+        }
+    }
+
+    /// The status of a call whose model hook succeeded: a function that has logged a warning
+    /// returns Warning (FMI 2.0 §2.1.3, FMI 3.0 §2.2.3), also where logging is off, so that a
+    /// master that reads only status codes sees it.
+    pub fn status(&self) -> Status {
+        if self.warned {
+            Status::Warning
+        } else {
+            Status::Ok
         }
     }
 }
@@ -252,6 +265,7 @@ impl<S: Standard> Log for Logger<'_, S> {
         self.log(Status::Ok, message);
     }
     fn warning(&mut self, message: &str) {
+        self.warned = true;
         self.log(Status::Warning, message);
     }
 }
@@ -286,6 +300,7 @@ impl<S: Standard, M: Model> Instance<S, M> {
             name: &self.name,
             callbacks: &self.callbacks,
             filter: self.filter,
+            warned: false,
         };
         (&mut self.model, logger)
     }
@@ -413,9 +428,10 @@ impl<S: Standard, M: Model> Instance<S, M> {
         self.refresh();
         let start_time = self.start_time;
         let (model, mut log) = self.split();
-        if let Err(e) = model.exit_initialization(start_time, &mut log) {
-            return self.model_error(function, &e);
-        }
+        let status = match model.exit_initialization(start_time, &mut log) {
+            Ok(()) => log.status(),
+            Err(e) => return self.model_error(function, &e),
+        };
         self.time = start_time;
         self.state = match (self.interface, &self.model_exchange) {
             (Interface::CoSimulation, _) => State::StepMode,
@@ -430,7 +446,7 @@ impl<S: Standard, M: Model> Instance<S, M> {
                 State::EventMode
             }
         };
-        Status::Ok
+        status
     }
 
     pub fn terminate(&mut self) -> Status {
@@ -458,8 +474,9 @@ impl<S: Standard, M: Model> Instance<S, M> {
         let (model, mut log) = self.split();
         match model.do_step(t, h, &mut log) {
             Ok(()) => {
+                let status = log.status();
                 self.time = t + h;
-                Status::Ok
+                status
             }
             Err(e) => {
                 let status = self.model_error(function, &e);

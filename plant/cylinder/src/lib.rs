@@ -154,4 +154,12 @@ impl Model for Cylinder {
         self.params = Params::from_values(&plant::values_of(&self.values));
         Ok(())
     }
+
+    /// Before initialization the state is made again from the parameters at its end.
+    fn check_state(&self, clock: &fmi_core::Clock) -> Result<(), ModelError> {
+        if !clock.initialized {
+            return Ok(());
+        }
+        nonlinear::check_state(&self.params, &self.y).map_err(ModelError::error)
+    }
 }

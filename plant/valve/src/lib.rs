@@ -104,4 +104,12 @@ impl Model for ServoValve {
         self.params = Params::from_values(&plant::values_of(&self.values));
         Ok(())
     }
+
+    /// Before initialization the spool is set again from u at its end.
+    fn check_state(&self, clock: &fmi_core::Clock) -> Result<(), ModelError> {
+        if !clock.initialized {
+            return Ok(());
+        }
+        plant::valve::check_spool(&self.params, self.spool).map_err(ModelError::error)
+    }
 }
