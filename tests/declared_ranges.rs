@@ -4,7 +4,10 @@
 //!   the next representable value beyond it is refused;
 //! - every parameter at each end of its range (the declared bound, or ±1e300 where the XML
 //!   declares none), the others at their start values, initializes and steps with fmi2OK and
-//!   finite outputs, or is refused at initialization with a message that names the range.
+//!   finite outputs, or is refused at initialization with a message that names the range;
+//! - every declared bound of a parameter is reachable: initialization accepts it alone, or with
+//!   one other parameter at one of its own bounds (a relation such as d_rod < d_bore may need
+//!   that one).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use devtools::paths::PACKED_FMUS as FMUS;
@@ -390,5 +393,75 @@ fn every_parameter_and_input_computes_at_both_ends_of_its_range() {
         "{} failures:\n{}",
         failures.len(),
         failures.join("\n")
+    );
+}
+
+/// ExitInitializationMode's status with `settings` (each variable at a value) set in a fresh
+/// instance; None where a set was refused.
+fn initialization_status(raw: &Raw, settings: &[(&Declared, f64)]) -> Option<i32> {
+    let c = raw.instantiate_logging(false);
+    let status = unsafe {
+        if settings
+            .iter()
+            .any(|(d, x)| fmi2_set(raw, c, d, *x) != FMI2_OK)
+        {
+            None
+        } else {
+            assert_eq!(
+                raw.lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) as i32,
+                FMI2_OK
+            );
+            assert_eq!(raw.lib.fmi2EnterInitializationMode(c) as i32, FMI2_OK);
+            Some(raw.lib.fmi2ExitInitializationMode(c) as i32)
+        }
+    };
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+    raw.captured.take();
+    status
+}
+
+/// The declared bounds of `d`.
+fn bounds(d: &Declared) -> impl Iterator<Item = f64> {
+    d.min.into_iter().chain(d.max)
+}
+
+#[test]
+fn every_declared_bound_of_a_parameter_initializes_alone_or_beside_one_other_bound() {
+    let accepted = |status: Option<i32>| {
+        status.is_some_and(|s| s == FMI2_OK || s == binding::fmi2Status_fmi2Warning as i32)
+    };
+    let mut unreachable = Vec::new();
+    for fmu in FMUS {
+        let raw = Raw::load(&devtools::paths::packed_fmu(fmu));
+        let parameters: Vec<Declared> = settable_with_bounds(fmi2_declared(&fmi2_xml(fmu)))
+            .into_iter()
+            .filter(|d| d.causality == "parameter")
+            .collect();
+        let mut walked = 0;
+        for d in &parameters {
+            for x in bounds(d) {
+                walked += 1;
+                let reached = accepted(initialization_status(&raw, &[(d, x)]))
+                    || parameters.iter().filter(|o| o.name != d.name).any(|o| {
+                        bounds(o).any(|y| accepted(initialization_status(&raw, &[(d, x), (o, y)])))
+                    });
+                if !reached {
+                    unreachable.push(format!("{fmu}: {} = {x:e}", d.name));
+                }
+            }
+        }
+        println!(
+            "{fmu}: {walked} declared bounds of {} parameters walked",
+            parameters.len()
+        );
+        assert!(
+            walked >= parameters.len() && walked > 0,
+            "{fmu}: {walked} bounds"
+        );
+    }
+    assert!(
+        unreachable.is_empty(),
+        "declared bounds that initialization refuses alone and beside every other bound:\n{}",
+        unreachable.join("\n")
     );
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="valve_amplifier" guid="{f4a2e6de-e4a4-3b03-1dc3-6f7b1fdea747}" description="Proportional-valve amplifier card: a bipolar command u [V] becomes two solenoid currents i_a (u &gt; 0) and i_b (u &lt; 0) with gain, dead-band jump, saturation, command ramp and dither" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="valve_amplifier" guid="{138d9221-bed8-f47b-91f2-3eb7156b581e}" description="Proportional-valve amplifier card: a bipolar command u [V] becomes two solenoid currents i_a (u &gt; 0) and i_b (u &lt; 0) with gain, dead-band jump, saturation, command ramp and dither" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="valve_amplifier" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -60,7 +60,7 @@
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="i_jump" valueReference="102" description="dead-band jump: current offset added once |u| exceeds u_threshold (&lt; i_max)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="A" displayUnit="mA" min="0" max="100" start="0"/>
+      <Real unit="A" displayUnit="mA" min="0" max="99" start="0"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="i_max" valueReference="103" description="saturation of each coil current" causality="parameter" variability="fixed" initial="exact">

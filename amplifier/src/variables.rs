@@ -107,7 +107,8 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "dead-band jump: current offset added once |u| exceeds u_threshold (< i_max)",
         )
         .parameter()
-        .range(0.0, 100.0)
+        // Below i_max's own max, so that a saturation reaches it.
+        .range(0.0, 99.0)
         .unit("A")
         .display_unit("mA"),
         Variable::real("i_max", 103, 0.8, "saturation of each coil current")

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hydraulic_servo" guid="{e7405e23-dd6f-05a5-325d-9be09f876b10}" description="Hydraulic servo of the TSMCSPO paper (Wang et al. 2019): valve-controlled single-rod cylinder driving a link (eq. 25-28, nonlinear) or the identified 2nd-order model (eq. 32, 35)" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="4">
+<fmiModelDescription fmiVersion="2.0" modelName="hydraulic_servo" guid="{035cce7e-26e6-49a8-e05e-948c86aa4428}" description="Hydraulic servo of the TSMCSPO paper (Wang et al. 2019): valve-controlled single-rod cylinder driving a link (eq. 25-28, nonlinear) or the identified 2nd-order model (eq. 32, 35)" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="4">
   <ModelExchange modelIdentifier="hydraulic_servo" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="hydraulic_servo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -159,7 +159,7 @@
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="d_rod" valueReference="104" description="rod diameter; A2 = π/4·(d_bore² − d_rod²)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="1" start="0.02"/>
+      <Real unit="m" min="0" max="0.99" start="0.02"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="stroke" valueReference="105" description="stroke L: end stops at x_p = 0 and x_p = L" causality="parameter" variability="fixed" initial="exact">
@@ -183,11 +183,11 @@
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="Ps" valueReference="110" description="supply pressure" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" min="0" max="1e9" start="2e7"/>
+      <Real unit="Pa" displayUnit="MPa" min="1e5" max="1e9" start="2e7"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="Pt" valueReference="111" description="tank pressure" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" min="-1e5" max="1e8" start="0"/>
+      <Real unit="Pa" displayUnit="MPa" min="0" max="1e8" start="0"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="beta_e" valueReference="112" description="effective bulk modulus βe" causality="parameter" variability="fixed" initial="exact">
@@ -259,11 +259,11 @@
     </ScalarVariable>
     <!-- index 44 -->
     <ScalarVariable name="p_vap" valueReference="150" description="vapour bound (gauge, like Ps and Pt): pressures stay above it" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" min="-1e6" max="1e8" start="-95000"/>
+      <Real unit="Pa" displayUnit="MPa" min="-1e6" max="-1e3" start="-95000"/>
     </ScalarVariable>
     <!-- index 45 -->
     <ScalarVariable name="p_cav" valueReference="151" description="band above p_vap in which the bulk modulus falls to 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" min="1" max="1e7" start="5e4"/>
+      <Real unit="Pa" displayUnit="MPa" min="1" max="5e5" start="5e4"/>
     </ScalarVariable>
     <!-- index 46 -->
     <ScalarVariable name="J1" valueReference="160" description="identified inertia of eq. 32" causality="parameter" variability="fixed" initial="exact">

@@ -233,7 +233,8 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "rod diameter; A2 = π/4·(d_bore² − d_rod²)",
         )
         .parameter()
-        .range(0.0, 1.0)
+        // Below d_bore's own max, so that a bore reaches it.
+        .range(0.0, 0.99)
         .unit("m"),
         Variable::real(
             "stroke",
@@ -261,14 +262,17 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             .range(0.0, 10.0)
             .unit("m"),
         // ---- hydraulics
+        // Ps > Pt: the least supply lies above the tank at its start value.
         Variable::real("Ps", 110, 20e6, "supply pressure")
             .parameter()
-            .range(0.0, 1e9)
+            .range(1e5, 1e9)
             .unit("Pa")
             .display_unit("MPa"),
+        // p_vap + p_cav < Pt: at least atmospheric, above the vapour bound's band at its start
+        // values (the split valve, without p_vap, reaches its least Pt alone).
         Variable::real("Pt", 111, 0.0, "tank pressure")
             .parameter()
-            .range(-1e5, 1e8)
+            .range(0.0, 1e8)
             .unit("Pa")
             .display_unit("MPa"),
         Variable::real("beta_e", 112, 1.0e9, "effective bulk modulus βe")
@@ -389,7 +393,8 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "vapour bound (gauge, like Ps and Pt): pressures stay above it",
         )
         .parameter()
-        .range(-1e6, 1e8)
+        // p_vap + p_cav < Pt: below the tank at its start value with the least band.
+        .range(-1e6, -1e3)
         .unit("Pa")
         .display_unit("MPa"),
         Variable::real(
@@ -399,7 +404,8 @@ pub const DESCRIPTION: ModelDescription = ModelDescription {
             "band above p_vap in which the bulk modulus falls to 0",
         )
         .parameter()
-        .range(1.0, 1e7)
+        // p_vap + p_cav < Pt: below the tank at its start value from the least vapour bound.
+        .range(1.0, 5e5)
         .unit("Pa")
         .display_unit("MPa"),
         // ---- reduced model

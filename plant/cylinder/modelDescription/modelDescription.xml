@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hydraulic_servo_cylinder" guid="{967529e4-c163-5a21-862a-b963d5fe4df7}" description="The single-rod cylinder and link of hydraulic_servo alone (eq. 25-28 without the valve): flows Q1, Q2 into the chambers and the load F_ext in, chamber pressures, piston and link angle out" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="hydraulic_servo_cylinder" guid="{f8768715-37c1-5501-4015-cc5a154fe89e}" description="The single-rod cylinder and link of hydraulic_servo alone (eq. 25-28 without the valve): flows Q1, Q2 into the chambers and the load F_ext in, chamber pressures, piston and link angle out" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="hydraulic_servo_cylinder" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -139,7 +139,7 @@
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="d_rod" valueReference="104" description="rod diameter; A2 = π/4·(d_bore² − d_rod²)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="1" start="0.02"/>
+      <Real unit="m" min="0" max="0.99" start="0.02"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="stroke" valueReference="105" description="stroke L: end stops at x_p = 0 and x_p = L" causality="parameter" variability="fixed" initial="exact">
@@ -207,11 +207,11 @@
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="p_vap" valueReference="150" description="vapour bound (gauge, like Ps and Pt): pressures stay above it" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" min="-1e6" max="1e8" start="-95000"/>
+      <Real unit="Pa" displayUnit="MPa" min="-1e6" max="-1e3" start="-95000"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="p_cav" valueReference="151" description="band above p_vap in which the bulk modulus falls to 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" min="1" max="1e7" start="5e4"/>
+      <Real unit="Pa" displayUnit="MPa" min="1" max="5e5" start="5e4"/>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="rtol" valueReference="170" description="relative tolerance of the embedded Runge-Kutta pair (absolute ones scale with it)" causality="parameter" variability="fixed" initial="exact">

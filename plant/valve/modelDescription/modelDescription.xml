@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hydraulic_servo_valve" guid="{169db8ed-fb38-9bfc-3000-9120d7748704}" description="The critically lapped 4/3 servo valve of hydraulic_servo alone (flow terms of eq. 28): command u and chamber pressures p1, p2 in, flows Q1, Q2 into the chambers out" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="hydraulic_servo_valve" guid="{3c60894a-381e-6907-75a9-da47d1a08533}" description="The critically lapped 4/3 servo valve of hydraulic_servo alone (flow terms of eq. 28): command u and chamber pressures p1, p2 in, flows Q1, Q2 into the chambers out" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi2 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="hydraulic_servo_valve" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -54,11 +54,11 @@
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="Ps" valueReference="110" description="supply pressure" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" min="0" max="1e9" start="2e7"/>
+      <Real unit="Pa" displayUnit="MPa" min="1e5" max="1e9" start="2e7"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="Pt" valueReference="111" description="tank pressure" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="MPa" min="-1e5" max="1e8" start="0"/>
+      <Real unit="Pa" displayUnit="MPa" min="0" max="1e8" start="0"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="Q_nom" valueReference="120" description="valve nominal flow per metering edge at dp_nom and u_nom (10 l/min)" causality="parameter" variability="fixed" initial="exact">

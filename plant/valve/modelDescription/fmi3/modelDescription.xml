@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="hydraulic_servo_valve" instantiationToken="{bb3e6cfc-7358-c3e7-de0c-e808b98a139f}" description="The critically lapped 4/3 servo valve of hydraulic_servo alone (flow terms of eq. 28): command u and chamber pressures p1, p2 in, flows Q1, Q2 into the chambers out" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi3 layer" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="hydraulic_servo_valve" instantiationToken="{c4258c52-051e-03c3-dcf6-9cd895006630}" description="The critically lapped 4/3 servo valve of hydraulic_servo alone (flow terms of eq. 28): command u and chamber pressures p1, p2 in, flows Q1, Q2 into the chambers out" author="tsmcspo-fmu developers" version="0.1.0" generationTool="tsmcspo-fmu fmi3 layer" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="hydraulic_servo_valve" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -35,8 +35,8 @@
     <Float64 name="Q1" valueReference="10" description="flow into chamber 1 (eq. 28), for the step" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
     <Float64 name="Q2" valueReference="11" description="flow into chamber 2 (eq. 28), for the step" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
     <Float64 name="x_v" valueReference="17" description="spool position in volts at the step&apos;s end" causality="output" variability="continuous" initial="calculated" unit="V"/>
-    <Float64 name="Ps" valueReference="110" description="supply pressure" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="0" max="1e9" start="2e7"/>
-    <Float64 name="Pt" valueReference="111" description="tank pressure" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="-1e5" max="1e8" start="0"/>
+    <Float64 name="Ps" valueReference="110" description="supply pressure" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="1e5" max="1e9" start="2e7"/>
+    <Float64 name="Pt" valueReference="111" description="tank pressure" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="0" max="1e8" start="0"/>
     <Float64 name="Q_nom" valueReference="120" description="valve nominal flow per metering edge at dp_nom and u_nom (10 l/min)" causality="parameter" variability="fixed" initial="exact" unit="m3/s" displayUnit="l/min" min="1e-9" max="1" start="1.6666666666666666e-4"/>
     <Float64 name="dp_nom" valueReference="121" description="pressure drop per edge of the rating" causality="parameter" variability="fixed" initial="exact" unit="Pa" displayUnit="MPa" min="1e3" max="1e9" start="3.5e6"/>
     <Float64 name="u_nom" valueReference="122" description="command of the rating" causality="parameter" variability="fixed" initial="exact" unit="V" min="1e-3" max="1e3" start="10"/>
