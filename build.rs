@@ -3,8 +3,9 @@
 //! documentation/index.html (around src/documentation.html), with the Scheduled Execution FMU
 //! tsmcspo_clocked of the same table.
 
-// The build script sits beside the table it compiles, so the table is its module `variables`
-// as it is the library's.
+// The table is the library's module `variables`; the build script compiles the same file, from
+// the top of the crate where the project's layout keeps build.rs.
+#[path = "src/variables.rs"]
 mod variables;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
