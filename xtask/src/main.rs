@@ -12,6 +12,7 @@
 //! - `identify` fits J1 and D1 of eq. 32 to any plant FMU through a mapping
 //! - `loop`     the closed loop on the user's plant FMU
 //! - `study`    a robustness study (parameter sweep, Monte Carlo) on Dask (studies/)
+//! - `wheel`    the Python wheel `target/wheels/tsmcspo_fmu-*.whl`: FMUs, master, API (docs/python.md)
 
 mod bench;
 mod demo;
@@ -22,13 +23,14 @@ mod pack3;
 mod setup;
 mod ssp;
 mod study;
+mod wheel;
 
 use std::process::ExitCode;
 
 type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
 
 fn usage() -> &'static str {
-    "usage: cargo xtask <fmu [--host] | embedded | setup | test | bench | demo | identify --plant PATH.fmu | loop --plant PATH.fmu | study FILE --out DIR>\n  fmu also writes target/fmu/hydraulic_servo_tsmcspo.ssp (the loop) and hydraulic_servo_split.ssp (the plant as valve + cylinder); --host packs this host's binary only"
+    "usage: cargo xtask <fmu [--host] | embedded | setup | test | bench | demo | identify --plant PATH.fmu | loop --plant PATH.fmu | study FILE --out DIR | wheel>\n  fmu also writes target/fmu/hydraulic_servo_tsmcspo.ssp (the loop) and hydraulic_servo_split.ssp (the plant as valve + cylinder); --host packs this host's binary only"
 }
 
 fn main() -> ExitCode {
@@ -47,6 +49,7 @@ fn main() -> ExitCode {
         Some("test") => setup::run_all_tests(),
         Some("bench") => bench::bench(),
         Some("study") => study::study(&args[1..]),
+        Some("wheel") if args.len() == 1 => wheel::wheel(),
         _ => Err(usage().into()),
     };
     match result {

@@ -5,7 +5,8 @@
 //!   bindgen looks, else the PyPI wheel `libclang` in the venv, used through `LIBCLANG_PATH` (no
 //!   root needed);
 //! - a Python venv in `.venv` (`fmu-test/requirements.txt`: fmpy, pytest, numpy, scipy,
-//!   matplotlib, Dask, pythonfmu, and cargo-zigbuild with ziglang, the linker it uses);
+//!   matplotlib, Dask, pythonfmu, cargo-zigbuild with ziglang, the linker it uses, and maturin,
+//!   which packs the Python wheel);
 //! - linux64 for glibc 2.17: `cargo-zigbuild` and zig from the venv;
 //! - win64: the `x86_64-pc-windows-gnu` standard library (rustup's target when installed, else
 //!   Debian's `rustc-web` + `rust-web-src`, built with `-Z build-std`) and the mingw-w64 linker;
@@ -317,7 +318,7 @@ impl VenvUse {
     fn programs(self) -> &'static [&'static str] {
         match self {
             Self::Plots => &[],
-            Self::Everything => &["cargo-zigbuild"],
+            Self::Everything => &["cargo-zigbuild", "maturin"],
         }
     }
 
@@ -337,6 +338,9 @@ impl VenvUse {
                     "ziglang",
                     "libcosimpy",
                     "ecospy",
+                    "pandas",
+                    "nbclient",
+                    "ipykernel",
                 ],
                 None,
             ),

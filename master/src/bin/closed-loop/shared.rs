@@ -48,9 +48,13 @@ pub fn max_abs(v: &[f64]) -> f64 {
 pub fn identify_plant(plant: &Fmu, params: &[(String, Value)]) -> Result<Identified> {
     ident::identify(plant, params, &Excitation::default())
 }
-/// Runs master/plot.py with the project's venv Python (or $TSMCSPO_PYTHON, or python3).
+/// Runs master/plot.py (or $TSMCSPO_PLOT_SCRIPT: the copy a Python wheel carries, where no
+/// workspace is) with the project's venv Python (or $TSMCSPO_PYTHON, or python3).
 pub fn plots(args: &[&std::ffi::OsStr]) -> Result {
     let root = closed_loop::workspace_root();
+    let script = std::env::var_os("TSMCSPO_PLOT_SCRIPT")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("master").join("plot.py"));
     let python = std::env::var_os("TSMCSPO_PYTHON")
         .map(PathBuf::from)
         .or_else(|| {
@@ -59,7 +63,7 @@ pub fn plots(args: &[&std::ffi::OsStr]) -> Result {
         })
         .unwrap_or_else(|| PathBuf::from("python3"));
     let status = std::process::Command::new(&python)
-        .arg(root.join("master").join("plot.py"))
+        .arg(&script)
         .args(args)
         .status()
         .map_err(|e| format!("cannot run {}: {e}", python.display()))?;
