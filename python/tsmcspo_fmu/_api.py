@@ -64,28 +64,27 @@ def _plant_flags(plant: PathLike | None, ssd: PathLike | None, input: str | None
                  coils: str | None, substeps: int | None, step: float | None,
                  params: Mapping[str, Number] | None, model: int | None) -> list[str]:
     """The command line's plant options, in its names; None leaves the command's default."""
+    # FLAG=VALUE: a value that starts with '-' (an offset, a negative gain) stays a value.
     flags: list[str] = []
     for flag, value in (("--ssd", ssd), ("--plant", plant), ("--input", input),
                         ("--position", position), ("--velocity", velocity),
                         ("--amplifier", amplifier), ("--coils", coils)):
         if value is not None:
-            flags += [flag, os.fspath(value)]
+            flags.append(f"{flag}={os.fspath(value)}")
     for flag, number in (("--substeps", substeps), ("--step", step), ("--model", model)):
         if number is not None:
-            flags += [flag, _number(number)]
+            flags.append(f"{flag}={_number(number)}")
     for name, value in (params or {}).items():
-        flags += ["--param", f"{name}={_number(value)}"]
+        flags.append(f"--param={name}={_number(value)}")
     return flags
 
 
 def _excitation_flags(amplitude: float | None, offset: float | None, kp: float | None,
                       duration: float | None) -> list[str]:
-    flags: list[str] = []
-    for flag, value in (("--amplitude", amplitude), ("--offset", offset), ("--kp", kp),
-                        ("--duration", duration)):
-        if value is not None:
-            flags += [flag, _number(value)]
-    return flags
+    return [f"{flag}={_number(value)}"
+            for flag, value in (("--amplitude", amplitude), ("--offset", offset), ("--kp", kp),
+                                ("--duration", duration))
+            if value is not None]
 
 
 class _Output:
@@ -281,11 +280,11 @@ def loop(plant: PathLike | None = None, *, ssd: PathLike | None = None,
                 "--fmu-dir", str(FMU_DIR), "--out", str(folder.path)]
         for flag, value in (("--controller-params", ssv), ("--reference-csv", reference_csv)):
             if value is not None:
-                args += [flag, os.fspath(value)]
+                args.append(f"{flag}={os.fspath(value)}")
         if law is not None:
-            args += ["--law", law]
+            args.append(f"--law={law}")
         if t_end is not None:
-            args += ["--t-end", _number(t_end)]
+            args.append(f"--t-end={_number(t_end)}")
         if not plots:
             args.append("--no-plots")
         stdout = _commands.run("closed-loop", args, env=_commands.plant_environment(plant), echo=echo)
