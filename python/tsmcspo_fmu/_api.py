@@ -5,6 +5,8 @@ reads the files it wrote, so a result is the command line's to the byte.
 """
 from __future__ import annotations
 
+import functools
+import io
 import math
 import os
 import re
@@ -220,14 +222,23 @@ class LoopResult:
     """The closed loop: `data` (loop.csv as a DataFrame: t, theta_d, theta, e, u, ... in SI
     units), `metrics` (max_error, startup, steady_state, undershoot in deg; t_max_error,
     settling_time, window_end in s; max_u, u_max in V), `warnings`, `metrics_text`
-    (metrics.txt), `stdout`, and `out`, the folder kept (None: nothing kept)."""
+    (metrics.txt), `csv` (loop.csv's bytes), `stdout`, and `out`, the folder kept (None:
+    nothing kept)."""
 
-    data: "pandas.DataFrame"
+    csv: bytes
     metrics: dict[str, float]
     warnings: list[str]
     metrics_text: str
     stdout: str
     out: Path | None = None
+
+    @functools.cached_property
+    def data(self) -> "pandas.DataFrame":
+        """loop.csv as a DataFrame, parsed when first asked for: a sweep that reads the
+        metrics alone does not pay for 20000 rows per run."""
+        import pandas
+
+        return pandas.read_csv(io.BytesIO(self.csv))
 
     def figure(self) -> "Figure":
         """The angle and its reference, the error and the command over time."""
@@ -288,13 +299,11 @@ def loop(plant: PathLike | None = None, *, ssd: PathLike | None = None,
         if not plots:
             args.append("--no-plots")
         stdout = _commands.run("closed-loop", args, env=_commands.plant_environment(plant), echo=echo)
-        import pandas
-
-        data = pandas.read_csv(folder.path / "loop.csv")
+        csv = (folder.path / "loop.csv").read_bytes()
         text = (folder.path / "metrics.txt").read_text()
     warnings = [line[len("WARNING: "):] for line in text.splitlines()
                 if line.startswith("WARNING: ")]
-    return LoopResult(data, parse_metrics(text), warnings, text, stdout, folder.given)
+    return LoopResult(csv, parse_metrics(text), warnings, text, stdout, folder.given)
 
 
 @dataclass
