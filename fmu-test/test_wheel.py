@@ -202,7 +202,9 @@ def test_identify_returns_the_command_lines_recommendation(venv, tmp_path):
     assert open(written, "rb").read() == cli_ssv
     params = json.loads(parameters)
     shown = re.search(r"controller parameters: J1 = (\S+), D1 = (\S+)", done.stdout)
-    assert f"{params['J1']:.6e}" == shown.group(1) and f"{params['D1']:.6f}" == shown.group(2)
+    # Rust's {:.6e} writes e-2 where Python's writes e-02: compare the numbers printed.
+    assert float(f"{params['J1']:.6e}") == float(shown.group(1))
+    assert f"{params['D1']:.6f}" == shown.group(2)
     # The command's output but the line naming the folder it wrote to.
     assert [line for line in json.loads(stdout).splitlines() if not line.startswith("wrote ")] \
         == [line for line in done.stdout.splitlines() if not line.startswith("wrote ")]
