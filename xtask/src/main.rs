@@ -11,6 +11,7 @@ mod setup;
 mod ssp;
 mod study;
 mod tune;
+mod wheel;
 
 use std::process::ExitCode;
 
@@ -88,6 +89,13 @@ const HELP: &[(&str, &str)] = &[
     ),
     ("study", study::USAGE),
     ("tune", tune::USAGE),
+    (
+        "wheel",
+        "cargo xtask wheel
+  The Python wheel target/wheels/tsmcspo_fmu-<version>-<tags>.whl (maturin, glibc 2.17): packs
+  the portable FMUs (as cargo xtask fmu), builds the master's binaries, and puts them with the
+  Python API tsmcspo_fmu and the study runner into one wheel (docs/python.md).",
+    ),
 ];
 
 /// The list of tasks, or the help of `task` when it is one.
@@ -136,6 +144,7 @@ fn main() -> ExitCode {
         Some("bench") => bench::bench(),
         Some("study") => study::study(&args[1..]),
         Some("tune") => tune::tune(&args[1..]),
+        Some("wheel") if args.len() == 1 => wheel::wheel(),
         _ => Err(help(None).into()),
     };
     match result {
