@@ -2,8 +2,8 @@
 
     .venv/bin/python fmu-test/vendor_plants/build.py [OUT]     (default: target/vendor-plants/build)
 
-OUT/fmus/NAME.fmu for every FMU here (VendorCylinder.fmu, the README's first plant, among them), and for every system folder here (valve_cylinder/, motor/)
-OUT/NAME/ (SystemStructure.ssd, its .ssv files and resources/*.fmu) and OUT/NAME.ssp, the same
+OUT/fmus/NAME.fmu for every FMU here (VendorCylinder.fmu, the README's first plant, among them), and for every system folder here (valve_cylinder/, motor/, loaded_motor/,
+resonant_axis/) OUT/NAME/ (SystemStructure.ssd, its .ssv files and resources/*.fmu) and OUT/NAME.ssp, the same
 as an archive. OUT/NAME/ for every wrapper here (valve_cylinder_loop/: the user's system as one
 component beside the controller and the amplifier, see its SystemStructure.ssd), with the system's
 archive and the project's FMUs (target/fmu/, `cargo xtask fmu`) in resources/, and OUT/NAME.ssp.
@@ -25,6 +25,8 @@ EXTRA = {"ValveCylinderAxis.py": ("LoadCylinder.py",), "VendorCylinder.py": ("bo
 SYSTEMS = {
     "valve_cylinder": ("CoilStimulus.py", "TwoCoilValve.py", "LoadCylinder.py"),
     "motor": ("MotorElectrical.py", "MotorMechanical.py"),
+    "loaded_motor": ("LoadTorque.py", "MotorElectrical.py", "MotorMechanical.py"),
+    "resonant_axis": ("TwoCoilValve.py", "LoadCylinder.py"),
 }
 # A wrapper: (the system it holds unchanged, the project's FMUs it names).
 WRAPPERS = {"valve_cylinder_loop": ("valve_cylinder", ("tsmcspo.fmu", "valve_amplifier.fmu"))}
