@@ -33,7 +33,7 @@ def built(tmp_path_factory):
     out = tmp_path_factory.mktemp("vendor-systems")
     fmus = {s[:-3]: build.build_fmu(s, out / "fmus")
             for s in ("TwoCoilValve.py", "LoadCylinder.py", "ValveCylinderAxis.py", "CoilStimulus.py",
-                      "MotorElectrical.py", "MotorMechanical.py")}
+                      "MotorElectrical.py", "MotorMechanical.py", "LoadTorque.py")}
     systems = {name: build.build_system(name, out) for name in build.SYSTEMS}
     return fmus, systems
 
@@ -304,3 +304,80 @@ def test_the_nested_system_is_the_axis_with_its_bindings(built):
                 assert effective[element + name] == value, (element + name, effective[element + name], value)
     for s in (valve, cyl, one):
         s.free()
+
+
+def test_loaded_motor_needs_half_its_range_to_hold(built):
+    """loaded_motor's bench: 3 N·m on the motor (J bound to 0.005 kg·m²) is held by
+    R·τ/k_m = 12 V, half of the electrical FMU's ±24 V; at 0 V the load turns it backwards at
+    12 V / D1. What a master gets from the SSD's bindings is set by hand here."""
+    fmus, systems = built
+    folder, _ = systems["loaded_motor"]
+    root = ET.parse(folder / "SystemStructure.ssd").getroot()
+    bound = {p.get("name"): float(p.find("ssv:Real", NS).get("value"))
+             for p in root.iter(f"{{{NS['ssv']}}}Parameter")}
+    assert bound == {"load.torque": 3.0, "mechanical.J": 0.005}
+    md = {v.name: v for v in read_model_description(str(fmus["MotorElectrical"])).modelVariables}
+    assert (float(md["voltage"].min), float(md["voltage"].max)) == (-24.0, 24.0)
+
+    def run(u, h=0.001, n=1000):
+        load = Slave(str(fmus["LoadTorque"]), "load", params={"torque": bound["load.torque"]})
+        el = Slave(str(fmus["MotorElectrical"]), "electrical")
+        me = Slave(str(fmus["MotorMechanical"]), "mechanical", params={"J": bound["mechanical.J"]})
+        r, k, b = el.start["R"], el.start["k_m"], me.start["b"]
+        for _ in range(n):
+            el.set("voltage", u)
+            el.set("speed", me.get("speed"))
+            el.step(h)
+            me.set("torque", el.get("torque"))
+            me.set("load_torque", load.get("tau"))
+            load.step(h)
+            me.step(h)
+        w = me.get("speed")
+        for s in (load, el, me):
+            s.free()
+        return w, r * bound["load.torque"] / k, b * r / k + k
+
+    w, hold, d1 = run(12.0)
+    assert hold == 12.0
+    # The current builds up over L/R = 1 ms, so the shaft sags for a moment and stays near rest.
+    assert abs(w) < 0.05, w
+    w, _, _ = run(0.0)
+    assert math.isclose(w, -hold / d1, rel_tol=1e-3), (w, -hold / d1)
+
+
+def test_resonant_axis_has_a_lightly_damped_mode_near_28_hz(built):
+    """resonant_axis' cylinder.ssv (250 kg, 1000 N·s/m, a 0.01 l/(min·bar) bleed) on the oil
+    column: at mid-stroke the spool's small step rings at sqrt(2·β·A²/((V0 + A·L/2)·m)) =
+    28.5 Hz, lightly damped (ζ < 0.15 from two successive peaks)."""
+    fmus, systems = built
+    folder, _ = systems["resonant_axis"]
+    ssv = ET.parse(folder / "resources" / "cylinder.ssv").getroot()
+    params = {p.get("name"): float(p.find("ssv:Real", NS).get("value"))
+              for p in ssv.iterfind("ssv:Parameters/ssv:Parameter", NS)}
+    params["x_start"] = 0.25  # mid-stroke: both chambers V0 + A·L/2
+    valve = Slave(str(fmus["TwoCoilValve"]), "valve", params={"tau_spool": 5e-4})
+    cyl = Slave(str(fmus["LoadCylinder"]), "cylinder", params=params)
+    s = cyl.start
+    beta, area = s["beta"] * hydraulics.BAR, s["area"]
+    omega = math.sqrt(2.0 * beta * area**2 / ((s["V0"] + area * 0.25) * params["mass"]))
+    assert math.isclose(omega / (2.0 * math.pi), 28.5, rel_tol=0.01)
+    h, v = 1e-4, []
+    for _ in range(3000):
+        valve.set("i_a", 40.0)  # 5 % of the spool
+        valve.set("p_a", cyl.get("p_a"))
+        valve.set("p_b", cyl.get("p_b"))
+        q_a, q_b = valve.get("q_a"), valve.get("q_b")
+        valve.step(h)
+        cyl.set("q_a", q_a)
+        cyl.set("q_b", q_b)
+        cyl.step(h)
+        v.append(cyl.get("v"))
+    valve.free()
+    cyl.free()
+    d = np.array(v) - v[-1]
+    crossings = np.where(np.diff(np.sign(d)) != 0)[0]
+    period = 2.0 * np.mean(np.diff(crossings[:8])) * h
+    assert math.isclose(1.0 / period, omega / (2.0 * math.pi), rel_tol=0.1), 1.0 / period
+    peaks = [np.abs(d[a:b]).max() for a, b in zip(crossings[:3], crossings[1:4])]
+    zeta = math.log(peaks[0] / peaks[2]) / (2.0 * math.pi)
+    assert 0.0 < zeta < 0.15, zeta
