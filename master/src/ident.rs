@@ -19,7 +19,8 @@
 //!
 //! (γ absorbs a load that grows with the angle, such as the reduced plant's h·θ or gravity's
 //! change with the angle; c a constant load such as an unbalanced weight). Fit A solves it by
-//! least squares; fit A± splits β0, β1 by the sign of u and gives D1 extending (u > 0) and
+//! least squares; fit A± splits β0, β1 by the sign of u − offset (the excitation's centre, the
+//! holding command of a loaded plant) and gives D1 extending (u > 0) and
 //! retracting (u < 0), which differ for a single-rod cylinder.
 //!
 //! **When J1 cannot be identified.** On a valve-controlled cylinder J1/D1 is a fraction of a
@@ -208,7 +209,7 @@ impl Identified {
                 self.sim_fit_b
             )),
         }
-        s.push_str(&format!("{} samples at 2 ms\n", self.samples));
+        s.push_str(&format!("{} samples\n", self.samples));
         if let Some(st) = &self.steady {
             s.push_str(&format!(
                 "steady velocity (steps +-1, +-2 x amplitude, {} s): D1 extending = {:.4}, retracting = {:.4} V.s/rad; offset {:.4} V, rms residual {:.2e} V\n",
@@ -245,6 +246,8 @@ pub struct Record {
     pub h: f64,
     pub u: Vec<f64>,
     pub theta: Vec<f64>,
+    /// The excitation's centre \[V\] (its offset): fit A± splits u about it.
+    pub centre: f64,
 }
 
 /// Runs the excitation on the plant FMU (its parameters `params` set first).
@@ -308,7 +311,12 @@ pub fn excite_mapped(
     p.get_outputs(&[vr_theta], &mut y)?;
     theta.push(transform(&mapping.position, y[0]));
     p.terminate()?;
-    Ok(Record { h: ex.h, u, theta })
+    Ok(Record {
+        h: ex.h,
+        u,
+        theta,
+        centre: ex.offset,
+    })
 }
 
 fn nrmse_fit(y: &[f64], yhat: &[f64]) -> f64 {
@@ -348,12 +356,13 @@ pub fn fit(rec: &Record) -> Result<Identified> {
     for k in skip..n {
         let dth = rec.theta[k] - theta0;
         rows_a.push(vec![v[k - 1], rec.u[k], rec.u[k - 1], dth, 1.0]);
+        let (du, du_prev) = (rec.u[k] - rec.centre, rec.u[k - 1] - rec.centre);
         rows_split.push(vec![
             v[k - 1],
-            pos(rec.u[k]),
-            neg(rec.u[k]),
-            pos(rec.u[k - 1]),
-            neg(rec.u[k - 1]),
+            pos(du),
+            neg(du),
+            pos(du_prev),
+            neg(du_prev),
             dth,
             1.0,
         ]);
@@ -457,8 +466,11 @@ pub fn fit(rec: &Record) -> Result<Identified> {
     };
     let dth: Vec<f64> = rec.theta[..n].iter().map(|x| x - theta0).collect();
     let uf = lowpass(&rec.u);
-    let upf = lowpass(&rec.u.iter().map(|&x| pos(x)).collect::<Vec<_>>());
-    let unf = lowpass(&rec.u.iter().map(|&x| neg(x)).collect::<Vec<_>>());
+    let about_centre = |side: fn(f64) -> f64| -> Vec<f64> {
+        rec.u.iter().map(|&x| side(x - rec.centre)).collect()
+    };
+    let upf = lowpass(&about_centre(pos));
+    let unf = lowpass(&about_centre(neg));
     let vf = lowpass(&v);
     let thf = lowpass(&dth);
     let start = ((1.0 / h) as usize).min(n / 2).max(1);
@@ -675,8 +687,8 @@ pub fn identify(
     Ok(id)
 }
 
-/// The sample period the recommendation is made for, in s: the controller's default `Ts`, the
-/// start value of its variable table.
+/// The controller's default sample period `Ts` in s, the start value of its variable table (the
+/// recommendation takes the step identify ran at, `Recommendation::ts`).
 pub fn controller_sample_period() -> f64 {
     tsmcspo_control::Parameters::default().Ts
 }
@@ -694,7 +706,15 @@ pub struct Recommendation {
     pub u_max_from: String,
     pub lambda_d: f64,
     pub r_max: f64,
+    /// The controller's sample period: the step the experiment ran at (the loop's step).
     pub ts: f64,
+    /// The command that holds the plant at rest \[V\] (the fit's constant load) and whether it
+    /// was found because the given offset did not hold it ([`find_hold`]).
+    pub hold: f64,
+    pub hold_found: bool,
+    /// The perturbation bound measured \[V\] and the Γ it gives ([`gamma_for`]).
+    pub perturbation: f64,
+    pub gamma: f64,
     /// Half-width of the dead band found in V, 0 when none is significant, and its std. error.
     pub deadband: f64,
     pub deadband_found: f64,
@@ -704,12 +724,96 @@ pub struct Recommendation {
     pub refusal: Option<String>,
 }
 
+/// Γ for a perturbation bound `perturbation` [V] on a plant of inertia `j1` [V·s²/rad], at least
+/// the default 1. Assumption 1 (eq. 3) asks Γ > |Ψ|, and the sliding condition of eq. 23,
+/// Γ·R_max·(k1/ε0) > (k1/ε0)·|x̃2|, holds with |x̃2| ≤ R_max·|Ψ| (eq. 12, 18) for exactly that
+/// Γ. Ψ is in the observer model's unit (eq. 4: θ̈ = α3·ū + Ψ, rad/s²), and a command of
+/// `perturbation` volts is an acceleration of perturbation/J1 there (u = J1·α3·ū + D1·x̂2, eq. 34).
+pub fn gamma_for(perturbation: f64, j1: f64) -> f64 {
+    let gamma = perturbation.abs() / j1;
+    if gamma.is_finite() {
+        gamma.max(1.0)
+    } else {
+        1.0
+    }
+}
+
+/// The perturbation bound identify measures \[V\]: the holding command (the controller's eq. 32
+/// has no constant load, so all of it is Ψ for the observer) plus three rms residuals of the
+/// step experiment's fit (what the model leaves unexplained at steady velocity).
+pub fn perturbation_bound(hold: f64, steady: &Steady) -> f64 {
+    hold.abs() + 3.0 * steady.rms_residual
+}
+
 /// λd for Ts: 20 1/s (the paper's faster pole) unless eq. 17's λd·Ts ≤ 1/15 asks for less.
 pub fn lambda_d_for(ts: f64) -> f64 {
     20.0_f64.min(1.0 / (15.0 * ts))
 }
 
-/// Identification through a mapping: the PRBS fit, the step experiment, a dead band if the
+/// Passes of the PRBS at most: the first around the given offset, each further one around the
+/// holding command the previous fit found.
+const HOLD_PASSES: usize = 3;
+
+/// The PRBS experiment and its fit around a command that holds the plant. A constant load
+/// (a weight, a load torque) turns the plant backwards under steps around a command that does not
+/// hold it, and the step experiment then sees one direction only. The PRBS's centering feedback
+/// keeps the plant near its start even so, and its fit's constant load is the holding command
+/// (v = 0 at θ0 in eq. 32 with the load: u = offset): when it lies more than half the amplitude
+/// away from the excitation's centre, the experiment runs again around it. Refused, naming the
+/// command, when it does not settle or when the steps around it (±2 × amplitude) would leave the
+/// input's range. Returns the record, its fit and the excitation it ran with.
+pub fn find_hold(
+    plant: &dyn PlantModel,
+    mapping: &Mapping,
+    params: &[(String, Value)],
+    ex: &Excitation,
+    u_max: Option<f64>,
+) -> Result<(Record, Identified, Excitation)> {
+    let mut ex = ex.clone();
+    let mut hold = ex.offset;
+    for pass in 1..=HOLD_PASSES {
+        let rec = excite_mapped(plant, mapping, params, &ex)?;
+        let span = rec
+            .theta
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(*x), b.max(*x))
+            });
+        let moved = span.1 - span.0;
+        if moved.is_nan() || moved <= 1e-9 {
+            return Err(format!(
+                "identification refused: the position `{}` did not move under the excitation (+-{} around {}); check the mapping (input `{}`, gain {}) and raise --amplitude",
+                mapping.position.name, ex.amplitude, ex.offset, mapping.input.name, mapping.input.gain
+            )
+            .into());
+        }
+        let id = fit(&rec)?;
+        hold = id.offset;
+        if (hold - ex.offset).abs() <= 0.5 * ex.amplitude {
+            return Ok((rec, id, ex));
+        }
+        let reach = hold.abs() + 2.0 * ex.amplitude;
+        if let Some(limit) = u_max.filter(|&limit| reach > limit) {
+            return Err(format!(
+                "identification refused: the plant needs about {hold:.3} V to hold, and the steps of +-2 x {} V around it reach {reach:.3} V, beyond the input's range +-{limit}: run with --offset {hold:.3} and a smaller --amplitude",
+                ex.amplitude
+            )
+            .into());
+        }
+        if pass == HOLD_PASSES {
+            break;
+        }
+        ex.offset = hold;
+    }
+    Err(format!(
+        "identification refused: the holding command did not settle in {HOLD_PASSES} passes: the plant needs about {hold:.3} V to hold (the last pass ran around {:.3} V); run with --offset {hold:.3}",
+        ex.offset
+    )
+    .into())
+}
+
+/// Identification through a mapping: the PRBS fit (again around the holding command when the
+/// given offset does not hold the plant, [`find_hold`]), the step experiment, a dead band if the
 /// steps show one (then the PRBS fit again with the command the valve passes), the
 /// recommendation and its verdict.
 pub fn identify_mapped(
@@ -719,22 +823,10 @@ pub fn identify_mapped(
     ex: &Excitation,
     u_max: Option<(f64, String)>,
 ) -> Result<Recommendation> {
-    let rec = excite_mapped(plant, mapping, params, ex)?;
-    let span = rec
-        .theta
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-            (a.min(*x), b.max(*x))
-        });
-    let moved = span.1 - span.0;
-    if moved.is_nan() || moved <= 1e-9 {
-        return Err(format!(
-            "identification refused: the position `{}` did not move under the excitation (+-{} around {}); check the mapping (input `{}`, gain {}) and raise --amplitude",
-            mapping.position.name, ex.amplitude, ex.offset, mapping.input.name, mapping.input.gain
-        )
-        .into());
-    }
-    let mut id = fit(&rec)?;
+    let (rec, id, held) = find_hold(plant, mapping, params, ex, u_max.as_ref().map(|u| u.0))?;
+    let hold_found = held.offset != ex.offset;
+    let ex = &held;
+    let mut id = id;
     // The steps must outlast the velocity lag J1/D1 (10 lags, at least the own plant's 0.6 s).
     let hold_s = STEP_HOLD.max(10.0 * id.j1 / id.d1).min(10.0);
     let windows = step_windows(plant, mapping, params, ex, hold_s)?;
@@ -747,6 +839,7 @@ pub fn identify_mapped(
             h: rec.h,
             u: rec.u.iter().map(|&u| through_deadband(u, db)).collect(),
             theta: rec.theta.clone(),
+            centre: through_deadband(rec.centre, db),
         };
         id = fit(&passed)?;
     }
@@ -802,8 +895,10 @@ pub fn identify_mapped(
             )
         });
     }
-    let ts = controller_sample_period();
+    // The controller samples at the loop's step, the step identify ran at.
+    let ts = ex.h;
     let lambda_d = lambda_d_for(ts);
+    let perturbation = perturbation_bound(id.offset, &steady);
     Ok(Recommendation {
         j1: id.j1,
         d1: id.d1,
@@ -813,6 +908,10 @@ pub fn identify_mapped(
         lambda_d,
         r_max: tsmcspo_control::spo::r_max(lambda_d),
         ts,
+        hold: id.offset,
+        hold_found,
+        perturbation,
+        gamma: gamma_for(perturbation, id.j1),
         deadband,
         deadband_found: db,
         deadband_std_err: db_se,
@@ -831,6 +930,7 @@ impl Recommendation {
             ("D1_retract".to_string(), Value::Real(self.d1_retract)),
             ("lambda_d".to_string(), Value::Real(self.lambda_d)),
             ("Ts".to_string(), Value::Real(self.ts)),
+            ("gamma".to_string(), Value::Real(self.gamma)),
         ];
         if let Some(u) = self.u_max {
             p.push(("u_max".to_string(), Value::Real(u)));
@@ -854,6 +954,12 @@ impl Recommendation {
             }
         ));
         s.push_str(&format!("fit quality: {}\n", self.quality));
+        if self.hold_found {
+            s.push_str(&format!(
+                "holding command: the plant needs about {:.4} V to hold; identified around it (as --offset {:.4})\n",
+                self.hold, self.hold
+            ));
+        }
         s.push_str("recommended controller parameters:\n");
         s.push_str(&format!("  J1         = {:.6e} V.s2/rad\n", self.j1));
         s.push_str(&format!("  D1         = {:.6} V.s/rad\n", self.d1));
@@ -877,6 +983,10 @@ impl Recommendation {
             self.ts,
             self.lambda_d * self.ts,
             self.r_max
+        ));
+        s.push_str(&format!(
+            "  gamma      = {:.6} rad/s2 (perturbation bound {:.4} V = |holding command| + 3 x rms residual, over J1: Assumption 1, eq. 3, 23)\n",
+            self.gamma, self.perturbation
         ));
         if self.deadband > 0.0 {
             s.push_str(&format!(
@@ -929,7 +1039,12 @@ mod tests {
             }
             theta.push(th);
         }
-        Record { h, u, theta }
+        Record {
+            h,
+            u,
+            theta,
+            centre: 0.0,
+        }
     }
 
     #[test]

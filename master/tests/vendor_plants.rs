@@ -681,3 +681,121 @@ fn an_fmu_failing_to_instantiate_is_an_error_with_its_message_not_a_crash() {
         "{text}"
     );
 }
+
+/// The folder of one test's outputs under target/vendor-plants.
+fn test_dir(parts: &[&str]) -> PathBuf {
+    parts
+        .iter()
+        .fold(closed_loop::target_dir().join("vendor-plants"), |d, p| {
+            d.join(p)
+        })
+}
+
+/// The value of parameter `name` in the .ssv at `path`.
+fn ssv_value(path: &Path, name: &str) -> f64 {
+    let params = closed_loop::mapping::read_ssv(path).unwrap();
+    let (_, value) = params
+        .iter()
+        .find(|(n, _)| n == name)
+        .unwrap_or_else(|| panic!("no {name} in {params:?}"));
+    value.parse().unwrap()
+}
+
+/// The mapping of the loaded_motor bench: the command into the system under test's open `U`,
+/// its angle and speed.
+const LOADED_MOTOR: [&str; 6] = [
+    "--input",
+    "SuT.U",
+    "--position",
+    "SuT.phiB",
+    "--velocity",
+    "SuT.wB",
+];
+
+/// The drive under a constant load (fmu-test/vendor_plants/loaded_motor: 3 N.m on a motor that
+/// needs u = R*tau/k_m = 12 V to hold it, half its +-24 V; J1 = 0.02, D1 = 0.54): identify without
+/// an --offset finds the holding command, identifies around it, and recommends Γ from the load,
+/// Ψ/J1 = 12 V / 0.02 = 600 rad/s² (Assumption 1), instead of the default 1. Around 0 V every
+/// step turns the motor backwards: identify refused this plant before.
+#[test]
+fn a_drive_under_a_constant_load_is_identified_around_the_holding_command_it_finds() {
+    let (folder, _) = build_system("loaded_motor", "loaded-motor");
+    let out = test_dir(&["loaded-motor", "identified"]);
+    let mut args = vec![
+        "identify",
+        "--plant",
+        folder.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(&LOADED_MOTOR);
+    let id = closed_loop(&args);
+    let hold = number_after(&id, "the plant needs about");
+    assert!(within(hold, 12.0, 0.01), "holding command {hold}:\n{id}");
+    let (j1, d1) = (
+        number_after(&id, "  J1         ="),
+        number_after(&id, "  D1         ="),
+    );
+    assert!(within(j1, 0.02, 0.05), "J1 = {j1}:\n{id}");
+    assert!(within(d1, 0.54, 0.05), "D1 = {d1}:\n{id}");
+    assert!(
+        within(number_after(&id, "D1_retract ="), 0.54, 0.05),
+        "{id}"
+    );
+    let gamma = number_after(&id, "  gamma      =");
+    assert!(within(gamma, 600.0, 0.1), "gamma = {gamma}:\n{id}");
+    assert!(id.contains("accepted"), "{id}");
+    let written = ssv_value(&out.join("controller.ssv"), "gamma");
+    assert!(
+        within(written, gamma, 1e-6),
+        "{written} written, {gamma} printed"
+    );
+}
+
+/// Steps of +-2 x 7 V around the 12 V the loaded drive needs would leave its +-24 V: refused,
+/// naming the holding command and the flag that takes it.
+#[test]
+fn a_holding_command_beyond_the_range_of_the_steps_is_refused_naming_it() {
+    let (folder, _) = build_system("loaded_motor", "loaded-motor-refused");
+    let mut args = vec![
+        "identify",
+        "--plant",
+        folder.to_str().unwrap(),
+        "--amplitude",
+        "7",
+    ];
+    args.extend_from_slice(&LOADED_MOTOR);
+    let (ok, text) = closed_loop_status(&args);
+    assert!(!ok, "{text}");
+    assert!(
+        text.contains("refused") && text.contains("run with --offset"),
+        "{text}"
+    );
+    let hold = number_after(&text, "the plant needs about");
+    assert!(within(hold, 12.0, 0.01), "{text}");
+}
+
+/// identify --step 0.001 recommends the controller for that sample period: Ts = 0.001 in
+/// controller.ssv (it wrote the default 0.002), and λd within eq. 17 for it.
+#[test]
+fn the_controllers_sample_period_follows_identifys_step() {
+    let fmu = build("VendorDrive.py", "drive_step");
+    let out = test_dir(&["drive_step"]);
+    let mut args = vec![
+        "identify",
+        "--plant",
+        fmu.to_str().unwrap(),
+        "--step",
+        "0.001",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(&DRIVE);
+    let id = closed_loop(&args);
+    assert!(id.contains("for Ts = 0.001 s"), "{id}");
+    let value = |name: &str| ssv_value(&out.join("controller.ssv"), name);
+    assert_eq!(value("Ts"), 0.001);
+    assert!(value("lambda_d") * 0.001 <= 1.0 / 15.0);
+    // The drive carries no load: Γ stays the default.
+    assert_eq!(value("gamma"), 1.0);
+}
