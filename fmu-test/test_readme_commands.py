@@ -182,6 +182,11 @@ RUNNERS = [
     (r"^cargo xtask study \S+ --out \S+ --scheduler ", evidence("fmu-test/test_study.py", "--scheduler")),
     (r"^cargo xtask study \S+ --out \S+( --workers \d+)?$", run_study),
     (r"^cargo xtask (identify|loop) --plant target/fmu-host/", run_own_plant),
+    # The shipped robust tune file, at a smaller size (fmu-test/test_tune.py reads it).
+    (r"^cargo xtask tune studies/tune_robust\.toml ", evidence("fmu-test/test_tune.py", "tune_robust.toml")),
+    # The fixture's tune, at a smaller budget, with the grid it is checked against.
+    (r"^LD_PRELOAD=\S+ cargo xtask tune --plant target/vendor-plants/build/resonant_axis ",
+     evidence("fmu-test/test_tune.py", '"resonant_axis"', "tune_cli import main")),
     (r"^UPDATE_GOLDEN=1 cargo test ", evidence("devtools/src/golden.rs", "UPDATE_GOLDEN")),
     (r"^LD_PRELOAD=\S+ cargo xtask loop --plant VendorCylinder\.fmu ", as_shown(build_vendor_cylinder)),
     (r"^LD_PRELOAD=\S+ cargo xtask loop --plant target/vendor-plants/build/valve_cylinder\.ssp ",

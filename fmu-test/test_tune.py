@@ -173,6 +173,29 @@ def test_a_robust_tune_of_the_own_plant_lowers_identifys_p99(tmp_path):
     assert best["p99_max_error"] < 0.8 * start["p99_max_error"], (start, best)
 
 
+def test_the_shipped_robust_tune_file_runs(tmp_path):
+    """studies/tune_robust.toml as docs/tune.md runs it, made small here (2 plants, 3 s loops,
+    9 trials): its start point is trial 0 and every trial it chooses from keeps its constraint."""
+    import tomllib
+    path = os.path.join(ROOT, "studies", "tune_robust.toml")
+    with open(path, "rb") as f:
+        data = tomllib.load(f)
+    data["scenario"].update(t_end=3.0, window=[1.0, 3.0])
+    data["vary"]["sample"]["n"] = 2
+    data["tune"].update(budget=9)
+    trials = run_tune(Tune(path, data), str(tmp_path), workers=0, progress=False)
+    assert len(trials) == 9
+    start = data["controller"]["parameters"]
+    assert {k: trials[0]["point"][k] for k in ("lambda_d", "gamma", "switching")} == \
+        {k: start[k] for k in ("lambda_d", "gamma", "switching")}
+    assert trials[0]["status"] in ("ok", "infeasible")
+    limit = data["tune"]["constraints"]["sign_changes_per_s"]
+    for t in trials:
+        if t["status"] == "ok":
+            assert t["sign_changes_per_s"] <= limit, t
+    assert os.path.isfile(tmp_path / "controller.ssv")
+
+
 @pytest.mark.parametrize("change, message", [
     (lambda d: d.pop("tune"), "no [tune] section"),
     (lambda d: d["tune"].update(budgte=3), "unknown key(s) ['budgte']"),
