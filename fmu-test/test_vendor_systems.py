@@ -345,10 +345,11 @@ def test_loaded_motor_needs_half_its_range_to_hold(built):
     assert math.isclose(w, -hold / d1, rel_tol=1e-3), (w, -hold / d1)
 
 
-def test_resonant_axis_has_a_lightly_damped_mode_near_28_hz(built):
-    """resonant_axis' cylinder.ssv (250 kg, 1000 N·s/m, a 0.01 l/(min·bar) bleed) on the oil
-    column: at mid-stroke the spool's small step rings at sqrt(2·β·A²/((V0 + A·L/2)·m)) =
-    28.5 Hz, lightly damped (ζ < 0.15 from two successive peaks)."""
+def test_resonant_axis_has_a_lightly_damped_mode_near_12_hz(built):
+    """resonant_axis' cylinder.ssv (1000 kg, 1000 N·s/m, 0.2 l of hose a side, a 0.01 l/(min·bar)
+    bleed) on the oil column: at mid-stroke the spool's small step rings at
+    sqrt(2·β·A²/((V0 + A·L/2)·m)) = 11.6 Hz, lightly damped (ζ < 0.15 from two successive
+    peaks)."""
     fmus, systems = built
     folder, _ = systems["resonant_axis"]
     ssv = ET.parse(folder / "resources" / "cylinder.ssv").getroot()
@@ -359,10 +360,10 @@ def test_resonant_axis_has_a_lightly_damped_mode_near_28_hz(built):
     cyl = Slave(str(fmus["LoadCylinder"]), "cylinder", params=params)
     s = cyl.start
     beta, area = s["beta"] * hydraulics.BAR, s["area"]
-    omega = math.sqrt(2.0 * beta * area**2 / ((s["V0"] + area * 0.25) * params["mass"]))
-    assert math.isclose(omega / (2.0 * math.pi), 28.5, rel_tol=0.01)
+    omega = math.sqrt(2.0 * beta * area**2 / ((params["V0"] + area * 0.25) * params["mass"]))
+    assert math.isclose(omega / (2.0 * math.pi), 11.6, rel_tol=0.01)
     h, v = 1e-4, []
-    for _ in range(3000):
+    for _ in range(6000):  # 0.6 s: 7 periods
         valve.set("i_a", 40.0)  # 5 % of the spool
         valve.set("p_a", cyl.get("p_a"))
         valve.set("p_b", cyl.get("p_b"))
