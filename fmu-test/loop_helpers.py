@@ -1,5 +1,5 @@
 """Helpers of the closed-loop tests: the packed FMUs, the native master, an fmpy
-script loop with the native master's coupling, and the Table 2 metrics (master/src/metrics.rs).
+script loop with the native master's coupling, and the Table 2 metrics (master/src/closed_loop/metrics.rs).
 """
 import csv
 import os
@@ -188,7 +188,7 @@ def script_loop(cfg, h=0.002, t_end=40.0, slave=None):
 
 
 def metrics(t, e_rad, t_from=1.0, t_to=25.0):
-    """Table 2's figures in degrees and seconds, as master/src/metrics.rs defines them."""
+    """Table 2's figures in degrees and seconds, as master/src/closed_loop/metrics.rs defines them."""
     e = np.asarray(e_rad) * DEG
     t = np.asarray(t)
     h = t[1] - t[0]

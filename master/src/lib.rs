@@ -14,23 +14,22 @@
 //! - [`plant`]: what the loops drive (the traits, the FMU plant, the system plant, the
 //!   amplifier's insertion), the [`mapping`] of a plant to the controller and the [`wrapper`];
 //! - [`cosim`]: the Gauss-Seidel master of a system and the transformations between FMUs;
-//! - [`closed_loop`] (the loop, its replay, the demo's scenarios), [`analysis`], [`ident`] and
+//! - [`closed_loop`]: the loop, its replay, the demo's scenarios and the Table 2
 //!   [`metrics`](mod@metrics);
+//! - [`analysis`], beside the loop: the identification ([`ident`]) and the Bode check;
 //! - the command line (`src/bin`), one module per command.
 
 // The layers, each using only those above it in this list.
 pub mod analysis;
 pub mod closed_loop;
 pub mod cosim;
-pub mod ident;
 pub mod import;
-pub mod metrics;
 pub mod plant;
 pub mod ssp;
 
 // The modules under their names before the layers, for the command line, tests and benches.
-pub use analysis::{bode, linalg};
-pub use closed_loop::{coupling, replay, scenarios};
+pub use analysis::{bode, identify as ident, linalg};
+pub use closed_loop::{coupling, metrics, replay, scenarios};
 pub use cosim::gauss_seidel;
 pub use import::{archive, clocked, fmu};
 pub use plant::{mapping, wrapper};

@@ -119,7 +119,7 @@ pub struct CommandFigures {
     pub time_saturated: f64,
     /// Sign changes of u per second of window (a zero sample keeps the previous sign).
     pub sign_changes_per_s: f64,
-    /// Total variation Σ|u[k] − u[k−1]| per second of window, in V/s.
+    /// Total variation Σ|u\[k\] − u\[k−1\]| per second of window, in V/s.
     pub variation_per_s: f64,
 }
 
