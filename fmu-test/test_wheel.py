@@ -105,7 +105,7 @@ def test_pip_installs_it_without_cargo_and_with_only_its_dependencies(venv, whee
     assert lines[0] == "None"
     assert lines[1] == os.path.join(os.path.dirname(venv), "closed-loop")
     required = {re.split(r"[=<>\[ ;]", r)[0].lower() for r in eval(lines[2])}
-    assert required == {"pandas", "numpy", "scipy", "matplotlib", "fmpy", "dask"}
+    assert required == {"pandas", "numpy", "scipy", "matplotlib", "fmpy", "dask", "cma"}
 
 
 def test_the_wheel_carries_the_portable_fmus_of_cargo_xtask_fmu(wheel):
@@ -280,6 +280,27 @@ def test_study_gives_the_command_lines_results_serially_and_on_dask(venv, tmp_pa
     assert first == "16 True None" and second == "True"
     assert (tmp_path / "api" / "results.csv").read_bytes() == \
         (tmp_path / "cli" / "results.csv").read_bytes()
+
+
+def test_tune_gives_the_command_lines_trials_and_controller(venv, tmp_path):
+    """A short tune of the shipped nonlinear plant from its flags (identify runs first), by the
+    wheel's command line and by the API: the same trials.csv and controller.ssv."""
+    flags = ["--model", "2", "--tune", "lambda_d,gamma", "--budget", "5", "--t-end", "3",
+             "--workers", "0", "--no-plots"]
+    plant = py(venv, "from tsmcspo_fmu import fmu_path; print(fmu_path('hydraulic_servo'))").strip()
+    done = subprocess.run([venv, "-m", "tsmcspo_fmu", "tune", "--plant", plant, *flags, "--out",
+                           str(tmp_path / "cli")], capture_output=True, text=True,
+                          env=user_env(venv))
+    assert done.returncode == 0, done.stderr
+    out = py(venv, f"""
+        from tsmcspo_fmu import tune
+        r = tune(plant={plant!r}, model=2, tune="lambda_d,gamma", budget=5, t_end=3, workers=0,
+                 out={str(tmp_path / "api")!r})
+        print(len(r.trials), sorted(r.trials["status"].unique()))
+    """)
+    assert out.split()[0] == "5", out
+    for name in ("trials.csv", "controller.ssv"):
+        assert (tmp_path / "api" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()
 
 
 @pytest.fixture(scope="session")

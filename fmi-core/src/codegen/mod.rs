@@ -586,6 +586,11 @@ fn rust_enumerations(w: &mut String, md: &ModelDescription) {
         }
         let _ = writeln!(w, "            }}\n        }}\n    }}\n");
     }
+    // A blank line between the types, none before the module's end (rustfmt's layout: the
+    // reviewed copies of this output are formatted source).
+    if w.ends_with("\n\n") {
+        w.pop();
+    }
     let _ = writeln!(w, "}}\n");
 }
 

@@ -286,6 +286,7 @@ pub mod enums {
 }
 
 impl fmi_core::VariableValues for Values {
+    #[inline(always)]
     fn index_of(vr: u32) -> Option<usize> {
         match vr {
             0 => Some(0),
@@ -348,6 +349,7 @@ impl fmi_core::VariableValues for Values {
             _ => None,
         }
     }
+    #[inline(always)]
     fn real(&self, vr: u32) -> Option<f64> {
         match vr {
             0 => Some(self.u),
@@ -407,6 +409,7 @@ impl fmi_core::VariableValues for Values {
             _ => None,
         }
     }
+    #[inline(always)]
     fn real_mut(&mut self, vr: u32) -> Option<&mut f64> {
         match vr {
             0 => Some(&mut self.u),
@@ -466,6 +469,7 @@ impl fmi_core::VariableValues for Values {
             _ => None,
         }
     }
+    #[inline(always)]
     fn integer(&self, vr: u32) -> Option<i32> {
         match vr {
             20 => Some(self.n_steps),
@@ -474,6 +478,7 @@ impl fmi_core::VariableValues for Values {
             _ => None,
         }
     }
+    #[inline(always)]
     fn integer_mut(&mut self, vr: u32) -> Option<&mut i32> {
         match vr {
             20 => Some(&mut self.n_steps),
@@ -482,10 +487,12 @@ impl fmi_core::VariableValues for Values {
             _ => None,
         }
     }
+    #[inline(always)]
     fn boolean(&self, vr: u32) -> Option<bool> {
         let _ = vr;
         None
     }
+    #[inline(always)]
     fn boolean_mut(&mut self, vr: u32) -> Option<&mut bool> {
         let _ = vr;
         None
