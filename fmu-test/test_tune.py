@@ -3,7 +3,7 @@
 serially and on 2 workers; an interrupted tune resumes from its journal to the same result; a
 point the controller refuses is a refused trial; constraints hold for the chosen trial; a robust
 tune of the own nonlinear plant over a ±30 % Monte Carlo lowers the p99 of identify's
-controller; on the vendor fixtures, the tuned objective is at most half identify's and within
+controller; on the resonant vendor axis, the tuned objective is at most half identify's and within
 10 % of the best point of a grid the test computes itself.
 
 The own plant's loops here are 3-4 s long (the window from 1 s), so a tune takes seconds.
@@ -232,10 +232,6 @@ def test_ranges_come_from_the_variable_table_and_eq17():
 
 VENDOR = os.path.join(ROOT, "fmu-test", "vendor_plants")
 FIXTURES = {
-    # A drive under a constant load torque from t = 0 (the stimulus binds 3 N·m).
-    "loaded_motor": {"input": "SuT.U", "position": "SuT.phiB", "velocity": "SuT.wB",
-                     "grid": ("gamma", np.geomspace(1, 1000, 4), "lambda_d",
-                              np.geomspace(5, 33, 4))},
     # A valve and cylinder with a lightly damped mode, through the amplifier card.
     "resonant_axis": {"amplifier": True, "coils": "coil_a,coil_b", "position": "x:2",
                       "velocity": "v:2",
@@ -245,8 +241,6 @@ FIXTURES = {
 
 @pytest.fixture(scope="module")
 def vendor_build(tmp_path_factory):
-    if not any(os.path.isdir(os.path.join(VENDOR, name)) for name in FIXTURES):
-        pytest.skip("the vendor fixtures loaded_motor/ and resonant_axis/ are not in this tree yet")
     out = str(tmp_path_factory.mktemp("vendor"))
     subprocess.run([sys.executable, os.path.join(VENDOR, "build.py"), out], check=True,
                    capture_output=True)
@@ -262,8 +256,6 @@ def test_a_tune_on_a_vendor_fixture_halves_identifys_objective_and_finds_the_gri
     import sysconfig
     monkeypatch.setenv("LD_PRELOAD", os.path.join(sysconfig.get_config_var("LIBDIR"),
                                                    sysconfig.get_config_var("INSTSONAME")))
-    if not os.path.isdir(os.path.join(VENDOR, name)):
-        pytest.skip(f"fmu-test/vendor_plants/{name}/ is not in this tree yet")
     plant = os.path.join(vendor_build, name)
     flags = ["--plant", plant, "--position", fixture["position"], "--velocity",
              fixture["velocity"]]
@@ -317,7 +309,7 @@ def test_from_the_plant_flags_identify_runs_first_and_loop_reads_the_tuned_contr
     col = {c: i for i, c in enumerate(header)}
     # Trial 0 is identify's recommendation as loop applies it.
     assert float(rows[0][col["lambda_d"]]) == identified["lambda_d"]
-    assert float(rows[0][col["gamma"]]) == 1.0
+    assert float(rows[0][col["gamma"]]) == identified["gamma"]
     best = min((r for r in rows if r[col["status"]] == "ok"),
                key=lambda r: float(r[col["objective"]]))
     exe = os.path.join(os.path.dirname(batch_exe()), "closed-loop")

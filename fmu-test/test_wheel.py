@@ -298,7 +298,7 @@ def test_tune_gives_the_command_lines_trials_and_controller(venv, tmp_path):
                  out={str(tmp_path / "api")!r})
         print(len(r.trials), sorted(r.trials["status"].unique()))
     """)
-    assert out.split()[0] == "5", out
+    assert out.splitlines()[-1].split()[0] == "5", out
     for name in ("trials.csv", "controller.ssv"):
         assert (tmp_path / "api" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()
 
