@@ -48,7 +48,12 @@ unsafe fn measure(
                 let t = k as f64 * TS;
                 let theta = [black_box(0.0399 * t)];
                 tsmcspo::fmi3SetFloat64(c, input.as_ptr(), 1, theta.as_ptr(), 1);
-                assert_eq!(black_box(sample(c, t)), Fmi3Status::Ok);
+                // SMC on this ramp sits at u_max for more than a second: Warning says so.
+                let status = black_box(sample(c, t));
+                assert!(
+                    matches!(status, Fmi3Status::Ok | Fmi3Status::Warning),
+                    "{status:?}"
+                );
             }
             per_step.push(start.elapsed().as_nanos() as f64 / BATCH as f64);
         }
