@@ -33,6 +33,20 @@ fn run_master(args: &[String], python: Option<&std::path::Path>) -> Result {
     }
 }
 
+/// Packs this host's FMUs while pip installs the plots' matplotlib beside the build: on a fresh
+/// machine the first command then waits for the longer of the two, not for both. Called after
+/// `ensure_libclang`, which sets the environment the build reads before this thread starts.
+fn pack_while_matplotlib_installs() -> Result<std::path::PathBuf> {
+    let plots = std::thread::spawn(|| ensure_venv(VenvUse::Plots).map_err(|e| e.to_string()));
+    let packed = pack_with_systems(Scope::HostOnly);
+    let python = plots
+        .join()
+        .map_err(|_| "the venv's set-up panicked")?
+        .map_err(|e| format!("the venv for the plots: {e}"))?;
+    packed?;
+    Ok(python)
+}
+
 /// `command` with `args`, and the host-only FMUs' folder unless `args` names one: the master's
 /// default, target/fmu/, holds the portable FMUs, which these tasks do not build.
 fn with_host_fmus(command: &str, args: &[String]) -> Vec<String> {
@@ -48,8 +62,7 @@ fn with_host_fmus(command: &str, args: &[String]) -> Vec<String> {
 /// `cargo xtask demo [ARGS]`: Section 4's Table 2, Section 5's analogue, Figure 2, plots.
 pub fn demo(args: &[String]) -> Result {
     ensure_libclang()?;
-    let python = ensure_venv(VenvUse::Plots)?;
-    pack_with_systems(Scope::HostOnly)?;
+    let python = pack_while_matplotlib_installs()?;
     run_master(&with_host_fmus("demo", args), Some(&python))
 }
 
@@ -70,7 +83,6 @@ pub fn identify(args: &[String]) -> Result {
 /// user's plant FMU, with the demo's metrics and plot.
 pub fn plant_loop(args: &[String]) -> Result {
     ensure_libclang()?;
-    let python = ensure_venv(VenvUse::Plots)?;
-    pack_with_systems(Scope::HostOnly)?;
+    let python = pack_while_matplotlib_installs()?;
     run_master(&with_host_fmus("loop", args), Some(&python))
 }

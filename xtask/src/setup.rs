@@ -202,7 +202,7 @@ fn ensure_libclang_in(system_dirs: &[PathBuf]) -> Result {
     let library = match find_libclang(system_dirs) {
         Some(dir) => libclang_in(&dir)?,
         None => {
-            let python = ensure_venv(VenvUse::Plots)?;
+            let python = ensure_venv(VenvUse::Bare)?;
             let dir = wheel_libclang_dir(&python)?;
             if find_libclang(std::slice::from_ref(&dir)).is_none() {
                 println!(
@@ -241,7 +241,8 @@ fn ensure_libclang_in(system_dirs: &[PathBuf]) -> Result {
         gcc_include.display(),
         link_dir.display()
     );
-    // SAFETY: xtask runs on one thread; nothing reads the environment concurrently.
+    // SAFETY: set before xtask starts any thread (the demo's pip thread starts after this
+    // returns); nothing reads the environment concurrently.
     unsafe {
         std::env::set_var("LIBCLANG_PATH", &link_dir);
         std::env::set_var("C_INCLUDE_PATH", link_dir.join("include"));
@@ -306,8 +307,10 @@ fn venv_bin() -> PathBuf {
 /// What a task takes from the venv.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VenvUse {
-    /// The demo's and `loop`'s plots (and the libclang wheel where the system has none): a
-    /// newcomer's first command downloads matplotlib only, not the test tools.
+    /// The venv and its pip alone: where the libclang wheel goes when the system has none.
+    Bare,
+    /// The demo's and `loop`'s plots: a newcomer's first command downloads matplotlib only,
+    /// not the test tools.
     Plots,
     /// Everything in `fmu-test/requirements.txt`: the tests, studies, cross linking with zig.
     Everything,
@@ -317,7 +320,7 @@ impl VenvUse {
     /// The programs (not modules) the venv's packages must have put in `.venv/bin`.
     fn programs(self) -> &'static [&'static str] {
         match self {
-            Self::Plots => &[],
+            Self::Bare | Self::Plots => &[],
             Self::Everything => &["cargo-zigbuild", "maturin"],
         }
     }
@@ -325,6 +328,7 @@ impl VenvUse {
     /// The import names that must be found, and the requirements.txt packages that give them.
     fn modules_and_packages(self) -> (&'static [&'static str], Option<&'static [&'static str]>) {
         match self {
+            Self::Bare => (&[], Some(&[])),
             Self::Plots => (&["matplotlib"], Some(&["matplotlib"])),
             Self::Everything => (
                 &[
@@ -399,6 +403,9 @@ pub fn ensure_venv(usage: VenvUse) -> Result<PathBuf> {
         run(Command::new(system_python)
             .args(["-m", "venv"])
             .arg(workspace_root().join(".venv")))?;
+    }
+    if usage == VenvUse::Bare {
+        return Ok(python);
     }
     run(Command::new(&python).args(["-m", "pip", "install", "--quiet", "--upgrade", "pip"]))?;
     let mut install = Command::new(&python);
