@@ -3,8 +3,8 @@
 serially and on 2 workers; an interrupted tune resumes from its journal to the same result; a
 point the controller refuses is a refused trial; constraints hold for the chosen trial; a robust
 tune of the own nonlinear plant over a ±30 % Monte Carlo lowers the p99 of identify's
-controller; on the resonant vendor axis, the tuned objective is at most half identify's and within
-10 % of the best point of a grid the test computes itself.
+controller; on the loaded vendor drive and the resonant vendor axis, the tuned objective is at most
+half identify's and within 10 % of the best point of a grid the test computes itself.
 
 The own plant's loops here are 3-4 s long (the window from 1 s), so a tune takes seconds.
 """
@@ -206,6 +206,8 @@ def test_the_shipped_robust_tune_file_runs(tmp_path):
     (lambda d: d["tune"].update(constraints={"chatter": 1.0}), "'chatter' is none of"),
     (lambda d: d["study"].update(laws=["TSMCSPO", "SMCSPO"]), "a tune tunes one law"),
     (lambda d: d["tune"]["variables"].update(lambda_d={"from": 3.0}), "from and to go together"),
+    (lambda d: d["tune"]["variables"].update(gamma={"from": 1.0, "to": 2000.0}),
+     "tune.variables.gamma.to = 2000.0 is above the controller's declared max 1000.0"),
 ])
 def test_bad_tune_sections_are_refused_naming_the_key(change, message):
     data = own_plant()
@@ -232,6 +234,11 @@ def test_ranges_come_from_the_variable_table_and_eq17():
 
 VENDOR = os.path.join(ROOT, "fmu-test", "vendor_plants")
 FIXTURES = {
+    # A drive holding a constant load of half its input's range from t = 0: identify finds the
+    # hold (12 V) and gives Γ from it; the tune moves Γ and the observer's λd (up to eq. 17's cap).
+    "loaded_motor": {"input": "SuT.U", "position": "SuT.phiB", "velocity": "SuT.wB",
+                     "grid": ("gamma", np.geomspace(100, 1000, 4),
+                              "lambda_d", np.geomspace(5, 33.33, 4))},
     # A valve and cylinder with a lightly damped mode, through the amplifier card.
     "resonant_axis": {"amplifier": True, "coils": "coil_a,coil_b", "position": "x:2",
                       "velocity": "v:2",

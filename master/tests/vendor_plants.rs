@@ -750,6 +750,15 @@ fn a_drive_under_a_constant_load_is_identified_around_the_holding_command_it_fin
         within(written, gamma, 1e-6),
         "{written} written, {gamma} printed"
     );
+    // That Γ's switching gain Γ·R_max·3λd ≈ 2,200 rad/s² needs a boundary layer of about
+    // 4.4 rad/s at Ts = 2 ms to hold ŝ between samples: Section 5's 0.2 chatters at ±u_max.
+    let eps_c = number_after(&id, "  eps_c      =");
+    assert!((3.0..6.0).contains(&eps_c), "eps_c = {eps_c}:\n{id}");
+    let written = ssv_value(&out.join("controller.ssv"), "eps_c");
+    assert!(
+        within(written, eps_c, 1e-6),
+        "{written} written, {eps_c} printed"
+    );
 }
 
 /// Steps of +-2 x 7 V around the 12 V the loaded drive needs would leave its +-24 V: refused,
@@ -796,6 +805,7 @@ fn the_controllers_sample_period_follows_identifys_step() {
     let value = |name: &str| ssv_value(&out.join("controller.ssv"), name);
     assert_eq!(value("Ts"), 0.001);
     assert!(value("lambda_d") * 0.001 <= 1.0 / 15.0);
-    // The drive carries no load: Γ stays the default.
+    // The drive carries no load: Γ stays the default, and so does Section 5's boundary layer.
     assert_eq!(value("gamma"), 1.0);
+    assert_eq!(value("eps_c"), 0.2);
 }

@@ -22,6 +22,7 @@ switching = {}          # an integer selector: every value of its enumeration (o
 time_saturated = 0.5        # s at +-u_max in the window
 sign_changes_per_s = 50.0   # 1/s
 variation_per_s = 2000.0    # V/s, total variation of u
+startup_error = 20.0        # deg, max |e| before the window (a load acting from t = 0)
 ```
 
 The start point is the study's `[controller] parameters` (identify's recommendation when `cargo
@@ -57,7 +58,8 @@ from .execute import (Progress, _client, _fmt, _shipped_by_value, batch_exe, loa
 
 OBJECTIVES = ("max_error", "rms_error", "steady_state", "max_u", "time_saturated",
               "sign_changes_per_s", "variation_per_s")
-CONSTRAINTS = ("time_saturated", "sign_changes_per_s", "variation_per_s", "max_u")
+CONSTRAINTS = ("time_saturated", "sign_changes_per_s", "variation_per_s", "max_u",
+               "startup_error")
 TUNE_KNOWN = {"budget", "batch", "seed", "patience", "objective", "robust", "sigma0",
               "variables", "constraints", "reference_csv"}
 # The controller's parameters that are not design variables: the law and the reference are the
@@ -135,6 +137,13 @@ class Variable:
                 raise spec.StudyError(f"{where}: from and to go together")
             lo = spec._number(given["from"], where + ".from")
             hi = spec._number(given["to"], where + ".to")
+            # Beyond the declared range every trial there would be a refused one.
+            if row["min"] is not None and lo < row["min"]:
+                raise spec.StudyError(f"{where}.from = {lo!r} is below the controller's "
+                                      f"declared min {row['min']!r}")
+            if row["max"] is not None and hi > row["max"]:
+                raise spec.StudyError(f"{where}.to = {hi!r} is above the controller's "
+                                      f"declared max {row['max']!r}")
         else:
             if start is not None and start > 0:
                 # The table's range spans orders of magnitude: a loop lives near its start.
@@ -336,7 +345,7 @@ class Tune:
                        "p99_max_error": aggregate([r["max_error"] for r in results], "p99"),
                        **{c: max(r[c] for r in results) for c in
                           ("rms_error", "max_u", "time_saturated", "sign_changes_per_s",
-                           "variation_per_s")}}
+                           "variation_per_s", "startup_error")}}
             excess = sum(max(0.0, figures[c] - limit) / max(abs(limit), 1e-12)
                          for c, limit in self.constraints.items())
             if excess > 0:
@@ -426,7 +435,7 @@ class Evaluator:
 
 
 FIGURES = ["objective", "max_error", "p99_max_error", "rms_error", "max_u", "time_saturated",
-           "sign_changes_per_s", "variation_per_s"]
+           "sign_changes_per_s", "variation_per_s", "startup_error"]
 
 
 def write_trials(tune, trials, path):

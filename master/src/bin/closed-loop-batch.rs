@@ -19,7 +19,9 @@
 //!                                                as loop --reference-csv; absent: Figure 6)
 //! stdout: one JSON line per run, in input order, as each run finishes:
 //!   {"id": "...", "status": "ok" | "saturated" | "unstable" | "fmu_error", "message": "...",
-//!    "max_error": deg, "t_max_error": s, "steady_state": deg, "max_u": V, "settling_time": s,
+//!    "max_error": deg, "t_max_error": s, "steady_state": deg, "max_u": V,
+//!    "startup_error": deg (max |e| before the window; "unstable" is |e| > unstable_deg from the
+//!    window's start on, or a value not finite), "settling_time": s,
 //!    "rms_error": deg, "time_saturated": s, "sign_changes_per_s": 1/s, "variation_per_s": V/s
 //!    (RMS error, time at ±u_max, sign changes and total variation of u, over the window),
 //!    "seconds": wall time of the run (for benchmarks; not a result: it differs every time)}
@@ -172,7 +174,11 @@ fn summary(trace: &Trace, run: &Map<String, Json>, u_max: f64) -> Result<Json> {
     let m = metrics_window(&t, &e, window.0, window.1);
     let c = command_figures(&t, &e, &u, u_max, window.0, window.1);
     let max_u = max_abs(&u);
-    let worst_e = max_abs(&e) * DEG;
+    // Unstable is judged from the window's start on: a start-up transient (a load acting from
+    // t = 0 before the observer has estimated it) is the start-up's figure, not a divergence.
+    let from = t.partition_point(|&ti| ti < window.0);
+    let startup_error = max_abs(&e[..from]) * DEG;
+    let worst_e = max_abs(&e[from..]) * DEG;
     let finite = e.iter().chain(&u).all(|x| x.is_finite());
     let (status, message) = if !finite {
         (
@@ -182,7 +188,10 @@ fn summary(trace: &Trace, run: &Map<String, Json>, u_max: f64) -> Result<Json> {
     } else if worst_e > unstable_deg {
         (
             "unstable",
-            format!("|e| reached {worst_e:.4} deg > unstable_deg = {unstable_deg}"),
+            format!(
+                "|e| reached {worst_e:.4} deg > unstable_deg = {unstable_deg} after t = {} s",
+                window.0
+            ),
         )
     } else if max_u >= u_max {
         ("saturated", format!("|u| reached u_max = {u_max} V"))
@@ -196,6 +205,7 @@ fn summary(trace: &Trace, run: &Map<String, Json>, u_max: f64) -> Result<Json> {
         "t_max_error": m.t_max_error,
         "steady_state": m.steady_state,
         "max_u": max_u,
+        "startup_error": startup_error,
         "settling_time": m.settling_time,
         "rms_error": c.rms_error,
         "time_saturated": c.time_saturated,

@@ -55,7 +55,7 @@ mod steady;
 
 pub use excitation::{Excitation, Record, SplitMix, excite, excite_mapped};
 pub use fit::{Identified, J1Source, fit};
-pub use recommend::{Recommendation, gamma_for, lambda_d_for, perturbation_bound};
+pub use recommend::{Recommendation, eps_c_for, gamma_for, lambda_d_for, perturbation_bound};
 pub use steady::{
     STEP_HOLD, STEP_WINDOW, Steady, Window, fit_deadband, fit_steady, steady_gains, step_windows,
     through_deadband,
@@ -233,6 +233,7 @@ pub fn identify_mapped(
     let ts = ex.h;
     let lambda_d = lambda_d_for(ts);
     let perturbation = perturbation_bound(id.offset, &steady);
+    let gamma = gamma_for(perturbation, id.j1);
     Ok(Recommendation {
         j1: id.j1,
         d1: id.d1,
@@ -245,7 +246,8 @@ pub fn identify_mapped(
         hold: id.offset,
         hold_found,
         perturbation,
-        gamma: gamma_for(perturbation, id.j1),
+        gamma,
+        eps_c: eps_c_for(gamma, lambda_d, ts),
         deadband,
         deadband_found: db,
         deadband_std_err: db_se,

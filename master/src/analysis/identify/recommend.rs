@@ -26,6 +26,8 @@ pub struct Recommendation {
     /// The perturbation bound measured \[V\] and the Γ it gives ([`gamma_for`]).
     pub perturbation: f64,
     pub gamma: f64,
+    /// The boundary layer of sat(ŝ/εc) for that Γ ([`eps_c_for`]).
+    pub eps_c: f64,
     /// Half-width of the dead band found in V, 0 when none is significant, and its std. error.
     pub deadband: f64,
     pub deadband_found: f64,
@@ -56,6 +58,22 @@ pub fn perturbation_bound(hold: f64, steady: &Steady) -> f64 {
     hold.abs() + 3.0 * steady.rms_residual
 }
 
+/// The boundary layer εc of the switching function sat(ŝ/εc) (rad/s, `switching = 2`) for Γ
+/// at λd and Ts: at least 0.2 (Section 5's), and wide enough that the switching term does not
+/// chatter between samples. Inside the layer eq. 23 reads ŝ̇ = −(G/εc)·ŝ with G = Γ·R_max·(k1/ε0)
+/// and k1/ε0 = 3λd (eq. 15, 21); sampled every Ts the layer holds ŝ without overshoot while
+/// G·Ts/εc ≤ 1. A Γ measured from a large load (a drive holding its load) with εc = 0.2 puts
+/// G·Ts/εc far above 2: u then switches between ±u_max every sample.
+pub fn eps_c_for(gamma: f64, lambda_d: f64, ts: f64) -> f64 {
+    let switching_gain = gamma * tsmcspo_control::spo::r_max(lambda_d) * 3.0 * lambda_d;
+    let eps_c = switching_gain * ts;
+    if eps_c.is_finite() {
+        eps_c.max(0.2)
+    } else {
+        0.2
+    }
+}
+
 /// λd for Ts: 20 1/s (the paper's faster pole) unless eq. 17's λd·Ts ≤ 1/15 asks for less.
 pub fn lambda_d_for(ts: f64) -> f64 {
     20.0_f64.min(1.0 / (15.0 * ts))
@@ -71,6 +89,7 @@ impl Recommendation {
             ("lambda_d".to_string(), Value::Real(self.lambda_d)),
             ("Ts".to_string(), Value::Real(self.ts)),
             ("gamma".to_string(), Value::Real(self.gamma)),
+            ("eps_c".to_string(), Value::Real(self.eps_c)),
         ];
         if let Some(u) = self.u_max {
             p.push(("u_max".to_string(), Value::Real(u)));
@@ -128,6 +147,11 @@ impl Recommendation {
             "  gamma      = {:.6} rad/s2 (perturbation bound {:.4} V = |holding command| + 3 x rms residual, over J1: Assumption 1, eq. 3, 23)\n",
             self.gamma, self.perturbation
         ));
+        s.push_str(&format!(
+            "  eps_c      = {:.6} rad/s (sat switching: Gamma*R_max*3*lambda_d*Ts = {:.4} over the least 0.2, so that the switching term does not chatter between samples)\n",
+            self.eps_c,
+            self.gamma * self.r_max * 3.0 * self.lambda_d * self.ts
+        ));
         if self.deadband > 0.0 {
             s.push_str(&format!(
                 "  u_db       = {:.6} V (dead-band compensation)\n",
@@ -136,8 +160,25 @@ impl Recommendation {
         }
         match &self.refusal {
             Some(r) => s.push_str(&format!("REFUSED: {r}\n")),
-            None => s.push_str("accepted: set these on the controller (switching = 2, eps_c = 0.2 for a real plant)\n"),
+            None => s.push_str("accepted: set these on the controller\n"),
         }
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_boundary_layer_keeps_the_switching_gain_within_one_sample() {
+        // The own plant's Γ ≈ 7 at λd = 20: Section 5's 0.2 is wide enough.
+        assert_eq!(eps_c_for(7.0, 20.0, 0.002), 0.2);
+        // A loaded drive's Γ = 600: G·Ts/εc = 1 exactly, at 10x the layer for 10x the step.
+        let g = 600.0 * tsmcspo_control::spo::r_max(20.0) * 60.0;
+        let eps_c = eps_c_for(600.0, 20.0, 0.002);
+        assert!((g * 0.002 / eps_c - 1.0).abs() < 1e-12, "{eps_c}");
+        assert!((eps_c_for(600.0, 20.0, 0.02) / eps_c - 10.0).abs() < 1e-9);
+        assert_eq!(eps_c_for(f64::NAN, 20.0, 0.002), 0.2);
     }
 }
