@@ -1,9 +1,10 @@
 """The Python wheel (docs/python.md), printed side by side:
 
 1. from `pip install` of the wheel into a fresh venv to Table 2 on the screen: the install
-   (dependencies from pip's cache, as on a user's second machine; the first download is the
-   network's), then `python -m tsmcspo_fmu demo` until it has printed Table 2, and until it is
-   done (Section 5, Figure 2, the plots); target: Table 2 within 30 s on 2 cores;
+   (its base dependencies, from pip's cache, as on a user's second machine; the first download
+   is the network's), then `python -m tsmcspo_fmu demo` until it has printed Table 2, and until it is
+   done (Section 5, Figure 2, the plots); target: Table 2 within 30 s on 2 cores; then the
+   install of the `studies` extra into the same venv;
 2. the API's `loop` (the binary, then loop.csv into a DataFrame and metrics.txt parsed) against
    the command line's `closed-loop loop` on the same plant and parameters, best of 5 each, both
    without plots; target: the API within 1.1x of the command line.
@@ -96,6 +97,11 @@ def main():
         print(f"pip install to Table 2 printed: {table2:.1f} s (target <= 30 s); "
               f"to the demo's end with its plots: {done:.1f} s")
         cli, api = loop_api_against_cli(python, folder)
+        start = time.monotonic()
+        subprocess.run([python, "-m", "pip", "install", "--quiet", wheel + "[studies]"],
+                       check=True, env=user_env(python))
+        print(f"then pip install of the [studies] extra (study(), tune()): "
+              f"{time.monotonic() - start:.1f} s")
         print(f"40 s loop on the nonlinear plant, best of {REPEAT}: command line {cli:.3f} s, "
               f"API loop() {api:.3f} s = {api / cli:.2f}x (target <= 1.1x)")
     finally:

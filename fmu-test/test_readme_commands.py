@@ -187,6 +187,8 @@ RUNNERS = [
     # The fixture's tune, at a smaller budget, with the grid it is checked against.
     (r"^LD_PRELOAD=\S+ cargo xtask tune --plant target/vendor-plants/build/resonant_axis ",
      evidence("fmu-test/test_tune.py", '"resonant_axis"', "tune_cli import main")),
+    (r"^LD_PRELOAD=\S+ cargo xtask tune --plant target/vendor-plants/build/loaded_motor ",
+     evidence("fmu-test/test_tune.py", '"loaded_motor"', "tune_cli import main")),
     (r"^UPDATE_GOLDEN=1 cargo test ", evidence("devtools/src/golden.rs", "UPDATE_GOLDEN")),
     (r"^LD_PRELOAD=\S+ cargo xtask loop --plant VendorCylinder\.fmu ", as_shown(build_vendor_cylinder)),
     (r"^LD_PRELOAD=\S+ cargo xtask loop --plant target/vendor-plants/build/valve_cylinder\.ssp ",

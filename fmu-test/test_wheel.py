@@ -60,7 +60,7 @@ def venv(wheel, tmp_path_factory):
     env = {**os.environ, "PATH": without_cargo_path()}
     env.pop("CARGO", None)
     assert shutil.which("cargo", path=env["PATH"]) is None
-    subprocess.run([python, "-m", "pip", "install", "--quiet", wheel,
+    subprocess.run([python, "-m", "pip", "install", "--quiet", wheel + "[studies]",
                     *pinned(NOTEBOOK_PACKAGES)], check=True, env=env)
     return python
 
@@ -104,8 +104,35 @@ def test_pip_installs_it_without_cargo_and_with_only_its_dependencies(venv, whee
     lines = out.splitlines()
     assert lines[0] == "None"
     assert lines[1] == os.path.join(os.path.dirname(venv), "closed-loop")
-    required = {re.split(r"[=<>\[ ;]", r)[0].lower() for r in eval(lines[2])}
-    assert required == {"pandas", "numpy", "scipy", "matplotlib", "fmpy", "dask", "cma"}
+    requires = eval(lines[2])
+
+    def names(rs):
+        return {re.split(r"[=<>\[ ;]", r)[0].lower() for r in rs}
+
+    # The demo, identify and loop need these alone; study() and tune() the `studies` extra.
+    assert names(r for r in requires if "extra ==" not in r) == {"pandas", "numpy", "matplotlib"}
+    assert names(r for r in requires if re.search(r"extra == [\'\"]studies[\'\"]", r)) == \
+        {"scipy", "fmpy", "dask", "cma"}
+
+
+def test_study_and_tune_without_the_extra_name_it(venv):
+    """A base install (no [studies]) has no cma: tune() and `python -m tsmcspo_fmu study` refuse,
+    naming what is missing and the extra that brings it."""
+    hide = "import sys; sys.modules['cma'] = None; sys.modules['distributed'] = None"
+    out = py(venv, f"""
+        {hide}
+        from tsmcspo_fmu import tune, TsmcspoError
+        try:
+            tune(plant="p.fmu", model=2)
+        except TsmcspoError as e:
+            print(e)
+    """)
+    assert out.strip() == ("studies and tunes need dask[distributed], cma: pip install "
+                           "--find-links FOLDER_OF_THE_WHEEL 'tsmcspo_fmu[studies]'")
+    code = hide + "; from tsmcspo_fmu.__main__ import main; sys.exit(main(sys.argv[1:]))"
+    done = subprocess.run([venv, "-c", code, "study", "x.toml", "--out", "o"],
+                          capture_output=True, text=True, env=user_env(venv))
+    assert done.returncode == 2 and "'tsmcspo_fmu[studies]'" in done.stderr, done
 
 
 def test_the_wheel_carries_the_portable_fmus_of_cargo_xtask_fmu(wheel):

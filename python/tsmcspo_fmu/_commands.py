@@ -101,10 +101,29 @@ def plant_environment(plant: str | os.PathLike[str] | None) -> dict[str, str]:
     return {"LD_PRELOAD": str(library)} if library else {}
 
 
+# What study() and tune() import beyond the base install, by import name -> distribution: the
+# `studies` extra (pyproject.toml), so that `pip install` for the demo, identify and loop stays
+# small.
+STUDIES_EXTRA = {"scipy": "scipy", "fmpy": "fmpy", "distributed": "dask[distributed]",
+                 "cma": "cma"}
+
+
+def require_studies_extra() -> None:
+    """Raises TsmcspoError naming the extra when one of its packages is not installed."""
+    import importlib.util
+
+    missing = [dist for module, dist in STUDIES_EXTRA.items()
+               if importlib.util.find_spec(module) is None]
+    if missing:
+        raise TsmcspoError(f"studies and tunes need {', '.join(missing)}: "
+                           "pip install --find-links FOLDER_OF_THE_WHEEL 'tsmcspo_fmu[studies]'")
+
+
 @contextlib.contextmanager
 def runner_environment() -> Iterator[None]:
     """The study runner's TSMCSPO_FMU_DIR and TSMCSPO_BATCH, the wheel's, for the time of a call
-    (the user's own settings win)."""
+    (the user's own settings win). The runner needs the `studies` extra."""
+    require_studies_extra()
     given = {k: os.environ.get(k) for k in ("TSMCSPO_FMU_DIR", "TSMCSPO_BATCH")}
     os.environ.setdefault("TSMCSPO_FMU_DIR", str(FMU_DIR))
     os.environ.setdefault("TSMCSPO_BATCH", str(executable("closed-loop-batch")))
