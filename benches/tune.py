@@ -2,7 +2,7 @@
 
 1. trials per second of the same 48-trial tune on an embedded LocalCluster of 1 and of 2
    workers (trials running only, from the first worker up; the target on 2 idle cores is
-   2 workers >= 1.7x 1 worker);
+   2 workers >= 1.7x 1 worker), and of the same tune over 10 plant samples;
 2. the wall time of a 200-trial tune (J1, D1, lambda_d, gamma; batches of 8) on 2 workers,
    cluster start-up included (target <= 60 s on 2 cores);
 3. the wall time of a robust tune, 200 trials x 50 plants of Study 2's ±30 % Monte Carlo,
@@ -63,6 +63,14 @@ def main():
               f"{stats['seconds']:.2f} s running = {rates[workers]:.2f} trials/s "
               f"(wall {wall:.1f} s with the cluster's start)")
     print(f"2 workers / 1 worker: {rates[2] / rates[1]:.2f}x (target >= 1.7 on 2 idle cores)")
+    # The same over 10 plant samples (a robust tune's form): a generation is 80 runs, and the
+    # per-generation costs (a batch process per chunk, Dask's round trip) weigh 10 times less.
+    robust = {}
+    for workers in (1, 2):
+        stats, _, _, _ = timed(48, workers, samples=10)
+        robust[workers] = stats["trials"] / stats["seconds"]
+    print(f"48-trial tune x 10 plants: {robust[1]:.2f} / {robust[2]:.2f} trials/s on 1 / 2 "
+          f"workers = {robust[2] / robust[1]:.2f}x")
     stats, wall, best, trials = timed(200, 2)
     print(f"200-trial tune of the own plant on 2 workers: {wall:.1f} s wall "
           f"(target <= 60 s), {len(trials)} trials, max error {trials[0]['objective']:.5f} -> "

@@ -5,9 +5,10 @@
    is the network's), then `python -m tsmcspo_fmu demo` until it has printed Table 2, and until it is
    done (Section 5, Figure 2, the plots); target: Table 2 within 30 s on 2 cores; then the
    install of the `studies` extra into the same venv;
-2. the API's `loop` (the binary, then loop.csv into a DataFrame and metrics.txt parsed) against
-   the command line's `closed-loop loop` on the same plant and parameters, best of 5 each, both
-   without plots; target: the API within 1.1x of the command line.
+2. the API's `loop` (the binary, loop.csv read, metrics.txt parsed; the DataFrame is made when
+   first asked for) against the command line's `closed-loop loop` on the same plant and
+   parameters, both without plots, best of 15 each (this VM's timing moves by ±15 ms from one
+   run to the next); target: the API within 1.1x of the command line.
 
 Run: .venv/bin/python benches/wheel.py   (builds the wheel with `cargo xtask wheel`, nothing to do
 when nothing changed). On a machine shared with other work the numbers move; read the ratios.
@@ -26,7 +27,7 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "fmu-test"))
 from test_wheel import user_env  # noqa: E402
 
-REPEAT = 5
+REPEAT = 15
 
 
 def build_wheel():
@@ -93,7 +94,7 @@ def main():
     folder = tempfile.mkdtemp(prefix="tsmcspo-wheel-bench-")
     try:
         python, install, table2, done = install_to_table2(wheel, os.path.join(folder, "venv"))
-        print(f"fresh venv + pip install (dependencies from pip's cache): {install:.1f} s")
+        print(f"fresh venv + pip install (base dependencies from pip's cache): {install:.1f} s")
         print(f"pip install to Table 2 printed: {table2:.1f} s (target <= 30 s); "
               f"to the demo's end with its plots: {done:.1f} s")
         cli, api = loop_api_against_cli(python, folder)
