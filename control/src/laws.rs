@@ -22,9 +22,14 @@ impl Gains {
     pub fn new(p: &Parameters, spo: &SpoGains, r_max: f64) -> Self {
         Gains {
             cap: terminal_cap(p.r, p.delta),
-            switching_gain: p.gamma * r_max * (spo.k1 / spo.eps0),
+            switching_gain: switching_gain(p.gamma, spo, r_max),
         }
     }
+}
+
+/// Γ·R_max·(k1/ε0), the switching gain of TSMCSPO (eq. 21) \[rad/s²\].
+pub fn switching_gain(gamma: f64, spo: &SpoGains, r_max: f64) -> f64 {
+    gamma * r_max * (spo.k1 / spo.eps0)
 }
 
 /// The reference at a sample instant: θd, θ̇d, θ̈d.

@@ -233,7 +233,6 @@ pub fn identify_mapped(
     let ts = ex.h;
     let lambda_d = lambda_d_for(ts);
     let perturbation = perturbation_bound(id.offset, &steady);
-    let gamma = gamma_for(perturbation, id.j1);
     Ok(Recommendation {
         j1: id.j1,
         d1: id.d1,
@@ -246,8 +245,7 @@ pub fn identify_mapped(
         hold: id.offset,
         hold_found,
         perturbation,
-        gamma,
-        eps_c: eps_c_for(gamma, lambda_d, ts),
+        gamma: gamma_for(perturbation, id.j1),
         deadband,
         deadband_found: db,
         deadband_std_err: db_se,

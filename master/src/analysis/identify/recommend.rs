@@ -26,8 +26,6 @@ pub struct Recommendation {
     /// The perturbation bound measured \[V\] and the Γ it gives ([`gamma_for`]).
     pub perturbation: f64,
     pub gamma: f64,
-    /// The boundary layer of sat(ŝ/εc) for that Γ ([`eps_c_for`]).
-    pub eps_c: f64,
     /// Half-width of the dead band found in V, 0 when none is significant, and its std. error.
     pub deadband: f64,
     pub deadband_found: f64,
@@ -65,13 +63,23 @@ pub fn perturbation_bound(hold: f64, steady: &Steady) -> f64 {
 /// G·Ts/εc ≤ 1. A Γ measured from a large load (a drive holding its load) with εc = 0.2 puts
 /// G·Ts/εc far above 2: u then switches between ±u_max every sample.
 pub fn eps_c_for(gamma: f64, lambda_d: f64, ts: f64) -> f64 {
-    let switching_gain = gamma * tsmcspo_control::spo::r_max(lambda_d) * 3.0 * lambda_d;
-    let eps_c = switching_gain * ts;
+    let eps_c = switching_gain(gamma, lambda_d) * ts;
     if eps_c.is_finite() {
         eps_c.max(0.2)
     } else {
         0.2
     }
+}
+
+/// The controller's switching gain for Γ at λd (eq. 21), as the controller computes it; k1/ε0 = 3λd
+/// whatever ε0 (eq. 15).
+fn switching_gain(gamma: f64, lambda_d: f64) -> f64 {
+    use tsmcspo_control::spo::{SpoGains, r_max};
+    tsmcspo_control::laws::switching_gain(
+        gamma,
+        &SpoGains::from_pole(lambda_d, 1.0),
+        r_max(lambda_d),
+    )
 }
 
 /// λd for Ts: 20 1/s (the paper's faster pole) unless eq. 17's λd·Ts ≤ 1/15 asks for less.
@@ -80,6 +88,11 @@ pub fn lambda_d_for(ts: f64) -> f64 {
 }
 
 impl Recommendation {
+    /// The boundary layer of sat(ŝ/εc) that the recommended Γ needs ([`eps_c_for`]).
+    pub fn eps_c(&self) -> f64 {
+        eps_c_for(self.gamma, self.lambda_d, self.ts)
+    }
+
     /// The controller parameters to set, as (name, value).
     pub fn parameters(&self) -> Vec<(String, Value)> {
         let mut p = vec![
@@ -89,7 +102,7 @@ impl Recommendation {
             ("lambda_d".to_string(), Value::Real(self.lambda_d)),
             ("Ts".to_string(), Value::Real(self.ts)),
             ("gamma".to_string(), Value::Real(self.gamma)),
-            ("eps_c".to_string(), Value::Real(self.eps_c)),
+            ("eps_c".to_string(), Value::Real(self.eps_c())),
         ];
         if let Some(u) = self.u_max {
             p.push(("u_max".to_string(), Value::Real(u)));
@@ -149,8 +162,8 @@ impl Recommendation {
         ));
         s.push_str(&format!(
             "  eps_c      = {:.6} rad/s (sat switching: Gamma*R_max*3*lambda_d*Ts = {:.4} over the least 0.2, so that the switching term does not chatter between samples)\n",
-            self.eps_c,
-            self.gamma * self.r_max * 3.0 * self.lambda_d * self.ts
+            self.eps_c(),
+            switching_gain(self.gamma, self.lambda_d) * self.ts
         ));
         if self.deadband > 0.0 {
             s.push_str(&format!(
@@ -175,7 +188,7 @@ mod tests {
         // The own plant's Γ ≈ 7 at λd = 20: Section 5's 0.2 is wide enough.
         assert_eq!(eps_c_for(7.0, 20.0, 0.002), 0.2);
         // A loaded drive's Γ = 600: G·Ts/εc = 1 exactly, at 10x the layer for 10x the step.
-        let g = 600.0 * tsmcspo_control::spo::r_max(20.0) * 60.0;
+        let g = 600.0 * tsmcspo_control::spo::r_max(20.0) * 60.0; // Γ·R_max·3λd, by hand
         let eps_c = eps_c_for(600.0, 20.0, 0.002);
         assert!((g * 0.002 / eps_c - 1.0).abs() < 1e-12, "{eps_c}");
         assert!((eps_c_for(600.0, 20.0, 0.02) / eps_c - 10.0).abs() < 1e-9);
