@@ -2,11 +2,11 @@
 //! the Python package for users without Rust (docs/python.md).
 //!
 //! maturin builds it (`bindings = "bin"`, python/pyproject.toml): it builds the master's two
-//! binaries, `closed-loop` and `closed-loop-batch`, with zig against glibc 2.17 (`--zig`, the
-//! venv's ziglang, as the FMUs' linux64 binaries), audits their symbol versions against
-//! manylinux2014 and installs them as the wheel's scripts. The Python API runs those binaries,
-//! so its results are the command line's byte for byte; an extension module would be a second
-//! front end of the master to keep equal to the first.
+//! binaries, `closed-loop` and `closed-loop-batch`, linked by zig against glibc 2.17 (through
+//! cargo-zigbuild's `zig cc` and the venv's ziglang, as the FMUs' linux64 binaries), audits their
+//! symbol versions against manylinux2014 and installs them as the wheel's scripts. The Python API
+//! runs those binaries, so its results are the command line's byte for byte; an extension module
+//! would be a second front end of the master to keep equal to the first.
 //!
 //! maturin packs the Python package from a staging folder `target/wheel/stage/`: the package
 //! (python/tsmcspo_fmu), the study runner (studies/runner, as `tsmcspo_fmu.runner`), the plots
@@ -26,6 +26,8 @@ const FMI3_FOLDERS: [&str; 3] = ["x86_64-linux", "x86_64-windows", "aarch64-linu
 /// The Rust target the wheel's binaries are for; maturin's `--compatibility` checks glibc 2.17.
 const TARGET: &str = "x86_64-unknown-linux-gnu";
 const COMPATIBILITY: &str = "manylinux2014";
+/// zig's name for that target at manylinux2014's glibc.
+const ZIG_TARGET: &str = "x86_64-linux-gnu.2.17";
 
 pub fn wheels_dir() -> PathBuf {
     target_dir().join("wheels")
@@ -56,11 +58,19 @@ pub fn wheel() -> Result {
             }
         }
     }
+    let zig_cc = write_zig_cc(&bin, &target_dir().join("wheel"))?;
+    // Not `--zig`: maturin runs cargo once per binary and appends its zig flags to
+    // BINDGEN_EXTRA_CLANG_ARGS_<target> each time, so the second run sees another value than the
+    // first and both rebuild bindgen, fmi-sys and the master on every call (40 s for nothing).
+    // Linking through zig ourselves gives the same glibc 2.17 binaries with a stable
+    // environment: a wheel with nothing changed builds in about a second.
     run(Command::new(bin.join("maturin"))
         .current_dir(&stage)
-        .args(["build", "--release", "--zig", "--target", TARGET])
+        .args(["build", "--release", "--target", TARGET])
         .args(["--compatibility", COMPATIBILITY, "--out"])
         .arg(&out)
+        .env(linker_variable(), &zig_cc)
+        .env(format!("CC_{}", TARGET.replace('-', "_")), &zig_cc)
         .env("PATH", std::env::join_paths(dirs)?))?;
     for entry in std::fs::read_dir(&out)? {
         let entry = entry?.path();
@@ -69,6 +79,50 @@ pub fn wheel() -> Result {
         }
     }
     Ok(())
+}
+
+/// `CARGO_TARGET_<TRIPLE>_LINKER` of the wheel's target.
+fn linker_variable() -> String {
+    format!(
+        "CARGO_TARGET_{}_LINKER",
+        TARGET.replace('-', "_").to_uppercase()
+    )
+}
+
+/// Writes `dir/zigcc-<glibc target>`, a C compiler and linker for glibc 2.17: cargo-zigbuild's
+/// `zig cc` (which drops the flags zig does not take) with the venv's zig, as cargo-zigbuild's
+/// own wrappers call it for the FMUs' linux64 binaries. Returns its path.
+fn write_zig_cc(venv_bin: &Path, dir: &Path) -> Result<PathBuf> {
+    let quoted = |p: &Path| -> Result<String> {
+        p.to_str()
+            .filter(|s| !s.contains('\''))
+            .map(|s| format!("'{s}'"))
+            .ok_or_else(|| {
+                format!(
+                    "{}: not a path a shell script takes as written",
+                    p.display()
+                )
+                .into()
+            })
+    };
+    let script = format!(
+        "#!/bin/sh\n\
+         export CARGO_ZIGBUILD_ZIG_COMMAND={python}\n\
+         export CARGO_ZIGBUILD_ZIG_COMMAND_ARGS='-m ziglang'\n\
+         exec {zigbuild} zig cc -- -g -fno-sanitize=all -target {ZIG_TARGET} \"$@\"\n",
+        python = quoted(&venv_bin.join("python"))?,
+        zigbuild = quoted(&venv_bin.join("cargo-zigbuild"))?,
+    );
+    std::fs::create_dir_all(dir)?;
+    let path = dir.join(format!("zigcc-{ZIG_TARGET}"));
+    // Rewritten only when it changes: cargo tracks the linker's path, not its time stamp, but
+    // an unchanged file is one less thing to wonder about.
+    if std::fs::read_to_string(&path).ok().as_deref() != Some(script.as_str()) {
+        std::fs::write(&path, script)?;
+    }
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755))?;
+    Ok(path)
 }
 
 /// Refuses FMUs that lack a platform (a `--host` pack left in target/fmu): the wheel ships the
