@@ -7,7 +7,8 @@
    within 1.5x of (1);
 3. the same 240-run study (studies/beta_mass.toml) on an embedded LocalCluster of 1 and of 2
    workers (automatic chunks), runs per second from the first worker to the last result; the
-   target on a 2-core machine is 2 workers >= 1.7x 1 worker.
+   target on a 2-core machine is 2 workers >= 1.7x 1 worker, beside the machine's ceiling at
+   that moment (two batch processes at once against one, no Dask: benches/tune.py).
 
 Run: .venv/bin/python benches/study.py   (after `cargo xtask fmu` and
 `cargo build --release -p closed-loop`). On a machine shared with other work the numbers move;
@@ -27,6 +28,7 @@ from loop_helpers import native  # noqa: E402
 from runner import Study, run_study  # noqa: E402
 from runner import tasks  # noqa: E402
 from runner.execute import batch_exe  # noqa: E402
+from tune import machine_ceiling  # noqa: E402  (benches/tune.py, beside this file)
 
 STUDY = os.path.join(ROOT, "studies", "beta_mass.toml")
 
@@ -60,6 +62,9 @@ def main():
           f"loop (target <= 1.5); whole chunk per run / native loop = "
           f"{native_rate / batch_rate:.2f}")
 
+    ceiling = machine_ceiling(study.fmus, same)
+    print(f"this machine now: 2 batch processes at once / 1 = {ceiling:.2f}x the throughput "
+          f"(the ceiling of the 2-worker ratio below; 2.0 on 2 idle cores)")
     print(f"studies/beta_mass.toml: {len(study.runs())} runs")
     rates = {}
     for workers in (1, 2):
@@ -70,7 +75,8 @@ def main():
             print(f"LocalCluster of {workers} worker(s), {stats['runs']} runs: "
                   f"{stats['seconds']:.2f} s = {rates[workers]:.1f} runs/s "
                   f"({rates[workers] / workers:.1f} per worker)")
-    print(f"2 workers / 1 worker = {rates[2] / rates[1]:.2f} (target >= 1.7 on 2 cores)")
+    print(f"2 workers / 1 worker = {rates[2] / rates[1]:.2f} (target >= 1.7 on 2 cores), "
+          f"{rates[2] / rates[1] / ceiling:.0%} of the machine's ceiling")
 
 
 if __name__ == "__main__":

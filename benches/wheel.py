@@ -10,8 +10,10 @@
    parameters, both without plots, best of 15 each (this VM's timing moves by ±15 ms from one
    run to the next); target: the API within 1.1x of the command line.
 
-Run: .venv/bin/python benches/wheel.py   (builds the wheel with `cargo xtask wheel`, nothing to do
-when nothing changed). On a machine shared with other work the numbers move; read the ratios.
+Run: .venv/bin/python benches/wheel.py [--quick]   (builds the wheel with `cargo xtask wheel`,
+nothing to do when nothing changed). --quick (`cargo xtask test`) leaves out the extra's install
+and takes the best of 3 loops. On a machine shared with other work the numbers move; read the
+ratios.
 """
 import glob
 import os
@@ -27,7 +29,8 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "fmu-test"))
 from test_wheel import user_env  # noqa: E402
 
-REPEAT = 15
+QUICK = "--quick" in sys.argv[1:]
+REPEAT = 3 if QUICK else 15
 
 
 def build_wheel():
@@ -98,11 +101,12 @@ def main():
         print(f"pip install to Table 2 printed: {table2:.1f} s (target <= 30 s); "
               f"to the demo's end with its plots: {done:.1f} s")
         cli, api = loop_api_against_cli(python, folder)
-        start = time.monotonic()
-        subprocess.run([python, "-m", "pip", "install", "--quiet", wheel + "[studies]"],
-                       check=True, env=user_env(python))
-        print(f"then pip install of the [studies] extra (study(), tune()): "
-              f"{time.monotonic() - start:.1f} s")
+        if not QUICK:
+            start = time.monotonic()
+            subprocess.run([python, "-m", "pip", "install", "--quiet", wheel + "[studies]"],
+                           check=True, env=user_env(python))
+            print(f"then pip install of the [studies] extra (study(), tune()): "
+                  f"{time.monotonic() - start:.1f} s")
         print(f"40 s loop on the nonlinear plant, best of {REPEAT}: command line {cli:.3f} s, "
               f"API loop() {api:.3f} s = {api / cli:.2f}x (target <= 1.1x)")
     finally:

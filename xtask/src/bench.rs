@@ -1,9 +1,10 @@
 //! `cargo xtask bench`: every benchmark as `benches/README.md` shows it. The table's "run"
 //! column is the list: each row's first command is run as written (a `cargo ...` command with
 //! this cargo, `.venv/bin/python ...` with the venv), after what the benchmarks need is built:
-//! the packed FMUs, the release native master, the Cortex-M firmware. `cargo xtask test` ends
-//! with it, so a command the README shows cannot rot; the numbers are printed, not judged
-//! (speed targets are read on an idle machine, never asserted in a test).
+//! the packed FMUs, the release native master, the Cortex-M firmware. A command that ends in
+//! `[--quick]` takes that flag: `bench --quick` passes it, `bench` does not. `cargo xtask test`
+//! ends with `bench --quick`, so a command the README shows cannot rot; the numbers are printed,
+//! not judged (speed targets are read on an idle machine, never asserted in a test).
 
 use crate::Result;
 use crate::pack::workspace_root;
@@ -15,7 +16,12 @@ use std::process::Command;
 pub struct BenchCommand {
     pub file: String,
     pub words: Vec<String>,
+    /// The command ends in `[--quick]`: it takes `--quick` to leave out its longest parts.
+    pub takes_quick: bool,
 }
+
+/// How the table writes the optional flag.
+const OPTIONAL_QUICK: &str = "[--quick]";
 
 /// The table rows of `benches/README.md`: `| `file` | `command` ... | what |`.
 pub fn commands(readme: &str) -> std::result::Result<Vec<BenchCommand>, String> {
@@ -29,9 +35,22 @@ pub fn commands(readme: &str) -> std::result::Result<Vec<BenchCommand>, String> 
         let code = |cell: &str| cell.split('`').nth(1).map(str::to_string);
         let file = code(cells[1]).ok_or_else(|| format!("no file in row {line:?}"))?;
         let command = code(cells[2]).ok_or_else(|| format!("no command for {file}"))?;
-        let words: Vec<String> = command.split_whitespace().map(str::to_string).collect();
+        let mut words: Vec<String> = command.split_whitespace().map(str::to_string).collect();
+        let takes_quick = words.last().is_some_and(|w| w == OPTIONAL_QUICK);
+        if takes_quick {
+            words.pop();
+        }
+        if words.iter().any(|w| w == OPTIONAL_QUICK) {
+            return Err(format!(
+                "{file}: {OPTIONAL_QUICK} goes at the command's end"
+            ));
+        }
         match words.first().map(String::as_str) {
-            Some("cargo" | ".venv/bin/python") => found.push(BenchCommand { file, words }),
+            Some("cargo" | ".venv/bin/python") => found.push(BenchCommand {
+                file,
+                words,
+                takes_quick,
+            }),
             _ => {
                 return Err(format!(
                     "{file}: cannot run {command:?} (cargo or .venv/bin/python)"
@@ -45,7 +64,12 @@ pub fn commands(readme: &str) -> std::result::Result<Vec<BenchCommand>, String> 
     Ok(found)
 }
 
-pub fn bench() -> Result {
+/// The flag every Python benchmark takes to leave out its longest measurements.
+pub const QUICK: &str = "--quick";
+
+/// `quick`: the rows that take it run with `--quick` (`cargo xtask test`'s check that every
+/// command still runs); without it, every measurement.
+pub fn bench(quick: bool) -> Result {
     let root = workspace_root();
     let readme = std::fs::read_to_string(root.join("benches").join("README.md"))?;
     let commands = commands(&readme)?;
@@ -62,6 +86,9 @@ pub fn bench() -> Result {
             command.current_dir(&root).args(&c.words[1..]);
             command
         };
+        if quick && c.takes_quick {
+            command.arg(QUICK);
+        }
         println!("xtask: benchmark {}", c.file);
         run(&mut command)?;
     }
@@ -94,6 +121,16 @@ mod tests {
         listed.sort();
         assert_eq!(listed, sources);
         assert!(commands.iter().all(|c| c.words.len() >= 2));
+        // The ones that take --quick say what it leaves out.
+        for c in commands.iter().filter(|c| c.takes_quick) {
+            let source = std::fs::read_to_string(workspace_root().join("benches").join(&c.file));
+            assert!(
+                source.unwrap().contains(QUICK),
+                "{} takes no {QUICK}",
+                c.file
+            );
+        }
+        assert!(commands.iter().any(|c| c.takes_quick));
     }
 
     #[test]
@@ -108,8 +145,15 @@ mod tests {
                 file: "a.rs".into(),
                 words: ["cargo", "bench", "--bench", "a", "--", "loop", "10"]
                     .map(String::from)
-                    .to_vec()
+                    .to_vec(),
+                takes_quick: false,
             }]
         );
+        let quick = "| `t.py` | `.venv/bin/python benches/t.py [--quick]` | t |\n";
+        let parsed = commands(quick).unwrap();
+        assert_eq!(parsed[0].words, [".venv/bin/python", "benches/t.py"]);
+        assert!(parsed[0].takes_quick);
+        let misplaced = "| `t.py` | `.venv/bin/python [--quick] benches/t.py` | t |\n";
+        assert!(commands(misplaced).unwrap_err().contains("end"));
     }
 }

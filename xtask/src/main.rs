@@ -49,12 +49,14 @@ const HELP: &[(&str, &str)] = &[
         "test",
         "cargo xtask test
   Runs setup, then every test (cargo test, clippy, fmt, rustdoc, pytest), the demo and every
-  benchmark, and prints the wall time of each phase.",
+  benchmark as `bench --quick` runs them, and prints the wall time of each phase.",
     ),
     (
         "bench",
-        "cargo xtask bench
-  Every benchmark of benches/README.md, as its table shows it (the numbers are printed, not judged).",
+        "cargo xtask bench [--quick]
+  Every benchmark of benches/README.md, as its table shows it (the numbers are printed, not judged).
+  --quick runs the Python ones with --quick: the same commands without their longest measurements
+  (the robust tune, the 10-plant tune, the wheel's [studies] install), as cargo xtask test does.",
     ),
     (
         "demo",
@@ -141,7 +143,11 @@ fn main() -> ExitCode {
         Some("identify") => demo::identify(&args[1..]),
         Some("loop") => demo::plant_loop(&args[1..]),
         Some("test") => setup::run_all_tests(),
-        Some("bench") => bench::bench(),
+        Some("bench") => match args[1..].iter().map(String::as_str).collect::<Vec<_>>()[..] {
+            [] => bench::bench(false),
+            [bench::QUICK] => bench::bench(true),
+            _ => Err(help(Some("bench")).into()),
+        },
         Some("study") => study::study(&args[1..]),
         Some("tune") => tune::tune(&args[1..]),
         Some("wheel") if args.len() == 1 => wheel::wheel(),

@@ -622,8 +622,8 @@ pub fn run_all_tests() -> Result {
     // Table 2 (the next `cargo xtask fmu` packs every platform again).
     phases.run("demo", || crate::demo::demo(&[]))?;
     // Every command benches/README.md shows, so none of them rots (the numbers are printed,
-    // not judged).
-    phases.run("benchmarks", crate::bench::bench)?;
+    // not judged); quick: the robust tune's 5 minutes and the like are `cargo xtask bench`'s.
+    phases.run("benchmarks, quick", || crate::bench::bench(true))?;
     println!("xtask: all tests passed ({})", phases.summary());
     Ok(())
 }

@@ -69,6 +69,10 @@ pub fn wheel() -> Result {
         .args(["build", "--release", "--target", TARGET])
         .args(["--compatibility", COMPATIBILITY, "--out"])
         .arg(&out)
+        // Its own target folder: the target is this host's triple, so the linker setting
+        // applies to build scripts and proc macros too, and sharing target/ would rebuild the
+        // host's build of the workspace after every wheel and the wheel after every host build.
+        .env("CARGO_TARGET_DIR", target_dir().join("wheel").join("cargo"))
         .env(linker_variable(), &zig_cc)
         .env(format!("CC_{}", TARGET.replace('-', "_")), &zig_cc)
         .env("PATH", std::env::join_paths(dirs)?))?;
