@@ -1,5 +1,6 @@
-"""What a worker runs: one chunk of runs through the native batch command, and the unpacking of
-the files a study ships to its workers.
+"""What a worker runs: chunks of runs through the native batch command (a process per chunk, or
+one kept per worker with its FMUs loaded), and the unpacking of the files a study ships to its
+workers.
 
 Standard library only, and shipped to the workers by value (cloudpickle), so a Dask worker needs
 neither this package nor numpy, nor any file of the client's: on a cluster the batch binary and
@@ -10,10 +11,13 @@ import hashlib
 import io
 import json
 import os
+import select
 import shutil
 import stat
 import subprocess
 import tempfile
+import threading
+import time
 import zipfile
 
 # A chunk that takes longer than this (per run, plus a start-up allowance) is a hung FMU: its runs
@@ -57,6 +61,93 @@ def run_chunk(batch_exe, controller_fmu, plant_fmu, runs, plant_mapping=None, am
     if [r.get("id") for r in results] != [r["id"] for r in runs]:
         raise RuntimeError(f"{batch_exe} returned {len(results)} results for {len(runs)} runs")
     return results
+
+
+class BatchServer:
+    """One `closed-loop-batch --serve` process with a chunk's FMUs loaded: `run(runs)` gives what
+    `run_chunk` gives for the same runs, without a process start and the FMUs' unpacking per
+    chunk. A hung chunk kills the process (its runs become fmu_error rows, as in `run_chunk`);
+    a process that died raises RuntimeError. Either way `alive` turns False: make a new one."""
+
+    def __init__(self, batch_exe, controller_fmu, plant_fmu, plant_mapping=None, amplifier=None):
+        if amplifier is not None:
+            plant_mapping = {**plant_mapping, "amplifier": amplifier}
+        self.exe = batch_exe
+        # stderr to a file, not a pipe: a process that logs much must never block on it.
+        self.stderr = tempfile.TemporaryFile()
+        self.process = subprocess.Popen([batch_exe, "--serve"], stdin=subprocess.PIPE,
+                                        stdout=subprocess.PIPE, stderr=self.stderr)
+        self.buffer = b""
+        self.alive = True
+        header = {"controller_fmu": controller_fmu, "plant_fmu": plant_fmu,
+                  "plant_mapping": plant_mapping}
+        self._send(header)
+
+    def _send(self, value):
+        try:
+            self.process.stdin.write(json.dumps(value, allow_nan=False).encode() + b"\n")
+            self.process.stdin.flush()
+        except BrokenPipeError:
+            self._died()
+
+    def _died(self):
+        self.alive = False
+        code = self.process.wait()
+        self.stderr.seek(0)
+        message = self.stderr.read().decode(errors="replace").strip()
+        raise RuntimeError(f"{self.exe} --serve failed ({code}): {message}")
+
+    def _line(self, deadline):
+        """The next line of stdout, or None when `deadline` (time.monotonic()) has passed."""
+        while b"\n" not in self.buffer:
+            left = deadline - time.monotonic()
+            if left <= 0 or not select.select([self.process.stdout], [], [], left)[0]:
+                return None
+            data = os.read(self.process.stdout.fileno(), 1 << 16)
+            if not data:
+                self._died()
+            self.buffer += data
+        line, self.buffer = self.buffer.split(b"\n", 1)
+        return line
+
+    def run(self, runs):
+        if not self.alive:
+            raise RuntimeError("this batch server has stopped: make a new one")
+        timeout = STARTUP_SECONDS + sum(SECONDS_PER_SIMULATED_SECOND * r["t_end"] for r in runs)
+        deadline = time.monotonic() + timeout
+        self._send(runs)
+        results = []
+        while len(results) < len(runs):
+            line = self._line(deadline)
+            if line is None:
+                self.close(kill=True)
+                message = f"the batch command did not finish within {timeout:.0f} s (hung FMU?)"
+                return results + [{"id": r["id"], "status": "fmu_error", "message": message}
+                                  for r in runs[len(results):]]
+            results.append(json.loads(line))
+        if [r.get("id") for r in results] != [r["id"] for r in runs]:
+            self.close(kill=True)
+            raise RuntimeError(f"{self.exe} --serve answered runs {[r.get('id') for r in results]}"
+                               f" for {[r['id'] for r in runs]}")
+        return results
+
+    def close(self, kill=False):
+        """Ends the process: the end of its stdin, or a kill (a hung FMU)."""
+        self.alive = False
+        if self.process.poll() is None:
+            if kill:
+                self.process.kill()
+            else:
+                try:
+                    self.process.stdin.close()
+                except OSError:
+                    pass
+            try:
+                self.process.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        self.stderr.close()
 
 
 class UnsafeArchive(ValueError):
@@ -150,13 +241,20 @@ def study_files_plugin(key, archive, files):
             root = unpack_cached(self.archive, self.key)
             self.paths = {role: os.path.join(root, path) for role, path in self.files.items()}
             self.archive = None  # unpacked: the worker need not keep the bytes
+            # Batch servers by (thread, plant mapping): a worker may run several threads.
+            self.servers = {}
+
+        def teardown(self, worker):
+            for server in self.servers.values():
+                server.close()
+            self.servers = {}
 
     return StudyFiles()
 
 
 def run_shipped_chunk(plugin_name, runs, plant_mapping=None):
-    """`run_chunk` on a Dask worker, with the batch binary and the FMUs (or the plant's system
-    folder) its plugin `plugin_name` unpacked."""
+    """`run_chunk`'s results on a Dask worker, with the batch binary and the FMUs (or the plant's
+    system folder) its plugin `plugin_name` unpacked, through the worker's batch server."""
     from distributed import get_worker
     plugin = get_worker().plugins.get(plugin_name)
     if plugin is None or plugin.paths is None:
@@ -164,5 +262,9 @@ def run_shipped_chunk(plugin_name, runs, plant_mapping=None):
     p = plugin.paths
     if "reference" in p:  # the reference CSV shipped with the files, at its path here
         runs = [{**r, "reference_csv": p["reference"]} for r in runs]
-    return run_chunk(p["batch"], p["controller"], p["plant"], runs, plant_mapping,
-                     p.get("amplifier"))
+    key = (threading.get_ident(), json.dumps(plant_mapping, sort_keys=True))
+    server = plugin.servers.get(key)
+    if server is None or not server.alive:
+        server = plugin.servers[key] = BatchServer(p["batch"], p["controller"], p["plant"],
+                                                   plant_mapping, p.get("amplifier"))
+    return server.run(runs)

@@ -372,7 +372,7 @@ class Evaluator:
         self.journal_path = os.path.join(out, "runs.jsonl")
         self.done = load_done(self.journal_path)
         self.log = open(self.journal_path, "a")
-        self.client = self.cluster = self.plugin_name = None
+        self.client = self.cluster = self.plugin_name = self.server = None
         self.seconds = 0.0
         fmus = tune.study.fmus
         if workers != 0 or scheduler:
@@ -397,13 +397,16 @@ class Evaluator:
         if todo:
             fmus, mapping = self.tune.study.fmus, self.tune.study.mapping
             if self.client is None:
-                results = tasks.run_chunk(self.exe, fmus["controller"], fmus["plant"], todo,
-                                          mapping, fmus.get("amplifier"))
-                self._record(results)
+                if self.server is None or not self.server.alive:
+                    self.server = tasks.BatchServer(self.exe, fmus["controller"], fmus["plant"],
+                                                    mapping, fmus.get("amplifier"))
+                self._record(self.server.run(todo))
             else:
                 from distributed import as_completed
-                # One chunk per worker: each chunk is a batch process that loads the FMUs, and
-                # a generation's runs take about the same time.
+                # One chunk per worker: smaller chunks would balance trials of unequal cost,
+                # but on a machine whose cores the workers fill, the scheduler's own messages
+                # then wait for a core (measured: 1-trial tasks lost ~15 ms each on 2 cores).
+                # Each worker keeps a batch process with the FMUs loaded (tasks.BatchServer).
                 size = max(1, math.ceil(len(todo) / max(self.n_workers, 1)))
                 chunks = [todo[i:i + size] for i in range(0, len(todo), size)]
                 futures = [self.client.submit(self.shipped["run_shipped_chunk"], self.plugin_name,
@@ -424,6 +427,8 @@ class Evaluator:
 
     def close(self):
         self.log.close()
+        if self.server is not None:
+            self.server.close()
         if self.client is not None:
             try:
                 self.client.unregister_worker_plugin(self.plugin_name)

@@ -27,6 +27,9 @@
 //!    "seconds": wall time of the run (for benchmarks; not a result: it differs every time)}
 //! ```
 //!
+//! `closed-loop-batch --serve` keeps the FMUs loaded for many chunks: stdin's first line is a
+//! chunk without `runs`, and each line after it a JSON list of runs, answered as above.
+//!
 //! A run that fails (a parameter the FMU refuses, a failed step) is a line with status
 //! `fmu_error` and the error together with the FMUs' log messages; only a broken chunk (bad JSON,
 //! an FMU that cannot be loaded) fails the whole command. Numbers are printed in Rust's shortest
@@ -41,7 +44,7 @@ use closed_loop::system::Ports;
 use closed_loop::{Fmu, LoopConfig, ReferenceSamples, Result, Trace, run_loop};
 use serde_json::{Map, Value as Json, json};
 use std::collections::HashMap;
-use std::io::{Read, Write};
+use std::io::{BufRead, Read, Write};
 use std::path::Path;
 use std::process::ExitCode;
 use std::sync::Mutex;
@@ -361,11 +364,8 @@ fn start_json(start: Option<&str>) -> Json {
         .map_or(Json::Null, |x| json!(x))
 }
 
-fn batch() -> Result {
-    let mut input = String::new();
-    std::io::stdin().read_to_string(&mut input)?;
-    let chunk: Json =
-        serde_json::from_str(&input).map_err(|e| format!("stdin is not a JSON chunk: {e}"))?;
+/// The FMUs of a chunk, loaded: `chunk`'s `controller_fmu`, `plant_fmu` and `plant_mapping`.
+fn load(chunk: &Json) -> Result<(Loaded, f64)> {
     let path = |key: &str| -> Result<String> {
         chunk
             .get(key)
@@ -411,18 +411,18 @@ fn batch() -> Result {
         mapping,
     };
     let u_max = closed_loop::scenarios::start_value(&loaded.controller, "u_max")?;
-    let runs = chunk
-        .get("runs")
-        .and_then(Json::as_array)
-        .ok_or("the chunk needs `runs`: a list of runs")?;
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
+    Ok((loaded, u_max))
+}
+
+/// Runs `runs` (a JSON list of RUN objects) on `loaded`, one result line each on `out`.
+fn run_all(loaded: &Loaded, u_max: f64, runs: &Json, out: &mut impl Write) -> Result {
+    let runs = runs.as_array().ok_or("`runs` must be a list of runs")?;
     for run in runs {
         let run = run.as_object().ok_or("each run must be an object")?;
         let id = run.get("id").cloned().unwrap_or(Json::Null);
         take_messages();
         let start = Instant::now();
-        let result = one_run(&loaded, run, u_max);
+        let result = one_run(loaded, run, u_max);
         let seconds = start.elapsed().as_secs_f64();
         let mut line = match result {
             Ok(line) => line,
@@ -443,6 +443,48 @@ fn batch() -> Result {
     Ok(())
 }
 
+/// One chunk on stdin, its result lines on stdout.
+fn batch() -> Result {
+    let mut input = String::new();
+    std::io::stdin().read_to_string(&mut input)?;
+    let chunk: Json =
+        serde_json::from_str(&input).map_err(|e| format!("stdin is not a JSON chunk: {e}"))?;
+    let (loaded, u_max) = load(&chunk)?;
+    let runs = chunk
+        .get("runs")
+        .ok_or("the chunk needs `runs`: a list of runs")?;
+    run_all(&loaded, u_max, runs, &mut std::io::stdout().lock())
+}
+
+/// `--serve`: the FMUs stay loaded for many chunks. The first line of stdin is a chunk without
+/// `runs` (its FMUs and mapping); every further line is a JSON list of runs, answered by one
+/// result line per run, as `batch` writes them. It ends at the end of stdin. A worker that keeps
+/// one such process saves a process start and the FMUs' unpacking per chunk, so that a chunk
+/// can be one trial and the scheduler can balance trials of unequal cost.
+fn serve() -> Result {
+    let stdin = std::io::stdin();
+    let mut lines = stdin.lock().lines();
+    let header = lines
+        .next()
+        .ok_or("--serve: stdin ended before the chunk's FMUs (its first line)")??;
+    let chunk: Json = serde_json::from_str(&header)
+        .map_err(|e| format!("--serve: the first line is not a JSON chunk: {e}"))?;
+    if chunk.get("runs").is_some() {
+        return Err(
+            "--serve: the first line names the FMUs alone; runs come on the lines after it".into(),
+        );
+    }
+    let (loaded, u_max) = load(&chunk)?;
+    let stdout = std::io::stdout();
+    for (n, line) in lines.enumerate() {
+        let line = line?;
+        let runs: Json = serde_json::from_str(&line)
+            .map_err(|e| format!("--serve: line {} is not a JSON list of runs: {e}", n + 2))?;
+        run_all(&loaded, u_max, &runs, &mut stdout.lock())?;
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     if log::set_logger(&LOGGER).is_ok() {
         log::set_max_level(log::LevelFilter::Warn);
@@ -450,12 +492,13 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.as_slice() {
         [] => batch(),
+        [flag] if flag == "--serve" => serve(),
         [flag, path] if flag == "--variables" => variables(Path::new(path), None),
         [flag, path, card, fmu] if flag == "--variables" && card == "--amplifier" => {
             variables(Path::new(path), Some(Path::new(fmu)))
         }
         _ => Err(
-            "usage: closed-loop-batch < CHUNK.json, or closed-loop-batch --variables PLANT [--amplifier FMU]".into(),
+            "usage: closed-loop-batch < CHUNK.json, closed-loop-batch --serve, or closed-loop-batch --variables PLANT [--amplifier FMU]".into(),
         ),
     };
     match result {
