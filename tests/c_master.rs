@@ -174,13 +174,25 @@ fn runs() -> &'static Runs {
         std::panic::catch_unwind(|| {
             let run = work_dir();
             build(&run);
-            let runs = Runs {
-                fmi2: run_mode(&run, FMI2),
-                fmi3: run_mode(&run, FMI3),
-                fmi3_se: run_mode(&run, FMI3_SE),
-                fmi3_aarch64: run_mode_aarch64(&run, FMI3),
-                fmi3_se_aarch64: run_mode_aarch64(&run, FMI3_SE),
-            };
+            // The emulated aarch64 runs beside the Linux and Wine ones: each is one process
+            // that waits for nothing, and this test binary would otherwise hold one core.
+            let runs = std::thread::scope(|s| {
+                let aarch64 = s.spawn(|| run_mode_aarch64(&run, FMI3));
+                let aarch64_se = s.spawn(|| run_mode_aarch64(&run, FMI3_SE));
+                let native = [FMI2, FMI3, FMI3_SE].map(|mode| run_mode(&run, mode));
+                let joined = |h: std::thread::ScopedJoinHandle<'_, String>| {
+                    h.join()
+                        .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+                };
+                let [fmi2, fmi3, fmi3_se] = native;
+                Runs {
+                    fmi2,
+                    fmi3,
+                    fmi3_se,
+                    fmi3_aarch64: joined(aarch64),
+                    fmi3_se_aarch64: joined(aarch64_se),
+                }
+            });
             std::fs::remove_dir_all(&run).ok();
             runs
         })
