@@ -432,9 +432,12 @@ def test_bad_study_files_are_refused_naming_the_key(change, message):
 
 
 def test_the_command_interrupted_with_ctrl_c_resumes_where_it_stopped(tmp_path):
+    # 192 runs of 40 s, ~6 s serially: Ctrl-C lands mid-study even if this process waits a
+    # few seconds for a core (32 runs of ~1 s in all once finished before the signal).
+    betas = ", ".join(f"{3e8 + k * 5e7:.6g}" for k in range(24))
     text = open(SMOKE).read()
     for old, new in [("t_end = 4.0", "t_end = 40.0"), ("window = [1.0, 4.0]", "window = [1.0, 25.0]"),
-                     ("values = [3e8, 1.5e9]", "values = [3e8, 6e8, 1.2e9, 1.5e9]")]:
+                     ("values = [3e8, 1.5e9]", f"values = [{betas}]")]:
         assert old in text
         text = text.replace(old, new)
     study_file = tmp_path / "longer.toml"
@@ -459,13 +462,15 @@ def test_the_command_interrupted_with_ctrl_c_resumes_where_it_stopped(tmp_path):
             p.wait(timeout=30)
     assert p.returncode == 130, err
     assert "the same command resumes" in err
+    total = len(Study(str(study_file)).runs())
+    assert total == 192
     finished = journal.read_text().count("\n")
-    assert 1 <= finished < 32
+    assert 1 <= finished < total
     assert not (out / "results.csv").exists()
     # The same command again: only the missing runs, and the rows of an uninterrupted study.
     resumed = subprocess.run(command, env=env, capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr
-    assert f"{32 - finished} runs serially" in resumed.stderr
+    assert f"{total - finished} runs serially" in resumed.stderr
     reference = tmp_path / "reference"
     run_study(Study(str(study_file)), str(reference), workers=0, progress=False)
     assert results(str(out)) == results(str(reference))
