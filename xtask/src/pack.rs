@@ -277,9 +277,28 @@ use `cargo xtask fmu --host` for this host's binary"
         }
         Scope::HostOnly => vec![host_platform()?],
     };
+    // The platforms' builds at once: each has its own target folder (linux64 target/, the
+    // build-std ones their own), and each spends long stretches on one core (the FMU crates
+    // build in one codegen unit, then link), which the others fill.
+    let built: Vec<std::result::Result<BTreeMap<String, Built>, String>> =
+        std::thread::scope(|s| {
+            let handles: Vec<_> = platforms
+                .iter()
+                .map(|&platform| {
+                    s.spawn(move || cargo_build_release(platform, scope).map_err(|e| e.to_string()))
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| {
+                    h.join()
+                        .unwrap_or_else(|_| Err("a build thread panicked".to_string()))
+                })
+                .collect()
+        });
     let mut builds = Vec::new();
-    for &platform in &platforms {
-        builds.push((platform, cargo_build_release(platform, scope)?));
+    for (&platform, result) in platforms.iter().zip(built) {
+        builds.push((platform, result?));
     }
     let dir = scope.dir();
     std::fs::create_dir_all(&dir)?;
