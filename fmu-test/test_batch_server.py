@@ -90,11 +90,12 @@ def test_serve_ends_at_a_line_that_is_not_a_list_of_runs_naming_the_line(smoke):
     study, runs = smoke
     header = {"controller_fmu": study.fmus["controller"], "plant_fmu": study.fmus["plant"],
               "plant_mapping": None}
-    text = "\n".join([json.dumps(header), json.dumps(runs[:1]), "{oops"]) + "\n"
-    done = subprocess.run([execute.batch_exe(), "--serve"], input=text, capture_output=True,
-                          text=True, timeout=60)
-    assert done.returncode == 1 and "line 3 is not a JSON list of runs" in done.stderr
-    assert [json.loads(line)["id"] for line in done.stdout.splitlines()] == [runs[0]["id"]]
+    for bad in ["{oops", json.dumps(runs[0])]:  # not JSON; one run, not a list of them
+        text = "\n".join([json.dumps(header), json.dumps(runs[:1]), bad]) + "\n"
+        done = subprocess.run([execute.batch_exe(), "--serve"], input=text, capture_output=True,
+                              text=True, timeout=60)
+        assert done.returncode == 1 and "line 3 is not a JSON list of runs" in done.stderr, bad
+        assert [json.loads(line)["id"] for line in done.stdout.splitlines()] == [runs[0]["id"]]
 
 
 def batch_processes():

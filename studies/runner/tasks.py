@@ -31,16 +31,37 @@ CACHE_ENV = "TSMCSPO_STUDY_CACHE"
 CACHE_NAME = "tsmcspo-study-cache"
 
 
+def _with_amplifier(plant_mapping, amplifier):
+    """The batch command's mapping: `plant_mapping` and the amplifier card's FMU its coils take."""
+    return plant_mapping if amplifier is None else {**plant_mapping, "amplifier": amplifier}
+
+
+def _timeout(runs):
+    """Seconds after which a chunk of `runs` counts as a hung FMU."""
+    return STARTUP_SECONDS + sum(SECONDS_PER_SIMULATED_SECOND * r["t_end"] for r in runs)
+
+
+def _hung(runs, results, timeout):
+    """`results` and, for the runs after them, fmu_error rows: the chunk ran out of time."""
+    message = f"the batch command did not finish within {timeout:.0f} s (hung FMU?)"
+    return results + [{"id": r["id"], "status": "fmu_error", "message": message}
+                      for r in runs[len(results):]]
+
+
+def _same_runs(exe, results, runs):
+    """RuntimeError unless `results` answer `runs`, in order."""
+    if [r.get("id") for r in results] != [r["id"] for r in runs]:
+        raise RuntimeError(f"{exe} returned {len(results)} results for {len(runs)} runs")
+
+
 def run_chunk(batch_exe, controller_fmu, plant_fmu, runs, plant_mapping=None, amplifier=None):
     """Runs `runs` (batch inputs with an `id`) in one `closed-loop-batch` process; returns one
     result dict per run, in order. The plant is one FMU or an SSP system; `plant_mapping` names
     its connectors (None: the own plant's), `amplifier` the amplifier card's FMU its coils
     take. A chunk the batch command refuses raises RuntimeError."""
-    if amplifier is not None:
-        plant_mapping = {**plant_mapping, "amplifier": amplifier}
     chunk = {"controller_fmu": controller_fmu, "plant_fmu": plant_fmu,
-             "plant_mapping": plant_mapping, "runs": runs}
-    timeout = STARTUP_SECONDS + sum(SECONDS_PER_SIMULATED_SECOND * r["t_end"] for r in runs)
+             "plant_mapping": _with_amplifier(plant_mapping, amplifier), "runs": runs}
+    timeout = _timeout(runs)
     try:
         done = subprocess.run([batch_exe], input=json.dumps(chunk, allow_nan=False),
                               capture_output=True, text=True, timeout=timeout)
@@ -52,14 +73,11 @@ def run_chunk(batch_exe, controller_fmu, plant_fmu, runs, plant_mapping=None, am
                 results.append(json.loads(line))
             except json.JSONDecodeError:  # the line being written when the clock ran out
                 break
-        message = f"the batch command did not finish within {timeout:.0f} s (hung FMU?)"
-        return results + [{"id": r["id"], "status": "fmu_error", "message": message}
-                          for r in runs[len(results):]]
+        return _hung(runs, results, timeout)
     if done.returncode != 0:
         raise RuntimeError(f"{batch_exe} failed ({done.returncode}): {done.stderr.strip()}")
     results = [json.loads(line) for line in done.stdout.splitlines() if line.strip()]
-    if [r.get("id") for r in results] != [r["id"] for r in runs]:
-        raise RuntimeError(f"{batch_exe} returned {len(results)} results for {len(runs)} runs")
+    _same_runs(batch_exe, results, runs)
     return results
 
 
@@ -70,8 +88,6 @@ class BatchServer:
     a process that died raises RuntimeError. Either way `alive` turns False: make a new one."""
 
     def __init__(self, batch_exe, controller_fmu, plant_fmu, plant_mapping=None, amplifier=None):
-        if amplifier is not None:
-            plant_mapping = {**plant_mapping, "amplifier": amplifier}
         self.exe = batch_exe
         # stderr to a file, not a pipe: a process that logs much must never block on it.
         self.stderr = tempfile.TemporaryFile()
@@ -79,9 +95,8 @@ class BatchServer:
                                         stdout=subprocess.PIPE, stderr=self.stderr)
         self.buffer = b""
         self.alive = True
-        header = {"controller_fmu": controller_fmu, "plant_fmu": plant_fmu,
-                  "plant_mapping": plant_mapping}
-        self._send(header)
+        self._send({"controller_fmu": controller_fmu, "plant_fmu": plant_fmu,
+                    "plant_mapping": _with_amplifier(plant_mapping, amplifier)})
 
     def _send(self, value):
         try:
@@ -95,6 +110,7 @@ class BatchServer:
         code = self.process.wait()
         self.stderr.seek(0)
         message = self.stderr.read().decode(errors="replace").strip()
+        self.stderr.close()
         raise RuntimeError(f"{self.exe} --serve failed ({code}): {message}")
 
     def _line(self, deadline):
@@ -113,7 +129,7 @@ class BatchServer:
     def run(self, runs):
         if not self.alive:
             raise RuntimeError("this batch server has stopped: make a new one")
-        timeout = STARTUP_SECONDS + sum(SECONDS_PER_SIMULATED_SECOND * r["t_end"] for r in runs)
+        timeout = _timeout(runs)
         deadline = time.monotonic() + timeout
         self._send(runs)
         results = []
@@ -121,14 +137,13 @@ class BatchServer:
             line = self._line(deadline)
             if line is None:
                 self.close(kill=True)
-                message = f"the batch command did not finish within {timeout:.0f} s (hung FMU?)"
-                return results + [{"id": r["id"], "status": "fmu_error", "message": message}
-                                  for r in runs[len(results):]]
+                return _hung(runs, results, timeout)
             results.append(json.loads(line))
-        if [r.get("id") for r in results] != [r["id"] for r in runs]:
+        try:
+            _same_runs(f"{self.exe} --serve", results, runs)
+        except RuntimeError:
             self.close(kill=True)
-            raise RuntimeError(f"{self.exe} --serve answered runs {[r.get('id') for r in results]}"
-                               f" for {[r['id'] for r in runs]}")
+            raise
         return results
 
     def close(self, kill=False):

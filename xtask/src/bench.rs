@@ -45,6 +45,12 @@ pub fn commands(readme: &str) -> std::result::Result<Vec<BenchCommand>, String> 
                 "{file}: {OPTIONAL_QUICK} goes at the command's end"
             ));
         }
+        if takes_quick && words.first().is_some_and(|w| w == "cargo") {
+            // cargo would read the flag as its own; a bench binary's flags follow `--`.
+            return Err(format!(
+                "{file}: {OPTIONAL_QUICK} is for the Python benchmarks"
+            ));
+        }
         match words.first().map(String::as_str) {
             Some("cargo" | ".venv/bin/python") => found.push(BenchCommand {
                 file,
@@ -64,7 +70,7 @@ pub fn commands(readme: &str) -> std::result::Result<Vec<BenchCommand>, String> 
     Ok(found)
 }
 
-/// The flag every Python benchmark takes to leave out its longest measurements.
+/// The flag a benchmark marked `[--quick]` takes to leave out its longest measurements.
 pub const QUICK: &str = "--quick";
 
 /// `quick`: the rows that take it run with `--quick` (`cargo xtask test`'s check that every
@@ -155,5 +161,7 @@ mod tests {
         assert!(parsed[0].takes_quick);
         let misplaced = "| `t.py` | `.venv/bin/python [--quick] benches/t.py` | t |\n";
         assert!(commands(misplaced).unwrap_err().contains("end"));
+        let cargo = "| `c.rs` | `cargo bench --bench c [--quick]` | c |\n";
+        assert!(commands(cargo).unwrap_err().contains("Python"));
     }
 }

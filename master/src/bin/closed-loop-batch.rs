@@ -480,6 +480,9 @@ fn serve() -> Result {
         let line = line?;
         let runs: Json = serde_json::from_str(&line)
             .map_err(|e| format!("--serve: line {} is not a JSON list of runs: {e}", n + 2))?;
+        if !runs.is_array() {
+            return Err(format!("--serve: line {} is not a JSON list of runs", n + 2).into());
+        }
         run_all(&loaded, u_max, &runs, &mut stdout.lock())?;
     }
     Ok(())
